@@ -1,0 +1,126 @@
+cmake_minimum_required(VERSION 3.18)
+# Language C is enabled because Debian's PCL config pulls VTK, whose config needs MPI::MPI_C.
+project(pcl_pwclo VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---------------------------------------------------------------------------------------------
+# Options
+# ---------------------------------------------------------------------------------------------
+option(PWCLO_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PWCLO_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark and the comparison)" OFF)
+option(PWCLO_BUILD_EXAMPLES "Build the examples" ON)
+option(PWCLO_WITH_PCL "Build the PCL adapter (pcl_pwclo); OFF builds pwclo_core and its tools alone" ON)
+option(PWCLO_USE_PCH "Precompile the libtorch headers" ON)
+set(PWCLO_SANITIZE "" CACHE STRING "Sanitizer build: '' (none), 'address' (ASan+UBSan) or 'thread' (TSan)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+include(GNUInstallDirs)
+include(PwcloSanitizers)
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies
+# ---------------------------------------------------------------------------------------------
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+include(PwcloTorch)  # Torch::Torch-like target `pwclo::torch`, PCH helper pwclo_use_torch_pch()
+
+if(PWCLO_WITH_PCL)
+  find_package(MPI COMPONENTS C)  # VTK (through PCL) refers to MPI::MPI_C
+  find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search features filters registration)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# pwclo_core: geometry, KITTI I/O, preprocessing, ops, network, training, metric, synth (no PCL)
+# Every .cpp under src/core is part of it, so a new module is a new file, not a CMake edit.
+# ---------------------------------------------------------------------------------------------
+file(GLOB_RECURSE PWCLO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
+add_library(pwclo_core SHARED ${PWCLO_CORE_SOURCES})
+add_library(pcl_pwclo::pwclo_core ALIAS pwclo_core)
+target_include_directories(pwclo_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pwclo_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE pwclo::torch)
+target_compile_definitions(pwclo_core PRIVATE
+  PWCLO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  PWCLO_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/pcl_pwclo")
+pwclo_use_torch_pch(pwclo_core)
+set_target_properties(pwclo_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# ---------------------------------------------------------------------------------------------
+# pcl_pwclo: the PCL adapter (registration, PCD/PLY input, baselines)
+# ---------------------------------------------------------------------------------------------
+if(PWCLO_WITH_PCL)
+  file(GLOB_RECURSE PWCLO_PCL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/pcl/*.cpp)
+  add_library(pcl_pwclo SHARED ${PWCLO_PCL_SOURCES})
+  add_library(pcl_pwclo::pcl_pwclo ALIAS pcl_pwclo)
+  target_include_directories(pcl_pwclo PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    ${PCL_INCLUDE_DIRS})
+  target_link_libraries(pcl_pwclo PUBLIC pwclo_core ${PCL_LIBRARIES})
+  target_compile_definitions(pcl_pwclo PUBLIC ${PCL_DEFINITIONS})
+  set_target_properties(pcl_pwclo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Command-line tools: src/tools/core/<name>.cpp (no PCL) and src/tools/pcl/<name>.cpp (PCL).
+# Each file is one executable named after it.
+# ---------------------------------------------------------------------------------------------
+function(pwclo_add_tools dir)
+  file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/${dir}/*.cpp)
+  foreach(src ${tool_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ${ARGN} CLI11::CLI11)
+    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endforeach()
+endfunction()
+pwclo_add_tools(core pwclo_core)
+if(PWCLO_WITH_PCL)
+  pwclo_add_tools(pcl pcl_pwclo)
+endif()
+
+if(PWCLO_BUILD_EXAMPLES AND PWCLO_WITH_PCL AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
+  add_subdirectory(examples)
+endif()
+if(PWCLO_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+  add_subdirectory(benchmarks)
+endif()
+if(PWCLO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Install and package config: find_package(pcl_pwclo) -> pcl_pwclo::pcl_pwclo, pcl_pwclo::pwclo_core
+# ---------------------------------------------------------------------------------------------
+set(PWCLO_EXPORT_TARGETS pwclo_core)
+if(PWCLO_WITH_PCL)
+  list(APPEND PWCLO_EXPORT_TARGETS pcl_pwclo)
+endif()
+install(TARGETS ${PWCLO_EXPORT_TARGETS} EXPORT pcl_pwcloTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/pcl_pwclo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pcl_pwclo/models
+  FILES_MATCHING PATTERN "*.pwclo")
+install(EXPORT pcl_pwcloTargets NAMESPACE pcl_pwclo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_pwclo)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/pcl_pwcloConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_pwcloConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_pwclo)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_pwcloConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_pwcloConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_pwcloConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_pwclo)

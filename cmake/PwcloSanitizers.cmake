@@ -1,0 +1,10 @@
+# PWCLO_SANITIZE=address -> AddressSanitizer + UndefinedBehaviorSanitizer; =thread -> ThreadSanitizer.
+if(PWCLO_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(PWCLO_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT PWCLO_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "PWCLO_SANITIZE must be '', 'address' or 'thread', not '${PWCLO_SANITIZE}'")
+endif()

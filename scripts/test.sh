@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Configures, builds (Release) and runs every test suite. Usage: scripts/test.sh [build-dir]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+jobs=$(nproc)
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_BUILD_TESTS=ON -DPWCLO_BUILD_BENCHMARKS=OFF
+cmake --build "$build" -j "$jobs"
+ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 1200

@@ -1,0 +1,34 @@
+# One GoogleTest executable per test file, named after it:
+#   test/core/*.cpp   pwclo_core only          test/nn/*.cpp, test/train/*.cpp   pwclo_core + libtorch
+#   test/pcl/*.cpp    pcl_pwclo (PCL)
+# so a new suite is a new file, not a CMake edit.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(pwclo_test_common INTERFACE)
+target_include_directories(pwclo_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(pwclo_test_common INTERFACE
+  PWCLO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  PWCLO_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  PWCLO_TOOLS_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(pwclo_test_common INTERFACE GTest::gtest GTest::gtest_main)
+
+function(pwclo_add_tests dir)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  foreach(src ${test_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE pwclo_test_common ${ARGN})
+    if(dir STREQUAL "nn" OR dir STREQUAL "train")
+      pwclo_use_torch_pch(${name})
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
+  endforeach()
+endfunction()
+
+pwclo_add_tests(core pwclo_core)
+pwclo_add_tests(nn pwclo_core pwclo::torch)
+pwclo_add_tests(train pwclo_core pwclo::torch)
+if(PWCLO_WITH_PCL)
+  pwclo_add_tests(pcl pcl_pwclo)
+endif()
