@@ -1,0 +1,47 @@
+// Runs a scan-to-scan odometry method over a sequence: scans pre-loaded before timing, the
+// initial guess policy (identity or constant velocity), per-frame timings, KITTI/TUM output.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/odometry/odometry_method.h"
+
+namespace pcl_pwclo {
+
+enum class GuessPolicy {
+  Identity,          ///< every pair starts at the identity
+  ConstantVelocity,  ///< pair j starts at the previous pair's result T_{j-1}
+};
+/// "identity" or "constant-velocity"; throws pwclo::Error otherwise.
+GuessPolicy parseGuessPolicy(const std::string& name);
+std::string guessPolicyName(GuessPolicy policy);
+
+struct OdometryResult {
+  std::vector<pwclo::SE3> poses;      ///< P_j in scan 0's sensor frame (P_0 = identity)
+  std::vector<pwclo::SE3> relatives;  ///< T_j mapping scan j into scan j-1 (T_0 = identity)
+  std::vector<FrameTiming> timings;   ///< per frame (frame 0: preprocessing only)
+  std::vector<bool> converged;        ///< the method's own verdict per frame
+};
+
+/// Reads scans [first, first + count) of a sequence into memory (count 0: to the end), with a
+/// progress line, so that the timing of the method excludes disk reads.
+std::vector<pwclo::Scan> preloadScans(const pwclo::ScanSequence& sequence, std::size_t first = 0,
+                                      std::size_t count = 0, bool progress = true);
+
+/// Runs `method` over `scans` in order.
+OdometryResult runOdometry(OdometryMethod& method, const std::vector<pwclo::Scan>& scans,
+                           GuessPolicy guess, bool progress = true);
+
+/// Writes per-frame timings as CSV: frame,preprocess_ms,register_ms,total_ms,converged.
+void writeTimingsCsv(const std::string& path, const OdometryResult& result);
+
+/// Median, p90, p99 and max of the per-pair total times (frames >= 1), in ms.
+struct TimingSummary {
+  double median_ms = 0, p90_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0;
+  std::size_t pairs = 0;
+};
+TimingSummary summarizeTimings(const std::vector<FrameTiming>& timings);
+
+}  // namespace pcl_pwclo

@@ -1,0 +1,34 @@
+// PCL's own registrations as odometry baselines: ICP point-to-point, ICP point-to-plane
+// (IterativeClosestPointWithNormals, normals timed as preprocessing), GICP and NDT, with one set of
+// documented, shared parameters (voxel 0.25 m, maximum correspondence distance 1.0 m: the KITTI
+// setting of fast_gicp's and small_gicp's benchmarks). PCL 1.13's four are single-threaded.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pcl_pwclo/odometry/odometry_method.h"
+
+namespace pcl_pwclo {
+
+struct BaselineOptions {
+  double voxel_m = 0.25;             ///< voxel-grid downsampling of every scan
+  double max_correspondence_m = 1.0; ///< ICP, ICP point-to-plane and GICP
+  double max_range_m = 0.0;          ///< drop points farther than this (0: keep all)
+  int max_iterations = 50;           ///< ICP, ICP point-to-plane, GICP
+  double transformation_epsilon = 1e-6;
+  int normal_k = 20;                 ///< neighbours for point-to-plane normals
+  double ndt_resolution_m = 1.0;     ///< NDT voxel size
+  double ndt_step_m = 0.1;           ///< NDT line-search step
+  int ndt_max_iterations = 35;
+  double ndt_epsilon = 1e-4;         ///< PCL's tutorial value 0.01 stops 1.13's NDT after one step
+};
+
+/// The names accepted by makeBaseline: icp, icp_plane, gicp, ndt.
+const std::vector<std::string>& baselineNames();
+
+/// Creates one of PCL's registrations as an odometry method; throws pwclo::Error for an unknown name.
+std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const BaselineOptions& options = {});
+
+}  // namespace pcl_pwclo

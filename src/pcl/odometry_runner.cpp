@@ -1,0 +1,107 @@
+#include "pcl_pwclo/odometry/odometry_runner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/core/file_io.h"
+#include "pcl_pwclo/core/logging.h"
+#include "pcl_pwclo/core/progress.h"
+
+namespace pcl_pwclo {
+
+GuessPolicy parseGuessPolicy(const std::string& name) {
+  if (name == "identity") return GuessPolicy::Identity;
+  if (name == "constant-velocity") return GuessPolicy::ConstantVelocity;
+  throw pwclo::Error("unknown initial guess '" + name + "'; choose identity or constant-velocity");
+}
+
+std::string guessPolicyName(GuessPolicy policy) {
+  return policy == GuessPolicy::Identity ? "identity" : "constant-velocity";
+}
+
+std::vector<pwclo::Scan> preloadScans(const pwclo::ScanSequence& sequence, std::size_t first,
+                                      std::size_t count, bool progress) {
+  if (first >= sequence.size()) {
+    throw pwclo::Error("first frame " + std::to_string(first) + " is beyond the sequence's " +
+                       std::to_string(sequence.size()) + " scans");
+  }
+  const std::size_t end = count == 0 ? sequence.size() : std::min(sequence.size(), first + count);
+  std::vector<pwclo::Scan> scans;
+  scans.reserve(end - first);
+  pwclo::Progress bar("loading scans", end - first, "scans", progress);
+  for (std::size_t i = first; i < end; ++i) {
+    scans.push_back(sequence.scan(i));
+    bar.advance();
+  }
+  bar.finish();
+  return scans;
+}
+
+OdometryResult runOdometry(OdometryMethod& method, const std::vector<pwclo::Scan>& scans,
+                           GuessPolicy guess, bool progress) {
+  OdometryResult r;
+  method.reset();
+  pwclo::Progress bar(method.name(), scans.size(), "frames", progress);
+  pwclo::SE3 last = pwclo::SE3::Identity();
+  for (std::size_t j = 0; j < scans.size(); ++j) {
+    const pwclo::SE3 g = guess == GuessPolicy::ConstantVelocity ? last : pwclo::SE3::Identity();
+    FrameTiming timing;
+    bool converged = false;
+    pwclo::SE3 T = method.next(scans[j], g, timing, converged);
+    if (!T.allFinite()) {
+      pwclo::warn(method.name() + ": frame " + std::to_string(j) +
+                  " gave a non-finite transform; using the initial guess instead");
+      T = g;
+      converged = false;
+    }
+    T = pwclo::orthonormalize(T);
+    r.relatives.push_back(T);
+    r.poses.push_back(j == 0 ? pwclo::SE3::Identity() : pwclo::SE3(r.poses.back() * T));
+    r.timings.push_back(timing);
+    r.converged.push_back(converged);
+    if (j > 0) last = T;
+    bar.advance();
+  }
+  bar.finish();
+  return r;
+}
+
+void writeTimingsCsv(const std::string& path, const OdometryResult& result) {
+  pwclo::writeFileAtomic(path, [&](std::ostream& out) {
+    out << "frame,preprocess_ms,register_ms,total_ms,converged\n";
+    char buf[160];
+    for (std::size_t j = 0; j < result.timings.size(); ++j) {
+      const auto& t = result.timings[j];
+      std::snprintf(buf, sizeof buf, "%zu,%.3f,%.3f,%.3f,%d\n", j, t.preprocess_ms, t.register_ms,
+                    t.total_ms(), result.converged[j] ? 1 : 0);
+      out << buf;
+    }
+  });
+}
+
+TimingSummary summarizeTimings(const std::vector<FrameTiming>& timings) {
+  TimingSummary s;
+  std::vector<double> v;
+  for (std::size_t j = 1; j < timings.size(); ++j) v.push_back(timings[j].total_ms());
+  s.pairs = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  // Nearest-rank percentiles.
+  auto pct = [&](double p) {
+    const std::size_t k = static_cast<std::size_t>(std::ceil(p / 100.0 * double(v.size())));
+    return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
+  };
+  s.median_ms = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  s.p90_ms = pct(90);
+  s.p99_ms = pct(99);
+  s.max_ms = v.back();
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean_ms = sum / double(v.size());
+  return s;
+}
+
+}  // namespace pcl_pwclo
