@@ -1,0 +1,55 @@
+// Training and validation pairs from sequences in KITTI layout (paper, "Implementation";
+// pwclo-net-spec.md §3.1-§3.4): pairs (j-1, j) with the network's PC1 = scan j (source) and
+// PC2 = scan j-1 (target), T_gt = P_{j-1}^-1 P_j in the sensor frame; frame 0 gives the pair
+// (0, 0) with the identity, as the authors' loader does.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/core/preprocess.h"
+
+namespace pwclo {
+
+/// One preprocessed pair.
+struct PairSample {
+  Points pc1;               ///< source: scan j, preprocessed (N x 3), augmented in training
+  Points pc2;               ///< target: scan j-1, preprocessed (N x 3)
+  SE3 T_gt;                 ///< maps pc1 into pc2's frame (after augmentation: T * T_aug^-1)
+  Quat q_gt;                ///< rotation of T_gt, [w, x, y, z] with w >= 0
+  Vec3 t_gt;                ///< translation of T_gt, metres
+  std::string sequence;     ///< sequence name
+  std::size_t frame = 0;    ///< j
+};
+
+/// "00,01,02" or "00-06" or "00-06,09" -> {"00", ..., "06", "09"}. Throws pwclo::Error on junk.
+std::vector<std::string> parseSequenceList(const std::string& text);
+
+class PairDataset {
+ public:
+  /// Opens every sequence of `root`. Each must have ground truth (ROOT/poses/NN.txt): a sequence
+  /// without it is an error that names it. An empty list is an error.
+  PairDataset(const std::string& root, const std::vector<std::string>& sequences,
+              PreprocessOptions preprocess = {}, AugmentationOptions augmentation = {});
+
+  /// Number of pairs: the frame count of every sequence (frame 0 is the identity pair).
+  std::size_t size() const { return index_.size(); }
+  const std::vector<std::string>& sequences() const { return names_; }
+  const KittiSequence& sequence(std::size_t s) const { return *sequences_[s]; }
+
+  /// Pair `index` (0 <= index < size()), sampled with `rng`; augmented when `augment`.
+  PairSample get(std::size_t index, Rng& rng, bool augment) const;
+  /// (sequence number, frame j) of a pair index.
+  std::pair<std::size_t, std::size_t> locate(std::size_t index) const;
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::unique_ptr<KittiSequence>> sequences_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> index_;
+  PreprocessOptions preprocess_;
+  AugmentationOptions augmentation_;
+};
+
+}  // namespace pwclo

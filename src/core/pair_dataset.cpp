@@ -1,0 +1,85 @@
+#include "pcl_pwclo/core/pair_dataset.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <sstream>
+
+#include "pcl_pwclo/core/error.h"
+
+namespace pwclo {
+
+std::vector<std::string> parseSequenceList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  auto isNumber = [](const std::string& s) {
+    return !s.empty() && s.size() <= 4 && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+  };
+  while (std::getline(ss, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (item.empty()) continue;
+    const auto dash = item.find('-');
+    if (dash != std::string::npos) {
+      const std::string a = item.substr(0, dash), b = item.substr(dash + 1);
+      if (!isNumber(a) || !isNumber(b) || std::stoi(a) > std::stoi(b)) {
+        throw Error("sequence range '" + item + "': expected FIRST-LAST with FIRST <= LAST, e.g. 00-06");
+      }
+      const int width = static_cast<int>(a.size());
+      for (int s = std::stoi(a); s <= std::stoi(b); ++s) {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, "%0*d", width, s);
+        out.push_back(buf);
+      }
+    } else {
+      out.push_back(item);
+    }
+  }
+  if (out.empty()) throw Error("empty sequence list '" + text + "'; give e.g. 00-06 or 07,08");
+  return out;
+}
+
+PairDataset::PairDataset(const std::string& root, const std::vector<std::string>& sequences,
+                         PreprocessOptions preprocess, AugmentationOptions augmentation)
+    : names_(sequences), preprocess_(preprocess), augmentation_(augmentation) {
+  if (sequences.empty()) throw Error(root + ": the split has no sequence; give at least one");
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    auto seq = std::make_unique<KittiSequence>(root, sequences[s]);
+    if (!seq->hasGroundTruth()) {
+      throw Error(root + "/poses/" + sequences[s] + ".txt: sequence " + sequences[s] +
+                  " has no ground truth, so it cannot be used for training or validation; "
+                  "remove it from the split");
+    }
+    for (std::size_t j = 0; j < seq->size(); ++j) {
+      index_.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(j));
+    }
+    sequences_.push_back(std::move(seq));
+  }
+}
+
+std::pair<std::size_t, std::size_t> PairDataset::locate(std::size_t index) const {
+  if (index >= index_.size()) {
+    throw Error("pair " + std::to_string(index) + " out of range (" + std::to_string(index_.size()) + " pairs)");
+  }
+  return {index_[index].first, index_[index].second};
+}
+
+PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
+  const auto [s, j] = locate(index);
+  const KittiSequence& seq = *sequences_[s];
+  const std::size_t prev = j == 0 ? 0 : j - 1;
+  PairSample out;
+  out.sequence = names_[s];
+  out.frame = j;
+  out.pc1 = preprocess(seq.scan(j), preprocess_, rng, seq.scanPath(j)).points;
+  out.pc2 = preprocess(seq.scan(prev), preprocess_, rng, seq.scanPath(prev)).points;
+  out.T_gt = seq.relativeLidar(j);
+  if (augment) out.T_gt = augmentPair(out.pc1, out.T_gt, sampleAugmentation(augmentation_, rng));
+  out.T_gt = orthonormalize(out.T_gt);
+  out.q_gt = rotationToQuat(out.T_gt.topLeftCorner<3, 3>());
+  out.t_gt = out.T_gt.topRightCorner<3, 1>();
+  return out;
+}
+
+}  // namespace pwclo

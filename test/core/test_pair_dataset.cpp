@@ -1,0 +1,152 @@
+// Training pairs and the worker-thread loader: ground truth direction, determinism, resume, shards.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "pcl_pwclo/core/pair_loader.h"
+#include "test_util.h"
+
+using namespace pwclo;
+
+namespace {
+// A tiny KITTI-layout dataset: random points of a static world seen from a moving sensor.
+void writeTinyDataset(const std::string& root, const std::string& seq, std::size_t frames, bool with_gt = true) {
+  Rng rng(4);
+  Points world(3000, 3);
+  for (Eigen::Index i = 0; i < world.rows(); ++i)
+    world.row(i) << float(rng.uniform(-25, 40)), float(rng.uniform(-25, 25)), float(rng.uniform(-1.0, 4));
+  const Calibration calib = kittiSequence00Calibration();
+  std::vector<SE3> lidar{SE3::Identity()};
+  for (std::size_t j = 1; j < frames; ++j)
+    lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 0.02), Vec3(1.0, 0.0, 0.0)));
+  std::vector<SE3> cam;
+  for (std::size_t j = 0; j < frames; ++j) {
+    Points local = world;
+    transformPoints(local, inverse(lidar[j]));
+    Scan s(local.rows(), 4);
+    s.leftCols<3>() = local;
+    s.col(3).setConstant(0.3f);
+    writeVelodyneBin(kittiScanPath(root, seq, j), s);
+    cam.push_back(lidarToCamera(lidar[j], calib.Tr));
+  }
+  writeCalibration(root + "/sequences/" + seq + "/calib.txt", calib);
+  if (with_gt) writePosesKitti(root + "/poses/" + seq + ".txt", cam);
+}
+
+PreprocessOptions small() {
+  PreprocessOptions o;
+  o.num_points = 256;
+  return o;
+}
+
+bool samePair(const PairSample& a, const PairSample& b) {
+  return a.frame == b.frame && a.sequence == b.sequence && (a.pc1.array() == b.pc1.array()).all() &&
+         (a.pc2.array() == b.pc2.array()).all() && a.T_gt == b.T_gt;
+}
+}  // namespace
+
+TEST(SequenceList, Parses) {
+  EXPECT_EQ(parseSequenceList("00-03,07"), (std::vector<std::string>{"00", "01", "02", "03", "07"}));
+  EXPECT_EQ(parseSequenceList("08, 09"), (std::vector<std::string>{"08", "09"}));
+  EXPECT_PWCLO_ERROR(parseSequenceList("05-02"), "FIRST <= LAST");
+  EXPECT_PWCLO_ERROR(parseSequenceList(" , "), "empty sequence list");
+}
+
+TEST(PairDatasetTest, PairsAndGroundTruthDirection) {
+  pwclo_test::TempDir dir;
+  writeTinyDataset(dir.path(), "00", 4);
+  writeTinyDataset(dir.path(), "01", 3);
+  PairDataset ds(dir.path(), {"00", "01"}, small());
+  ASSERT_EQ(ds.size(), 7u);  // every frame, frame 0 as the identity pair
+  EXPECT_EQ(ds.locate(5), (std::pair<std::size_t, std::size_t>(1, 1)));
+  Rng rng(1);
+  const PairSample p0 = ds.get(0, rng, false);
+  EXPECT_NEAR((p0.T_gt - SE3::Identity()).norm(), 0.0, 1e-12);
+  const PairSample p = ds.get(2, rng, false);
+  EXPECT_EQ(p.pc1.rows(), 256);
+  // T_gt maps scan j into scan j-1: the sensor moved 1 m forward and turned 0.02 rad left.
+  EXPECT_NEAR(p.t_gt.x(), 1.0, 1e-6);
+  EXPECT_NEAR(p.t_gt.y(), 0.0, 1e-6);
+  EXPECT_NEAR(p.q_gt[3], std::sin(0.01), 1e-6);
+  EXPECT_GE(p.q_gt[0], 0.0);
+  EXPECT_NEAR((makeSE3(p.q_gt, p.t_gt) - p.T_gt).norm(), 0.0, 1e-9);
+}
+
+TEST(PairDatasetTest, AugmentationMovesPC1AndKeepsTheGroundTruthConsistent) {
+  pwclo_test::TempDir dir;
+  writeTinyDataset(dir.path(), "00", 3);
+  PairDataset ds(dir.path(), {"00"}, small());
+  Rng a(7), b(7);
+  const PairSample plain = ds.get(1, a, false);
+  const PairSample aug = ds.get(1, b, true);
+  // Same sampling draws, then T_aug: aug.pc1 = T_aug plain.pc1 and T_gt' = T_gt T_aug^-1, so
+  // T_gt' aug.pc1 == T_gt plain.pc1.
+  Points x = plain.pc1, y = aug.pc1;
+  transformPoints(x, plain.T_gt);
+  transformPoints(y, aug.T_gt);
+  EXPECT_LT((x - y).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_GT((plain.pc1 - aug.pc1).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+TEST(PairDatasetTest, BadSplits) {
+  pwclo_test::TempDir dir;
+  writeTinyDataset(dir.path(), "00", 3);
+  writeTinyDataset(dir.path(), "11", 3, /*with_gt=*/false);
+  EXPECT_PWCLO_ERROR(PairDataset(dir.path(), {}, small()), "the split has no sequence");
+  EXPECT_PWCLO_ERROR(PairDataset(dir.path(), {"00", "11"}, small()), "sequence 11 has no ground truth");
+  EXPECT_PWCLO_ERROR(PairDataset(dir.path(), {"05"}, small()), "no such folder");
+}
+
+TEST(PairLoaderTest, DeterministicWhateverTheWorkerCountAndResumesExactly) {
+  pwclo_test::TempDir dir;
+  writeTinyDataset(dir.path(), "00", 9);
+  PairDataset ds(dir.path(), {"00"}, small());
+  PairLoaderOptions o;
+  o.batch_size = 2;
+  o.seed = 5;
+  o.workers = 1;
+  std::vector<std::vector<PairSample>> ref;
+  {
+    PairLoader loader(ds, o);
+    EXPECT_EQ(loader.batchesPerEpoch(), 4u);  // 9 pairs, last partial batch dropped
+    for (int i = 0; i < 10; ++i) ref.push_back(loader.next());
+    EXPECT_EQ(loader.epoch(), 2u);
+    EXPECT_EQ(loader.batchInEpoch(), 2u);
+  }
+  o.workers = 3;
+  PairLoader many(ds, o);
+  for (int i = 0; i < 10; ++i) {
+    const auto b = many.next();
+    ASSERT_EQ(b.size(), 2u);
+    for (int k = 0; k < 2; ++k) EXPECT_TRUE(samePair(b[k], ref[i][k])) << "batch " << i;
+  }
+  // Resume at epoch 1, batch 2 (the 7th batch).
+  PairLoader resumed(ds, o, 1, 2);
+  const auto b = resumed.next();
+  for (int k = 0; k < 2; ++k) EXPECT_TRUE(samePair(b[k], ref[6][k]));
+  // Epochs differ in order.
+  std::vector<std::size_t> e0 = PairLoader::epochOrder(100, 5, 0, true), e1 = PairLoader::epochOrder(100, 5, 1, true);
+  EXPECT_NE(e0, e1);
+  EXPECT_EQ(std::set<std::size_t>(e0.begin(), e0.end()).size(), 100u);
+}
+
+TEST(PairLoaderTest, ShardsAreDisjoint) {
+  pwclo_test::TempDir dir;
+  writeTinyDataset(dir.path(), "00", 8);
+  PairDataset ds(dir.path(), {"00"}, small());
+  PairLoaderOptions o;
+  o.batch_size = 2;
+  o.world_size = 2;
+  o.augment = false;
+  std::set<std::size_t> seen;
+  for (std::size_t r = 0; r < 2; ++r) {
+    o.rank = r;
+    PairLoader loader(ds, o);
+    ASSERT_EQ(loader.batchesPerEpoch(), 2u);
+    for (int i = 0; i < 2; ++i)
+      for (const auto& s : loader.next()) EXPECT_TRUE(seen.insert(s.frame).second) << "frame " << s.frame << " on two ranks";
+  }
+  EXPECT_EQ(seen.size(), 8u);
+  o.batch_size = 8;
+  EXPECT_PWCLO_ERROR(PairLoader(ds, o), "fewer than one batch");
+}
