@@ -16,6 +16,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and micro-benchmarks
   gnuplot-nox            # plots of pwclo_eval and the benchmarks
   python3                # the independent metric reference used to make golden test values
+  clang libclang-rt-14-dev   # libFuzzer + ASan/UBSan for the fuzz targets (scripts/fuzz.sh)
 )
 
 if [ "$(id -u)" -ne 0 ]; then

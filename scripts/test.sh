@@ -7,3 +7,7 @@ jobs=$(nproc)
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_BUILD_TESTS=ON -DPWCLO_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 1200
+# The parsers of outside input under libFuzzer with ASan + UBSan, bounded (scripts/fuzz.sh).
+if [ "${PWCLO_SKIP_FUZZ:-0}" != 1 ]; then
+  scripts/fuzz.sh "${PWCLO_FUZZ_SECONDS:-20}"
+fi

@@ -57,8 +57,9 @@ bool allFinite(const std::vector<double>& v) {
 
 // ---- scans -----------------------------------------------------------------------------------
 
-Scan readVelodyneBin(const std::string& path) {
-  const std::string bytes = readFileBytes(path);
+Scan readVelodyneBin(const std::string& path) { return parseVelodyneBin(readFileBytes(path), path); }
+
+Scan parseVelodyneBin(const std::string& bytes, const std::string& path) {
   constexpr std::size_t kRecord = 4 * sizeof(float);
   if (bytes.size() % kRecord != 0) {
     throw Error(path + ": size " + std::to_string(bytes.size()) +
@@ -82,8 +83,10 @@ void writeVelodyneBin(const std::string& path, const Scan& scan) {
 
 // ---- calib.txt -------------------------------------------------------------------------------
 
-Calibration readCalibration(const std::string& path) {
-  const std::vector<std::string> lines = splitLines(readFileBytes(path));
+Calibration readCalibration(const std::string& path) { return parseCalibration(readFileBytes(path), path); }
+
+Calibration parseCalibration(const std::string& text, const std::string& path) {
+  const std::vector<std::string> lines = splitLines(text);
   Calibration calib;
   for (auto& P : calib.P) P.setZero();
   bool have_tr = false;
@@ -158,8 +161,10 @@ Calibration kittiSequence00Calibration() {
 
 // ---- times.txt -------------------------------------------------------------------------------
 
-std::vector<double> readTimes(const std::string& path) {
-  const std::vector<std::string> lines = splitLines(readFileBytes(path));
+std::vector<double> readTimes(const std::string& path) { return parseTimes(readFileBytes(path), path); }
+
+std::vector<double> parseTimes(const std::string& text, const std::string& path) {
+  const std::vector<std::string> lines = splitLines(text);
   std::vector<double> times, values;
   for (std::size_t n = 0; n < lines.size(); ++n) {
     if (isBlank(lines[n])) continue;
@@ -184,8 +189,10 @@ void writeTimes(const std::string& path, const std::vector<double>& times) {
 
 // ---- poses -----------------------------------------------------------------------------------
 
-std::vector<SE3> readPosesKitti(const std::string& path) {
-  const std::vector<std::string> lines = splitLines(readFileBytes(path));
+std::vector<SE3> readPosesKitti(const std::string& path) { return parsePosesKitti(readFileBytes(path), path); }
+
+std::vector<SE3> parsePosesKitti(const std::string& text, const std::string& path) {
+  const std::vector<std::string> lines = splitLines(text);
   std::vector<SE3> poses;
   poses.reserve(lines.size());
   std::vector<double> values;
@@ -239,7 +246,11 @@ void writePosesTum(const std::string& path, const std::vector<SE3>& poses,
 }
 
 std::vector<SE3> readPosesTum(const std::string& path, std::vector<double>* times) {
-  const std::vector<std::string> lines = splitLines(readFileBytes(path));
+  return parsePosesTum(readFileBytes(path), path, times);
+}
+
+std::vector<SE3> parsePosesTum(const std::string& text, const std::string& path, std::vector<double>* times) {
+  const std::vector<std::string> lines = splitLines(text);
   std::vector<SE3> poses;
   if (times) times->clear();
   std::vector<double> v;
@@ -248,7 +259,9 @@ std::vector<SE3> readPosesTum(const std::string& path, std::vector<double>* time
     if (!parseNumbers(lines[n], v) || v.size() != 8 || !allFinite(v)) {
       throw Error(where(path, n + 1) + ": a TUM line needs 8 finite numbers: timestamp tx ty tz qx qy qz qw");
     }
-    poses.push_back(makeSE3(Quat(v[7], v[4], v[5], v[6]), Vec3(v[1], v[2], v[3])));
+    const Quat q(v[7], v[4], v[5], v[6]);
+    if (!(q.norm() > 1e-12)) throw Error(where(path, n + 1) + ": zero quaternion; qx qy qz qw must be a rotation");
+    poses.push_back(makeSE3(q, Vec3(v[1], v[2], v[3])));
     if (times) times->push_back(v[0]);
   }
   return poses;

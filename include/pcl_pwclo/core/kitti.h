@@ -21,6 +21,8 @@ namespace pwclo {
 /// Reads a KITTI velodyne .bin (little-endian float32 x y z reflectance). Throws pwclo::Error for
 /// a missing file or a size that is not a multiple of 16 bytes.
 Scan readVelodyneBin(const std::string& path);
+/// Parses the bytes of a .bin file; `path` names it in errors.
+Scan parseVelodyneBin(const std::string& bytes, const std::string& path);
 /// Writes a scan as a KITTI velodyne .bin (atomically).
 void writeVelodyneBin(const std::string& path, const Scan& scan);
 
@@ -32,6 +34,8 @@ struct Calibration {
 };
 /// Reads calib.txt. P0..P3 are optional (zero when absent); Tr is required.
 Calibration readCalibration(const std::string& path);
+/// Parses calib.txt text; `path` names it in errors.
+Calibration parseCalibration(const std::string& text, const std::string& path);
 void writeCalibration(const std::string& path, const Calibration& calib);
 /// The calibration of KITTI odometry sequence 00 (P0..P3 and Tr, as in its calib.txt).
 Calibration kittiSequence00Calibration();
@@ -39,6 +43,7 @@ Calibration kittiSequence00Calibration();
 // ---- times.txt -------------------------------------------------------------------------------
 
 std::vector<double> readTimes(const std::string& path);
+std::vector<double> parseTimes(const std::string& text, const std::string& path);
 void writeTimes(const std::string& path, const std::vector<double>& times);
 
 // ---- poses -----------------------------------------------------------------------------------
@@ -46,6 +51,8 @@ void writeTimes(const std::string& path, const std::vector<double>& times);
 /// Reads a KITTI pose file: one pose per line, 12 numbers (row-major [R|t]). Blank lines are
 /// ignored; any other line without exactly 12 finite numbers is an error naming path:line.
 std::vector<SE3> readPosesKitti(const std::string& path);
+/// Parses the text of a KITTI pose file; `path` names it in errors.
+std::vector<SE3> parsePosesKitti(const std::string& text, const std::string& path);
 /// Writes poses in KITTI format with 17 significant digits (double round trip is exact).
 void writePosesKitti(const std::string& path, const std::vector<SE3>& poses);
 /// Writes poses in TUM format: "timestamp tx ty tz qx qy qz qw", one line per pose.
@@ -53,6 +60,7 @@ void writePosesTum(const std::string& path, const std::vector<SE3>& poses,
                    const std::vector<double>& times);
 /// Reads a TUM trajectory (8 numbers a line); the timestamps go to `times` when given.
 std::vector<SE3> readPosesTum(const std::string& path, std::vector<double>* times = nullptr);
+std::vector<SE3> parsePosesTum(const std::string& text, const std::string& path, std::vector<double>* times = nullptr);
 
 /// Length of the path through the poses' translations, in metres.
 double pathLength(const std::vector<SE3>& poses);

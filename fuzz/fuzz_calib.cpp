@@ -1,0 +1,10 @@
+// calib.txt.
+#include <cstdlib>
+
+#include "fuzz_common.h"
+#include "pcl_pwclo/core/kitti.h"
+
+PWCLO_FUZZ_TARGET({
+  const auto calib = pwclo::parseCalibration(input, "calib.txt");
+  if (!calib.Tr.allFinite()) std::abort();
+})

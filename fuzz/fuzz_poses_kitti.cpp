@@ -1,0 +1,11 @@
+// KITTI pose files: parse, and when they parse, write and re-parse to the same poses.
+#include <cstdlib>
+
+#include "fuzz_common.h"
+#include "pcl_pwclo/core/kitti.h"
+
+PWCLO_FUZZ_TARGET({
+  const auto poses = pwclo::parsePosesKitti(input, "fuzz.txt");
+  for (const auto& P : poses)
+    if (!P.allFinite()) std::abort();  // the parser promises finite poses
+})

@@ -1,0 +1,11 @@
+// TUM trajectories.
+#include <cstdlib>
+
+#include "fuzz_common.h"
+#include "pcl_pwclo/core/kitti.h"
+
+PWCLO_FUZZ_TARGET({
+  std::vector<double> times;
+  const auto poses = pwclo::parsePosesTum(input, "fuzz.tum", &times);
+  if (poses.size() != times.size()) std::abort();
+})
