@@ -1,0 +1,244 @@
+#include "pcl_pwclo/core/metrics_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "pcl_pwclo/core/file_io.h"
+
+namespace pwclo {
+
+namespace {
+
+constexpr const char* kUnits =
+    "t_rel in % (mean translation error / segment length x 100), r_rel in deg/100 m (mean rotation "
+    "error, rad/m x 180/pi x 100; the devkit's stats.txt uses rad/m, the leaderboard deg/m)";
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// Full precision for machine-readable files; empty / null when there is no value.
+std::string full(double v, const char* none) {
+  if (!std::isfinite(v)) return none;
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string pad(const std::string& s, std::size_t width, bool left = false) {
+  if (s.size() >= width) return s;
+  return left ? s + std::string(width - s.size(), ' ') : std::string(width - s.size(), ' ') + s;
+}
+
+std::string centre(const std::string& s, std::size_t width) {
+  if (s.size() >= width) return s;
+  const std::size_t l = (width - s.size()) / 2;
+  return std::string(l, ' ') + s + std::string(width - s.size() - l, ' ');
+}
+
+std::string lengthsList(const MetricOptions& o, const char* sep) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < o.lengths_m.size(); ++i) s << (i ? sep : "") << full(o.lengths_m[i], "");
+  return s.str();
+}
+
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string jsonMean(const ErrorMean& m) {
+  std::ostringstream s;
+  s << "{\"t_rel_pct\": " << full(m.t_rel_pct, "null")
+    << ", \"r_rel_deg_per_100m\": " << full(m.r_rel_deg_per_100m, "null")
+    << ", \"records\": " << m.records << ", \"sequences\": " << m.sequences << "}";
+  return s.str();
+}
+
+std::string jsonPerLength(const MetricOptions& o, const std::vector<ErrorMean>& per_length,
+                          const std::string& indent) {
+  std::ostringstream s;
+  s << "[";
+  for (std::size_t k = 0; k < per_length.size(); ++k) {
+    const ErrorMean& m = per_length[k];
+    s << (k ? "," : "") << "\n" << indent << "  {\"length_m\": " << full(o.lengths_m[k], "null")
+      << ", \"t_rel_pct\": " << full(m.t_rel_pct, "null")
+      << ", \"r_rel_deg_per_100m\": " << full(m.r_rel_deg_per_100m, "null")
+      << ", \"records\": " << m.records << "}";
+  }
+  s << "\n" << indent << "]";
+  return s.str();
+}
+
+}  // namespace
+
+std::string formatTable(const Evaluation& ev) {
+  const std::size_t cell = 17;  // "  t_rel   r_rel  "
+  std::size_t name_w = std::string("Method").size();
+  for (const auto& m : ev.methods) name_w = std::max(name_w, m.name.size());
+
+  std::vector<std::string> groups = ev.sequences;
+  groups.push_back("Mean of seqs");
+  groups.push_back("Pooled");
+  std::ostringstream out;
+  out << "KITTI odometry metric (" << ev.options.describeLengths() << "; precision "
+      << precisionName(ev.options.precision) << ")\n"
+      << "Units: " << kUnits << ".\n"
+      << "Mean of seqs = arithmetic mean of the per-sequence values (the paper's mean column); "
+         "Pooled = mean over every record of every sequence (the devkit's stats.txt).\n\n";
+
+  auto rule = [&] {
+    out << std::string(name_w + 1, '-');
+    for (std::size_t g = 0; g < groups.size(); ++g) out << "+" << std::string(cell, '-');
+    out << "\n";
+  };
+  out << pad("Method", name_w + 1, true);
+  for (const auto& g : groups) out << "|" << centre(g, cell);
+  out << "\n" << std::string(name_w + 1, ' ');
+  for (std::size_t g = 0; g < groups.size(); ++g) out << "|" << centre("t_rel   r_rel", cell);
+  out << "\n";
+  rule();
+  auto pair = [&](const ErrorMean& m) {
+    return "|" + pad(fixed(m.t_rel_pct, 2), 7) + " " + pad(fixed(m.r_rel_deg_per_100m, 2), 7) + "  ";
+  };
+  for (const auto& m : ev.methods) {
+    out << pad(m.name, name_w + 1, true);
+    for (const auto& s : m.sequences) out << pair(s.mean);
+    out << pair(m.mean_of_sequences) << pair(m.pooled) << "\n";
+  }
+
+  out << "\nATE [m] (translation RMSE after a rigid Umeyama alignment, no scale) and the number of "
+         "records per sequence\n\n";
+  out << pad("Method", name_w + 1, true);
+  for (const auto& seq : ev.sequences) out << "|" << centre(seq, cell);
+  out << "\n" << std::string(name_w + 1, ' ');
+  for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "|" << centre("ATE   records", cell);
+  out << "\n" << std::string(name_w + 1, '-');
+  for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "+" << std::string(cell, '-');
+  out << "\n";
+  for (const auto& m : ev.methods) {
+    out << pad(m.name, name_w + 1, true);
+    for (const auto& s : m.sequences) {
+      out << "|" << pad(fixed(s.ate_m, 2), 7) << " " << pad(std::to_string(s.records.size()), 7) << "  ";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string formatCsv(const Evaluation& ev) {
+  std::ostringstream out;
+  out << "method,sequence,t_rel_pct,r_rel_deg_per_100m,records,ate_m,frames,path_length_m,"
+         "segment_lengths_m,step_frames,precision\n";
+  const std::string tail = "," + lengthsList(ev.options, ";") + "," +
+                           std::to_string(ev.options.step_frames) + "," +
+                           precisionName(ev.options.precision) + "\n";
+  for (const auto& m : ev.methods) {
+    for (const auto& s : m.sequences) {
+      out << csvField(m.name) << "," << csvField(s.sequence) << "," << full(s.mean.t_rel_pct, "")
+          << "," << full(s.mean.r_rel_deg_per_100m, "") << "," << s.records.size() << ","
+          << full(s.ate_m, "") << "," << s.frames << "," << full(s.path_length_m, "") << tail;
+    }
+    for (const auto& [label, mean] : {std::make_pair("mean_of_sequences", m.mean_of_sequences),
+                                      std::make_pair("pooled", m.pooled)}) {
+      out << csvField(m.name) << "," << label << "," << full(mean.t_rel_pct, "") << ","
+          << full(mean.r_rel_deg_per_100m, "") << "," << mean.records << ",,,"
+          << tail;
+    }
+  }
+  return out.str();
+}
+
+std::string formatJson(const Evaluation& ev) {
+  const MetricOptions& o = ev.options;
+  std::ostringstream out;
+  out << "{\n"
+      << "  \"tool\": \"pwclo_eval\",\n"
+      << "  \"metric\": \"KITTI odometry (devkit evaluate_odometry.cpp)\",\n"
+      << "  \"units\": {\"t_rel_pct\": \"%\", \"r_rel_deg_per_100m\": \"deg/100 m\", \"ate_m\": \"m\"},\n"
+      << "  \"precision\": " << jsonString(precisionName(o.precision)) << ",\n"
+      << "  \"segment_lengths_m\": [" << lengthsList(o, ", ") << "],\n"
+      << "  \"step_frames\": " << o.step_frames << ",\n"
+      << "  \"kitti_standard_segments\": " << (o.isKittiStandard() ? "true" : "false") << ",\n"
+      << "  \"segments\": " << jsonString(o.describeLengths()) << ",\n"
+      << "  \"ground_truth_dir\": " << jsonString(ev.gt_dir) << ",\n"
+      << "  \"methods\": [";
+  for (std::size_t mi = 0; mi < ev.methods.size(); ++mi) {
+    const MethodEvaluation& m = ev.methods[mi];
+    out << (mi ? "," : "") << "\n    {\n"
+        << "      \"name\": " << jsonString(m.name) << ",\n"
+        << "      \"result_dir\": " << jsonString(m.result_dir) << ",\n"
+        << "      \"sequences\": [";
+    for (std::size_t si = 0; si < m.sequences.size(); ++si) {
+      const SequenceEvaluation& s = m.sequences[si];
+      out << (si ? "," : "") << "\n        {\"sequence\": " << jsonString(s.sequence)
+          << ", \"t_rel_pct\": " << full(s.mean.t_rel_pct, "null")
+          << ", \"r_rel_deg_per_100m\": " << full(s.mean.r_rel_deg_per_100m, "null")
+          << ", \"records\": " << s.records.size() << ", \"ate_m\": " << full(s.ate_m, "null")
+          << ", \"frames\": " << s.frames << ", \"path_length_m\": " << full(s.path_length_m, "null")
+          << ",\n         \"per_length\": " << jsonPerLength(o, s.per_length, "         ") << "}";
+    }
+    out << "\n      ],\n"
+        << "      \"mean_of_sequences\": " << jsonMean(m.mean_of_sequences) << ",\n"
+        << "      \"pooled\": " << jsonMean(m.pooled) << ",\n"
+        << "      \"pooled_per_length\": " << jsonPerLength(o, m.pooled_per_length, "      ") << "\n"
+        << "    }";
+  }
+  out << "\n  ]\n}\n";
+  return out.str();
+}
+
+std::string formatRecordsCsv(const Evaluation& ev) {
+  std::ostringstream out;
+  out << "method,sequence,first_frame,last_frame,length_m,t_err_pct,r_err_deg_per_100m,speed_mps\n";
+  for (const auto& m : ev.methods) {
+    for (const auto& s : m.sequences) {
+      for (const SegmentRecord& r : s.records) {
+        out << csvField(m.name) << "," << csvField(s.sequence) << "," << r.first_frame << ","
+            << r.last_frame << "," << full(r.length_m, "") << "," << full(toPercent(r.t_err_per_m), "")
+            << "," << full(toDegPer100m(r.r_err_rad_per_m), "") << "," << full(r.speed_mps, "")
+            << "\n";
+      }
+    }
+  }
+  return out.str();
+}
+
+void writeReports(const std::string& out_dir, const Evaluation& ev) {
+  namespace fs = std::filesystem;
+  // Format everything first: a failure leaves no file at all.
+  const std::pair<const char*, std::string> files[] = {{"table.txt", formatTable(ev)},
+                                                       {"metrics.csv", formatCsv(ev)},
+                                                       {"metrics.json", formatJson(ev)},
+                                                       {"records.csv", formatRecordsCsv(ev)}};
+  for (const auto& [name, text] : files) {
+    writeFileAtomic((fs::path(out_dir) / name).string(), [&](std::ostream& o) { o << text; });
+  }
+}
+
+}  // namespace pwclo
