@@ -1,0 +1,206 @@
+// Figures as the devkit draws them (plotPathPlot: x-z with equal axes; plotErrorPlots: error vs
+// path length), plus the per-frame errors along the trajectory. Data and scripts are plain files
+// next to the PNGs, so a figure can be restyled and rerun with `gnuplot NAME.gp`.
+#include "pcl_pwclo/core/metrics_plot.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/core/file_io.h"
+#include "pcl_pwclo/core/logging.h"
+
+namespace pwclo {
+namespace fs = std::filesystem;
+
+namespace {
+
+// A gnuplot single-quoted string: '' stands for one quote.
+std::string gpString(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += (c == '\'') ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+// A POSIX shell single-quoted word.
+std::string shellWord(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  writeFileAtomic(path, [&](std::ostream& o) { o << text; });
+}
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// A figure: its script, the PNG it renders (to PNG.tmp first) and the data files it reads.
+struct Figure {
+  std::string name;    // "traj_07"
+  std::string script;  // gnuplot commands after the terminal/output lines
+};
+
+class PlotWriter {
+ public:
+  PlotWriter(const std::string& out_dir, const Evaluation& ev)
+      : dir_((fs::path(out_dir) / "plots").string()), ev_(ev) {}
+
+  std::vector<Figure> figures() {
+    std::vector<Figure> figs;
+    for (std::size_t k = 0; k < ev_.sequences.size(); ++k) {
+      figs.push_back(trajectory(k));
+      figs.push_back(errorsVsLength(k));
+      figs.push_back(errorsAlongTrajectory(k));
+    }
+    figs.push_back(errorsVsLength(ev_.sequences.size()));  // pooled over all sequences
+    return figs;
+  }
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string data(const std::string& name, const std::string& text) {
+    const std::string path = (fs::path(dir_) / "data" / name).string();
+    writeText(path, text);
+    return path;
+  }
+
+  std::string legend(std::size_t m) const { return gpString(ev_.methods[m].name); }
+
+  Figure trajectory(std::size_t k) {
+    const std::string& seq = ev_.sequences[k];
+    std::ostringstream gt, s;
+    for (const Vec3& p : ev_.methods.front().sequences[k].gt_positions) gt << num(p.x()) << ' ' << num(p.z()) << '\n';
+    s << "set size ratio -1\nset xlabel 'x [m]'\nset ylabel 'z [m]'\nset key outside bottom center horizontal\n"
+      << "set title " << gpString("Sequence " + seq + ": trajectories, top-down (x-z, camera frame)") << "\n"
+      << "plot " << gpString(data("traj_" + seq + "_gt.dat", gt.str()))
+      << " using 1:2 with lines lw 2 lc rgb 'black' title 'Ground truth'";
+    for (std::size_t m = 0; m < ev_.methods.size(); ++m) {
+      std::ostringstream d;
+      for (const Vec3& p : ev_.methods[m].sequences[k].result_positions) d << num(p.x()) << ' ' << num(p.z()) << '\n';
+      s << ", \\\n  " << gpString(data("traj_" + seq + "_m" + std::to_string(m) + ".dat", d.str()))
+        << " using 1:2 with lines lw 1.5 title " << legend(m);
+    }
+    s << ", \\\n  " << gpString(data("traj_" + seq + "_gt.dat", gt.str()))
+      << " every ::0::0 using 1:2 with points pt 4 ps 2 lw 2 lc rgb 'black' title 'Start'\n";
+    return {"traj_" + seq, s.str()};
+  }
+
+  // k == sequences.size(): the pooled per-length means over all sequences.
+  Figure errorsVsLength(std::size_t k) {
+    const bool pooled = k == ev_.sequences.size();
+    const std::string tag = pooled ? "all" : ev_.sequences[k];
+    std::vector<std::string> files;
+    for (std::size_t m = 0; m < ev_.methods.size(); ++m) {
+      const auto& per_length = pooled ? ev_.methods[m].pooled_per_length : ev_.methods[m].sequences[k].per_length;
+      std::ostringstream d;
+      for (std::size_t l = 0; l < per_length.size(); ++l) {
+        if (!per_length[l].hasValue()) continue;  // fewer than 3 records (as the devkit's plots)
+        d << num(ev_.options.lengths_m[l]) << ' ' << num(per_length[l].t_rel_pct) << ' '
+          << num(per_length[l].r_rel_deg_per_100m) << '\n';
+      }
+      files.push_back(data("length_" + tag + "_m" + std::to_string(m) + ".dat", d.str()));
+    }
+    std::ostringstream s;
+    const std::string title = (pooled ? "All sequences (pooled)" : "Sequence " + tag) +
+                              ": error vs segment length (" + ev_.options.describeLengths() + ")";
+    s << "set multiplot layout 1,2 title " << gpString(title) << "\n"
+      << "set xlabel 'Segment length [m]'\nset yrange [0:*]\nset grid\n";
+    for (int col = 2; col <= 3; ++col) {
+      s << "set ylabel " << (col == 2 ? "'Translation error [%]'" : "'Rotation error [deg/100 m]'") << "\nplot ";
+      for (std::size_t m = 0; m < files.size(); ++m) {
+        s << (m ? ", \\\n  " : "") << gpString(files[m]) << " using 1:" << col
+          << " with linespoints pt 7 title " << legend(m);
+      }
+      s << "\n";
+    }
+    s << "unset multiplot\n";
+    return {"length_" + tag, s.str()};
+  }
+
+  Figure errorsAlongTrajectory(std::size_t k) {
+    const std::string& seq = ev_.sequences[k];
+    std::vector<std::string> files;
+    for (std::size_t m = 0; m < ev_.methods.size(); ++m) {
+      std::ostringstream d;
+      for (const FrameError& f : ev_.methods[m].sequences[k].frame_errors) {
+        d << num(f.distance_m) << ' ' << num(f.position_error_m) << ' ' << num(f.relative_t_m) << ' '
+          << num(f.relative_r_deg) << '\n';
+      }
+      files.push_back(data("frames_" + seq + "_m" + std::to_string(m) + ".dat", d.str()));
+    }
+    const char* labels[3] = {"'Position error after rigid alignment [m]'",
+                             "'Frame-to-frame translation error [m]'",
+                             "'Frame-to-frame rotation error [deg]'"};
+    std::ostringstream s;
+    s << "set multiplot layout 3,1 title "
+      << gpString("Sequence " + seq + ": errors along the trajectory") << "\n"
+      << "set xlabel 'Distance along the ground truth [m]'\nset grid\nset yrange [0:*]\n";
+    for (int col = 2; col <= 4; ++col) {
+      s << "set ylabel " << labels[col - 2] << "\nplot ";
+      for (std::size_t m = 0; m < files.size(); ++m) {
+        s << (m ? ", \\\n  " : "") << gpString(files[m]) << " using 1:" << col
+          << " with lines title " << legend(m);
+      }
+      s << "\n";
+    }
+    s << "unset multiplot\n";
+    return {"frames_" + seq, s.str()};
+  }
+
+  std::string dir_;
+  const Evaluation& ev_;
+};
+
+}  // namespace
+
+bool gnuplotAvailable() { return std::system("gnuplot --version > /dev/null 2>&1") == 0; }
+
+std::vector<std::string> writePlots(const std::string& out_dir, const Evaluation& ev) {
+  PlotWriter writer(out_dir, ev);
+  const std::vector<Figure> figures = writer.figures();
+  const bool have_gnuplot = gnuplotAvailable();
+  std::vector<std::string> pngs;
+  for (const Figure& f : figures) {
+    const std::string png = (fs::path(writer.dir()) / (f.name + ".png")).string();
+    const std::string script = (fs::path(writer.dir()) / (f.name + ".gp")).string();
+    const bool tall = f.name.rfind("frames_", 0) == 0, square = f.name.rfind("traj_", 0) == 0;
+    const std::string size = square ? "900,900" : tall ? "1000,1000" : "1100,450";
+    // The saved script renders NAME.png; the run below renders NAME.png.tmp and renames it.
+    auto header = [&](const std::string& output) {
+      return "set terminal pngcairo size " + size + " noenhanced\nset output " + gpString(output) + "\n";
+    };
+    writeText(script, header(png) + f.script);
+    if (!have_gnuplot) continue;
+    const std::string tmp_script = script + ".tmp", tmp_png = png + ".tmp";
+    writeText(tmp_script, header(tmp_png) + f.script);
+    const std::string log = script + ".log";
+    const int rc = std::system(("gnuplot " + shellWord(tmp_script) + " > " + shellWord(log) + " 2>&1").c_str());
+    std::error_code ec;
+    fs::remove(tmp_script, ec);
+    if (rc != 0 || !fs::exists(tmp_png, ec)) {
+      fs::remove(tmp_png, ec);
+      warn(script + ": gnuplot failed (see " + log + "); this figure is skipped, the tables are written");
+      continue;
+    }
+    fs::remove(log, ec);
+    fs::rename(tmp_png, png, ec);
+    if (ec) throw Error(png + ": cannot rename the rendered plot into place (" + ec.message() + ")");
+    pngs.push_back(png);
+  }
+  if (!have_gnuplot) {
+    warn("gnuplot not found on PATH: no PNG plots were made (install it: apt-get install "
+         "gnuplot-nox); the tables, CSV and JSON are written, and the plot data and scripts are in " +
+         writer.dir() + " (run `gnuplot NAME.gp` there later)");
+  }
+  return pngs;
+}
+
+}  // namespace pwclo

@@ -1,0 +1,92 @@
+// pwclo_eval: the KITTI odometry metric of result trajectories against the ground truth; the
+// table of PWCLO-Net's Table 1, CSV, JSON and plots. The metric is in pcl_pwclo/core/metrics.h.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/core/metrics_evaluation.h"
+#include "pcl_pwclo/core/metrics_plot.h"
+#include "pcl_pwclo/core/metrics_report.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "pwclo_eval - the KITTI odometry metric (t_rel, r_rel) of result trajectories.\n\n"
+      "Computes the metric exactly as the benchmark's devkit (evaluate_odometry.cpp): for every\n"
+      "start frame (every --step frames) and segment length L (--lengths), the error of the\n"
+      "motion to the first frame whose ground-truth path distance exceeds L, divided by L.\n"
+      "Prints, per method, t_rel [%] and r_rel [deg/100 m] for each sequence, the mean of the\n"
+      "sequences (the paper's mean column) and the pooled mean over all records (the devkit's\n"
+      "stats.txt / the leaderboard), then ATE [m] after a rigid Umeyama alignment (no scale).\n\n"
+      "Input: --gt-dir is a KITTI dataset root holding poses/NN.txt, or a folder holding NN.txt\n"
+      "directly (e.g. data/kitti_gt_poses). Each --result-dir holds NN.txt, one KITTI pose file\n"
+      "per sequence (12 numbers a line, camera frame, one line per ground-truth frame), and is\n"
+      "one method, named after the folder. Poses whose rotation is off by more than 1e-5 are\n"
+      "orthonormalised with a warning; by more than 1e-2, the file is rejected.\n\n"
+      "Output (--out, default eval_results): table.txt, metrics.csv, metrics.json, records.csv\n"
+      "(every record) and plots/ (gnuplot: traj_NN.png top-down x-z trajectories, length_NN.png\n"
+      "and length_all.png errors vs segment length, frames_NN.png errors along the trajectory;\n"
+      "the .gp scripts and data stay next to them). Without gnuplot the tables are still written.\n"
+      "Every file is written atomically: a failed run leaves no half-written file.\n\n"
+      "Examples:\n"
+      "  pwclo_eval --gt-dir /data/kitti/dataset --result-dir results/pwclo --sequences 07,08,09,10\n"
+      "  pwclo_eval --gt-dir data/kitti_gt_poses --result-dir runs/pwclo --result-dir runs/icp \\\n"
+      "             --sequences 00-10 --out eval_00_10\n"
+      "  pwclo_eval --gt-dir synth/ --result-dir runs/synth --lengths 10,20,30,40,50,60,70,80\n"
+      "  pwclo_eval --gt-dir data/kitti_gt_poses --result-dir runs/pwclo --devkit-precision\n"};
+  std::string gt_dir, sequences_text, lengths_text, out_dir = "eval_results";
+  std::vector<std::string> result_dirs;
+  std::size_t step = 10;
+  bool devkit = false, no_plots = false;
+  app.add_option("--gt-dir", gt_dir, "ground truth: a KITTI root (ROOT/poses/NN.txt) or a folder of NN.txt")
+      ->required();
+  app.add_option("--result-dir", result_dirs, "a folder of NN.txt result files; repeat for several methods")
+      ->required();
+  app.add_option("--sequences", sequences_text,
+                 "sequences to evaluate, e.g. 07,08,09,10 or 00-10 (default: every NN.txt of the first "
+                 "--result-dir)");
+  app.add_option("--lengths", lengths_text,
+                 "segment lengths in metres (default 100,200,300,400,500,600,700,800, the benchmark's; "
+                 "other lengths are flagged in every output)");
+  app.add_option("--step", step, "start-frame step in frames (default 10, the benchmark's)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--devkit-precision", devkit,
+               "compute the segment errors and sums in float32 as the official devkit does (its "
+               "stats.txt digits); default: double precision");
+  app.add_option("--out", out_dir, "output folder (default eval_results)");
+  app.add_flag("--no-plots", no_plots, "write the tables only");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    pwclo::MetricOptions options;
+    if (!lengths_text.empty()) options.lengths_m = pwclo::parseLengthList(lengths_text);
+    options.step_frames = step;
+    options.precision = devkit ? pwclo::MetricPrecision::kDevkitFloat32 : pwclo::MetricPrecision::kDouble;
+    const std::vector<std::string> sequences =
+        sequences_text.empty() ? std::vector<std::string>{} : pwclo::parseSequenceList(sequences_text);
+
+    const pwclo::Evaluation ev = pwclo::evaluateFolders(gt_dir, result_dirs, sequences, options);
+    const double eval_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    std::cout << pwclo::formatTable(ev);
+    pwclo::writeReports(out_dir, ev);
+    std::size_t pngs = 0;
+    if (!no_plots) pngs = pwclo::writePlots(out_dir, ev).size();
+
+    std::size_t frames = 0;
+    for (const auto& m : ev.methods)
+      for (const auto& s : m.sequences) frames += s.frames;
+    std::printf("\nevaluated %zu method(s) x %zu sequence(s), %zu poses, in %.3f s (reading and metric)\n",
+                ev.methods.size(), ev.sequences.size(), frames, eval_s);
+    std::printf("wrote %s/{table.txt,metrics.csv,metrics.json,records.csv}%s\n", out_dir.c_str(),
+                no_plots ? "" : (" and " + std::to_string(pngs) + " plot(s) in " + out_dir + "/plots").c_str());
+  } catch (const pwclo::Error& e) {
+    std::cerr << "pwclo_eval: error: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}
