@@ -149,6 +149,7 @@ std::vector<double> parseLengthList(const std::string& text) {
     }
     lengths.push_back(v);
   }
+  if (lengths.empty()) throw Error("--lengths: no length given; write e.g. 100,200,300,400,500,600,700,800");
   return lengths;
 }
 
