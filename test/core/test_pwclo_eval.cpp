@@ -1,0 +1,166 @@
+// pwclo_eval as a user runs it: help, tables and plots, without gnuplot, bad input leaving nothing.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTool = std::string(PWCLO_TOOLS_DIR) + "/pwclo_eval";
+const std::string kGt = pwclo_test::dataDir() + "/kitti_gt_poses";
+const std::string kGolden04 = pwclo_test::dataDir() + "/../test/data/metrics/04_perturbed_seed42.txt";
+
+struct ToolRun {
+  int rc = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs `pwclo_eval ARGS` through the shell (with an optional environment prefix).
+ToolRun runTool(const pwclo_test::TempDir& tmp, const std::string& args, const std::string& env = "") {
+  const std::string log = tmp.file("tool_output.txt");
+  const std::string cmd = env + " '" + kTool + "' " + args + " > '" + log + "' 2>&1";
+  ToolRun r;
+  const int status = std::system(cmd.c_str());
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Two methods on sequences 04 and 07: "perturbed" (the golden 04, exact 07) and "exact".
+void makeResults(const pwclo_test::TempDir& tmp) {
+  fs::create_directories(tmp.file("perturbed"));
+  fs::create_directories(tmp.file("exact"));
+  fs::copy_file(kGolden04, tmp.file("perturbed/04.txt"));
+  fs::copy_file(kGt + "/07.txt", tmp.file("perturbed/07.txt"));
+  fs::copy_file(kGt + "/04.txt", tmp.file("exact/04.txt"));
+  fs::copy_file(kGt + "/07.txt", tmp.file("exact/07.txt"));
+}
+
+class PwcloEval : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kTool)) FAIL() << kTool << " is missing: build the pwclo_eval target first";
+  }
+};
+
+}  // namespace
+
+TEST_F(PwcloEval, HelpIsComplete) {
+  pwclo_test::TempDir tmp;
+  const ToolRun r = runTool(tmp, "--help");
+  EXPECT_EQ(r.rc, 0);
+  for (const char* s : {"--gt-dir", "--result-dir", "--sequences", "--lengths", "--step",
+                        "--devkit-precision", "--out", "poses/NN.txt", "data/kitti_gt_poses",
+                        "Examples", "deg/100 m", "gnuplot"}) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+  }
+}
+
+TEST_F(PwcloEval, TablesCsvJsonAndPlots) {
+  pwclo_test::TempDir tmp;
+  makeResults(tmp);
+  const std::string out = tmp.file("out");
+  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("perturbed") +
+                                 "' --result-dir '" + tmp.file("exact") + "' --sequences 4,7 --out '" + out + "'");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  for (const char* s : {"perturbed", "exact", "Mean of seqs", "Pooled", "t_rel", "deg/100 m", " 04 ", " 07 "}) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+  }
+  for (const char* f : {"table.txt", "metrics.csv", "metrics.json", "records.csv"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  }
+  EXPECT_NE(readAll(out + "/metrics.csv").find("perturbed,pooled,"), std::string::npos);
+  EXPECT_NE(readAll(out + "/metrics.json").find("\"precision\": \"double\""), std::string::npos);
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+  for (const char* f : {"traj_04.png", "traj_07.png", "length_04.png", "length_all.png", "frames_07.png"}) {
+    const fs::path png = fs::path(out) / "plots" / f;
+    ASSERT_TRUE(fs::exists(png)) << png;
+    EXPECT_GT(fs::file_size(png), 1000u) << png;
+  }
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+}
+
+TEST_F(PwcloEval, WithoutGnuplotWarnsAndStillWritesTheTables) {
+  pwclo_test::TempDir tmp;
+  makeResults(tmp);
+  const std::string out = tmp.file("out");
+  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("exact") + "' --out '" + out + "'",
+                        "env PATH=/nonexistent");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("gnuplot not found"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/metrics.csv"));
+  EXPECT_TRUE(fs::exists(out + "/plots/traj_04.gp"));  // the scripts, to run later
+  EXPECT_FALSE(fs::exists(out + "/plots/traj_04.png"));
+}
+
+TEST_F(PwcloEval, DifferentRowCountNamesBothCountsAndWritesNothing) {
+  pwclo_test::TempDir tmp;
+  std::ifstream in(kGt + "/04.txt");
+  std::ofstream cut(tmp.file("short_04.txt"));
+  std::string line;
+  for (int i = 0; i < 270 && std::getline(in, line); ++i) cut << line << "\n";
+  cut.close();
+  fs::create_directories(tmp.file("short"));
+  fs::rename(tmp.file("short_04.txt"), tmp.file("short/04.txt"));
+  const std::string out = tmp.file("out");
+  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("short") + "' --out '" + out + "'");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.output.find("270 poses, but the ground truth"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("has 271"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(PwcloEval, MissingSequenceAndBadPoseAreClearErrors) {
+  pwclo_test::TempDir tmp;
+  makeResults(tmp);
+  ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("exact") + "' --sequences 07,08 --out '" +
+                           tmp.file("out") + "'");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.output.find("08.txt: missing"), std::string::npos) << r.output;
+  pwclo_test::writeText(tmp.file("bad/04.txt"), "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 x 0 1 0 0 0 0 1 0\n");
+  r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("bad") + "' --out '" + tmp.file("out") + "'");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.output.find("04.txt:2"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.file("out")));
+}
+
+TEST_F(PwcloEval, OtherLengthsAndDevkitPrecisionAreSaidSo) {
+  pwclo_test::TempDir tmp;
+  makeResults(tmp);
+  const std::string out = tmp.file("out");
+  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("perturbed") +
+                                 "' --lengths 10,20,30 --step 5 --devkit-precision --no-plots --out '" + out + "'");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("NOT the KITTI benchmark's"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("devkit-float32"), std::string::npos) << r.output;
+  const std::string json = readAll(out + "/metrics.json");
+  EXPECT_NE(json.find("\"precision\": \"devkit-float32\""), std::string::npos);
+  EXPECT_NE(json.find("\"segment_lengths_m\": [10, 20, 30]"), std::string::npos);
+  EXPECT_NE(json.find("\"step_frames\": 5"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out + "/plots"));
+}
+
+TEST_F(PwcloEval, MissingRequiredOptionFails) {
+  pwclo_test::TempDir tmp;
+  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "'");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.output.find("--result-dir"), std::string::npos) << r.output;
+}
