@@ -1,5 +1,6 @@
 #include "pcl_pwclo/core/metrics_evaluation.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "pcl_pwclo/core/error.h"
@@ -110,9 +111,17 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
     }
   }
 
+  // Methods are named after their folders; two folders of the same name keep their paths instead.
+  std::vector<std::string> folder_names, names;
+  for (const std::string& dir : result_dirs) folder_names.push_back(methodName(dir));
+  for (std::size_t m = 0; m < result_dirs.size(); ++m) {
+    const bool unique = std::count(folder_names.begin(), folder_names.end(), folder_names[m]) == 1;
+    names.push_back(unique ? folder_names[m] : fs::path(result_dirs[m]).lexically_normal().string());
+  }
+
   for (std::size_t m = 0; m < result_dirs.size(); ++m) {
     MethodEvaluation method;
-    method.name = methodName(result_dirs[m]);
+    method.name = names[m];
     method.result_dir = result_dirs[m];
     for (std::size_t k = 0; k < sequences.size(); ++k) {
       method.sequences.push_back(evaluateSequence(sequences[k], gt[k], results[m][k], options));

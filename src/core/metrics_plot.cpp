@@ -12,6 +12,7 @@
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/core/file_io.h"
 #include "pcl_pwclo/core/logging.h"
+#include "pcl_pwclo/core/progress.h"
 
 namespace pwclo {
 namespace fs = std::filesystem;
@@ -168,6 +169,7 @@ std::vector<std::string> writePlots(const std::string& out_dir, const Evaluation
   const std::vector<Figure> figures = writer.figures();
   const bool have_gnuplot = gnuplotAvailable();
   std::vector<std::string> pngs;
+  Progress progress("plots", have_gnuplot ? figures.size() : 0, "figures", have_gnuplot);
   for (const Figure& f : figures) {
     const std::string png = (fs::path(writer.dir()) / (f.name + ".png")).string();
     const std::string script = (fs::path(writer.dir()) / (f.name + ".gp")).string();
@@ -194,7 +196,9 @@ std::vector<std::string> writePlots(const std::string& out_dir, const Evaluation
     fs::rename(tmp_png, png, ec);
     if (ec) throw Error(png + ": cannot rename the rendered plot into place (" + ec.message() + ")");
     pngs.push_back(png);
+    progress.advance();
   }
+  progress.finish();
   if (!have_gnuplot) {
     warn("gnuplot not found on PATH: no PNG plots were made (install it: apt-get install "
          "gnuplot-nox); the tables, CSV and JSON are written, and the plot data and scripts are in " +

@@ -97,6 +97,21 @@ std::string jsonPerLength(const MetricOptions& o, const std::vector<ErrorMean>& 
 
 }  // namespace
 
+namespace {
+
+// Drops the spaces that the cell padding leaves at the end of each line.
+std::string trimLineEnds(const std::string& text) {
+  std::istringstream in(text);
+  std::string out, line;
+  while (std::getline(in, line)) {
+    line.erase(line.find_last_not_of(' ') + 1);
+    out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string formatTable(const Evaluation& ev) {
   const std::size_t cell = 17;  // "  t_rel   r_rel  "
   std::size_t name_w = std::string("Method").size();
@@ -148,7 +163,7 @@ std::string formatTable(const Evaluation& ev) {
     }
     out << "\n";
   }
-  return out.str();
+  return trimLineEnds(out.str());
 }
 
 std::string formatCsv(const Evaluation& ev) {

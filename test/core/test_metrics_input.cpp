@@ -230,3 +230,15 @@ TEST(MetricsReport, OtherLengthsAndNoRecordSequencesAreSaidSo) {
   EXPECT_NE(json.find("\"segment_lengths_m\": [50, 100]"), std::string::npos) << json;
   EXPECT_NE(json.find("\"t_rel_pct\": null"), std::string::npos);
 }
+
+TEST(MetricsReport, FoldersOfTheSameNameKeepTheirPaths) {
+  pwclo_test::TempDir tmp;
+  const std::string gt = pwclo_test::dataDir() + "/kitti_gt_poses";
+  for (const char* dir : {"a/run", "b/run"}) {
+    fs::create_directories(tmp.file(dir));
+    fs::copy_file(gt + "/04.txt", fs::path(tmp.file(dir)) / "04.txt");
+  }
+  const Evaluation ev = evaluateFolders(gt, {tmp.file("a/run"), tmp.file("b/run")}, {"04"}, {});
+  EXPECT_EQ(ev.methods[0].name, tmp.file("a/run"));
+  EXPECT_EQ(ev.methods[1].name, tmp.file("b/run"));
+}
