@@ -67,10 +67,11 @@ class PlotWriter {
   const std::string& dir() const { return dir_; }
 
  private:
+  // Writes plots/data/NAME and returns the path the scripts use: relative to plots/, so that the
+  // output folder can be moved and a figure still redrawn with `cd plots && gnuplot NAME.gp`.
   std::string data(const std::string& name, const std::string& text) {
-    const std::string path = (fs::path(dir_) / "data" / name).string();
-    writeText(path, text);
-    return path;
+    writeText((fs::path(dir_) / "data" / name).string(), text);
+    return "data/" + name;
   }
 
   std::string legend(std::size_t m) const { return gpString(ev_.methods[m].name); }
@@ -175,16 +176,18 @@ std::vector<std::string> writePlots(const std::string& out_dir, const Evaluation
     const std::string script = (fs::path(writer.dir()) / (f.name + ".gp")).string();
     const bool tall = f.name.rfind("frames_", 0) == 0, square = f.name.rfind("traj_", 0) == 0;
     const std::string size = square ? "900,900" : tall ? "1000,1000" : "1100,450";
-    // The saved script renders NAME.png; the run below renders NAME.png.tmp and renames it.
+    // The saved script renders NAME.png; the run below renders NAME.png.tmp and renames it. Both
+    // run in plots/ (the paths inside are relative to it).
     auto header = [&](const std::string& output) {
       return "set terminal pngcairo size " + size + " noenhanced\nset output " + gpString(output) + "\n";
     };
-    writeText(script, header(png) + f.script);
+    writeText(script, header(f.name + ".png") + f.script);
     if (!have_gnuplot) continue;
     const std::string tmp_script = script + ".tmp", tmp_png = png + ".tmp";
-    writeText(tmp_script, header(tmp_png) + f.script);
+    writeText(tmp_script, header(f.name + ".png.tmp") + f.script);
     const std::string log = script + ".log";
-    const int rc = std::system(("gnuplot " + shellWord(tmp_script) + " > " + shellWord(log) + " 2>&1").c_str());
+    const int rc = std::system(("cd " + shellWord(writer.dir()) + " && gnuplot " + shellWord(f.name + ".gp.tmp") +
+                                " > " + shellWord(log) + " 2>&1").c_str());
     std::error_code ec;
     fs::remove(tmp_script, ec);
     if (rc != 0 || !fs::exists(tmp_png, ec)) {
