@@ -134,7 +134,7 @@ TEST(MetricsDevkitPrecision, DistancesAccumulateInFloat32) {
   EXPECT_LT(worst, 4540 * std::ldexp(1.0, -12));
 }
 
-TEST(MetricsDevkitPrecision, RealSequenceRotationErrorDrops) {
+TEST(MetricsDevkitPrecision, GoldenSequenceDiffersOnlyByFloat32Rounding) {
   // On the golden trajectory, float32 shifts r_rel by a fraction of a percent and t_rel by ~1e-7.
   const auto gt = groundTruth("04");
   const auto result = readPosesForEvaluation(goldenPath());
