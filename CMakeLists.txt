@@ -39,19 +39,44 @@ if(PWCLO_WITH_PCL)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# pwclo_core: geometry, KITTI I/O, preprocessing, ops, network, training, metric, synth (no PCL)
-# Every .cpp under src/core is part of it, so a new module is a new file, not a CMake edit.
+# pwclo_core: geometry, KITTI I/O, preprocessing, ops, network, training, metric, synth (no PCL).
+# Built as two shared libraries so that a program that never touches the network does not load
+# libtorch (1-2 s of start-up per process):
+#   pwclo_base  every .cpp under src/core except src/core/nn and src/core/train (no torch)
+#   pwclo_core  src/core/nn and src/core/train (libtorch PRIVATE), and pwclo_base PUBLIC
+# Executables link with --as-needed, so a tool or test that uses only pwclo_base never loads torch.
+# A new module is a new file, not a CMake edit.
 # ---------------------------------------------------------------------------------------------
-file(GLOB_RECURSE PWCLO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
-add_library(pwclo_core SHARED ${PWCLO_CORE_SOURCES})
-add_library(pcl_pwclo::pwclo_core ALIAS pwclo_core)
-target_include_directories(pwclo_core PUBLIC
+add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:--as-needed>)
+file(GLOB_RECURSE PWCLO_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
+file(GLOB_RECURSE PWCLO_NET_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/core/nn/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/core/train/*.cpp)
+if(PWCLO_NET_SOURCES)
+  list(REMOVE_ITEM PWCLO_BASE_SOURCES ${PWCLO_NET_SOURCES})
+else()
+  set(PWCLO_NET_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
+endif()
+
+add_library(pwclo_base SHARED ${PWCLO_BASE_SOURCES})
+add_library(pcl_pwclo::pwclo_base ALIAS pwclo_base)
+target_include_directories(pwclo_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(pwclo_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE pwclo::torch)
+target_link_libraries(pwclo_base PUBLIC Eigen3::Eigen Threads::Threads)
+target_compile_definitions(pwclo_base PRIVATE
+  PWCLO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  PWCLO_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/pcl_pwclo")
+set_target_properties(pwclo_base PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_library(pwclo_core SHARED ${PWCLO_NET_SOURCES})
+add_library(pcl_pwclo::pwclo_core ALIAS pwclo_core)
+target_link_libraries(pwclo_core PUBLIC pwclo_base PRIVATE pwclo::torch)
 target_compile_definitions(pwclo_core PRIVATE
   PWCLO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PWCLO_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/pcl_pwclo")
+if(PWCLO_TORCH_HAS_CUDA)
+  target_compile_definitions(pwclo_core PRIVATE PWCLO_WITH_CUDA=1)
+endif()
 pwclo_use_torch_pch(pwclo_core)
 set_target_properties(pwclo_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
@@ -103,7 +128,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # Install and package config: find_package(pcl_pwclo) -> pcl_pwclo::pcl_pwclo, pcl_pwclo::pwclo_core
 # ---------------------------------------------------------------------------------------------
-set(PWCLO_EXPORT_TARGETS pwclo_core)
+set(PWCLO_EXPORT_TARGETS pwclo_base pwclo_core)
 if(PWCLO_WITH_PCL)
   list(APPEND PWCLO_EXPORT_TARGETS pcl_pwclo)
 endif()

@@ -1,44 +1,9 @@
 #include "pcl_pwclo/core/pair_dataset.h"
 
-#include <algorithm>
-#include <cctype>
-#include <cstdio>
-#include <sstream>
 
 #include "pcl_pwclo/core/error.h"
 
 namespace pwclo {
-
-std::vector<std::string> parseSequenceList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  auto isNumber = [](const std::string& s) {
-    return !s.empty() && s.size() <= 4 && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
-  };
-  while (std::getline(ss, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (item.empty()) continue;
-    const auto dash = item.find('-');
-    if (dash != std::string::npos) {
-      const std::string a = item.substr(0, dash), b = item.substr(dash + 1);
-      if (!isNumber(a) || !isNumber(b) || std::stoi(a) > std::stoi(b)) {
-        throw Error("sequence range '" + item + "': expected FIRST-LAST with FIRST <= LAST, e.g. 00-06");
-      }
-      const int width = static_cast<int>(a.size());
-      for (int s = std::stoi(a); s <= std::stoi(b); ++s) {
-        char buf[16];
-        std::snprintf(buf, sizeof buf, "%0*d", width, s);
-        out.push_back(buf);
-      }
-    } else {
-      out.push_back(item);
-    }
-  }
-  if (out.empty()) throw Error("empty sequence list '" + text + "'; give e.g. 00-06 or 07,08");
-  return out;
-}
 
 PairDataset::PairDataset(const std::string& root, const std::vector<std::string>& sequences,
                          PreprocessOptions preprocess, AugmentationOptions augmentation)

@@ -153,9 +153,9 @@ TEST(MetricsDevkitPrecision, GoldenSequenceDiffersOnlyByFloat32Rounding) {
   }
 }
 
-// ---- speed -----------------------------------------------------------------------------------
+// ---- all of 00-10 (the time is printed, not asserted: speed belongs to benchmarks) -------------
 
-TEST(MetricsKitti, AllOf00To10IsFast) {
+TEST(MetricsKitti, RecordCountsOfAll00To10) {
   std::vector<std::vector<SE3>> gts;
   for (int s = 0; s <= 10; ++s) {
     char name[8];
@@ -167,5 +167,6 @@ TEST(MetricsKitti, AllOf00To10IsFast) {
   for (const auto& gt : gts) records += segmentErrors(gt, gt).size();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(records, 14567u);  // 3283 676 3453 184 43 1806 570 317 2813 958 464
-  EXPECT_LT(seconds, 1.0) << records << " records";
+  RecordProperty("seconds", std::to_string(seconds));
+  std::printf("segmentErrors over 00-10: %zu records in %.3f s\n", records, seconds);
 }

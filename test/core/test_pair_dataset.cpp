@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "pcl_pwclo/core/metrics_input.h"
 #include "pcl_pwclo/core/pair_loader.h"
 #include "test_util.h"
 
@@ -48,8 +49,8 @@ bool samePair(const PairSample& a, const PairSample& b) {
 TEST(SequenceList, Parses) {
   EXPECT_EQ(parseSequenceList("00-03,07"), (std::vector<std::string>{"00", "01", "02", "03", "07"}));
   EXPECT_EQ(parseSequenceList("08, 09"), (std::vector<std::string>{"08", "09"}));
-  EXPECT_PWCLO_ERROR(parseSequenceList("05-02"), "FIRST <= LAST");
-  EXPECT_PWCLO_ERROR(parseSequenceList(" , "), "empty sequence list");
+  EXPECT_PWCLO_ERROR(parseSequenceList("05-02"), "runs backwards");
+  EXPECT_PWCLO_ERROR(parseSequenceList("07,,08"), "empty item");
 }
 
 TEST(PairDatasetTest, PairsAndGroundTruthDirection) {

@@ -24,9 +24,6 @@ struct PairSample {
   std::size_t frame = 0;    ///< j
 };
 
-/// "00,01,02" or "00-06" or "00-06,09" -> {"00", ..., "06", "09"}. Throws pwclo::Error on junk.
-std::vector<std::string> parseSequenceList(const std::string& text);
-
 class PairDataset {
  public:
   /// Opens every sequence of `root`. Each must have ground truth (ROOT/poses/NN.txt): a sequence
