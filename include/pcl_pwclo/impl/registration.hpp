@@ -1,0 +1,172 @@
+// Template implementation of PWCLORegistration (include it for point types other than those
+// compiled into libpcl_pwclo: PointXYZ, PointXYZI, PointNormal, PointXYZRGB and XYZ with XYZI).
+#pragma once
+
+#include <pcl/common/transforms.h>
+#include <pcl/point_traits.h>
+
+#include <stdexcept>
+#include <type_traits>
+
+#include "pcl_pwclo/registration.h"
+
+namespace pcl_pwclo {
+namespace detail {
+
+/// x y z and, when the point type has one, intensity as reflectance.
+template <typename PointT>
+pwclo::Scan toScan(const pcl::PointCloud<PointT>& cloud) {
+  pwclo::Scan scan(static_cast<Eigen::Index>(cloud.size()), 4);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const PointT& p = cloud[i];
+    float reflectance = 0.0f;
+    if constexpr (pcl::traits::has_intensity_v<PointT>) reflectance = p.intensity;
+    scan.row(static_cast<Eigen::Index>(i)) << p.x, p.y, p.z, reflectance;
+  }
+  return scan;
+}
+
+}  // namespace detail
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+PWCLORegistration<PointSource, PointTarget, Scalar>::PWCLORegistration()
+    : core_(std::make_unique<RegistrationCore>()), mask_(new pcl::PointCloud<pcl::PointXYZI>) {
+  reg_name_ = "PWCLORegistration";
+  max_iterations_ = 1;  // network runs on the re-warped source
+  level_transforms_.fill(Matrix4::Identity());
+  core_->options().preprocess.num_points = 0;  // the model's N
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+PWCLORegistration<PointSource, PointTarget, Scalar>::~PWCLORegistration() = default;
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setInputSource(const PointCloudSourceConstPtr& cloud) {
+  Base::setInputSource(cloud);
+  if (input_ == cloud && cloud && !cloud->empty()) core_->setSource(detail::toScan(*cloud));
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setInputTarget(const PointCloudTargetConstPtr& cloud) {
+  Base::setInputTarget(cloud);
+  if (target_ == cloud && cloud && !cloud->empty()) core_->setTarget(detail::toScan(*cloud));
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::swapSourceAndTarget() {
+  if constexpr (!std::is_same_v<PointSource, PointTarget>) {
+    throw std::logic_error("PWCLORegistration::swapSourceAndTarget needs the same source and target point type");
+  } else {
+    PointCloudSourceConstPtr old_source = input_;
+    input_ = target_;
+    target_ = old_source;
+    core_->swap();
+  }
+  // The base class's kd-tree indexes the old target: rebuild it at the next align.
+  source_cloud_updated_ = true;
+  target_cloud_updated_ = true;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::clearSource() {
+  core_->clearSource();
+  if (input_) core_->setSource(detail::toScan(*input_));
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::clearTarget() {
+  core_->clearTarget();
+  if (target_) core_->setTarget(detail::toScan(*target_));
+  target_cloud_updated_ = true;
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setModelPath(const std::string& path) {
+  core_->options().model_path = path;
+  core_->invalidate();
+  core_->loadModel();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setDevice(const std::string& device) {
+  core_->options().device = device;
+  core_->invalidate();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setNumThreads(int threads) {
+  core_->options().threads = threads;
+  core_->invalidate();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setNumPoints(int n) {
+  core_->options().preprocess.num_points = n;
+  core_->invalidate();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setCrop(double crop_x_m, double crop_y_m) {
+  core_->options().preprocess.crop_x_m = crop_x_m;
+  core_->options().preprocess.crop_y_m = crop_y_m;
+  core_->invalidate();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setGroundRemoval(bool enabled, double ground_z_m) {
+  core_->options().preprocess.remove_ground = enabled;
+  core_->options().preprocess.ground_z_m = ground_z_m;
+  core_->invalidate();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setSeed(std::uint64_t seed) {
+  core_->options().seed = seed;
+  core_->invalidate();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(PointCloudSource& output, const Matrix4& guess) {
+  // Output aliasing an input would be overwritten while it is read (fast_gicp #133).
+  if ((input_ && output.points.data() == input_->points.data() && !input_->empty()) ||
+      (target_ && static_cast<const void*>(output.points.data()) == static_cast<const void*>(target_->points.data()) &&
+       !target_->empty())) {
+    throw std::invalid_argument("PWCLORegistration::align: output must not share its buffer with the source or the target cloud");
+  }
+  const RegistrationCore::Result r = core_->align(guess.template cast<double>(), max_iterations_);
+  nr_iterations_ = r.iterations;
+  converged_ = r.valid;
+  if (!r.valid) {
+    PCL_ERROR("[pcl_pwclo::%s::computeTransformation] the network gave a non-finite or improper transform; "
+              "returning the guess\n", reg_name_.c_str());
+    final_transformation_ = guess;
+    transformation_ = Matrix4::Identity();
+  } else {
+    final_transformation_ = r.final_transform.template cast<Scalar>();
+    transformation_ = r.last_increment.template cast<Scalar>();
+  }
+  for (int l = 0; l < 4; ++l) {
+    level_transforms_[l] = r.estimate.has_level[l] ? Matrix4((r.estimate.level_transforms[l] * r.last_prewarp).template cast<Scalar>())
+                                                   : Matrix4(Matrix4::Identity());
+  }
+  // The mask points were the pre-warped source: bring them back to the source cloud's frame.
+  pwclo::Points pts = r.estimate.mask_points;
+  pwclo::transformPoints(pts, pwclo::inverse(r.last_prewarp));
+  mask_.reset(new pcl::PointCloud<pcl::PointXYZI>);
+  mask_->resize(static_cast<std::size_t>(pts.rows()));
+  for (Eigen::Index i = 0; i < pts.rows(); ++i) {
+    auto& p = (*mask_)[static_cast<std::size_t>(i)];
+    p.x = pts(i, 0);
+    p.y = pts(i, 1);
+    p.z = pts(i, 2);
+    p.intensity = i < r.estimate.mask_weights.size() ? r.estimate.mask_weights[i] : 0.0f;
+  }
+  // output = final * source, every other field kept.
+  if constexpr (pcl::traits::has_normal_v<PointSource>) {
+    pcl::transformPointCloudWithNormals(*input_, output, final_transformation_);
+  } else {
+    pcl::transformPointCloud(*input_, output, final_transformation_);
+  }
+}
+
+}  // namespace pcl_pwclo

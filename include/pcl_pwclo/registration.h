@@ -1,0 +1,123 @@
+// PWCLORegistration: PWCLO-Net (Wang et al., CVPR 2021) as a pcl::Registration, a drop-in for
+// pcl::IterativeClosestPoint, GICP or NDT:
+//
+//   pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;   // the shipped model
+//   reg.setInputSource(scan_j);            // the new scan
+//   reg.setInputTarget(scan_j_minus_1);    // the previous one
+//   reg.align(aligned);                    // aligned = T * scan_j, in scan_j-1's frame
+//   Eigen::Matrix4f T = reg.getFinalTransformation();
+//
+// The network runs in the clouds' sensor frame (x forward, y left, z up): each cloud is cropped
+// (|x|, |y| < 30 m), its ground removed (z < -1.18 m, for a sensor 1.73 m above the road) and
+// N = 8192 points sampled (seeded), as in the paper. A guess G pre-warps the source; the result is
+// R * G. Inference lives in a non-templated core behind a pointer: no torch header reaches here.
+#pragma once
+
+#include <pcl/memory.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/registration.h>
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "pcl_pwclo/registration_core.h"
+
+namespace pcl_pwclo {
+
+template <typename PointSource, typename PointTarget, typename Scalar = float>
+class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Scalar> {
+ public:
+  using Base = pcl::Registration<PointSource, PointTarget, Scalar>;
+  using typename Base::Matrix4;
+  using typename Base::PointCloudSource;
+  using typename Base::PointCloudSourceConstPtr;
+  using typename Base::PointCloudSourcePtr;
+  using typename Base::PointCloudTarget;
+  using typename Base::PointCloudTargetConstPtr;
+  using typename Base::PointCloudTargetPtr;
+  using Ptr = pcl::shared_ptr<PWCLORegistration<PointSource, PointTarget, Scalar>>;
+  using ConstPtr = pcl::shared_ptr<const PWCLORegistration<PointSource, PointTarget, Scalar>>;
+
+  /// Uses the shipped default model (found on first use; see pwclo::defaultModelPath()).
+  PWCLORegistration();
+  ~PWCLORegistration() override;
+
+  // ---- inputs (the base class rejects empty clouds with PCL_ERROR) ----------------------------
+  void setInputSource(const PointCloudSourceConstPtr& cloud) override;
+  void setInputTarget(const PointCloudTargetConstPtr& cloud) override;
+  /// Exchanges source and target with their cached pyramids: in scan-to-scan odometry each scan is
+  /// encoded once (setInputSource(new); align(); swapSourceAndTarget();). Marks the base class's
+  /// search tree stale so that getFitnessScore() stays right. Needs PointSource == PointTarget.
+  void swapSourceAndTarget();
+  /// Forget the cached pyramid of the source / target (a cloud changed in place keeps the pointer).
+  void clearSource();
+  void clearTarget();
+
+  // ---- options (paper defaults) ----------------------------------------------------------------
+  /// A model file (written by pwclo_train or pwclo_model). Loaded at once: throws pwclo::Error
+  /// naming the path when it is missing, truncated or not a model.
+  void setModelPath(const std::string& path);
+  const std::string& getModelPath() const { return core_->options().model_path; }
+  /// "cpu" (default), "cuda" or "cuda:N"; a CUDA request on a build without CUDA throws at the next load.
+  void setDevice(const std::string& device);
+  const std::string& getDevice() const { return core_->options().device; }
+  /// libtorch intra-op threads, applied when the model is loaded (process-wide; 0 = leave as is).
+  void setNumThreads(int threads);
+  /// Points fed to the network per cloud (0, the default: the model's N, 8192 for the paper's).
+  void setNumPoints(int n);
+  /// Keep |x| < crop_x_m and |y| < crop_y_m (sensor frame). Default 30 m, 30 m.
+  void setCrop(double crop_x_m, double crop_y_m);
+  /// Drop points with z < ground_z_m (default -1.18 m); `enabled = false` keeps the ground.
+  void setGroundRemoval(bool enabled, double ground_z_m = -1.18);
+  /// Seed of the point sampling (default 1): the same seed gives the same result.
+  void setSeed(std::uint64_t seed);
+  const RegistrationOptions& getOptions() const { return core_->options(); }
+
+  // ---- results beyond PCL's --------------------------------------------------------------------
+  /// Per output level l = 0 (final) .. 3 (coarse, 64 points), the last run's estimates composed with
+  /// its pre-warp, like getFinalTransformation(); levels the model does not have are identity.
+  std::array<Matrix4, 4> getLevelTransformations() const { return level_transforms_; }
+  /// The last run's embedding mask (Eqs. 6-11): the sampled source points of the output level in
+  /// the source cloud's frame, with one weight each in `intensity` (softmax over points, mean over
+  /// channels: higher = trusted more; moving objects get low weights).
+  pcl::PointCloud<pcl::PointXYZI>::Ptr getEmbeddingMask() const { return mask_; }
+  /// Clouds encoded since construction (the caches at work; for tests and benchmarks).
+  std::size_t getEncodeCount() const { return core_->encodeCount(); }
+
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+
+ protected:
+  void computeTransformation(PointCloudSource& output, const Matrix4& guess) override;
+
+  using Base::converged_;
+  using Base::final_transformation_;
+  using Base::input_;
+  using Base::max_iterations_;
+  using Base::nr_iterations_;
+  using Base::reg_name_;
+  using Base::source_cloud_updated_;
+  using Base::target_;
+  using Base::target_cloud_updated_;
+  using Base::transformation_;
+
+ private:
+  std::unique_ptr<RegistrationCore> core_;
+  std::array<Matrix4, 4> level_transforms_;
+  pcl::PointCloud<pcl::PointXYZI>::Ptr mask_;
+};
+
+}  // namespace pcl_pwclo
+
+#if !defined(PWCLO_NO_PRECOMPILE) && !defined(PWCLO_REGISTRATION_CPP_)
+// The common point types are compiled into libpcl_pwclo; others include impl/registration.hpp.
+extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>;
+extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZI, pcl::PointXYZI>;
+extern template class pcl_pwclo::PWCLORegistration<pcl::PointNormal, pcl::PointNormal>;
+extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZRGB, pcl::PointXYZRGB>;
+extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZI>;
+extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZI, pcl::PointXYZ>;
+#else
+#include "pcl_pwclo/impl/registration.hpp"
+#endif

@@ -1,0 +1,74 @@
+// The non-templated inference core of PWCLORegistration: per-cloud caches (sampled points and
+// their encoded pyramids), the guess contract and the iterations. No PCL and no torch here: the
+// template in registration.h only converts PCL clouds into scans and forwards.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "pcl_pwclo/core/pose_estimator.h"
+#include "pcl_pwclo/core/preprocess.h"
+#include "pcl_pwclo/core/scan.h"
+
+namespace pcl_pwclo {
+
+/// Options of the registration, with the paper's defaults.
+struct RegistrationOptions {
+  std::string model_path;             ///< empty: the shipped default model (pwclo::defaultModelPath)
+  std::string device = "cpu";         ///< "cpu", "cuda", "cuda:N"
+  int threads = 0;                    ///< > 0: libtorch intra-op threads (process-wide); 0: leave as is
+  std::uint64_t seed = 1;             ///< sampling seed: the same seed gives the same result
+  pwclo::PreprocessOptions preprocess;///< crop, ground removal, N (0 = the model's N)
+};
+
+class RegistrationCore {
+ public:
+  RegistrationCore();
+  ~RegistrationCore();
+
+  RegistrationOptions& options() { return options_; }
+  const RegistrationOptions& options() const { return options_; }
+  /// Loads (or fetches from the process-wide cache) the model of options().model_path; throws
+  /// pwclo::Error naming the path when it is missing or corrupt. Called lazily by align().
+  void loadModel();
+  /// Drops the model and every cache (after changing the model, device or preprocessing options).
+  void invalidate();
+
+  void setSource(pwclo::Scan scan);
+  void setTarget(pwclo::Scan scan);
+  void clearSource();
+  void clearTarget();
+  /// Exchanges source and target with their caches (scan-to-scan odometry encodes each scan once).
+  void swap();
+
+  struct Result {
+    pwclo::SE3 final_transform;     ///< R_k ... R_1 G: maps the raw source into the target
+    pwclo::SE3 last_increment;      ///< R_k
+    int iterations = 0;
+    bool valid = false;             ///< finite, proper rotation
+    pwclo::PoseEstimate estimate;   ///< the last network output
+    pwclo::SE3 last_prewarp;        ///< the transform applied to the source before the last run
+  };
+  /// Runs the network `iterations` times, each on the source re-warped by the current estimate,
+  /// starting from `guess` (design.md: the guess pre-warps the source; final = R * G).
+  Result align(const pwclo::SE3& guess, int iterations);
+
+  /// Sampled points of the source (in its own frame) and target, for tests and the mask getter.
+  const pwclo::Points& sourceSamples();
+  const pwclo::Points& targetSamples();
+  /// How many times a cloud was encoded since construction (tests check the caches with it).
+  std::size_t encodeCount() const { return encode_count_; }
+  int modelNumPoints();
+
+ private:
+  struct Slot;
+  void sample(Slot& slot, const char* which);
+  const pwclo::EncodedCloud& encodedUnwarped(Slot& slot, const char* which);
+
+  RegistrationOptions options_;
+  std::shared_ptr<const pwclo::PoseEstimator> model_;
+  std::unique_ptr<Slot> source_, target_;
+  std::size_t encode_count_ = 0;
+};
+
+}  // namespace pcl_pwclo
