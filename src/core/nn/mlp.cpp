@@ -1,0 +1,136 @@
+// Shared MLPs (spec §1.1) with the exact split first layer and BatchNorm folding.
+#include "pcl_pwclo/nn/mlp.h"
+
+#include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/nn/ops.h"
+
+namespace pwclo::nn {
+
+SharedMlpImpl::SharedMlpImpl(const SharedMlpOptions& o) : options(o) {
+  int64_t in = o.in_channels();
+  for (size_t i = 0; i < o.widths().size(); ++i) {
+    const int64_t out = o.widths()[i];
+    fc.push_back(register_module("fc" + std::to_string(i), torch::nn::Linear(in, out)));
+    bn.push_back(register_module("bn" + std::to_string(i), torch::nn::BatchNorm1d(
+        torch::nn::BatchNormOptions(out).eps(o.bn_eps()).momentum(o.bn_momentum()))));
+    in = out;
+  }
+  initXavier(*this);
+}
+
+void SharedMlpImpl::layerWeights(size_t i, torch::Tensor& w, torch::Tensor& b) const {
+  w = fc[i]->weight;
+  b = fc[i]->bias;
+  if (fold_batchnorm && !is_training()) {
+    auto s = bn[i]->weight / torch::sqrt(bn[i]->running_var + bn[i]->options.eps());
+    w = w * s.unsqueeze(1);
+    b = (b - bn[i]->running_mean) * s + bn[i]->bias;
+  }
+}
+
+torch::Tensor SharedMlpImpl::finish(size_t i, torch::Tensor y) {
+  if (!(fold_batchnorm && !is_training())) {
+    const auto shape = y.sizes().vec();
+    y = bn[i]->forward(y.reshape({-1, shape.back()})).view(shape);
+  }
+  return torch::relu(y);
+}
+
+torch::Tensor SharedMlpImpl::rest(torch::Tensor h) {
+  for (size_t i = 1; i < fc.size(); ++i) {
+    torch::Tensor w, b;
+    layerWeights(i, w, b);
+    h = finish(i, torch::nn::functional::linear(h, w, b));
+  }
+  return h;
+}
+
+torch::Tensor SharedMlpImpl::forward(const torch::Tensor& x) {
+  torch::Tensor w, b;
+  layerWeights(0, w, b);
+  return rest(finish(0, torch::nn::functional::linear(x, w, b)));
+}
+
+torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const torch::Tensor& idx) {
+  int64_t total = 0;
+  for (const auto& p : parts) total += p.channels();
+  if (total != options.in_channels())
+    throw Error("SharedMlp: input parts have " + std::to_string(total) + " channels, the layer expects " +
+                std::to_string(options.in_channels()));
+  torch::Tensor w, b;
+  layerWeights(0, w, b);
+  const int64_t B = idx.size(0), M = idx.size(1), K = idx.size(2);
+  torch::Tensor y;
+  if (!split_first_layer) {
+    std::vector<torch::Tensor> cat;
+    for (const auto& p : parts) {
+      switch (p.kind) {
+        case PairPart::Kind::Pair: cat.push_back(p.a); break;
+        case PairPart::Kind::Centre: cat.push_back(p.a.unsqueeze(2).expand({B, M, K, p.channels()})); break;
+        case PairPart::Kind::Source: cat.push_back(groupPoints(p.a, idx)); break;
+        case PairPart::Kind::Offset: cat.push_back(groupPoints(p.a, idx) - p.b.unsqueeze(2)); break;
+      }
+    }
+    y = torch::nn::functional::linear(torch::cat(cat, -1), w, b);
+  } else {
+    // W x = sum over parts of W_part x_part; per-point parts once per point (Sec. "split").
+    torch::Tensor centre = b.view({1, 1, -1}), source, pair;
+    auto acc = [](torch::Tensor& s, const torch::Tensor& v) { s = s.defined() ? s + v : v; };
+    int64_t col = 0;
+    for (const auto& p : parts) {
+      const auto wp = w.narrow(1, col, p.channels());
+      col += p.channels();
+      switch (p.kind) {
+        case PairPart::Kind::Pair: acc(pair, torch::matmul(p.a, wp.t())); break;
+        case PairPart::Kind::Centre: centre = centre + torch::matmul(p.a, wp.t()); break;
+        case PairPart::Kind::Source: acc(source, torch::matmul(p.a, wp.t())); break;
+        case PairPart::Kind::Offset:
+          acc(source, torch::matmul(p.a, wp.t()));
+          centre = centre - torch::matmul(p.b, wp.t());
+          break;
+      }
+    }
+    y = centre.unsqueeze(2);  // [B, M, 1, out] (or [1, 1, 1, out])
+    if (source.defined()) y = y + groupPoints(source, idx);
+    if (pair.defined()) y = y + pair;
+    y = y.expand({B, M, K, w.size(0)});
+    if (!source.defined() && !pair.defined()) y = y.contiguous();
+  }
+  return rest(finish(0, y));
+}
+
+namespace {
+// Visits `m` and every module below it (children() needs no shared_from_this, so this also works
+// inside constructors).
+void visit(torch::nn::Module& m, const std::function<void(torch::nn::Module&)>& f) {
+  f(m);
+  for (auto& c : m.children()) visit(*c, f);
+}
+}  // namespace
+
+void initXavier(torch::nn::Module& module) {
+  torch::NoGradGuard guard;
+  visit(module, [](torch::nn::Module& m) {
+    if (auto* lin = dynamic_cast<torch::nn::LinearImpl*>(&m)) {
+      torch::nn::init::xavier_uniform_(lin->weight);
+      torch::nn::init::zeros_(lin->bias);
+    }
+  });
+}
+
+void setFastPaths(torch::nn::Module& module, bool split, bool fold) {
+  visit(module, [&](torch::nn::Module& m) {
+    if (auto* mlp = dynamic_cast<SharedMlpImpl*>(&m)) {
+      mlp->split_first_layer = split;
+      mlp->fold_batchnorm = fold;
+    }
+  });
+}
+
+void setBatchNormMomentum(torch::nn::Module& module, double momentum) {
+  visit(module, [&](torch::nn::Module& m) {
+    if (auto* bn = dynamic_cast<torch::nn::BatchNorm1dImpl*>(&m)) bn->options.momentum(momentum);
+  });
+}
+
+}  // namespace pwclo::nn

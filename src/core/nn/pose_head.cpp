@@ -1,0 +1,29 @@
+// Pose head, PWCLO-Net Sec. 3.4, Eqs. 7-8 (spec §1.4).
+#include "pcl_pwclo/nn/pose_head.h"
+
+#include "pcl_pwclo/nn/embedding_mask.h"
+#include "pcl_pwclo/nn/mlp.h"
+
+namespace pwclo::nn {
+
+PoseHeadImpl::PoseHeadImpl(const PoseHeadOptions& o) : options(o) {
+  fc = register_module("fc", torch::nn::Linear(o.in_channels(), o.hidden()));
+  dropout_q = register_module("dropout_q", torch::nn::Dropout(o.dropout()));
+  dropout_t = register_module("dropout_t", torch::nn::Dropout(o.dropout()));
+  q_head = register_module("q_head", torch::nn::Linear(o.hidden(), 4));
+  t_head = register_module("t_head", torch::nn::Linear(o.hidden(), 3));
+  initXavier(*this);
+}
+
+torch::Tensor normalizeQuat(const torch::Tensor& q) {
+  return q / (torch::sqrt(q.pow(2).sum(-1, true) + 1e-10) + 1e-10);
+}
+
+std::pair<torch::Tensor, torch::Tensor> PoseHeadImpl::forward(const torch::Tensor& embedding, const torch::Tensor& mask) {
+  const auto s = fc->forward(embeddingMaskPool(embedding, mask));  // Eq. 7, then FC
+  const auto q = normalizeQuat(q_head->forward(dropout_q->forward(s)));  // Eq. 8
+  const auto t = t_head->forward(dropout_t->forward(s));
+  return {q, t};
+}
+
+}  // namespace pwclo::nn

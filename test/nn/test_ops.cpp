@@ -1,0 +1,84 @@
+// Point ops (Sec. 3.2; spec §1.6) against brute-force references.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "pcl_pwclo/nn/ops.h"
+#include "test_util.h"
+
+using namespace pwclo::nn;
+
+namespace {
+torch::Tensor cloud(int64_t B, int64_t N, int seed, bool grid = false) {
+  torch::manual_seed(seed);
+  auto x = torch::randn({B, N, 3}) * 10.0;
+  if (grid) x = torch::round(x);  // many exact ties
+  return x;
+}
+}  // namespace
+
+TEST(Ops, FpsMatchesNaive) {
+  for (bool grid : {false, true}) {
+    const auto xyz = cloud(2, 400, 1, grid);
+    const auto fast = farthestPointSample(xyz, 64);
+    const auto ref = farthestPointSampleBruteForce(xyz, 64);
+    EXPECT_TRUE(torch::equal(fast, ref)) << "grid=" << grid;
+    EXPECT_EQ(fast[0][0].item<int64_t>(), 0);
+  }
+}
+
+TEST(Ops, FpsAllPointsIsAPermutation) {
+  const auto xyz = cloud(1, 50, 2);
+  auto idx = std::get<0>(farthestPointSample(xyz, 50).sort(1));
+  EXPECT_TRUE(torch::equal(idx[0], torch::arange(50)));
+}
+
+TEST(Ops, KnnMatchesBruteForce) {
+  for (bool grid : {false, true}) {
+    const auto ref = cloud(2, 700, 3, grid);
+    const auto query = cloud(2, 150, 4, grid) * 1.5;  // some far outside the reference
+    for (int64_t k : {1, 4, 16, 32}) {
+      torch::Tensor d_fast, d_ref;
+      const auto fast = knn(query, ref, k, &d_fast);
+      const auto slow = knnBruteForce(query, ref, k, &d_ref);
+      EXPECT_TRUE(torch::equal(fast, slow)) << "k=" << k << " grid=" << grid;
+      EXPECT_TRUE(torch::equal(d_fast, d_ref)) << "k=" << k;
+    }
+  }
+}
+
+TEST(Ops, KnnSelfIncludesCentre) {
+  const auto xyz = cloud(1, 300, 5);
+  const auto idx = knn(xyz, xyz, 4);
+  EXPECT_TRUE(torch::equal(idx.select(2, 0)[0], torch::arange(300)));
+}
+
+TEST(Ops, KnnTooManyNeighboursThrows) {
+  const auto xyz = cloud(1, 10, 6);
+  EXPECT_PWCLO_ERROR(knn(xyz, xyz, 11), "k = 11");
+}
+
+TEST(Ops, GatherAndGroup) {
+  const auto pts = torch::arange(2 * 5 * 2, torch::kFloat).view({2, 5, 2});
+  const auto idx = torch::tensor({{4, 0}, {1, 1}}, torch::kLong);
+  const auto g = gatherPoints(pts, idx);
+  EXPECT_TRUE(torch::equal(g[0][0], pts[0][4]));
+  EXPECT_TRUE(torch::equal(g[1][1], pts[1][1]));
+  const auto grp = groupPoints(pts, idx.view({2, 1, 2}));
+  EXPECT_EQ(grp.sizes(), (std::vector<int64_t>{2, 1, 2, 2}));
+  EXPECT_TRUE(torch::equal(grp[1][0][0], pts[1][1]));
+}
+
+TEST(Ops, GroupIsDifferentiable) {
+  auto pts = torch::randn({1, 6, 3}, torch::requires_grad());
+  const auto idx = torch::tensor({{{0, 0, 5}}}, torch::kLong);
+  groupPoints(pts, idx).sum().backward();
+  EXPECT_FLOAT_EQ(pts.grad()[0][0][0].item<float>(), 2.f);
+  EXPECT_FLOAT_EQ(pts.grad()[0][1][0].item<float>(), 0.f);
+}
+
+TEST(Ops, CudaMatchesCpu) {
+  if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
+  const auto xyz = cloud(2, 2000, 7);
+  EXPECT_TRUE(torch::equal(farthestPointSample(xyz.cuda(), 256).cpu(), farthestPointSample(xyz, 256)));
+  EXPECT_TRUE(torch::equal(knn(xyz.cuda(), xyz.cuda(), 16).cpu(), knn(xyz, xyz, 16)));
+}
