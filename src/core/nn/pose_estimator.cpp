@@ -1,0 +1,144 @@
+// PoseEstimator: the PWCLO-Net inference core behind a pointer (design.md, "pcl_pwclo").
+#include "pcl_pwclo/core/pose_estimator.h"
+
+#include <atomic>
+
+#include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/nn/pwclo_net.h"
+#include "pcl_pwclo/nn/weights_io.h"
+
+namespace pwclo {
+
+struct EncodedCloud::Data {
+  nn::Pyramid pyramid;
+  Points points;
+  std::uint64_t owner = 0;
+};
+
+const Points& EncodedCloud::points() const {
+  if (!data_) throw Error("EncodedCloud::points: the cloud is empty (use PoseEstimator::encode)");
+  return data_->points;
+}
+
+struct PoseEstimator::Impl {
+  nn::PwcloNet net{nullptr};
+  torch::Device device{torch::kCPU};
+  std::uint64_t id = 0;
+};
+
+namespace {
+
+std::uint64_t nextId() {
+  static std::atomic<std::uint64_t> n{1};
+  return n++;
+}
+
+torch::Device parseDevice(const std::string& name) {
+  if (name == "cpu") return torch::kCPU;
+  if (name.rfind("cuda", 0) == 0) {
+    if (!torch::cuda::is_available())
+      throw Error("device '" + name + "' requested, but this build of libtorch has no CUDA or no CUDA device is visible; "
+                  "use device \"cpu\" (or build against a CUDA libtorch with -DTorch_DIR)");
+    try {
+      return torch::Device(name);
+    } catch (const c10::Error&) {
+      throw Error("bad device '" + name + "'; use cpu, cuda or cuda:N");
+    }
+  }
+  throw Error("unknown device '" + name + "'; use cpu, cuda or cuda:N");
+}
+
+std::unique_ptr<PoseEstimator::Impl> makeImpl(nn::PwcloNet net, const EstimatorOptions& o) {
+  if (o.threads > 0) torch::set_num_threads(o.threads);
+  auto impl = std::make_unique<PoseEstimator::Impl>();
+  impl->device = parseDevice(o.device);
+  impl->net = std::move(net);
+  impl->net->to(impl->device);
+  impl->net->eval();
+  impl->id = nextId();
+  return impl;
+}
+
+SE3 toSE3(const torch::Tensor& q, const torch::Tensor& t) {
+  const auto qc = q.to(torch::kCPU, torch::kDouble).contiguous();
+  const auto tc = t.to(torch::kCPU, torch::kDouble).contiguous();
+  const Quat qq(qc[0][0].item<double>(), qc[0][1].item<double>(), qc[0][2].item<double>(), qc[0][3].item<double>());
+  const Vec3 tt(tc[0][0].item<double>(), tc[0][1].item<double>(), tc[0][2].item<double>());
+  return makeSE3(quatNormalize(qq), tt);
+}
+
+}  // namespace
+
+PoseEstimator::PoseEstimator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+PoseEstimator::PoseEstimator(const std::string& model_path, const EstimatorOptions& options)
+    : impl_(makeImpl(nn::loadWeights(model_path), options)) {}
+
+PoseEstimator PoseEstimator::randomInit(const nn::ModelConfig& config, const EstimatorOptions& options) {
+  torch::manual_seed(options.seed);
+  return PoseEstimator(makeImpl(nn::PwcloNet(config), options));
+}
+
+PoseEstimator::~PoseEstimator() = default;
+PoseEstimator::PoseEstimator(PoseEstimator&&) noexcept = default;
+PoseEstimator& PoseEstimator::operator=(PoseEstimator&&) noexcept = default;
+
+EncodedCloud PoseEstimator::encode(const Points& pts) const {
+  const int n = numPoints();
+  if (pts.rows() != n)
+    throw Error("PoseEstimator::encode: got " + std::to_string(pts.rows()) + " points, the model takes exactly " +
+                std::to_string(n) + "; sample the scan to N = " + std::to_string(n) + " first (preprocess.h)");
+  if (!pts.allFinite()) throw Error("PoseEstimator::encode: the points contain NaN or Inf; drop them before sampling");
+  auto data = std::make_shared<EncodedCloud::Data>();
+  data->points = pts;
+  data->owner = impl_->id;
+  torch::NoGradGuard ng;
+  const auto xyz = torch::from_blob(const_cast<float*>(pts.data()), {1, n, 3}, torch::kFloat).clone().to(impl_->device);
+  data->pyramid = impl_->net->encode(xyz);
+  EncodedCloud e;
+  e.data_ = std::move(data);
+  return e;
+}
+
+PoseEstimate PoseEstimator::estimate(const EncodedCloud& source, const EncodedCloud& target) const {
+  if (source.empty() || target.empty()) throw Error("PoseEstimator::estimate: an input cloud is empty (use encode)");
+  if (source.data_->owner != impl_->id || target.data_->owner != impl_->id)
+    throw Error("PoseEstimator::estimate: a cloud was encoded by another PoseEstimator; encode it with this one");
+  torch::NoGradGuard ng;
+  const auto out = impl_->net->forward(source.data_->pyramid, target.data_->pyramid);
+  PoseEstimate e;
+  for (int l = 0; l < 4; ++l) {
+    if (!out.levels[l].q.defined()) continue;
+    e.has_level[l] = true;
+    e.level_transforms[l] = toSE3(out.levels[l].q, out.levels[l].t);
+  }
+  const int f = out.finest();
+  e.transform = e.level_transforms[f];
+  const auto q = out.q().to(torch::kCPU, torch::kDouble), t = out.t().to(torch::kCPU, torch::kDouble);
+  e.q = Quat(q[0][0].item<double>(), q[0][1].item<double>(), q[0][2].item<double>(), q[0][3].item<double>());
+  e.t = Vec3(t[0][0].item<double>(), t[0][1].item<double>(), t[0][2].item<double>());
+  const auto& lvl = out.levels[f];
+  const auto xyz = lvl.xyz[0].to(torch::kCPU, torch::kFloat).contiguous();
+  const int64_t m = xyz.size(0);
+  e.mask_points.resize(m, 3);
+  std::memcpy(e.mask_points.data(), xyz.data_ptr<float>(), sizeof(float) * 3 * m);
+  torch::Tensor w = lvl.mask.defined() ? torch::softmax(lvl.mask[0], 0).mean(1) : torch::full({m}, 1.0 / m);
+  w = w.to(torch::kCPU, torch::kFloat).contiguous();
+  e.mask_weights = Eigen::Map<const Eigen::VectorXf>(w.data_ptr<float>(), m);
+  return e;
+}
+
+PoseEstimate PoseEstimator::estimate(const Points& source, const Points& target) const {
+  return estimate(encode(source), encode(target));
+}
+
+int PoseEstimator::numPoints() const { return impl_->net->config.num_points; }
+const nn::ModelConfig& PoseEstimator::config() const { return impl_->net->config; }
+std::string PoseEstimator::device() const { return impl_->device.str(); }
+std::int64_t PoseEstimator::numParameters() const { return impl_->net->numParameters(); }
+std::vector<std::pair<std::string, std::int64_t>> PoseEstimator::parameterCounts() const {
+  return impl_->net->parameterCounts();
+}
+void PoseEstimator::save(const std::string& path) const { nn::saveWeights(impl_->net, path); }
+
+}  // namespace pwclo

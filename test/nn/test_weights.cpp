@@ -1,0 +1,118 @@
+// Weight files (round trip, every bad-file case) and the non-torch PoseEstimator API.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "pcl_pwclo/core/pose_estimator.h"
+#include "pcl_pwclo/nn/weights_io.h"
+#include "test_util.h"
+
+using namespace pwclo::nn;
+
+namespace {
+std::string readAll(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+pwclo::Points randomPoints(int n, int seed) {
+  torch::manual_seed(seed);
+  auto t = (torch::randn({n, 3}) * torch::tensor({10.f, 10.f, 1.f})).contiguous();
+  pwclo::Points p(n, 3);
+  std::memcpy(p.data(), t.data_ptr<float>(), sizeof(float) * 3 * n);
+  return p;
+}
+}  // namespace
+
+TEST(Weights, RoundTripGivesIdenticalOutputs) {
+  pwclo_test::TempDir dir;
+  auto c = ModelConfig::reduced(256, Mode::Release);
+  PwcloNet net(c);
+  net->train();
+  net->forward(torch::randn({2, 256, 3}), torch::randn({2, 256, 3}));  // non-trivial BN statistics
+  net->eval();
+  saveWeights(net, dir.file("m.pwclo"));
+  auto loaded = loadWeights(dir.file("m.pwclo"));
+  loaded->eval();
+  EXPECT_EQ(loaded->config.serialize(), c.serialize());
+  torch::NoGradGuard ng;
+  const auto a = torch::randn({1, 256, 3}), b = torch::randn({1, 256, 3});
+  const auto o1 = net->forward(a, b), o2 = loaded->forward(a, b);
+  EXPECT_TRUE(torch::equal(o1.q(), o2.q()));
+  EXPECT_TRUE(torch::equal(o1.t(), o2.t()));
+}
+
+TEST(Weights, BadFilesFailClearly) {
+  pwclo_test::TempDir dir;
+  PwcloNet net(ModelConfig::reduced(256));
+  const auto good = dir.file("good.pwclo");
+  saveWeights(net, good);
+  const auto bytes = readAll(good);
+
+  EXPECT_PWCLO_ERROR(loadWeights(dir.file("missing.pwclo")), "missing.pwclo");
+  pwclo_test::writeText(dir.file("text.pwclo"), "hello, this is not a model\n");
+  EXPECT_PWCLO_ERROR(loadWeights(dir.file("text.pwclo")), "not a PWCLO-Net weight file");
+  pwclo_test::writeText(dir.file("short.pwclo"), bytes.substr(0, bytes.size() / 2));
+  EXPECT_PWCLO_ERROR(loadWeights(dir.file("short.pwclo")), "truncated");
+  pwclo_test::writeText(dir.file("tiny.pwclo"), bytes.substr(0, 4));
+  EXPECT_PWCLO_ERROR(loadWeights(dir.file("tiny.pwclo")), "truncated");
+  auto v2 = bytes;
+  v2[8] = 2;
+  pwclo_test::writeText(dir.file("v2.pwclo"), v2);
+  EXPECT_PWCLO_ERROR(loadWeights(dir.file("v2.pwclo")), "format version 2");
+  // Another mode into an existing network.
+  PwcloNet release(ModelConfig::reduced(256, Mode::Release));
+  EXPECT_PWCLO_ERROR(loadWeightsInto(release, good), "mode=paper");
+  PwcloNet bigger(ModelConfig::reduced(512));
+  EXPECT_PWCLO_ERROR(loadWeightsInto(bigger, good), "another model configuration");
+  // A shape that disagrees with the config (a corrupted file).
+  auto patched = bytes;
+  const auto pos = patched.find("upconv_mlp1=128,64");
+  patched.replace(pos, 18, "upconv_mlp1=128,32");
+  pwclo_test::writeText(dir.file("shape.pwclo"), patched);
+  EXPECT_PWCLO_ERROR(loadWeights(dir.file("shape.pwclo")), "shape");
+  // Trailing garbage / no end marker.
+  pwclo_test::writeText(dir.file("noend.pwclo"), bytes.substr(0, bytes.size() - 8) + "XXXXXXXX");
+  EXPECT_PWCLO_ERROR(loadWeights(dir.file("noend.pwclo")), "end marker");
+}
+
+TEST(PoseEstimator, EncodeOnceReuseAsSourceAndTarget) {
+  pwclo_test::TempDir dir;
+  auto est = pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256), {"cpu", 0, 7});
+  EXPECT_EQ(est.numPoints(), 256);
+  const auto a = randomPoints(256, 1), b = randomPoints(256, 2), c = randomPoints(256, 3);
+  const auto ea = est.encode(a), eb = est.encode(b), ec = est.encode(c);
+  const auto e_ab = est.estimate(eb, ea);  // b is source, a target
+  const auto e_bc = est.estimate(ec, eb);  // b reused as target
+  const auto direct = est.estimate(c, b);
+  EXPECT_TRUE(e_bc.transform.isApprox(direct.transform, 0.0));
+  EXPECT_NEAR((e_ab.transform.topLeftCorner<3, 3>().determinant()), 1.0, 1e-9);
+  EXPECT_EQ(e_ab.mask_points.rows(), ModelConfig::reduced(256).levels[0].npoint);
+  EXPECT_NEAR(e_ab.mask_weights.sum(), 1.0, 1e-4);
+  for (int l = 0; l < 4; ++l) EXPECT_TRUE(e_ab.has_level[l]);
+  // Save, reload: identical estimates.
+  est.save(dir.file("m.pwclo"));
+  pwclo::PoseEstimator loaded(dir.file("m.pwclo"));
+  EXPECT_TRUE(loaded.estimate(c, b).transform.isApprox(direct.transform, 0.0));
+  EXPECT_EQ(loaded.numParameters(), est.numParameters());
+  // Misuse.
+  EXPECT_PWCLO_ERROR(est.encode(randomPoints(100, 4)), "exactly 256");
+  EXPECT_PWCLO_ERROR(loaded.estimate(ea, eb), "another PoseEstimator");
+  EXPECT_PWCLO_ERROR(pwclo::PoseEstimator(dir.file("none.pwclo")), "none.pwclo");
+}
+
+TEST(PoseEstimator, CudaRequestWithoutCudaFails) {
+  if (torch::cuda::is_available()) GTEST_SKIP() << "CUDA is available here";
+  EXPECT_PWCLO_ERROR(pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256), {"cuda", 0, 0}), "no CUDA");
+}
+
+TEST(PoseEstimator, CudaMatchesCpu) {
+  if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
+  pwclo_test::TempDir dir;
+  auto cpu = pwclo::PoseEstimator::randomInit(ModelConfig::reduced(512), {"cpu", 0, 3});
+  cpu.save(dir.file("m.pwclo"));
+  pwclo::PoseEstimator gpu(dir.file("m.pwclo"), {"cuda", 0, 0});
+  const auto a = randomPoints(512, 5), b = randomPoints(512, 6);
+  EXPECT_TRUE(cpu.estimate(a, b).transform.isApprox(gpu.estimate(a, b).transform, 1e-4));
+}
