@@ -83,6 +83,8 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// the source cloud's frame, with one weight each in `intensity` (softmax over points, mean over
   /// channels: higher = trusted more; moving objects get low weights).
   pcl::PointCloud<pcl::PointXYZI>::Ptr getEmbeddingMask() const { return mask_; }
+  /// Network runs of the last align (setMaximumIterations; default 1).
+  int getNumIterations() const { return nr_iterations_; }
   /// Clouds encoded since construction (the caches at work; for tests and benchmarks).
   std::size_t getEncodeCount() const { return core_->encodeCount(); }
 
@@ -112,12 +114,12 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
 
 #if !defined(PWCLO_NO_PRECOMPILE) && !defined(PWCLO_REGISTRATION_CPP_)
 // The common point types are compiled into libpcl_pwclo; others include impl/registration.hpp.
+// Mixed source/target types are not offered: PCL 1.13's own Registration<A, B> base does not
+// compile for A != B when align() is used (PCL #5727).
 extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>;
 extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZI, pcl::PointXYZI>;
 extern template class pcl_pwclo::PWCLORegistration<pcl::PointNormal, pcl::PointNormal>;
 extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZRGB, pcl::PointXYZRGB>;
-extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZI>;
-extern template class pcl_pwclo::PWCLORegistration<pcl::PointXYZI, pcl::PointXYZ>;
 #else
 #include "pcl_pwclo/impl/registration.hpp"
 #endif

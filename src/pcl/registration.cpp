@@ -6,5 +6,3 @@ template class pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>;
 template class pcl_pwclo::PWCLORegistration<pcl::PointXYZI, pcl::PointXYZI>;
 template class pcl_pwclo::PWCLORegistration<pcl::PointNormal, pcl::PointNormal>;
 template class pcl_pwclo::PWCLORegistration<pcl::PointXYZRGB, pcl::PointXYZRGB>;
-template class pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZI>;
-template class pcl_pwclo::PWCLORegistration<pcl::PointXYZI, pcl::PointXYZ>;

@@ -1,5 +1,5 @@
 // Template implementation of PWCLORegistration (include it for point types other than those
-// compiled into libpcl_pwclo: PointXYZ, PointXYZI, PointNormal, PointXYZRGB and XYZ with XYZI).
+// compiled into libpcl_pwclo: PointXYZ, PointXYZI, PointNormal, PointXYZRGB).
 #pragma once
 
 #include <pcl/common/transforms.h>
