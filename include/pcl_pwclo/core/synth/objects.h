@@ -1,0 +1,36 @@
+// The things a synthetic street is made of, as parts in their own body frame (x along the
+// object, y to its left, z up from the ground at the origin; reference notes §6.2-§6.4).
+// Dimensions are drawn from `rng` within realistic ranges.
+#pragma once
+
+#include <vector>
+
+#include "pcl_pwclo/core/random.h"
+#include "pcl_pwclo/core/synth/shapes.h"
+
+namespace pwclo::synth {
+
+/// A building whose facade is the plane y = 0 (the street at y < 0), x in [-length/2, length/2],
+/// extending to y = depth; glass windows, balconies, pilasters and a cornice on the facade.
+std::vector<Part> makeBuilding(double length, double depth, double height, Rng& rng);
+/// A pole at the origin: "light" (with an arm over the street at -y), "sign" or "bollard".
+enum class PoleKind { Light, Sign, Bollard, Utility };
+std::vector<Part> makePole(PoleKind kind, Rng& rng);
+/// A tree: trunk and a crown that is a stochastic volume (foliage).
+std::vector<Part> makeTree(Rng& rng);
+/// A bush or, with `length` > 0, a hedge of that length along x.
+std::vector<Part> makeBush(Rng& rng, double length = 0.0);
+/// A wall along x (centred), `height` high.
+std::vector<Part> makeWall(double length, double height, double thickness, float reflectivity);
+/// A fence along x (centred): posts and two rails.
+std::vector<Part> makeFence(double length, double height);
+/// A guard rail along x (centred): posts and a rail at 0.5-0.85 m.
+std::vector<Part> makeGuardRail(double length);
+/// A car or van, facing +x, centred; returns its length in `length`.
+std::vector<Part> makeCar(Rng& rng, double* length = nullptr);
+/// A cyclist on a bike facing +x.
+std::vector<Part> makeCyclist(Rng& rng);
+/// A sign gantry across a road of half width `half_width` (uprights at y = +-half_width).
+std::vector<Part> makeGantry(double half_width, Rng& rng);
+
+}  // namespace pwclo::synth

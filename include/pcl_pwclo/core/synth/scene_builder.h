@@ -1,0 +1,25 @@
+// Procedural scenery and traffic along a route (reference notes §6.1-§6.4): building facades of
+// varied setback, height and relief with glass windows, poles and signs, trees and bushes,
+// walls, fences, guard rails and noise barriers, parked cars; moving cars (oncoming, overtaking,
+// a lead car, crossing at side streets) and cyclists. Everything is placed along the whole
+// route before the first frame, checked against the road and against what stands already.
+#pragma once
+
+#include "pcl_pwclo/core/random.h"
+#include "pcl_pwclo/core/synth/preset.h"
+#include "pcl_pwclo/core/synth/road_raster.h"
+#include "pcl_pwclo/core/synth/scene.h"
+
+namespace pwclo::synth {
+
+struct SceneOptions {
+  bool moving_objects = true;
+};
+
+/// Fills `scene` with the preset's scenery along the route of the scene's plan, and with traffic
+/// (unless options.moving_objects is false). `raster` holds the route and receives the
+/// occupancy of what is placed. Calls scene.buildIndex().
+void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const SceneOptions& options,
+                   Rng& rng);
+
+}  // namespace pwclo::synth

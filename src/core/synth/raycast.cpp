@@ -1,0 +1,272 @@
+#include "pcl_pwclo/core/synth/raycast.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pwclo::synth {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// A body within range this frame.
+struct Candidate {
+  std::uint32_t body;
+  BodyPose pose;       // at the frame time
+  bool per_column;     // a moving body in a rolling-shutter scan: posed at each column's time
+};
+
+/// A candidate in one column's bucket.
+struct Entry {
+  float t_min, el_lo, el_hi;
+  std::uint32_t candidate;
+  bool operator<(const Entry& o) const {
+    return t_min < o.t_min || (t_min == o.t_min && candidate < o.candidate);
+  }
+};
+
+/// The nearest surface a ray has met so far.
+struct RayHit {
+  double t;
+  float reflectivity = 0.0f;
+  double cos_incidence = 1.0;
+  std::uint32_t label = kLabelStatic;
+  bool hit = false, no_return = false, retro = false;
+};
+
+/// Whether a hit at (u along the facade, v up) falls on a window of the facade grid.
+bool onWindow(double u, double v, double period_u, double period_v) {
+  const double fu = u / period_u - std::floor(u / period_u);
+  if (v < 0.4) return false;
+  if (v < 2.6) return fu > 0.1 && fu < 0.9;  // shop windows on the ground floor
+  const double fv = v / period_v - std::floor(v / period_v);
+  return fu > 0.25 && fu < 0.75 && fv > 0.3 && fv < 0.8;
+}
+
+/// Intersects the ray (body frame) with every part of a body, keeping the nearest hit.
+void hitBody(const Scene& scene, const Body& body, const Vec3& o, const Vec3& d, Rng& rng, RayHit& best) {
+  for (std::uint32_t i = 0; i < body.part_count; ++i) {
+    const Part& part = scene.parts()[body.first_part + i];
+    ShapeHit h;
+    if (!intersect(part, o, d, h) || h.t >= best.t) continue;
+    double t = h.t;
+    double cos_inc = std::abs(h.normal.dot(d));
+    float refl = part.reflectivity;
+    bool no_return = false;
+    switch (part.surface) {
+      case Surface::Vegetation: {
+        // Exponential free path inside the foliage; some rays cross it without a return.
+        const double pass = rng.uniform(), depth = -part.param_a * std::log(1.0 - rng.uniform());
+        if (pass < part.param_b || h.t + depth >= h.t_exit) continue;
+        t = h.t + depth;
+        cos_inc = rng.uniform(0.3, 1.0);
+        break;
+      }
+      case Surface::Windows:
+        if (std::abs(h.normal.z()) < 0.5) {
+          const Vec3 p = o + h.t * d;
+          const double u = std::abs(h.normal.y()) > 0.5 ? p.x() : p.y();
+          if (onWindow(u, p.z(), part.param_a, part.param_b)) {
+            if (rng.uniform() < 0.8) {
+              no_return = true;  // glass
+            } else {
+              t += rng.uniform(0.3, 3.0);  // the room behind
+              refl = 0.3f;
+            }
+          }
+        }
+        break;
+      case Surface::CarGlass:
+        if (rng.uniform() < 0.5) no_return = true;
+        break;
+      default: break;
+    }
+    if (t >= best.t) continue;
+    best.t = t;
+    best.hit = true;
+    best.no_return = no_return;
+    best.reflectivity = refl;
+    best.cos_incidence = cos_inc;
+    best.label = body.label;
+    best.retro = part.surface == Surface::Retro;
+  }
+}
+
+}  // namespace
+
+ScanOutput RayCaster::scan(const EgoTrajectory& ego, std::size_t frame, Rng& rng) const {
+  const SensorConfig& cfg = sensor_.config();
+  const int N = sensor_.columns();
+  constexpr int B = SensorModel::kBeams;
+  const double frame_time = static_cast<double>(frame) * ego.period();
+  const SE3 T_frame = ego.frame(frame);
+  const Mat3 R_frame = T_frame.block<3, 3>(0, 0);
+  const Vec3 o_frame = T_frame.block<3, 1>(0, 3);
+  const bool rolling = cfg.rolling_shutter;
+
+  // How far the sensor moves and turns within the sweep widens every bucket a little.
+  double margin_dist = 0.0, margin_angle = 0.0;
+  if (rolling) {
+    for (double dt : {-0.5 * cfg.period_s, 0.5 * cfg.period_s}) {
+      const SE3 T = ego.at(frame_time + dt);
+      margin_dist = std::max(margin_dist, (T.block<3, 1>(0, 3) - o_frame).norm());
+      margin_angle = std::max(margin_angle, rotationAngle(compose(inverse(T_frame), T)));
+    }
+  }
+
+  // 1. Candidates: static bodies near the sensor, moving bodies posed at the frame time.
+  std::vector<std::uint32_t> near;
+  scene_.staticBodiesNear(o_frame.head<2>(), cfg.max_range_m + margin_dist, near);
+  std::vector<Candidate> cands;
+  cands.reserve(near.size() + scene_.movingBodies().size());
+  for (std::uint32_t b : near) cands.push_back({b, scene_.bodies()[b].pose, false});
+  for (std::uint32_t b : scene_.movingBodies()) cands.push_back({b, scene_.pose(b, frame_time), rolling});
+
+  // 2. Buckets: the columns (and elevation band) each candidate's bounding sphere covers.
+  std::vector<std::vector<Entry>> buckets(static_cast<std::size_t>(N));
+  const double column_width = 2.0 * kPi / N;
+  for (std::uint32_t c = 0; c < cands.size(); ++c) {
+    const Body& body = scene_.bodies()[cands[c].body];
+    double r = body.sphere_radius + margin_dist;
+    if (cands[c].per_column) {
+      const BodyPose a = scene_.pose(cands[c].body, frame_time - 0.5 * cfg.period_s);
+      const BodyPose z = scene_.pose(cands[c].body, frame_time + 0.5 * cfg.period_s);
+      r += std::max((a.position - cands[c].pose.position).norm(), (z.position - cands[c].pose.position).norm());
+    }
+    const Vec3 v = R_frame.transpose() * (cands[c].pose.toWorld(body.sphere_center) - o_frame);
+    const double dist = v.norm();
+    if (dist - r > cfg.max_range_m) continue;
+    Entry e{0.0f, static_cast<float>(-kPi), static_cast<float>(kPi), c};
+    int k0 = 0, k1 = N - 1;
+    if (dist > r + 1e-3) {
+      const double half = std::asin(r / dist) + margin_angle;
+      const double el = std::asin(std::clamp(v.z() / dist, -1.0, 1.0));
+      e.t_min = static_cast<float>(dist - r);
+      e.el_lo = static_cast<float>(el - half);
+      e.el_hi = static_cast<float>(el + half);
+      const double kc = (kPi - std::atan2(v.y(), v.x())) / column_width - 0.5;
+      const double span = half / column_width + 1.0;
+      if (2.0 * span < N) {
+        k0 = static_cast<int>(std::floor(kc - span));
+        k1 = static_cast<int>(std::ceil(kc + span));
+      }
+    }
+    for (int k = k0; k <= k1; ++k) buckets[static_cast<std::size_t>(((k % N) + N) % N)].push_back(e);
+  }
+
+  // 3. Cast column by column.
+  std::vector<std::vector<float>> rows(B);  // per beam: x y z i
+  std::vector<std::vector<std::uint32_t>> row_labels(B);
+  std::vector<BodyPose> column_pose(cands.size());
+  std::vector<int> column_pose_k(cands.size(), -1);
+  const SE3 T_frame_inv = inverse(T_frame);
+  Vec3 dir_w[B];
+  RayHit best[B];
+  for (int k = 0; k < N; ++k) {
+    auto& bucket = buckets[static_cast<std::size_t>(k)];
+    std::sort(bucket.begin(), bucket.end());
+    const double t_k = frame_time + (rolling ? sensor_.columnTimeOffset(k) : 0.0);
+    const SE3 T_k = rolling ? ego.at(t_k) : T_frame;
+    const Mat3 R_k = T_k.block<3, 3>(0, 0);
+    const Vec3 o_k = T_k.block<3, 1>(0, 3);
+    for (int b = 0; b < B; ++b) {
+      dir_w[b] = R_k * sensor_.direction(b, k);
+      best[b] = RayHit{cfg.max_range_m};
+    }
+    double farthest = cfg.max_range_m;
+    for (const Entry& e : bucket) {
+      if (e.t_min >= farthest) break;
+      const Candidate& cand = cands[e.candidate];
+      const Body& body = scene_.bodies()[cand.body];
+      const BodyPose* pose = &cand.pose;
+      if (cand.per_column) {
+        if (column_pose_k[e.candidate] != k) {
+          column_pose[e.candidate] = scene_.pose(cand.body, t_k);
+          column_pose_k[e.candidate] = k;
+        }
+        pose = &column_pose[e.candidate];
+      }
+      const Vec3 o_b = pose->toBody(o_k);
+      for (int b = 0; b < B; ++b) {
+        const double el = sensor_.elevation(b);
+        if (el < e.el_lo || el > e.el_hi || best[b].t <= e.t_min) continue;
+        hitBody(scene_, body, o_b, pose->directionToBody(dir_w[b]), rng, best[b]);
+      }
+      farthest = 0.0;
+      for (int b = 0; b < B; ++b) farthest = std::max(farthest, best[b].t);
+    }
+    // The ground, up to the nearest object.
+    for (int b = 0; b < B; ++b) {
+      double t;
+      if (scene_.ground().intersect(o_k, dir_w[b], best[b].t, t)) {
+        const Vec3 p = o_k + t * dir_w[b];
+        best[b].t = t;
+        best[b].hit = true;
+        best[b].no_return = false;
+        best[b].retro = false;
+        best[b].reflectivity = scene_.ground().reflectivity(p.x(), p.y());
+        best[b].cos_incidence = std::abs(dir_w[b].z());
+        best[b].label = kLabelGround;
+      }
+    }
+    // 4. Hits to points: drop-outs, range limits, noise, reflectance.
+    for (int b = 0; b < B; ++b) {
+      const RayHit& h = best[b];
+      if (!h.hit || h.no_return) continue;
+      const double u_drop = rng.uniform(), noise = rng.normal(), i_noise = rng.normal(), u_dark = rng.uniform();
+      if (h.t < cfg.min_range_m || u_drop < cfg.dropout) continue;
+      // Dark or grazing surfaces return less far (~50 m for 10 % pavement, 120 m for bright).
+      const double effective = h.retro ? 1.0 : h.reflectivity * std::sqrt(h.cos_incidence);
+      const double range_limit = std::min(cfg.max_range_m, 40.0 + 80.0 * std::clamp(effective / 0.4, 0.0, 1.0));
+      if (h.t > range_limit) continue;
+      if (h.reflectivity < 0.15f && u_dark < 0.3 * (1.0 - h.cos_incidence)) continue;
+      const double r = h.t + cfg.range_noise_m * noise;
+      const double shade = h.retro ? 0.6 + 0.4 * h.cos_incidence : h.cos_incidence;
+      const double intensity = std::clamp(h.reflectivity * shade * std::exp(-0.004 * h.t) + 0.02 * i_noise, 0.0, 1.0);
+      Vec3 p;
+      if (rolling) {
+        p = T_frame_inv.block<3, 3>(0, 0) * (o_k + r * dir_w[b]) + T_frame_inv.block<3, 1>(0, 3);
+      } else {
+        p = r * sensor_.direction(b, k);
+      }
+      auto& row = rows[b];
+      row.push_back(static_cast<float>(p.x()));
+      row.push_back(static_cast<float>(p.y()));
+      row.push_back(static_cast<float>(p.z()));
+      row.push_back(static_cast<float>(intensity));
+      row_labels[b].push_back(h.label);
+    }
+  }
+
+  ScanOutput out;
+  std::size_t n = 0;
+  for (const auto& l : row_labels) n += l.size();
+  out.scan.resize(static_cast<Eigen::Index>(n), 4);
+  out.labels.reserve(n);
+  float* dst = out.scan.data();
+  for (int b = 0; b < B; ++b) {
+    dst = std::copy(rows[b].begin(), rows[b].end(), dst);
+    out.labels.insert(out.labels.end(), row_labels[b].begin(), row_labels[b].end());
+  }
+  return out;
+}
+
+bool RayCaster::castMovingOnly(const Vec3& o, const Vec3& d, double time_s, double& t, std::uint32_t& label) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::uint32_t b : scene_.movingBodies()) {
+    const Body& body = scene_.bodies()[b];
+    const BodyPose pose = scene_.pose(b, time_s);
+    const Vec3 ob = pose.toBody(o), db = pose.directionToBody(d);
+    for (std::uint32_t i = 0; i < body.part_count; ++i) {
+      ShapeHit h;
+      if (intersect(scene_.parts()[body.first_part + i], ob, db, h) && h.t < best) {
+        best = h.t;
+        label = body.label;
+      }
+    }
+  }
+  t = best;
+  return best < std::numeric_limits<double>::infinity();
+}
+
+}  // namespace pwclo::synth

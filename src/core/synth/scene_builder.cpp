@@ -1,0 +1,322 @@
+#include "pcl_pwclo/core/synth/scene_builder.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pcl_pwclo/core/synth/objects.h"
+
+namespace pwclo::synth {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Places static bodies beside the main road, keeping them off the road and off each other.
+class Placer {
+ public:
+  Placer(Scene& scene, RoadRaster& raster) : scene_(scene), raster_(raster), main_(scene.plan().route.main) {}
+
+  const Lane& main() const { return main_; }
+
+  /// A body at arc length s, `distance` from the centre line on `side` (+1 left, -1 right), its
+  /// body y axis pointing away from the road. `footprint_*` describe the area it claims in its
+  /// body frame (x half length, y from y0 to y1); `min_road` is the least road distance allowed
+  /// anywhere on the footprint. Returns false (and places nothing) when it does not fit.
+  bool place(const std::vector<Part>& parts, double s, int side, double distance, double half_length,
+             double y0, double y1, double min_road, bool check_occupancy = true) {
+    const Vec2 origin = main_.offsetPoint(s, side * distance);
+    const double yaw = main_.heading(s) + (side > 0 ? 0.0 : kPi);
+    const Vec2 away(-std::sin(yaw), std::cos(yaw));
+    Footprint fp;
+    fp.center = origin + 0.5 * (y0 + y1) * away;
+    fp.yaw = yaw;
+    fp.half_length = half_length;
+    fp.half_width = 0.5 * (y1 - y0);
+    if (min_road > 0.0 && raster_.minDistance(fp) < min_road) return false;
+    if (check_occupancy && !raster_.isFree(fp)) return false;
+    if (check_occupancy) raster_.occupy(fp);
+    scene_.addStatic(parts, origin, yaw, scene_.ground().height(origin.x(), origin.y()));
+    return true;
+  }
+
+ private:
+  Scene& scene_;
+  RoadRaster& raster_;
+  const Lane& main_;
+};
+
+// ---- urban -----------------------------------------------------------------------------------
+
+void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
+  const double L = placer.main().length();
+  const double w = p.roadHalfWidth(), kerb_line = w + p.sidewalk_m;
+  // Buildings with gaps, walls in some gaps, bushes in front of set-back ones.
+  for (double s = rng.uniform(0.0, 10.0); s < L;) {
+    double len = rng.uniform(8.0, 40.0);
+    const double setback = rng.uniform() < 0.3 ? 0.0 : rng.uniform(0.5, 6.0);
+    const double depth = rng.uniform(10.0, 20.0), height = rng.uniform(6.0, 25.0);
+    const double facade = kerb_line + setback;
+    bool placed = false;
+    for (int attempt = 0; attempt < 2 && !placed; ++attempt, len *= 0.5) {
+      if (len < 6.0) break;
+      placed = placer.place(makeBuilding(len, depth, height, rng), s + 0.5 * len, side, facade, 0.5 * len, -1.5,
+                            depth, kerb_line - 1.6);
+    }
+    if (placed && setback > 2.0 && rng.uniform() < 0.4) {
+      const double bush_len = std::min(len - 1.0, rng.uniform(3.0, 12.0));
+      placer.place(makeBush(rng, bush_len), s + 0.5 * len, side, kerb_line + 0.5 * setback, 0.5 * bush_len, -0.8, 0.8,
+                   kerb_line - 0.2);
+    }
+    s += placed ? len : 8.0;
+    const double gap = rng.uniform() < 0.3 ? 0.2 : rng.uniform(2.0, 10.0);
+    if (gap > 4.0 && rng.uniform() < 0.4) {
+      placer.place(makeWall(gap, rng.uniform(1.2, 2.5), 0.3, static_cast<float>(rng.uniform(0.3, 0.5))), s + 0.5 * gap,
+                   side, kerb_line + 1.0, 0.5 * gap, -0.2, 0.2, kerb_line - 0.2);
+    }
+    s += gap;
+  }
+  // Trees in some stretches of the sidewalk.
+  for (double block = 0.0; block < L; block += 60.0) {
+    if (rng.uniform() >= 0.5) continue;
+    for (double s = block + rng.uniform(0.0, 8.0); s < block + 60.0; s += rng.uniform(8.0, 14.0)) {
+      placer.place(makeTree(rng), s, side, w + 1.3, 0.4, -0.4, 0.4, w + 0.5);
+    }
+  }
+  // Poles: street lights, signs, bollards at the curb.
+  for (double s = rng.uniform(0.0, 20.0); s < L; s += rng.uniform(20.0, 40.0)) {
+    const double u = rng.uniform();
+    const PoleKind kind = u < 0.5 ? PoleKind::Light : u < 0.85 ? PoleKind::Sign : PoleKind::Bollard;
+    placer.place(makePole(kind, rng), s, side, w + 0.4, 0.25, -0.25, 0.25, w + 0.1);
+  }
+  // Parked cars in the parking lane.
+  if (p.parked_occupancy_max > 0.0) {
+    const double lane_edge = p.median_m + p.lanes_per_direction * p.lane_width_m + 1.0;  // + bike lane
+    const double centre = 0.5 * (lane_edge + w);
+    for (double block = 0.0; block < L; block += 80.0) {
+      const double occupancy = rng.uniform(p.parked_occupancy_min, p.parked_occupancy_max);
+      for (double s = block + rng.uniform(0.0, 3.0); s < block + 80.0;) {
+        double len = 4.5;
+        std::vector<Part> car = makeCar(rng, &len);
+        if (rng.uniform() < occupancy) {
+          placer.place(car, s + 0.5 * len, side, centre, 0.5 * len, -1.0, 1.0, lane_edge - 0.1);
+        }
+        s += len + rng.uniform(0.5, 2.0);
+      }
+    }
+  }
+}
+
+// ---- country ---------------------------------------------------------------------------------
+
+void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
+  const double L = placer.main().length();
+  const double w = p.roadHalfWidth();
+  for (double s = 0.0; s < L;) {
+    const double stretch = rng.uniform(30.0, 120.0);
+    const double u = rng.uniform();
+    if (u < 0.45) {  // a row or a grove of trees
+      const double spacing = rng.uniform(5.0, 14.0);
+      const bool grove = rng.uniform() < 0.4;
+      for (double t = s; t < s + stretch; t += spacing * rng.uniform(0.7, 1.3)) {
+        const double d = w + (grove ? rng.uniform(3.0, 35.0) : rng.uniform(2.5, 6.0));
+        placer.place(makeTree(rng), t, side, d, 0.4, -0.4, 0.4, w + 1.5);
+      }
+    } else if (u < 0.65) {  // a fence
+      const double d = w + rng.uniform(1.5, 4.0), h = rng.uniform(1.0, 1.6);
+      for (double t = s; t + 10.0 <= s + stretch; t += 10.0) placer.place(makeFence(10.0, h), t + 5.0, side, d, 5.0, -0.1, 0.1, w + 1.0);
+    } else if (u < 0.78) {  // a wall
+      const double d = w + rng.uniform(1.5, 5.0), h = rng.uniform(0.8, 1.8);
+      const float refl = static_cast<float>(rng.uniform(0.25, 0.5));
+      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeWall(8.0, h, 0.4, refl), t + 4.0, side, d, 4.0, -0.2, 0.2, w + 1.0);
+    } else if (u < 0.88) {  // a hedge
+      const double d = w + rng.uniform(1.5, 4.0);
+      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeBush(rng, 8.0), t + 4.0, side, d, 4.0, -1.0, 1.0, w + 0.5);
+    }
+    // A house now and then, set back from the road, with a car in front.
+    if (rng.uniform() < 0.5) {
+      const double len = rng.uniform(8.0, 15.0), depth = rng.uniform(8.0, 12.0), setback = rng.uniform(8.0, 25.0);
+      if (placer.place(makeBuilding(len, depth, rng.uniform(4.0, 8.0), rng), s + 0.5 * stretch, side, w + setback,
+                       0.5 * len, -1.5, depth, w + 3.0) &&
+          rng.uniform() < 0.4) {
+        placer.place(makeCar(rng), s + 0.5 * stretch + rng.uniform(-3.0, 3.0), side, w + 0.5 * setback, 2.5, -1.0, 1.0, w + 1.0);
+      }
+    }
+    s += stretch;
+  }
+  // Bushes and utility poles.
+  for (double s = rng.uniform(0.0, 10.0); s < L; s += rng.uniform(8.0, 30.0)) {
+    placer.place(makeBush(rng), s, side, w + rng.uniform(1.5, 8.0), 1.0, -1.0, 1.0, w + 1.0);
+  }
+  if (side < 0) {
+    for (double s = rng.uniform(0.0, 30.0); s < L; s += rng.uniform(35.0, 50.0)) {
+      placer.place(makePole(PoleKind::Utility, rng), s, side, w + 1.5, 0.3, -0.3, 0.3, w + 0.5);
+    }
+  }
+  for (double s = rng.uniform(0.0, 100.0); s < L; s += rng.uniform(80.0, 250.0)) {
+    placer.place(makePole(PoleKind::Sign, rng), s, side, w + 0.8, 0.3, -0.3, 0.3, w + 0.3);
+  }
+}
+
+// ---- highway ---------------------------------------------------------------------------------
+
+void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
+  const double L = placer.main().length();
+  const double w = p.roadHalfWidth();
+  // The median barrier (once) and the guard rail along the shoulder.
+  if (side > 0) {
+    for (double s = 0.0; s + 10.0 <= L; s += 10.0) {
+      placer.place(makeWall(10.0, 0.9, 0.5, 0.45f), s + 5.0, 1, 0.0, 5.0, -0.25, 0.25, 0.0, false);
+    }
+  }
+  for (double s = 0.0; s + 8.0 <= L; s += 8.0) placer.place(makeGuardRail(8.0), s + 4.0, side, w + 0.3, 4.0, -0.1, 0.2, 0.0);
+  // Noise barriers, trees and light poles beyond it.
+  for (double s = 0.0; s < L;) {
+    const double stretch = rng.uniform(100.0, 400.0);
+    if (rng.uniform() < 0.4) {
+      const double d = w + rng.uniform(2.0, 5.0), h = rng.uniform(3.0, 5.0);
+      const float refl = static_cast<float>(rng.uniform(0.25, 0.5));
+      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeWall(8.0, h, 0.3, refl), t + 4.0, side, d, 4.0, -0.15, 0.15, w + 1.0);
+    } else {
+      for (double t = s; t < s + stretch; t += rng.uniform(5.0, 15.0)) {
+        placer.place(makeTree(rng), t, side, w + rng.uniform(5.0, 30.0), 0.4, -0.4, 0.4, w + 3.0);
+      }
+    }
+    s += stretch;
+  }
+  for (double s = rng.uniform(0.0, 40.0); s < L; s += rng.uniform(40.0, 70.0)) {
+    placer.place(makePole(PoleKind::Light, rng), s, side, w + 1.5, 0.3, -0.3, 0.3, w + 0.5);
+  }
+  if (side > 0) {
+    for (double s = rng.uniform(100.0, 400.0); s < L; s += rng.uniform(400.0, 700.0)) {
+      placer.place(makeGantry(w + 1.0, rng), s, 1, 0.0, 0.5, -w - 1.5, w + 1.5, 0.0, false);
+    }
+  }
+}
+
+// ---- traffic ---------------------------------------------------------------------------------
+
+/// Time at which the ego vehicle passes arc length s on the main road (or a negative value when
+/// it never gets there).
+double egoTimeAt(const DrivePlan& plan, double s) {
+  for (std::size_t i = 1; i < plan.states.size(); ++i) {
+    if (plan.states[i].route_s >= s) return (static_cast<double>(i) - 1.0) * plan.period_s;
+  }
+  return -1.0;
+}
+
+void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
+  const DrivePlan& plan = scene.plan();
+  const double T = static_cast<double>(plan.frames()) * plan.period_s;
+  const double s_begin = plan.states.front().route_s, s_end = plan.states.back().route_s;
+  const auto sway = [&](Motion& m) {
+    m.sway_m = rng.uniform(0.0, 3.0);
+    m.sway_omega = 2.0 * kPi / rng.uniform(10.0, 30.0);
+    m.sway_phase = rng.uniform(0.0, 2.0 * kPi);
+  };
+  const auto gap = [&](double per_km) { return 15.0 + rng.uniform(0.0, 2.0 * std::max(1000.0 / per_km - 15.0, 1.0)); };
+  // Oncoming lanes (against the main road's direction, at positive offsets).
+  if (p.oncoming_per_km > 0.0) {
+    for (int lane = 0; lane < p.lanes_per_direction; ++lane) {
+      const double v = rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps);
+      for (double s = s_begin - 100.0; s < s_end + v * T + 150.0; s += gap(p.oncoming_per_km)) {
+        Motion m;
+        m.offset_m = -p.laneOffset(lane);
+        m.reverse = true;
+        m.s0 = s;
+        m.speed_mps = v;
+        sway(m);
+        scene.addMoving(makeCar(rng), m);
+      }
+    }
+  }
+  // Other lanes of the ego's direction: overtaking and overtaken cars.
+  if (p.same_direction_per_km > 0.0) {
+    for (int lane = 0; lane < p.lanes_per_direction; ++lane) {
+      if (lane == p.ego_lane) continue;
+      const double v = rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps);
+      for (double s = s_begin - v * T - 200.0; s < s_end + 200.0; s += gap(p.same_direction_per_km)) {
+        Motion m;
+        m.offset_m = p.laneOffset(lane);
+        m.s0 = s;
+        m.speed_mps = v;
+        sway(m);
+        scene.addMoving(makeCar(rng), m);
+      }
+    }
+  }
+  // A lead car ahead in the ego lane, and in town sometimes one behind.
+  const double ego_offset = plan.route.ego_lane_offset;
+  const double min_gap = p.environment == Environment::Highway ? 25.0 : 10.0;
+  if (rng.uniform() < p.lead_car_probability) {
+    Motion m;
+    m.offset_m = ego_offset;
+    m.follows_ego = true;
+    m.gap_m = rng.uniform(min_gap, 2.5 * min_gap);
+    m.gap_sway_m = rng.uniform(0.0, 0.4 * min_gap);
+    m.gap_period_m = rng.uniform(60.0, 200.0);
+    m.sway_phase = rng.uniform(0.0, 2.0 * kPi);
+    m.gap_m += m.gap_sway_m;
+    scene.addMoving(makeCar(rng), m);
+  }
+  if (p.environment == Environment::Urban && rng.uniform() < 0.4) {
+    Motion m;
+    m.offset_m = ego_offset;
+    m.follows_ego = true;
+    m.gap_m = -rng.uniform(9.0, 20.0);
+    m.gap_period_m = 100.0;
+    scene.addMoving(makeCar(rng), m);
+  }
+  // Cyclists in the bike lanes, both directions.
+  if (p.cyclists_per_km > 0.0) {
+    const double bike = p.median_m + p.lanes_per_direction * p.lane_width_m + 0.5;
+    for (int dir : {-1, 1}) {
+      for (double s = s_begin - 60.0; s < s_end + 60.0; s += gap(0.5 * p.cyclists_per_km)) {
+        Motion m;
+        m.offset_m = dir * bike;
+        m.reverse = dir > 0;
+        m.s0 = s;
+        m.speed_mps = rng.uniform(4.0, 6.0);
+        m.sway_m = rng.uniform(0.0, 1.0);
+        m.sway_omega = 2.0 * kPi / rng.uniform(8.0, 20.0);
+        m.sway_phase = rng.uniform(0.0, 2.0 * kPi);
+        scene.addMoving(makeCyclist(rng), m);
+      }
+    }
+  }
+  // Cars crossing at side streets, a few seconds before or after the ego vehicle passes.
+  for (std::size_t k = 0; k < plan.route.crossing_s.size(); ++k) {
+    if (rng.uniform() >= p.crossing_car_probability) continue;
+    const double t_ego = egoTimeAt(plan, plan.route.crossing_s[k]);
+    if (t_ego < 0.0) continue;
+    const double t_cross = t_ego + (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(3.0, 8.0);
+    const Lane& street = plan.route.side_streets[k];
+    const double mid = 0.5 * street.length(), v = rng.uniform(6.0, 10.0);
+    Motion m;
+    m.lane = static_cast<int>(k);
+    m.reverse = rng.uniform() < 0.5;
+    m.offset_m = m.reverse ? -p.laneOffset(0) : p.laneOffset(0);
+    m.speed_mps = v;
+    m.s0 = m.reverse ? mid + v * t_cross : mid - v * t_cross;
+    scene.addMoving(makeCar(rng), m);
+  }
+}
+
+}  // namespace
+
+void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const SceneOptions& options, Rng& rng) {
+  Placer placer(scene, raster);
+  for (int side : {1, -1}) {
+    Rng side_rng = rng.split();
+    switch (preset.environment) {
+      case Environment::Urban: placeUrbanSide(placer, preset, side, side_rng); break;
+      case Environment::Country: placeCountrySide(placer, preset, side, side_rng); break;
+      case Environment::Highway: placeHighwaySide(placer, preset, side, side_rng); break;
+    }
+  }
+  if (options.moving_objects) {
+    Rng traffic = rng.split();
+    addTraffic(scene, preset, traffic);
+  }
+  scene.buildIndex();
+}
+
+}  // namespace pwclo::synth
