@@ -70,6 +70,20 @@ std::vector<Part> makePole(PoleKind kind, Rng& rng) {
   return parts;
 }
 
+std::vector<Part> makeStreetFurniture(Rng& rng) {
+  const double u = rng.uniform();
+  const float refl = reflect(rng, 0.2, 0.6);
+  if (u < 0.35) {  // a bench: seat and back
+    return {Part::box(V(-0.9, -0.25, 0.0), V(0.9, 0.25, 0.45), refl), Part::box(V(-0.9, 0.2, 0.45), V(0.9, 0.3, 0.9), refl)};
+  }
+  if (u < 0.6) return {Part::cylinder(0.0, 0.0, 0.3, 0.0, 1.0, refl)};  // a litter bin
+  if (u < 0.8) {  // a bus shelter: back wall, side panels, roof
+    return {Part::box(V(-1.8, 0.6, 0.0), V(1.8, 0.7, 2.4), refl), Part::box(V(-1.8, -0.8, 0.2), V(-1.75, 0.6, 2.4), 0.1f, Surface::CarGlass),
+            Part::box(V(1.75, -0.8, 0.2), V(1.8, 0.6, 2.4), 0.1f, Surface::CarGlass), Part::box(V(-1.9, -0.9, 2.4), V(1.9, 0.8, 2.55), refl)};
+  }
+  return {Part::box(V(-0.8, -0.5, 0.0), V(0.8, 0.5, 0.7), refl)};  // a planter
+}
+
 std::vector<Part> makeTree(Rng& rng) {
   std::vector<Part> parts;
   const double trunk_h = rng.uniform(2.0, 4.0), trunk_r = rng.uniform(0.1, 0.3);
@@ -86,13 +100,13 @@ std::vector<Part> makeBush(Rng& rng, double length) {
   const float refl = reflect(rng, 0.35, 0.55);
   const double rz = rng.uniform(0.5, 1.0);
   if (length <= 0.0) {
-    const double r = rng.uniform(0.6, 1.5);
-    parts.push_back(Part::ellipsoid(V(0.0, 0.0, 0.6 * rz), V(r, r, rz), refl, static_cast<float>(rng.uniform(0.3, 0.6)), 0.05f));
+    const double r = rng.uniform(0.6, 1.5), bush_rz = rz * rng.uniform(1.0, 1.3);
+    parts.push_back(Part::ellipsoid(V(0.0, 0.0, 0.6 * bush_rz), V(r, r, bush_rz), refl, static_cast<float>(rng.uniform(0.3, 0.6)), 0.05f));
     return parts;
   }
-  const double r = rng.uniform(0.6, 1.0);
+  const double r = rng.uniform(0.6, 1.0), hedge_rz = rng.uniform(0.7, 1.3);
   for (double x = -0.5 * length + r; x <= 0.5 * length - r + 1e-9; x += 1.2 * r) {
-    parts.push_back(Part::ellipsoid(V(x, 0.0, 0.6 * rz), V(r, r * 0.8, rz), refl, 0.4f, 0.05f));
+    parts.push_back(Part::ellipsoid(V(x, 0.0, 0.6 * hedge_rz), V(r, r * 0.8, hedge_rz), refl, 0.4f, 0.05f));
   }
   if (parts.empty()) parts.push_back(Part::ellipsoid(V(0.0, 0.0, 0.6 * rz), V(r, r, rz), refl, 0.4f, 0.05f));
   return parts;

@@ -38,7 +38,7 @@ struct RayHit {
 bool onWindow(double u, double v, double period_u, double period_v) {
   const double fu = u / period_u - std::floor(u / period_u);
   if (v < 0.4) return false;
-  if (v < 2.6) return fu > 0.1 && fu < 0.9;  // shop windows on the ground floor
+  if (v < 2.6) return fu > 0.25 && fu < 0.75;  // shop windows on the ground floor
   const double fv = v / period_v - std::floor(v / period_v);
   return fu > 0.25 && fu < 0.75 && fv > 0.3 && fv < 0.8;
 }
@@ -67,7 +67,7 @@ void hitBody(const Scene& scene, const Body& body, const Vec3& o, const Vec3& d,
           const Vec3 p = o + h.t * d;
           const double u = std::abs(h.normal.y()) > 0.5 ? p.x() : p.y();
           if (onWindow(u, p.z(), part.param_a, part.param_b)) {
-            if (rng.uniform() < 0.8) {
+            if (rng.uniform() < 0.5) {
               no_return = true;  // glass
             } else {
               t += rng.uniform(0.3, 3.0);  // the room behind

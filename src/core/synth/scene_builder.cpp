@@ -56,8 +56,9 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
     const double depth = rng.uniform(10.0, 20.0), height = rng.uniform(6.0, 25.0);
     const double facade = kerb_line + setback;
     bool placed = false;
-    for (int attempt = 0; attempt < 2 && !placed; ++attempt, len *= 0.5) {
-      if (len < 6.0) break;
+    // On curves a long straight block would reach the road: try shorter ones.
+    for (int attempt = 0; attempt < 4 && !placed; ++attempt, len *= 0.6) {
+      if (len < 5.0) break;
       placed = placer.place(makeBuilding(len, depth, height, rng), s + 0.5 * len, side, facade, 0.5 * len, -1.5,
                             depth, kerb_line - 1.6);
     }
@@ -66,7 +67,7 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
       placer.place(makeBush(rng, bush_len), s + 0.5 * len, side, kerb_line + 0.5 * setback, 0.5 * bush_len, -0.8, 0.8,
                    kerb_line - 0.2);
     }
-    s += placed ? len : 8.0;
+    s += placed ? len : 3.0;
     const double gap = rng.uniform() < 0.3 ? 0.2 : rng.uniform(2.0, 10.0);
     if (gap > 4.0 && rng.uniform() < 0.4) {
       placer.place(makeWall(gap, rng.uniform(1.2, 2.5), 0.3, static_cast<float>(rng.uniform(0.3, 0.5))), s + 0.5 * gap,
@@ -76,13 +77,18 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
   }
   // Trees in some stretches of the sidewalk.
   for (double block = 0.0; block < L; block += 60.0) {
-    if (rng.uniform() >= 0.5) continue;
+    if (rng.uniform() >= 0.6) continue;
     for (double s = block + rng.uniform(0.0, 8.0); s < block + 60.0; s += rng.uniform(8.0, 14.0)) {
       placer.place(makeTree(rng), s, side, w + 1.3, 0.4, -0.4, 0.4, w + 0.5);
     }
   }
+  // Street furniture on the sidewalk.
+  for (double s = rng.uniform(0.0, 10.0); s < L; s += rng.uniform(8.0, 20.0)) {
+    placer.place(makeStreetFurniture(rng), s, side, w + rng.uniform(1.0, std::max(1.2, p.sidewalk_m - 0.8)), 2.0, -1.0, 1.0,
+                 w + 0.2);
+  }
   // Poles: street lights, signs, bollards at the curb.
-  for (double s = rng.uniform(0.0, 20.0); s < L; s += rng.uniform(20.0, 40.0)) {
+  for (double s = rng.uniform(0.0, 15.0); s < L; s += rng.uniform(15.0, 30.0)) {
     const double u = rng.uniform();
     const PoleKind kind = u < 0.5 ? PoleKind::Light : u < 0.85 ? PoleKind::Sign : PoleKind::Bollard;
     placer.place(makePole(kind, rng), s, side, w + 0.4, 0.25, -0.25, 0.25, w + 0.1);
@@ -112,28 +118,43 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
   const double w = p.roadHalfWidth();
   for (double s = 0.0; s < L;) {
     const double stretch = rng.uniform(30.0, 120.0);
+    // What lines the road: a fence, a wall or a hedge, or nothing.
     const double u = rng.uniform();
-    if (u < 0.45) {  // a row or a grove of trees
-      const double spacing = rng.uniform(5.0, 14.0);
-      const bool grove = rng.uniform() < 0.4;
-      for (double t = s; t < s + stretch; t += spacing * rng.uniform(0.7, 1.3)) {
-        const double d = w + (grove ? rng.uniform(3.0, 35.0) : rng.uniform(2.5, 6.0));
-        placer.place(makeTree(rng), t, side, d, 0.4, -0.4, 0.4, w + 1.5);
-      }
-    } else if (u < 0.65) {  // a fence
+    if (u < 0.2) {
       const double d = w + rng.uniform(1.5, 4.0), h = rng.uniform(1.0, 1.6);
       for (double t = s; t + 10.0 <= s + stretch; t += 10.0) placer.place(makeFence(10.0, h), t + 5.0, side, d, 5.0, -0.1, 0.1, w + 1.0);
-    } else if (u < 0.78) {  // a wall
+    } else if (u < 0.3) {
       const double d = w + rng.uniform(1.5, 5.0), h = rng.uniform(0.8, 1.8);
       const float refl = static_cast<float>(rng.uniform(0.25, 0.5));
       for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeWall(8.0, h, 0.4, refl), t + 4.0, side, d, 4.0, -0.2, 0.2, w + 1.0);
-    } else if (u < 0.88) {  // a hedge
+    } else if (u < 0.65) {
       const double d = w + rng.uniform(1.5, 4.0);
       for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeBush(rng, 8.0), t + 4.0, side, d, 4.0, -1.0, 1.0, w + 0.5);
     }
+    // A row or a grove of trees near the road.
+    if (rng.uniform() < 0.75) {
+      const double spacing = rng.uniform(4.0, 10.0);
+      const bool grove = rng.uniform() < 0.4;
+      for (double t = s; t < s + stretch; t += spacing * rng.uniform(0.7, 1.3)) {
+        const double d = w + (grove ? rng.uniform(3.0, 25.0) : rng.uniform(5.0, 8.0));
+        placer.place(makeTree(rng), t, side, d, 0.4, -0.4, 0.4, w + 1.5);
+      }
+    }
+    // The edge of a wood or an orchard further back.
+    if (rng.uniform() < 0.6) {
+      const double d0 = w + rng.uniform(10.0, 20.0);
+      for (double t = s; t < s + stretch; t += rng.uniform(2.5, 5.0)) {
+        const double d = d0 + rng.uniform(0.0, 8.0);
+        if (rng.uniform() < 0.5) {
+          placer.place(makeTree(rng), t, side, d, 0.4, -0.4, 0.4, w + 1.5);
+        } else {
+          placer.place(makeBush(rng), t, side, d, 1.0, -1.0, 1.0, w + 1.5);  // undergrowth
+        }
+      }
+    }
     // A house now and then, set back from the road, with a car in front.
-    if (rng.uniform() < 0.5) {
-      const double len = rng.uniform(8.0, 15.0), depth = rng.uniform(8.0, 12.0), setback = rng.uniform(8.0, 25.0);
+    if (rng.uniform() < 0.6) {
+      const double len = rng.uniform(8.0, 15.0), depth = rng.uniform(8.0, 12.0), setback = rng.uniform(6.0, 20.0);
       if (placer.place(makeBuilding(len, depth, rng.uniform(4.0, 8.0), rng), s + 0.5 * stretch, side, w + setback,
                        0.5 * len, -1.5, depth, w + 3.0) &&
           rng.uniform() < 0.4) {
@@ -143,8 +164,8 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
     s += stretch;
   }
   // Bushes and utility poles.
-  for (double s = rng.uniform(0.0, 10.0); s < L; s += rng.uniform(8.0, 30.0)) {
-    placer.place(makeBush(rng), s, side, w + rng.uniform(1.5, 8.0), 1.0, -1.0, 1.0, w + 1.0);
+  for (double s = rng.uniform(0.0, 5.0); s < L; s += rng.uniform(2.5, 8.0)) {
+    placer.place(makeBush(rng), s, side, w + rng.uniform(1.5, 6.0), 1.0, -1.0, 1.0, w + 1.0);
   }
   if (side < 0) {
     for (double s = rng.uniform(0.0, 30.0); s < L; s += rng.uniform(35.0, 50.0)) {
@@ -176,8 +197,8 @@ void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
       const float refl = static_cast<float>(rng.uniform(0.25, 0.5));
       for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeWall(8.0, h, 0.3, refl), t + 4.0, side, d, 4.0, -0.15, 0.15, w + 1.0);
     } else {
-      for (double t = s; t < s + stretch; t += rng.uniform(5.0, 15.0)) {
-        placer.place(makeTree(rng), t, side, w + rng.uniform(5.0, 30.0), 0.4, -0.4, 0.4, w + 3.0);
+      for (double t = s; t < s + stretch; t += rng.uniform(3.0, 8.0)) {
+        placer.place(makeTree(rng), t, side, w + rng.uniform(5.0, 25.0), 0.4, -0.4, 0.4, w + 3.0);
       }
     }
     s += stretch;

@@ -16,6 +16,8 @@ std::vector<Part> makeBuilding(double length, double depth, double height, Rng& 
 /// A pole at the origin: "light" (with an arm over the street at -y), "sign" or "bollard".
 enum class PoleKind { Light, Sign, Bollard, Utility };
 std::vector<Part> makePole(PoleKind kind, Rng& rng);
+/// Street furniture on a sidewalk: a bench, a litter bin, a bus shelter or a planter.
+std::vector<Part> makeStreetFurniture(Rng& rng);
 /// A tree: trunk and a crown that is a stochastic volume (foliage).
 std::vector<Part> makeTree(Rng& rng);
 /// A bush or, with `length` > 0, a hedge of that length along x.

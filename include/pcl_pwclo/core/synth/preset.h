@@ -34,7 +34,7 @@ struct Preset {
   double shoulder_m = 3.0;         ///< bike + parking lane (urban) or hard shoulder
   double sidewalk_m = 3.0;         ///< beyond the curb
   double curb_height_m = 0.13;     ///< 0: no curb
-  double parked_occupancy_min = 0.3, parked_occupancy_max = 0.8;  ///< 0: no parked cars
+  double parked_occupancy_min = 0.4, parked_occupancy_max = 0.9;  ///< 0: no parked cars
 
   // ---- traffic (per km of route) ----
   double oncoming_per_km = 12.0;

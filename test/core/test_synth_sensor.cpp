@@ -1,0 +1,170 @@
+// The HDL-64E model and the ray caster on a bare, flat world: beam layout, jitter, column timing,
+// elevation angles recovered from the points, ground at -1.73 m within the noise, reflectance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "pcl_pwclo/core/synth/raycast.h"
+#include "test_util.h"
+
+namespace synth = pwclo::synth;
+using pwclo::SE3;
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// A flat, empty world: the route is a straight road, nothing stands on it, and the sensor sits
+/// still 1.73 m above the ground at the origin.
+struct FlatWorld {
+  synth::DrivePlan plan;
+  synth::RoadRaster raster;
+  std::unique_ptr<synth::Ground> ground;
+  std::unique_ptr<synth::Scene> scene;
+  std::unique_ptr<synth::EgoTrajectory> ego;
+
+  explicit FlatWorld(double crown = 0.0) {
+    plan.route.main = synth::Lane({{-300.0, 0.0}, {300.0, 0.0}});
+    plan.states.assign(4, synth::PlanarState{});
+    raster.addLane(plan.route.main);
+    synth::GroundConfig gc;
+    gc.crown_slope = crown;
+    gc.curb_height_m = 0.0;
+    ground = std::make_unique<synth::Ground>(synth::Terrain::flat(), raster, gc);
+    scene = std::make_unique<synth::Scene>(plan, *ground);
+    scene->buildIndex();
+    SE3 T = SE3::Identity();
+    T(2, 3) = 1.73;
+    ego = std::make_unique<synth::EgoTrajectory>(std::vector<SE3>(4, T), 0.1);
+  }
+};
+
+}  // namespace
+
+TEST(SynthSensor, TwoBlockLayoutMatchesTheHdl64e) {
+  const auto deg = synth::SensorModel::nominalElevationsDeg(synth::BeamLayout::TwoBlock);
+  ASSERT_EQ(deg.size(), 64u);
+  EXPECT_DOUBLE_EQ(deg[0], 2.0);
+  EXPECT_DOUBLE_EQ(deg[31], -8.33);
+  EXPECT_DOUBLE_EQ(deg[32], -8.83);
+  EXPECT_DOUBLE_EQ(deg[63], -24.8);
+  for (int b = 1; b < 32; ++b) EXPECT_NEAR(deg[b - 1] - deg[b], 10.33 / 31.0, 1e-9);
+  for (int b = 33; b < 64; ++b) EXPECT_NEAR(deg[b - 1] - deg[b], 15.97 / 31.0, 1e-9);
+  const auto uni = synth::SensorModel::nominalElevationsDeg(synth::BeamLayout::Uniform);
+  ASSERT_EQ(uni.size(), 64u);
+  for (int b = 1; b < 64; ++b) EXPECT_NEAR(uni[b - 1] - uni[b], 26.8 / 63.0, 1e-9);
+}
+
+TEST(SynthSensor, JitterStaysWithinItsBoundAndFollowsTheSeed) {
+  synth::SensorConfig cfg;
+  cfg.jitter_deg = 0.05;
+  pwclo::Rng a(7), b(7), c(8);
+  const synth::SensorModel sa(cfg, a), sb(cfg, b), sc(cfg, c);
+  const auto nominal = synth::SensorModel::nominalElevationsDeg(cfg.layout);
+  bool differs = false;
+  for (int k = 0; k < 64; ++k) {
+    EXPECT_LE(std::abs(sa.elevation(k) / kDeg - nominal[k]), 0.05 + 1e-12);
+    EXPECT_EQ(sa.elevation(k), sb.elevation(k));
+    differs = differs || sa.elevation(k) != sc.elevation(k);
+  }
+  EXPECT_TRUE(differs);
+  cfg.jitter_deg = 0.0;
+  pwclo::Rng d(1);
+  const synth::SensorModel exact(cfg, d);
+  for (int k = 0; k < 64; ++k) EXPECT_NEAR(exact.elevation(k) / kDeg, nominal[k], 1e-12);
+}
+
+TEST(SynthSensor, ColumnsSweepClockwiseWithForwardAtMidSweep) {
+  synth::SensorConfig cfg;
+  pwclo::Rng rng(1);
+  const synth::SensorModel s(cfg, rng);
+  const int n = s.columns();
+  EXPECT_EQ(n, 2083);
+  for (int k = 1; k < n; ++k) EXPECT_LT(s.azimuth(k), s.azimuth(k - 1));
+  EXPECT_NEAR(s.columnTimeOffset(0), -0.05, 1e-4);
+  EXPECT_NEAR(s.columnTimeOffset(n - 1), 0.05, 1e-4);
+  // Forward (azimuth 0) fires at the frame time.
+  EXPECT_NEAR(s.azimuth(n / 2), 0.0, 2.0 * 3.14159265 / n);
+  EXPECT_NEAR(s.columnTimeOffset(n / 2), 0.0, 0.1 / n);
+  EXPECT_NEAR(s.direction(10, 100).norm(), 1.0, 1e-12);
+}
+
+TEST(SynthSensor, BadSensorConfigurationsAreRejected) {
+  pwclo::Rng rng(1);
+  synth::SensorConfig cfg;
+  cfg.azimuth_steps = 0;
+  EXPECT_PWCLO_ERROR(synth::SensorModel(cfg, rng), "azimuth steps");
+  cfg = {};
+  cfg.dropout = 1.0;
+  EXPECT_PWCLO_ERROR(synth::SensorModel(cfg, rng), "drop-out");
+}
+
+TEST(SynthSensor, FlatGroundLiesAtMinus173WithinTheNoise) {
+  FlatWorld world;
+  synth::SensorConfig cfg;
+  pwclo::Rng srng(3);
+  const synth::SensorModel sensor(cfg, srng);
+  const synth::RayCaster caster(*world.scene, sensor);
+  pwclo::Rng rng(5);
+  const synth::ScanOutput out = caster.scan(*world.ego, 0, rng);
+  ASSERT_GT(out.scan.rows(), 30000);
+  double sum = 0.0, worst = 0.0;
+  for (Eigen::Index i = 0; i < out.scan.rows(); ++i) {
+    EXPECT_EQ(out.labels[static_cast<std::size_t>(i)], synth::kLabelGround);
+    const double z = out.scan(i, 2);
+    // Noise is along the ray; its vertical part is at most 2 cm * sin(24.8 deg) ~ 0.84 cm (sigma).
+    sum += z + 1.73;
+    worst = std::max(worst, std::abs(z + 1.73));
+  }
+  EXPECT_NEAR(sum / static_cast<double>(out.scan.rows()), 0.0, 1e-3);
+  EXPECT_LT(worst, 5.0 * 0.02 * std::sin(24.9 * kDeg) + 2e-3);
+  // No ground closer than the lowest beam reaches (1.73 / tan 24.8 deg ~ 3.75 m), none above it.
+  for (Eigen::Index i = 0; i < out.scan.rows(); ++i) {
+    EXPECT_GT(std::hypot(out.scan(i, 0), out.scan(i, 1)), 3.6);
+  }
+}
+
+TEST(SynthSensor, ElevationAnglesOfThePointsAreTheConfiguredBeams) {
+  FlatWorld world;
+  // A ring of walls 20 m around the sensor catches the upper beams too.
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2.0 * 3.14159265358979323846 * k / 16.0;
+    world.scene->addStatic({synth::Part::box({-4.5, -0.2, -0.5}, {4.5, 0.2, 12.0}, 0.5f)},
+                           {20.0 * std::cos(a), 20.0 * std::sin(a)}, a + 1.5707963267948966, 0.0);
+  }
+  world.scene->buildIndex();
+  synth::SensorConfig cfg;
+  cfg.azimuth_steps = 1000;
+  pwclo::Rng srng(11);
+  const synth::SensorModel sensor(cfg, srng);
+  const synth::RayCaster caster(*world.scene, sensor);
+  pwclo::Rng rng(2);
+  const synth::ScanOutput out = caster.scan(*world.ego, 0, rng);
+  std::set<int> seen;
+  for (Eigen::Index i = 0; i < out.scan.rows(); ++i) {
+    const double el = std::atan2(out.scan(i, 2), std::hypot(out.scan(i, 0), out.scan(i, 1)));
+    int nearest = 0;
+    for (int b = 1; b < 64; ++b) {
+      if (std::abs(sensor.elevation(b) - el) < std::abs(sensor.elevation(nearest) - el)) nearest = b;
+    }
+    // float32 coordinates at up to 120 m: the angle is exact to ~1e-6 rad.
+    ASSERT_NEAR(el, sensor.elevation(nearest), 2e-5) << "point " << i;
+    seen.insert(nearest);
+  }
+  EXPECT_EQ(seen.size(), 64u);
+}
+
+TEST(SynthSensor, ReflectanceLiesInZeroOne) {
+  FlatWorld world;
+  world.scene->addStatic({synth::Part::box({-5.0, -0.2, 0.0}, {5.0, 0.2, 3.0}, 0.9f, synth::Surface::Retro)}, {8.0, 0.0},
+                         1.5707963267948966, 0.0);
+  world.scene->buildIndex();
+  synth::SensorConfig cfg;
+  pwclo::Rng srng(1), rng(2);
+  const synth::SensorModel sensor(cfg, srng);
+  const synth::ScanOutput out = synth::RayCaster(*world.scene, sensor).scan(*world.ego, 0, rng);
+  ASSERT_GT(out.scan.rows(), 0);
+  EXPECT_GE(out.scan.col(3).minCoeff(), 0.0f);
+  EXPECT_LE(out.scan.col(3).maxCoeff(), 1.0f);
+  EXPECT_GT(out.scan.col(3).maxCoeff(), 0.5f);  // the retro-reflective board is bright
+}
