@@ -1,0 +1,68 @@
+// pwclo_model: create a randomly initialised PWCLO-Net weight file, or describe one (per-module
+// parameter counts and the config). Torch-free: goes through the PoseEstimator API.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/core/pose_estimator.h"
+
+namespace {
+void describe(const pwclo::PoseEstimator& est, const std::string& title) {
+  std::printf("%s\n", title.c_str());
+  std::printf("mode %s, N = %d points, device %s\n\n", pwclo::nn::modeName(est.config().mode).c_str(), est.numPoints(),
+              est.device().c_str());
+  std::printf("%-32s %12s\n", "module", "parameters");
+  for (const auto& [name, n] : est.parameterCounts()) std::printf("%-32s %12lld\n", name.c_str(), static_cast<long long>(n));
+  std::printf("%-32s %12lld\n\nconfig:\n%s", "total", static_cast<long long>(est.numParameters()),
+              est.config().serialize().c_str());
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "pwclo_model - create or inspect PWCLO-Net weight files.\n\n"
+      "Without --info, builds a randomly initialised network (Xavier-uniform weights, zero biases)\n"
+      "of the given mode and prints its per-module parameter counts and config; with --out, writes\n"
+      "it as a weight file. With --info FILE, describes an existing weight file.\n\n"
+      "Examples:\n"
+      "  pwclo_model --mode release              # 768,718 parameters\n"
+      "  pwclo_model --mode paper --out random.pwclo --seed 1\n"
+      "  pwclo_model --info models/pwclo_paper.pwclo\n"};
+  std::string mode = "paper", info, out;
+  std::uint64_t seed = 0;
+  int threads = 0, num_points = 8192;
+  app.add_option("--mode", mode, "paper (default), paper-no-centre or release")
+      ->check(CLI::IsMember({"paper", "paper-no-centre", "release"}));
+  app.add_option("--info", info, "describe this weight file instead")->check(CLI::ExistingFile);
+  app.add_option("--out", out, "write the randomly initialised model here");
+  app.add_option("--seed", seed, "random seed of the initial weights (default 0)");
+  app.add_option("--points", num_points, "N, points per scan; levels scale by N / 8192 (default 8192)")
+      ->check(CLI::Range(64, 1 << 20));
+  app.add_option("--threads", threads, "torch threads (default: libtorch's)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    pwclo::EstimatorOptions opts;
+    opts.threads = threads;
+    opts.seed = seed;
+    if (!info.empty()) {
+      if (!out.empty()) throw pwclo::Error("--info and --out exclude each other");
+      describe(pwclo::PoseEstimator(info, opts), info);
+      return 0;
+    }
+    const auto m = pwclo::nn::parseMode(mode);
+    const auto config = num_points == 8192 ? [&] { pwclo::nn::ModelConfig c; c.mode = m; return c; }()
+                                           : pwclo::nn::ModelConfig::reduced(num_points, m);
+    const auto est = pwclo::PoseEstimator::randomInit(config, opts);
+    describe(est, "randomly initialised PWCLO-Net (seed " + std::to_string(seed) + ")");
+    if (!out.empty()) {
+      est.save(out);
+      std::printf("\nwrote %s\n", out.c_str());
+    }
+  } catch (const pwclo::Error& e) {
+    std::fprintf(stderr, "pwclo_model: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
