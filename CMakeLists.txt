@@ -77,6 +77,16 @@ target_compile_definitions(pwclo_core PRIVATE
 if(PWCLO_TORCH_HAS_CUDA)
   target_compile_definitions(pwclo_core PRIVATE PWCLO_WITH_CUDA=1)
 endif()
+# c10d's Gloo process group (distributed training on the CPU): Debian's libtorch needs libgloo and
+# USE_C10D_GLOO; an upstream libtorch bundles Gloo.
+find_library(PWCLO_GLOO_LIBRARY gloo)
+if(PWCLO_GLOO_LIBRARY OR Torch_FOUND AND EXISTS "${TORCH_INSTALL_PREFIX}/include/gloo")
+  target_compile_definitions(pwclo_core PRIVATE PWCLO_WITH_GLOO=1 USE_C10D_GLOO=1)
+  if(PWCLO_GLOO_LIBRARY)
+    target_link_libraries(pwclo_core PRIVATE ${PWCLO_GLOO_LIBRARY})
+  endif()
+  message(STATUS "distributed training: c10d Gloo")
+endif()
 pwclo_use_torch_pch(pwclo_core)
 set_target_properties(pwclo_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 

@@ -40,10 +40,9 @@ PairLoader::~PairLoader() {
   for (auto& t : threads_) t.join();
 }
 
-std::size_t PairLoader::batchesPerEpoch() const {
-  const std::size_t per_rank_pairs = dataset_.size() / options_.world_size;
-  return options_.drop_last ? per_rank_pairs / options_.batch_size
-                            : (per_rank_pairs + options_.batch_size - 1) / options_.batch_size;
+std::size_t PairLoader::countBatches(std::size_t pairs, const PairLoaderOptions& o) {
+  const std::size_t per_rank_pairs = pairs / o.world_size;
+  return o.drop_last ? per_rank_pairs / o.batch_size : (per_rank_pairs + o.batch_size - 1) / o.batch_size;
 }
 
 std::vector<PairSample> PairLoader::prepare(std::size_t epoch, std::size_t batch) const {

@@ -37,7 +37,9 @@ class PairLoader {
   PairLoader& operator=(const PairLoader&) = delete;
 
   /// Batches per epoch for this rank.
-  std::size_t batchesPerEpoch() const;
+  std::size_t batchesPerEpoch() const { return countBatches(dataset_.size(), options_); }
+  /// Batches per epoch for a rank, for `pairs` pairs.
+  static std::size_t countBatches(std::size_t pairs, const PairLoaderOptions& options);
   /// The next batch (blocks until ready); advances to the next epoch when one ends. Rethrows a
   /// worker's pwclo::Error (a corrupt scan, say) here.
   std::vector<PairSample> next();

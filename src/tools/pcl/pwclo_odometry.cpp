@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/core/file_io.h"
@@ -12,6 +13,7 @@
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/odometry/odometry_runner.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
+#include "pcl_pwclo/odometry/pwclo_method.h"
 
 namespace fs = std::filesystem;
 
@@ -36,7 +38,8 @@ int main(int argc, char** argv) {
       "  NN_summary.txt    method, parameters, time per pair (median, p90, p99, max), peak memory\n\n"
       "Methods: icp (point-to-point), icp_plane (point-to-plane, IterativeClosestPointWithNormals),\n"
       "gicp, ndt: PCL 1.13's, single-threaded, with shared parameters (voxel 0.25 m, maximum\n"
-      "correspondence distance 1.0 m). pwclo: PWCLO-Net (available once the registration lands).\n\n"
+      "correspondence distance 1.0 m). pwclo: PWCLO-Net through PWCLORegistration with swap reuse\n"
+      "(each scan encoded once), the shipped model unless --model is given.\n\n"
       "Examples:\n"
       "  pwclo_odometry --method gicp --dataset /data/kitti --sequence 07 --out results/gicp\n"
       "  pwclo_odometry --method icp --scans my_scans/ --out results/icp --guess constant-velocity\n"};
@@ -44,6 +47,8 @@ int main(int argc, char** argv) {
   std::size_t first = 0, frames = 0;
   bool quiet = false;
   pcl_pwclo::BaselineOptions base;
+  pcl_pwclo::RegistrationOptions net;
+  int net_iterations = 1;
   app.add_option("--method", method_name, "icp | icp_plane | gicp | ndt | pwclo")->required();
   auto* ds = app.add_option("--dataset", dataset, "KITTI-layout dataset root (holds sequences/NN and poses/NN.txt)");
   app.add_option("--sequence", sequence, "sequence folder name under ROOT/sequences")->capture_default_str();
@@ -59,6 +64,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", base.max_iterations, "ICP / ICP plane / GICP: maximum iterations")->capture_default_str();
   app.add_option("--max-range", base.max_range_m, "PCL methods: drop points farther than this (0: keep all)")->capture_default_str();
   app.add_option("--ndt-resolution", base.ndt_resolution_m, "NDT: voxel resolution in metres")->capture_default_str();
+  app.add_option("--model", net.model_path, "pwclo: model file (default: the shipped model)");
+  app.add_option("--device", net.device, "pwclo: cpu | cuda | cuda:N")->capture_default_str();
+  app.add_option("--threads", net.threads, "pwclo: libtorch threads (0: all cores)")->capture_default_str();
+  app.add_option("--iterations", net_iterations, "pwclo: network runs per pair on the re-warped source")->capture_default_str();
+  app.add_option("--seed", net.seed, "pwclo: point-sampling seed")->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
 
@@ -78,10 +88,10 @@ int main(int argc, char** argv) {
       stem = fs::path(scans_dir).filename().string();
       if (stem.empty()) stem = fs::path(scans_dir).parent_path().filename().string();
     }
-    if (method_name == "pwclo") {
-      throw pwclo::Error("--method pwclo: the PWCLO-Net registration is not built yet (issue 7); use icp, icp_plane, gicp or ndt");
-    }
-    auto method = pcl_pwclo::makeBaseline(method_name, base);
+    if (net.threads == 0) net.threads = static_cast<int>(std::thread::hardware_concurrency());
+    net.preprocess.num_points = 0;  // the model's N
+    auto method = method_name == "pwclo" ? pcl_pwclo::makePwcloMethod(net, net_iterations)
+                                         : pcl_pwclo::makeBaseline(method_name, base);
     const auto guess = pcl_pwclo::parseGuessPolicy(guess_name);
     fs::create_directories(out_dir);
 

@@ -1,0 +1,65 @@
+// Training of PWCLO-Net (paper, "Implementation"; pwclo-net-spec.md §2-§3) behind a torch-free
+// interface, so that pwclo_train (and the tests) need no torch header.
+//
+//   Adam (0.9, 0.999, 1e-8); lr = 1e-3 * 0.7^floor(samples / 200,000), floor 1e-5;
+//   BatchNorm decay = min(0.99, 1 - 0.5 * 0.5^floor(samples / 200,000)) (torch momentum = 1 - decay);
+//   the multi-level loss with learnable s_x, s_q (Eqs. 14-15); batch 8; pairs (j-1, j) with
+//   augmentation of PC1 (spec §3.4).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pcl_pwclo/core/preprocess.h"
+#include "pcl_pwclo/nn/config.h"
+
+namespace pwclo {
+
+struct TrainOptions {
+  std::string dataset_root;                ///< KITTI layout: sequences/NN, poses/NN.txt
+  std::vector<std::string> train_sequences{"00", "01", "02", "03", "04", "05", "06"};
+  std::vector<std::string> val_sequences;  ///< model selection (never the test split); empty: none
+  std::string out_dir = "train_out";
+  nn::ModelConfig model;                   ///< the paper's network by default
+  PreprocessOptions preprocess;            ///< num_points is taken from `model`
+  AugmentationOptions augmentation;
+  bool augment = true;
+
+  std::size_t batch_size = 8;
+  std::size_t workers = 2;                 ///< data-pipeline threads
+  std::int64_t max_steps = 0;              ///< optimiser steps to run to (0: from max_epochs)
+  std::int64_t max_epochs = 100;
+  double learning_rate = 1e-3;
+  double lr_decay = 0.7;
+  std::int64_t lr_decay_samples = 200000;
+  double lr_min = 1e-5;
+  std::int64_t checkpoint_every = 500;     ///< steps between checkpoints (and at the end)
+  std::int64_t validate_every = 1000;      ///< steps between validations (0: only at the end)
+  std::int64_t log_every = 10;             ///< steps between CSV log rows
+  std::string device = "cpu";              ///< cpu, cuda, cuda:N
+  int threads = 0;                         ///< libtorch intra-op threads (0: all cores)
+  std::uint64_t seed = 1;
+  bool resume = false;                     ///< continue from out_dir/checkpoint.pt exactly
+  bool progress = true;
+
+  // Data-parallel training (c10d); rank 0 writes the outputs.
+  int rank = 0, world_size = 1;
+};
+
+struct TrainSummary {
+  std::int64_t steps = 0, samples = 0;
+  double final_loss = 0.0, best_val_t_rel_pct = -1.0, wall_s = 0.0, peak_rss_mib = 0.0;
+  std::string final_model, best_model;
+};
+
+/// Runs (or resumes) training; writes out_dir/{checkpoint.pt, final.pwclo, best.pwclo, train_log.csv,
+/// val_log.csv, loss.png, config.txt}. Throws pwclo::Error for bad input (an empty split, a sequence
+/// without ground truth, a corrupt checkpoint, an unwritable output folder).
+TrainSummary train(const TrainOptions& options);
+
+/// The schedules (spec §3.5-§3.6), exposed for tests.
+double learningRateAt(const TrainOptions& o, std::int64_t samples);
+double batchNormMomentumAt(std::int64_t samples);
+
+}  // namespace pwclo

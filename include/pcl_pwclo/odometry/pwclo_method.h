@@ -1,0 +1,15 @@
+// PWCLO-Net as a scan-to-scan odometry method, through PWCLORegistration with swap reuse: each
+// scan is converted, sampled and encoded once (as source), then becomes the next pair's target.
+#pragma once
+
+#include <memory>
+
+#include "pcl_pwclo/odometry/odometry_method.h"
+#include "pcl_pwclo/registration_core.h"
+
+namespace pcl_pwclo {
+
+/// `options` as for PWCLORegistration; `iterations` network runs per pair (setMaximumIterations).
+std::unique_ptr<OdometryMethod> makePwcloMethod(const RegistrationOptions& options, int iterations = 1);
+
+}  // namespace pcl_pwclo

@@ -1,0 +1,35 @@
+// Data-parallel training over several processes with PyTorch's c10d (Gloo on the CPU, NCCL on
+// the GPU when the libtorch has it): every rank trains on its own shard, gradients are averaged
+// by an all-reduce after each backward pass, and rank 0's initial weights are broadcast.
+//
+// Rendezvous, as torch.distributed: RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT (a TCPStore on
+// rank 0), or PWCLO_DIST_FILE=path (a FileStore, for processes on one machine).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <memory>
+
+namespace pwclo {
+
+class Distributed {
+ public:
+  /// world_size 1: every call is a no-op. Otherwise connects to the other ranks (blocking).
+  Distributed(int rank, int world_size);
+  ~Distributed();
+  bool enabled() const { return world_size_ > 1; }
+  /// Rank 0's parameters and buffers to every rank.
+  void broadcastParameters(torch::nn::Module& module);
+  /// Averages the gradients of every parameter over the ranks (one flat all-reduce).
+  void allReduceGradients(torch::nn::Module& module);
+  /// Waits for every rank.
+  void barrier();
+
+  struct Impl;
+
+ private:
+  int rank_, world_size_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pwclo

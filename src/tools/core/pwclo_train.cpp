@@ -1,0 +1,134 @@
+// pwclo_train: train PWCLO-Net on sequences in KITTI layout (real KITTI or pwclo_synth output).
+#include <CLI/CLI.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/core/metrics_input.h"
+#include "pcl_pwclo/core/trainer.h"
+
+namespace {
+
+int envInt(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::atoi(v) : fallback;
+}
+
+/// --nproc N on one machine: this process is rank 0; ranks 1..N-1 are this program again with
+/// RANK / WORLD_SIZE / PWCLO_DIST_FILE in their environment.
+std::vector<pid_t> spawnRanks(int nproc, const std::string& rendezvous, char** argv) {
+  std::vector<pid_t> children;
+  for (int r = 1; r < nproc; ++r) {
+    const pid_t pid = fork();
+    if (pid < 0) throw pwclo::Error("--nproc: fork failed");
+    if (pid == 0) {
+      setenv("RANK", std::to_string(r).c_str(), 1);
+      setenv("WORLD_SIZE", std::to_string(nproc).c_str(), 1);
+      setenv("PWCLO_DIST_FILE", rendezvous.c_str(), 1);
+      setenv("PWCLO_TRAIN_CHILD", "1", 1);
+      execv("/proc/self/exe", argv);
+      std::perror("pwclo_train: exec");
+      _exit(127);
+    }
+    children.push_back(pid);
+  }
+  setenv("RANK", "0", 1);
+  setenv("WORLD_SIZE", std::to_string(nproc).c_str(), 1);
+  setenv("PWCLO_DIST_FILE", rendezvous.c_str(), 1);
+  return children;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "pwclo_train - train PWCLO-Net (Wang et al., CVPR 2021) on KITTI-layout sequences.\n\n"
+      "Pairs (j-1, j) of the training sequences (PC1 = scan j, PC2 = scan j-1, plus the identity pair\n"
+      "of frame 0), preprocessed as the paper (crop 60 m x 60 m, ground removal, N points) and\n"
+      "augmented on PC1; Adam, lr 1e-3 x 0.7 every 200,000 samples (floor 1e-5), the BatchNorm\n"
+      "momentum schedule, the multi-level loss with learnable s_x, s_q. Writes to --out:\n"
+      "  checkpoint.pt   model, optimiser, step, random state (every --checkpoint-every steps; --resume)\n"
+      "  best.pwclo      the best model on the validation split by mean t_rel (needs --val)\n"
+      "  final.pwclo     the model at the end\n"
+      "  train_log.csv   step, loss per level, s_x, s_q, lr, samples/s, peak RSS;  loss.png\n"
+      "  val_log.csv     validation t_rel / r_rel (segments 100..800 m, or 10..80 m on short paths)\n\n"
+      "Distributed (c10d Gloo): --nproc N on one machine, or the usual RANK, WORLD_SIZE, MASTER_ADDR,\n"
+      "MASTER_PORT environment on each machine (one process each); every rank reads its own shard.\n\n"
+      "Examples:\n"
+      "  pwclo_train --dataset /data/kitti --train 00-06 --val 07 --out runs/paper\n"
+      "  pwclo_train --dataset data/synth --train 00-05 --val 06 --num-points 2048 --out runs/small\n"
+      "  pwclo_train --dataset data/synth --train 00-05 --out runs/small --resume\n"
+      "  pwclo_train --dataset data/synth --train 00-05 --nproc 2 --out runs/ddp\n"};
+  pwclo::TrainOptions o;
+  std::string train = "00-06", val, mode = "paper";
+  int num_points = 8192, nproc = 1;
+  app.add_option("--dataset", o.dataset_root, "dataset root in KITTI layout")->required();
+  app.add_option("--train", train, "training sequences, e.g. 00-06 or 00,02,05")->capture_default_str();
+  app.add_option("--val", val, "validation sequences for model selection (never the test split)");
+  app.add_option("--out", o.out_dir, "output folder")->capture_default_str();
+  app.add_option("--mode", mode, "paper | paper-no-centre | release")->capture_default_str();
+  app.add_option("--num-points", num_points, "N points per scan; below 8192 every level is scaled (a reduced model)")->capture_default_str();
+  app.add_option("--batch-size", o.batch_size, "pairs per step and rank")->capture_default_str();
+  app.add_option("--epochs", o.max_epochs, "epochs (when --steps is 0)")->capture_default_str();
+  app.add_option("--steps", o.max_steps, "optimiser steps to train to (0: from --epochs)")->capture_default_str();
+  app.add_option("--lr", o.learning_rate, "initial learning rate")->capture_default_str();
+  app.add_option("--lr-decay-samples", o.lr_decay_samples, "samples between x0.7 learning-rate decays")->capture_default_str();
+  app.add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints")->capture_default_str();
+  app.add_option("--validate-every", o.validate_every, "steps between validations (0: at the end)")->capture_default_str();
+  app.add_option("--log-every", o.log_every, "steps between log rows")->capture_default_str();
+  app.add_option("--workers", o.workers, "data-pipeline threads")->capture_default_str();
+  app.add_option("--threads", o.threads, "libtorch threads per process (0: all cores / nproc)")->capture_default_str();
+  app.add_option("--device", o.device, "cpu | cuda | cuda:N")->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of weights, order, sampling and augmentation")->capture_default_str();
+  app.add_option("--nproc", nproc, "data-parallel processes on this machine")->capture_default_str();
+  app.add_flag("--resume", o.resume, "continue exactly from --out/checkpoint.pt");
+  bool no_augment = false, quiet = false;
+  app.add_flag("--no-augment", no_augment, "no augmentation of PC1");
+  app.add_flag("--quiet", quiet, "no progress line");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<pid_t> children;
+  try {
+    o.train_sequences = pwclo::parseSequenceList(train);
+    if (!val.empty()) o.val_sequences = pwclo::parseSequenceList(val);
+    const pwclo::nn::Mode m = pwclo::nn::parseMode(mode);
+    o.model = num_points == 8192 ? pwclo::nn::ModelConfig{} : pwclo::nn::ModelConfig::reduced(num_points, m);
+    o.model.mode = m;
+    o.augment = !no_augment;
+    o.progress = !quiet;
+    if (nproc > 1 && !std::getenv("PWCLO_TRAIN_CHILD")) {
+      std::filesystem::create_directories(o.out_dir);
+      const std::string rendezvous = (std::filesystem::path(o.out_dir) / ".rendezvous").string();
+      std::filesystem::remove(rendezvous);
+      children = spawnRanks(nproc, rendezvous, argv);
+    }
+    o.rank = envInt("RANK", 0);
+    o.world_size = envInt("WORLD_SIZE", 1);
+    if (o.threads == 0) o.threads = std::max(1, int(std::thread::hardware_concurrency()) / std::max(1, o.world_size));
+    if (o.rank != 0) o.progress = false;
+    const pwclo::TrainSummary s = pwclo::train(o);
+    if (o.rank == 0) {
+      std::printf("trained %lld steps (%lld samples) in %.0f s; final loss %.4f; peak RSS %.0f MiB\n", (long long)s.steps,
+                  (long long)s.samples, s.wall_s, s.final_loss, s.peak_rss_mib);
+      std::printf("final model: %s\n", s.final_model.c_str());
+      if (!s.best_model.empty()) std::printf("best model: %s (validation t_rel %.3f %%)\n", s.best_model.c_str(), s.best_val_t_rel_pct);
+    }
+  } catch (const pwclo::Error& e) {
+    std::cerr << "pwclo_train: error: " << e.what() << std::endl;
+    for (pid_t c : children) kill(c, SIGTERM);
+    return 1;
+  }
+  int status = 0;
+  for (pid_t c : children) {
+    int st = 0;
+    waitpid(c, &st, 0);
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) status = 1;
+  }
+  return status;
+}
