@@ -1,0 +1,185 @@
+// pwclo_train's engine: the loss falls, a resumed run continues bit-exactly, the schedules, the
+// c10d all-reduce, and bad input.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "pcl_pwclo/core/file_io.h"
+#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/core/preprocess.h"
+#include "pcl_pwclo/core/trainer.h"
+#include "pcl_pwclo/train/distributed.h"
+#include "test_util.h"
+
+using namespace pwclo;
+
+namespace {
+// A small KITTI-layout dataset: a static structured world seen from a sensor moving ~1 m a frame.
+void writeDataset(const std::string& root, const std::string& seq, std::size_t frames, std::uint64_t seed) {
+  Rng rng(seed);
+  Points world(4000, 3);
+  for (Eigen::Index i = 0; i < world.rows(); ++i) {
+    const int kind = int(rng.below(3));
+    const double x = rng.uniform(-25, 40);
+    world.row(i) << float(x), float(kind == 0 ? rng.uniform(-20, 20) : (kind == 1 ? 7.0 : -6.0)),
+        float(kind == 0 ? -1.0 : rng.uniform(-1.0, 4.0));
+  }
+  std::vector<SE3> lidar{SE3::Identity()}, cam;
+  for (std::size_t j = 1; j < frames; ++j)
+    lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 0.01 * rng.normal()), Vec3(0.8 + 0.2 * rng.uniform(), 0, 0)));
+  const Calibration calib = kittiSequence00Calibration();
+  for (std::size_t j = 0; j < frames; ++j) {
+    Points local = world;
+    transformPoints(local, inverse(lidar[j]));
+    Scan s(local.rows(), 4);
+    s.leftCols<3>() = local;
+    s.col(3).setConstant(0.5f);
+    writeVelodyneBin(kittiScanPath(root, seq, j), s);
+    cam.push_back(lidarToCamera(lidar[j], calib.Tr));
+  }
+  writeCalibration(root + "/sequences/" + seq + "/calib.txt", calib);
+  writePosesKitti(root + "/poses/" + seq + ".txt", cam);
+}
+
+TrainOptions tinyOptions(const std::string& root, const std::string& out) {
+  TrainOptions o;
+  o.dataset_root = root;
+  o.train_sequences = {"00"};
+  o.out_dir = out;
+  o.model = nn::ModelConfig::reduced(128);
+  o.batch_size = 2;
+  o.workers = 2;
+  o.threads = 1;
+  o.max_steps = 6;
+  o.checkpoint_every = 3;
+  o.validate_every = 0;
+  o.log_every = 1;
+  o.progress = false;
+  return o;
+}
+
+std::vector<double> column(const std::string& csv_path, int col) {
+  std::istringstream in(readFileBytes(csv_path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int c = 0; c <= col; ++c) std::getline(row, cell, ',');
+    out.push_back(std::stod(cell));
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Schedules, LearningRateAndBatchNormMomentum) {
+  TrainOptions o;
+  EXPECT_DOUBLE_EQ(learningRateAt(o, 0), 1e-3);
+  EXPECT_DOUBLE_EQ(learningRateAt(o, 199999), 1e-3);
+  EXPECT_DOUBLE_EQ(learningRateAt(o, 200000), 7e-4);
+  EXPECT_NEAR(learningRateAt(o, 1000000), 1e-3 * std::pow(0.7, 5), 1e-15);
+  EXPECT_DOUBLE_EQ(learningRateAt(o, 100000000), 1e-5);  // the floor
+  EXPECT_DOUBLE_EQ(batchNormMomentumAt(0), 0.5);
+  EXPECT_DOUBLE_EQ(batchNormMomentumAt(200000), 0.25);
+  EXPECT_NEAR(batchNormMomentumAt(100000000), 0.01, 1e-12);
+}
+
+TEST(Trainer, LossFallsThenResumeContinuesBitExactly) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 12, 1);
+  writeDataset(dir.file("data"), "01", 16, 2);  // ~14 m: validation segments of 10 m
+  // 12 steps straight through.
+  TrainOptions a = tinyOptions(dir.file("data"), dir.file("a"));
+  a.max_steps = 12;
+  a.val_sequences = {"01"};
+  a.validate_every = 12;
+  const TrainSummary sa = train(a);
+  EXPECT_EQ(sa.steps, 12);
+  const auto loss = column(dir.file("a/train_log.csv"), 3);
+  ASSERT_EQ(loss.size(), 12u);
+  const double first = (loss[0] + loss[1] + loss[2]) / 3, last = (loss[9] + loss[10] + loss[11]) / 3;
+  EXPECT_LT(last, first) << "the loss must fall";
+  EXPECT_TRUE(std::filesystem::exists(dir.file("a/best.pwclo")));
+  EXPECT_GE(sa.best_val_t_rel_pct, 0.0);
+  // 6 steps, stop, resume to 12: the same weights, byte for byte.
+  TrainOptions b = a;
+  b.out_dir = dir.file("b");
+  b.max_steps = 6;
+  train(b);
+  b.max_steps = 12;
+  b.resume = true;
+  train(b);
+  EXPECT_EQ(readFileBytes(dir.file("a/final.pwclo")), readFileBytes(dir.file("b/final.pwclo")));
+  EXPECT_EQ(column(dir.file("b/train_log.csv"), 3), loss);
+}
+
+TEST(Trainer, BadInput) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 5, 1);
+  TrainOptions o = tinyOptions(dir.file("data"), dir.file("out"));
+  o.train_sequences = {};
+  EXPECT_PWCLO_ERROR(train(o), "the split has no sequence");
+  o.train_sequences = {"00"};
+  o.val_sequences = {"00"};
+  EXPECT_PWCLO_ERROR(train(o), "in both the training and the validation split");
+  o.val_sequences = {};
+  std::filesystem::remove(dir.file("data/poses/00.txt"));
+  EXPECT_PWCLO_ERROR(train(o), "has no ground truth");
+  writeDataset(dir.file("data"), "00", 5, 1);
+  pwclo_test::writeText(dir.file("out/checkpoint.pt"), "garbage, not a checkpoint");
+  o.resume = true;
+  EXPECT_PWCLO_ERROR(train(o), "not a readable pwclo_train checkpoint");
+  o.resume = false;
+  pwclo_test::writeText(dir.file("blocker"), "x");
+  o.out_dir = dir.file("blocker/out");
+  EXPECT_PWCLO_ERROR(train(o), "not writable");
+  o.out_dir = dir.file("out2");
+  o.batch_size = 64;
+  EXPECT_PWCLO_ERROR(train(o), "fewer than one batch");
+}
+
+TEST(DistributedTest, AllReduceAveragesGradientsLikeOneProcessOnTheCombinedBatch) {
+  pwclo_test::TempDir dir;
+  const std::string store = dir.file("rendezvous");
+  setenv("PWCLO_DIST_FILE", store.c_str(), 1);
+  torch::manual_seed(0);
+  const auto x = torch::randn({8, 5}), y = torch::randn({8, 2});
+  torch::nn::Linear reference(5, 2);
+  // One process, the whole batch.
+  torch::nn::Linear single(5, 2);
+  {
+    torch::NoGradGuard ng;
+    single->weight.copy_(reference->weight);
+    single->bias.copy_(reference->bias);
+  }
+  torch::mse_loss(single->forward(x), y).backward();
+  // Two ranks (threads here), half the batch each; rank 1 starts from other weights and gets rank 0's.
+  std::vector<torch::Tensor> grads(2), weights(2);
+  auto rank = [&](int r) {
+    torch::nn::Linear m(5, 2);
+    if (r == 0) {
+      torch::NoGradGuard ng;
+      m->weight.copy_(reference->weight);
+      m->bias.copy_(reference->bias);
+    }
+    Distributed dist(r, 2);
+    dist.broadcastParameters(*m);
+    torch::mse_loss(m->forward(x.slice(0, 4 * r, 4 * r + 4)), y.slice(0, 4 * r, 4 * r + 4)).backward();
+    dist.allReduceGradients(*m);
+    grads[r] = m->weight.grad().clone();
+    weights[r] = m->weight.detach().clone();
+  };
+  std::thread t0(rank, 0), t1(rank, 1);
+  t0.join();
+  t1.join();
+  unsetenv("PWCLO_DIST_FILE");
+  EXPECT_TRUE(torch::equal(weights[0], weights[1]));
+  EXPECT_TRUE(torch::equal(grads[0], grads[1]));
+  EXPECT_TRUE(torch::allclose(grads[0], single->weight.grad(), 1e-6, 1e-7));
+}
