@@ -1,0 +1,48 @@
+// Scan-to-scan odometry over a folder of scans with swap reuse (each scan encoded once), writing
+// the trajectory in KITTI format (sensor frame) and TUM format.
+//   odometry SCAN_FOLDER OUT_PREFIX [MODEL]     -> OUT_PREFIX.txt, OUT_PREFIX.tum
+#include <iostream>
+
+#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/io/scan_io.h"
+#include "pcl_pwclo/registration.h"
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::cerr << "usage: odometry SCAN_FOLDER OUT_PREFIX [MODEL]\n";
+    return 2;
+  }
+  try {
+    const auto folder = pcl_pwclo::makeScanFolder(argv[1]);
+    pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+    if (argc > 3) reg.setModelPath(argv[3]);
+    std::vector<pwclo::SE3> poses{pwclo::SE3::Identity()};
+    std::vector<double> times{0.0};
+    Eigen::Matrix4f velocity = Eigen::Matrix4f::Identity();  // constant-velocity guess
+    for (std::size_t j = 0; j < folder->size(); ++j) {
+      const pwclo::Scan scan = folder->scan(j);
+      Cloud::Ptr cloud(new Cloud);
+      for (Eigen::Index i = 0; i < scan.rows(); ++i) cloud->push_back(pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2)));
+      if (j == 0) {
+        reg.setInputTarget(cloud);
+        continue;
+      }
+      reg.setInputSource(cloud);
+      Cloud aligned;
+      reg.align(aligned, velocity);
+      velocity = reg.getFinalTransformation();
+      poses.push_back(poses.back() * velocity.cast<double>());  // P_j = P_{j-1} T
+      times.push_back(0.1 * double(j));
+      reg.swapSourceAndTarget();  // scan j (already encoded) is the next target
+    }
+    pwclo::writePosesKitti(std::string(argv[2]) + ".txt", poses);
+    pwclo::writePosesTum(std::string(argv[2]) + ".tum", poses, times);
+    std::cout << poses.size() << " poses, " << reg.getEncodeCount() << " clouds encoded -> " << argv[2] << ".txt/.tum\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "odometry: " << e.what() << std::endl;
+    return 1;
+  }
+}
