@@ -174,7 +174,8 @@ DrivePlan planPresetDrive(const Preset& p, std::size_t frames, double period_s, 
         v = 0.0;
         continue;
       }
-      double target = allowed(s);
+      // Looking a second ahead makes up for the lag of the speed controller below.
+      double target = std::min(allowed(s), allowed(s + v));
       if (next_stop < stops.size()) {
         const double to_stop = stops[next_stop].first - s;
         if (to_stop <= 0.3) {
@@ -186,7 +187,7 @@ DrivePlan planPresetDrive(const Preset& p, std::size_t frames, double period_s, 
         }
         target = std::min(target, std::max(std::sqrt(1.6 * p.decel_mps2 * (to_stop - 0.3)), 0.5));
       }
-      a = std::clamp((target - v) / 0.8, -1.3 * p.decel_mps2, p.accel_mps2);
+      a = std::clamp((target - v) / 0.5, -1.3 * p.decel_mps2, p.accel_mps2);
       v = std::max(0.0, v + a * dt);
       s += v * dt;
     }

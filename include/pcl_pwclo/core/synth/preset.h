@@ -16,14 +16,14 @@ struct Preset {
   Environment environment = Environment::Urban;
 
   // ---- ego motion (metres, seconds) ----
-  double cruise_min_mps = 6.0, cruise_max_mps = 11.0;  ///< cruise speed drawn per straight
+  double cruise_min_mps = 7.0, cruise_max_mps = 11.0;  ///< cruise speed drawn per straight
   double accel_mps2 = 1.8, decel_mps2 = 2.5;           ///< longitudinal limits
   double lateral_accel_mps2 = 3.0;                     ///< bounds the speed in curves
   double straight_min_m = 60.0, straight_max_m = 200.0;
-  double turn_radius_min_m = 8.0, turn_radius_max_m = 25.0;
+  double turn_radius_min_m = 7.0, turn_radius_max_m = 25.0;
   double turn_angle_min_deg = 60.0, turn_angle_max_deg = 95.0;
-  double stop_probability = 0.4;                       ///< a stop before a turn / crossing
-  double stop_min_s = 2.0, stop_max_s = 8.0;
+  double stop_probability = 0.3;                       ///< a stop before a turn / crossing
+  double stop_min_s = 1.5, stop_max_s = 6.0;
   double crossing_spacing_min_m = 80.0, crossing_spacing_max_m = 150.0;  ///< side streets; 0: none
 
   // ---- road cross-section, from the centre line outwards ----
