@@ -10,10 +10,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// Places static bodies beside the main road, keeping them off the road and off each other.
+/// Places static bodies beside a road (the main road or a side street), keeping them off every
+/// road and off each other.
 class Placer {
  public:
-  Placer(Scene& scene, RoadRaster& raster) : scene_(scene), raster_(raster), main_(scene.plan().route.main) {}
+  Placer(Scene& scene, RoadRaster& raster, const Lane& lane) : scene_(scene), raster_(raster), main_(lane) {}
 
   const Lane& main() const { return main_; }
 
@@ -44,6 +45,28 @@ class Placer {
   const Lane& main_;
 };
 
+/// Fills the free ground between `d0` and `d1` from the centre line with trees, bushes and small
+/// sheds or kiosks (each spot taken with probability `density`), so that no stretch of the route
+/// is bare: gardens, yards, the inside of corners.
+void fillOpenGround(Placer& placer, int side, double d0, double d1, double density, double min_road, Rng& rng) {
+  const double L = placer.main().length();
+  for (double s = rng.uniform(0.0, 4.0); s < L; s += rng.uniform(4.0, 8.0)) {
+    for (double d = d0 + rng.uniform(0.0, 3.0); d < d1; d += rng.uniform(4.0, 8.0)) {
+      if (rng.uniform() >= density) continue;
+      const double u = rng.uniform();
+      if (u < 0.45) {
+        placer.place(makeTree(rng), s, side, d, 0.4, -0.4, 0.4, min_road);
+      } else if (u < 0.8) {
+        placer.place(makeBush(rng), s, side, d, 1.0, -1.0, 1.0, min_road);
+      } else {
+        const double len = rng.uniform(2.5, 6.0), depth = rng.uniform(2.0, 4.0);
+        placer.place(makeWall(len, rng.uniform(2.2, 3.5), depth, static_cast<float>(rng.uniform(0.25, 0.6))), s, side,
+                     d + 0.5 * depth, 0.5 * len, -0.5 * depth, 0.5 * depth, min_road);
+      }
+    }
+  }
+}
+
 // ---- urban -----------------------------------------------------------------------------------
 
 void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
@@ -53,11 +76,12 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
   for (double s = rng.uniform(0.0, 10.0); s < L;) {
     double len = rng.uniform(8.0, 40.0);
     const double setback = rng.uniform() < 0.3 ? 0.0 : rng.uniform(0.5, 6.0);
-    const double depth = rng.uniform(10.0, 20.0), height = rng.uniform(6.0, 25.0);
+    double depth = rng.uniform(10.0, 20.0);
+    const double height = rng.uniform(6.0, 25.0);
     const double facade = kerb_line + setback;
     bool placed = false;
-    // On curves a long straight block would reach the road: try shorter ones.
-    for (int attempt = 0; attempt < 4 && !placed; ++attempt, len *= 0.6) {
+    // On curves and at corners a long, deep block would reach a road: try smaller ones.
+    for (int attempt = 0; attempt < 4 && !placed; ++attempt, len *= 0.6, depth = std::max(5.0, 0.6 * depth)) {
       if (len < 5.0) break;
       placed = placer.place(makeBuilding(len, depth, height, rng), s + 0.5 * len, side, facade, 0.5 * len, -1.5,
                             depth, kerb_line - 1.6);
@@ -75,6 +99,15 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
     }
     s += gap;
   }
+  // A second row behind the first: it also fills the inside of corners, where the first row
+  // finds no room.
+  for (double s = rng.uniform(0.0, 10.0); s < L;) {
+    const double len = rng.uniform(10.0, 30.0), depth = rng.uniform(8.0, 15.0);
+    placer.place(makeBuilding(len, depth, rng.uniform(8.0, 30.0), rng), s + 0.5 * len, side,
+                 kerb_line + rng.uniform(18.0, 30.0), 0.5 * len, -1.5, depth, kerb_line - 1.6);
+    s += len + rng.uniform(2.0, 8.0);
+  }
+  fillOpenGround(placer, side, kerb_line + 1.0, kerb_line + 30.0, 0.5, kerb_line - 0.2, rng);
   // Trees in some stretches of the sidewalk.
   for (double block = 0.0; block < L; block += 60.0) {
     if (rng.uniform() >= 0.6) continue;
@@ -163,6 +196,7 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
     }
     s += stretch;
   }
+  fillOpenGround(placer, side, w + 2.0, w + 30.0, 0.25, w + 1.0, rng);
   // Bushes and utility poles.
   for (double s = rng.uniform(0.0, 5.0); s < L; s += rng.uniform(2.5, 8.0)) {
     placer.place(makeBush(rng), s, side, w + rng.uniform(1.5, 6.0), 1.0, -1.0, 1.0, w + 1.0);
@@ -324,13 +358,18 @@ void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
 }  // namespace
 
 void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const SceneOptions& options, Rng& rng) {
-  Placer placer(scene, raster);
-  for (int side : {1, -1}) {
-    Rng side_rng = rng.split();
-    switch (preset.environment) {
-      case Environment::Urban: placeUrbanSide(placer, preset, side, side_rng); break;
-      case Environment::Country: placeCountrySide(placer, preset, side, side_rng); break;
-      case Environment::Highway: placeHighwaySide(placer, preset, side, side_rng); break;
+  // The main road first, then the side streets (which get what still fits).
+  std::vector<const Lane*> lanes{&scene.plan().route.main};
+  for (const Lane& street : scene.plan().route.side_streets) lanes.push_back(&street);
+  for (const Lane* lane : lanes) {
+    Placer placer(scene, raster, *lane);
+    for (int side : {1, -1}) {
+      Rng side_rng = rng.split();
+      switch (preset.environment) {
+        case Environment::Urban: placeUrbanSide(placer, preset, side, side_rng); break;
+        case Environment::Country: placeCountrySide(placer, preset, side, side_rng); break;
+        case Environment::Highway: placeHighwaySide(placer, preset, side, side_rng); break;
+      }
     }
   }
   if (options.moving_objects) {

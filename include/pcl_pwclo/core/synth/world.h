@@ -45,6 +45,7 @@ class World {
   const Preset& preset() const { return *preset_; }
   const DrivePlan& plan() const { return *plan_; }
   const Ground& ground() const { return *ground_; }
+  const RoadRaster& raster() const { return *raster_; }
   const EgoTrajectory& ego() const { return *ego_; }
   const Scene& scene() const { return *scene_; }
   const SensorModel& sensor() const { return *sensor_; }
