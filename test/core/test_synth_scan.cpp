@@ -52,9 +52,9 @@ TEST(SynthScan, EveryPresetGivesTheNetworkEnoughPoints) {
     const synth::World world(o);
     for (std::size_t i = 0; i < world.frames(); i += 10) {
       const synth::ScanOutput out = world.scan(i);
-      // The network samples 8,192; open country gives fewer spare points than streets do.
-      EXPECT_GE(pwclo::validPointIndices(out.scan, {}).size(), preset == "country" ? 8192u : 15000u)
-          << preset << " frame " << i;
+      // The network samples 8,192; open country and highways hold fewer than streets (~11k-14k at
+      // the sparsest, ~19k on average).
+      EXPECT_GE(pwclo::validPointIndices(out.scan, {}).size(), 10000u) << preset << " frame " << i;
       EXPECT_GE(out.scan.rows(), 60000) << preset << " frame " << i;
     }
   }

@@ -1,8 +1,11 @@
 // pwclo_synth's output: the KITTI layout read back, ground truth through Tr, determinism over
 // seeds and thread counts, and bad input (clear errors, nothing half-written).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
+#include <map>
 #include <filesystem>
 #include <fstream>
 

@@ -14,9 +14,9 @@ constexpr double kPi = 3.14159265358979323846;
 /// road and off each other.
 class Placer {
  public:
-  Placer(Scene& scene, RoadRaster& raster, const Lane& lane) : scene_(scene), raster_(raster), main_(lane) {}
+  Placer(Scene& scene, RoadRaster& raster, const Lane& lane) : scene_(scene), raster_(raster), lane_(lane) {}
 
-  const Lane& main() const { return main_; }
+  const Lane& lane() const { return lane_; }
 
   /// A body at arc length s, `distance` from the centre line on `side` (+1 left, -1 right), its
   /// body y axis pointing away from the road. `footprint_*` describe the area it claims in its
@@ -24,8 +24,8 @@ class Placer {
   /// anywhere on the footprint. Returns false (and places nothing) when it does not fit.
   bool place(const std::vector<Part>& parts, double s, int side, double distance, double half_length,
              double y0, double y1, double min_road, bool check_occupancy = true) {
-    const Vec2 origin = main_.offsetPoint(s, side * distance);
-    const double yaw = main_.heading(s) + (side > 0 ? 0.0 : kPi);
+    const Vec2 origin = lane_.offsetPoint(s, side * distance);
+    const double yaw = lane_.heading(s) + (side > 0 ? 0.0 : kPi);
     const Vec2 away(-std::sin(yaw), std::cos(yaw));
     Footprint fp;
     fp.center = origin + 0.5 * (y0 + y1) * away;
@@ -39,17 +39,27 @@ class Placer {
     return true;
   }
 
+  /// A run of equal segments (a fence, a wall, a guard rail...) from s0 to s1, each `segment`
+  /// long and made by `make()`, following the road's curve.
+  template <typename Make>
+  void placeRun(double s0, double s1, double segment, int side, double distance, double y0, double y1,
+                double min_road, Make&& make, bool check_occupancy = true) {
+    for (double t = s0; t + segment <= s1; t += segment) {
+      place(make(), t + 0.5 * segment, side, distance, 0.5 * segment, y0, y1, min_road, check_occupancy);
+    }
+  }
+
  private:
   Scene& scene_;
   RoadRaster& raster_;
-  const Lane& main_;
+  const Lane& lane_;
 };
 
 /// Fills the free ground between `d0` and `d1` from the centre line with trees, bushes and small
 /// sheds or kiosks (each spot taken with probability `density`), so that no stretch of the route
 /// is bare: gardens, yards, the inside of corners.
 void fillOpenGround(Placer& placer, int side, double d0, double d1, double density, double min_road, Rng& rng) {
-  const double L = placer.main().length();
+  const double L = placer.lane().length();
   for (double s = rng.uniform(0.0, 4.0); s < L; s += rng.uniform(4.0, 8.0)) {
     for (double d = d0 + rng.uniform(0.0, 3.0); d < d1; d += rng.uniform(4.0, 8.0)) {
       if (rng.uniform() >= density) continue;
@@ -70,7 +80,7 @@ void fillOpenGround(Placer& placer, int side, double d0, double d1, double densi
 // ---- urban -----------------------------------------------------------------------------------
 
 void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
-  const double L = placer.main().length();
+  const double L = placer.lane().length();
   const double w = p.roadHalfWidth(), kerb_line = w + p.sidewalk_m;
   // Buildings with gaps, walls in some gaps, bushes in front of set-back ones.
   for (double s = rng.uniform(0.0, 10.0); s < L;) {
@@ -147,7 +157,7 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
 // ---- country ---------------------------------------------------------------------------------
 
 void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
-  const double L = placer.main().length();
+  const double L = placer.lane().length();
   const double w = p.roadHalfWidth();
   for (double s = 0.0; s < L;) {
     const double stretch = rng.uniform(30.0, 120.0);
@@ -155,14 +165,14 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
     const double u = rng.uniform();
     if (u < 0.2) {
       const double d = w + rng.uniform(1.5, 4.0), h = rng.uniform(1.0, 1.6);
-      for (double t = s; t + 10.0 <= s + stretch; t += 10.0) placer.place(makeFence(10.0, h), t + 5.0, side, d, 5.0, -0.1, 0.1, w + 1.0);
+      placer.placeRun(s, s + stretch, 10.0, side, d, -0.1, 0.1, w + 1.0, [&] { return makeFence(10.0, h); });
     } else if (u < 0.3) {
       const double d = w + rng.uniform(1.5, 5.0), h = rng.uniform(0.8, 1.8);
       const float refl = static_cast<float>(rng.uniform(0.25, 0.5));
-      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeWall(8.0, h, 0.4, refl), t + 4.0, side, d, 4.0, -0.2, 0.2, w + 1.0);
+      placer.placeRun(s, s + stretch, 8.0, side, d, -0.2, 0.2, w + 1.0, [&] { return makeWall(8.0, h, 0.4, refl); });
     } else if (u < 0.65) {
       const double d = w + rng.uniform(1.5, 4.0);
-      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeBush(rng, 8.0), t + 4.0, side, d, 4.0, -1.0, 1.0, w + 0.5);
+      placer.placeRun(s, s + stretch, 8.0, side, d, -1.0, 1.0, w + 0.5, [&] { return makeBush(rng, 8.0); });
     }
     // A row or a grove of trees near the road.
     if (rng.uniform() < 0.75) {
@@ -214,22 +224,20 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
 // ---- highway ---------------------------------------------------------------------------------
 
 void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
-  const double L = placer.main().length();
+  const double L = placer.lane().length();
   const double w = p.roadHalfWidth();
   // The median barrier (once) and the guard rail along the shoulder.
   if (side > 0) {
-    for (double s = 0.0; s + 10.0 <= L; s += 10.0) {
-      placer.place(makeWall(10.0, 0.9, 0.5, 0.45f), s + 5.0, 1, 0.0, 5.0, -0.25, 0.25, 0.0, false);
-    }
+    placer.placeRun(0.0, L, 10.0, 1, 0.0, -0.25, 0.25, 0.0, [] { return makeWall(10.0, 0.9, 0.5, 0.45f); }, false);
   }
-  for (double s = 0.0; s + 8.0 <= L; s += 8.0) placer.place(makeGuardRail(8.0), s + 4.0, side, w + 0.3, 4.0, -0.1, 0.2, 0.0);
+  placer.placeRun(0.0, L, 8.0, side, w + 0.3, -0.1, 0.2, 0.0, [] { return makeGuardRail(8.0); });
   // Noise barriers, trees and light poles beyond it.
   for (double s = 0.0; s < L;) {
     const double stretch = rng.uniform(100.0, 400.0);
     if (rng.uniform() < 0.4) {
       const double d = w + rng.uniform(2.0, 5.0), h = rng.uniform(3.0, 5.0);
       const float refl = static_cast<float>(rng.uniform(0.25, 0.5));
-      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeWall(8.0, h, 0.3, refl), t + 4.0, side, d, 4.0, -0.15, 0.15, w + 1.0);
+      placer.placeRun(s, s + stretch, 8.0, side, d, -0.15, 0.15, w + 1.0, [&] { return makeWall(8.0, h, 0.3, refl); });
     } else {
       for (double t = s; t < s + stretch; t += rng.uniform(3.0, 8.0)) {
         placer.place(makeTree(rng), t, side, w + rng.uniform(5.0, 25.0), 0.4, -0.4, 0.4, w + 3.0);
