@@ -191,7 +191,7 @@ TEST(SynthTool, HelpIsCompleteAndBadInputExitsNonZeroWithAClearMessage) {
                           "--trajectory", "--rolling-shutter", "--no-moving-objects", "Examples"}) {
     EXPECT_NE(help.find(opt), std::string::npos) << opt;
   }
-  const std::string out = " --out " + tmp.file("root");
+  const std::string out = " --out " + tmp.file("root") + " --azimuth-steps 300";  // small scans: fast
   EXPECT_EQ(runTool(out + " --frames 0", &err), 1);
   EXPECT_NE(err.find("--frames 0"), std::string::npos) << err;
   EXPECT_EQ(runTool(out + " --frames 2 --preset moon", &err), 1);
