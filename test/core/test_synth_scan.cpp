@@ -172,3 +172,30 @@ TEST(SynthScan, RollingShutterCompensatesTheEgoMotionForStaticGeometry) {
   EXPECT_LT(nearest[nearest.size() / 2], 0.04);
   EXPECT_LT(nearest[nearest.size() * 7 / 10], 0.08);
 }
+
+TEST(SynthScan, RollingShutterLeavesMovingObjectsSmeared) {
+  synth::WorldOptions o = urban(12, 7);
+  o.sensor.rolling_shutter = true;
+  const synth::World world(o);
+  std::size_t moving = 0, off = 0;
+  for (std::size_t i = 2; i < world.frames(); i += 3) {
+    const synth::ScanOutput out = world.scan(i);
+    const SE3 T = world.ego().frame(i);
+    const Vec3 o_frame = T.block<3, 1>(0, 3);
+    const double time = static_cast<double>(i) * world.ego().period();
+    for (Eigen::Index k = 0; k < out.scan.rows(); ++k) {
+      if (out.labels[static_cast<std::size_t>(k)] < synth::kLabelMovingFirst) continue;
+      ++moving;
+      // Where is the object at the frame time along this point's line of sight?
+      const Vec3 w = T.block<3, 3>(0, 0) * point(out.scan, k) + o_frame;
+      const double range = (w - o_frame).norm();
+      double t = 0.0;
+      std::uint32_t label = 0;
+      if (!world.caster().castMovingOnly(o_frame, (w - o_frame) / range, time, t, label) || std::abs(t - range) > 0.1) ++off;
+    }
+  }
+  ASSERT_GT(moving, 300u);
+  // Points fired before or after mid-sweep caught the objects elsewhere: a good part of them lie
+  // off the objects' frame-time surfaces (static geometry is exact; see above).
+  EXPECT_GT(static_cast<double>(off) / static_cast<double>(moving), 0.1) << off << " of " << moving;
+}
