@@ -46,7 +46,7 @@ TEST(SynthScan, UrbanScansHoldKittiLikePointCountsAndEnoughNonGroundPoints) {
 }
 
 TEST(SynthScan, EveryPresetGivesTheNetworkEnoughPoints) {
-  for (const std::string preset : {"country", "highway"}) {
+  for (const std::string preset : {"country", "highway", "corridor"}) {
     synth::WorldOptions o = urban(30, 2);
     o.preset = preset;
     const synth::World world(o);

@@ -54,8 +54,22 @@ Preset highway() {
   return p;
 }
 
+Preset corridor() {
+  Preset p = country();
+  p.name = "corridor";
+  p.environment = Environment::Corridor;
+  p.turn_radius_min_m = 200.0, p.turn_radius_max_m = 600.0;
+  p.turn_angle_min_deg = 5.0, p.turn_angle_max_deg = 30.0;
+  p.stop_probability = 0.0;
+  p.crossing_spacing_min_m = 0.0, p.crossing_spacing_max_m = 0.0;
+  p.oncoming_per_km = 3.0;
+  p.cyclists_per_km = 0.0;
+  p.lead_car_probability = 0.0;
+  return p;
+}
+
 const std::vector<Preset>& allPresets() {
-  static const std::vector<Preset> presets = {urban(), country(), highway()};
+  static const std::vector<Preset> presets = {urban(), country(), highway(), corridor()};
   return presets;
 }
 
@@ -65,7 +79,7 @@ const Preset& presetByName(const std::string& name) {
   for (const auto& p : allPresets()) {
     if (p.name == name) return p;
   }
-  throw Error("unknown preset '" + name + "'; choose one of urban, country, highway");
+  throw Error("unknown preset '" + name + "'; choose one of urban, country, highway, corridor");
 }
 
 std::vector<std::string> presetNames() {

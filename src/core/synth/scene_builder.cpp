@@ -33,8 +33,13 @@ class Placer {
     fp.half_length = half_length;
     fp.half_width = 0.5 * (y1 - y0);
     if (min_road > 0.0 && raster_.minDistance(fp) < min_road) return false;
-    if (check_occupancy && !raster_.isFree(fp)) return false;
-    if (check_occupancy) raster_.occupy(fp);
+    // Bodies may touch (a row of houses, the segments of a fence): the occupancy test leaves out
+    // a rim of about one raster cell.
+    Footprint core = fp;
+    core.half_length = std::max(0.1, fp.half_length - 0.3);
+    core.half_width = std::max(0.1, fp.half_width - 0.3);
+    if (check_occupancy && !raster_.isFree(core)) return false;
+    if (check_occupancy) raster_.occupy(core);
     scene_.addStatic(parts, origin, yaw, scene_.ground().height(origin.x(), origin.y()));
     return true;
   }
@@ -255,6 +260,15 @@ void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
   }
 }
 
+// ---- corridor --------------------------------------------------------------------------------
+
+/// Smooth walls close to the road and nothing else: translation along the road is unobservable
+/// from the geometry (reference notes §6.2, the degenerate case).
+void placeCorridorSide(Placer& placer, const Preset& p, int side) {
+  const double d = p.roadHalfWidth() + 1.0;
+  placer.placeRun(0.0, placer.lane().length(), 10.0, side, d, -0.2, 0.2, 0.0, [] { return makeWall(10.0, 5.0, 0.4, 0.4f); });
+}
+
 // ---- traffic ---------------------------------------------------------------------------------
 
 /// Time at which the ego vehicle passes arc length s on the main road (or a negative value when
@@ -377,6 +391,7 @@ void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const
         case Environment::Urban: placeUrbanSide(placer, preset, side, side_rng); break;
         case Environment::Country: placeCountrySide(placer, preset, side, side_rng); break;
         case Environment::Highway: placeHighwaySide(placer, preset, side, side_rng); break;
+        case Environment::Corridor: placeCorridorSide(placer, preset, side); break;
       }
     }
   }

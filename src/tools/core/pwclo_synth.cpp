@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       "  urban    0.6-1.1 m/frame, corners up to ~4 deg/frame, stops; buildings, parked cars, cyclists\n"
       "  country  1.1-1.5 m/frame, wide curves; trees, fences, walls, hedges, houses\n"
       "  highway  2-3 m/frame; median barrier, guard rails, noise barriers, gantries, overtaking cars\n"
+      "  corridor 1.1-1.5 m/frame between two smooth walls: deliberately degenerate along the road\n"
       "With --trajectory the car follows a KITTI pose file's horizontal path and heading (converted\n"
       "to the LiDAR frame with sequence 00's Tr); height, pitch and roll follow the synthetic road so\n"
       "that the sensor stays 1.73 m above it, and the preset chooses the scenery and traffic.\n\n"
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", opt.root, "dataset root to write into (created when missing)")->required();
   app.add_option("--sequence", opt.sequence, "sequence folder name, KITTI style 00..21")->capture_default_str();
   auto* frames_opt = app.add_option("--frames", frames, "number of frames (default with --trajectory: all its poses)");
-  app.add_option("--preset", w.preset, "urban, country or highway")->capture_default_str();
+  app.add_option("--preset", w.preset, "urban, country, highway or corridor")->capture_default_str();
   app.add_option("--seed", w.seed, "random seed: everything (scene, motion, noise) follows from it")->capture_default_str();
   app.add_option("--threads", opt.threads, "worker threads over frames (0: all cores); the files do not depend on it")
       ->capture_default_str();

@@ -9,7 +9,12 @@
 namespace pwclo::synth {
 
 /// The kind of scenery placed along the road.
-enum class Environment { Urban, Country, Highway };
+enum class Environment {
+  Urban,
+  Country,
+  Highway,
+  Corridor  ///< deliberately degenerate: two smooth walls and the ground (like KITTI 01's hardest parts)
+};
 
 struct Preset {
   std::string name;
@@ -51,7 +56,8 @@ struct Preset {
 };
 
 /// "urban" (0.6-1.1 m/frame, 90-degree corners, stops, buildings, parked cars), "country"
-/// (1.1-1.5 m/frame, wide curves, trees, fences, walls) or "highway" (2-3 m/frame, barriers).
+/// (1.1-1.5 m/frame, wide curves, trees, fences, walls), "highway" (2-3 m/frame, barriers) or
+/// "corridor" (1.1-1.5 m/frame between two featureless walls: degenerate along the road).
 /// Throws pwclo::Error naming the value and the choices for any other name.
 const Preset& presetByName(const std::string& name);
 std::vector<std::string> presetNames();
