@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "pcl_pwclo/core/error.h"
 
@@ -51,18 +50,6 @@ Vec2 Lane::tangent(double s) const {
 double Lane::heading(double s) const {
   const Vec2 t = tangent(s);
   return std::atan2(t.y(), t.x());
-}
-
-double Lane::nearestS(const Vec2& q) const {
-  double best = std::numeric_limits<double>::infinity(), best_s = 0.0;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const double d = (p_[i] - q).squaredNorm();
-    if (d < best) {
-      best = d;
-      best_s = s_[i];
-    }
-  }
-  return best_s;
 }
 
 }  // namespace pwclo::synth

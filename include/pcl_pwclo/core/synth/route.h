@@ -31,8 +31,6 @@ class Lane {
   double heading(double s) const;
   /// point(s) + offset * left(s).
   Vec2 offsetPoint(double s, double offset) const { return point(s) + offset * left(s); }
-  /// The arc length of the vertex nearest to q (brute force; for set-up, not per ray).
-  double nearestS(const Vec2& q) const;
 
  private:
   std::size_t segment(double s) const;

@@ -26,7 +26,6 @@ enum Stream : std::uint64_t {
   kRouteStream = 2,
   kTerrainStream = 3,
   kSceneStream = 4,
-  kTrafficStream = 5,
   kFrameStream = 6,
   kBodyMotionStream = 7
 };
