@@ -10,12 +10,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// Places static bodies beside the main road, keeping them off the road and off each other.
+/// Places static bodies beside a road (the main road or a side street), keeping them off every
+/// road and off each other.
 class Placer {
  public:
-  Placer(Scene& scene, RoadRaster& raster) : scene_(scene), raster_(raster), main_(scene.plan().route.main) {}
+  Placer(Scene& scene, RoadRaster& raster, const Lane& lane) : scene_(scene), raster_(raster), lane_(lane) {}
 
-  const Lane& main() const { return main_; }
+  const Lane& lane() const { return lane_; }
 
   /// A body at arc length s, `distance` from the centre line on `side` (+1 left, -1 right), its
   /// body y axis pointing away from the road. `footprint_*` describe the area it claims in its
@@ -23,8 +24,8 @@ class Placer {
   /// anywhere on the footprint. Returns false (and places nothing) when it does not fit.
   bool place(const std::vector<Part>& parts, double s, int side, double distance, double half_length,
              double y0, double y1, double min_road, bool check_occupancy = true) {
-    const Vec2 origin = main_.offsetPoint(s, side * distance);
-    const double yaw = main_.heading(s) + (side > 0 ? 0.0 : kPi);
+    const Vec2 origin = lane_.offsetPoint(s, side * distance);
+    const double yaw = lane_.heading(s) + (side > 0 ? 0.0 : kPi);
     const Vec2 away(-std::sin(yaw), std::cos(yaw));
     Footprint fp;
     fp.center = origin + 0.5 * (y0 + y1) * away;
@@ -32,32 +33,70 @@ class Placer {
     fp.half_length = half_length;
     fp.half_width = 0.5 * (y1 - y0);
     if (min_road > 0.0 && raster_.minDistance(fp) < min_road) return false;
-    if (check_occupancy && !raster_.isFree(fp)) return false;
-    if (check_occupancy) raster_.occupy(fp);
+    // Bodies may touch (a row of houses, the segments of a fence): the occupancy test leaves out
+    // a rim of about one raster cell.
+    Footprint core = fp;
+    core.half_length = std::max(0.1, fp.half_length - 0.3);
+    core.half_width = std::max(0.1, fp.half_width - 0.3);
+    if (check_occupancy && !raster_.isFree(core)) return false;
+    if (check_occupancy) raster_.occupy(core);
     scene_.addStatic(parts, origin, yaw, scene_.ground().height(origin.x(), origin.y()));
     return true;
+  }
+
+  /// A run of equal segments (a fence, a wall, a guard rail...) from s0 to s1, each `segment`
+  /// long and made by `make()`, following the road's curve.
+  template <typename Make>
+  void placeRun(double s0, double s1, double segment, int side, double distance, double y0, double y1,
+                double min_road, Make&& make, bool check_occupancy = true) {
+    for (double t = s0; t + segment <= s1; t += segment) {
+      place(make(), t + 0.5 * segment, side, distance, 0.5 * segment, y0, y1, min_road, check_occupancy);
+    }
   }
 
  private:
   Scene& scene_;
   RoadRaster& raster_;
-  const Lane& main_;
+  const Lane& lane_;
 };
+
+/// Fills the free ground between `d0` and `d1` from the centre line with trees, bushes and small
+/// sheds or kiosks (each spot taken with probability `density`), so that no stretch of the route
+/// is bare: gardens, yards, the inside of corners.
+void fillOpenGround(Placer& placer, int side, double d0, double d1, double density, double min_road, Rng& rng) {
+  const double L = placer.lane().length();
+  for (double s = rng.uniform(0.0, 4.0); s < L; s += rng.uniform(4.0, 8.0)) {
+    for (double d = d0 + rng.uniform(0.0, 3.0); d < d1; d += rng.uniform(4.0, 8.0)) {
+      if (rng.uniform() >= density) continue;
+      const double u = rng.uniform();
+      if (u < 0.45) {
+        placer.place(makeTree(rng), s, side, d, 0.4, -0.4, 0.4, min_road);
+      } else if (u < 0.8) {
+        placer.place(makeBush(rng), s, side, d, 1.0, -1.0, 1.0, min_road);
+      } else {
+        const double len = rng.uniform(2.5, 6.0), depth = rng.uniform(2.0, 4.0);
+        placer.place(makeWall(len, rng.uniform(2.2, 3.5), depth, static_cast<float>(rng.uniform(0.25, 0.6))), s, side,
+                     d + 0.5 * depth, 0.5 * len, -0.5 * depth, 0.5 * depth, min_road);
+      }
+    }
+  }
+}
 
 // ---- urban -----------------------------------------------------------------------------------
 
 void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
-  const double L = placer.main().length();
+  const double L = placer.lane().length();
   const double w = p.roadHalfWidth(), kerb_line = w + p.sidewalk_m;
   // Buildings with gaps, walls in some gaps, bushes in front of set-back ones.
   for (double s = rng.uniform(0.0, 10.0); s < L;) {
     double len = rng.uniform(8.0, 40.0);
     const double setback = rng.uniform() < 0.3 ? 0.0 : rng.uniform(0.5, 6.0);
-    const double depth = rng.uniform(10.0, 20.0), height = rng.uniform(6.0, 25.0);
+    double depth = rng.uniform(10.0, 20.0);
+    const double height = rng.uniform(6.0, 25.0);
     const double facade = kerb_line + setback;
     bool placed = false;
-    // On curves a long straight block would reach the road: try shorter ones.
-    for (int attempt = 0; attempt < 4 && !placed; ++attempt, len *= 0.6) {
+    // On curves and at corners a long, deep block would reach a road: try smaller ones.
+    for (int attempt = 0; attempt < 4 && !placed; ++attempt, len *= 0.6, depth = std::max(5.0, 0.6 * depth)) {
       if (len < 5.0) break;
       placed = placer.place(makeBuilding(len, depth, height, rng), s + 0.5 * len, side, facade, 0.5 * len, -1.5,
                             depth, kerb_line - 1.6);
@@ -75,6 +114,15 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
     }
     s += gap;
   }
+  // A second row behind the first: it also fills the inside of corners, where the first row
+  // finds no room.
+  for (double s = rng.uniform(0.0, 10.0); s < L;) {
+    const double len = rng.uniform(10.0, 30.0), depth = rng.uniform(8.0, 15.0);
+    placer.place(makeBuilding(len, depth, rng.uniform(8.0, 30.0), rng), s + 0.5 * len, side,
+                 kerb_line + rng.uniform(18.0, 30.0), 0.5 * len, -1.5, depth, kerb_line - 1.6);
+    s += len + rng.uniform(2.0, 8.0);
+  }
+  fillOpenGround(placer, side, kerb_line + 1.0, kerb_line + 30.0, 0.5, kerb_line - 0.2, rng);
   // Trees in some stretches of the sidewalk.
   for (double block = 0.0; block < L; block += 60.0) {
     if (rng.uniform() >= 0.6) continue;
@@ -114,7 +162,7 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
 // ---- country ---------------------------------------------------------------------------------
 
 void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
-  const double L = placer.main().length();
+  const double L = placer.lane().length();
   const double w = p.roadHalfWidth();
   for (double s = 0.0; s < L;) {
     const double stretch = rng.uniform(30.0, 120.0);
@@ -122,14 +170,14 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
     const double u = rng.uniform();
     if (u < 0.2) {
       const double d = w + rng.uniform(1.5, 4.0), h = rng.uniform(1.0, 1.6);
-      for (double t = s; t + 10.0 <= s + stretch; t += 10.0) placer.place(makeFence(10.0, h), t + 5.0, side, d, 5.0, -0.1, 0.1, w + 1.0);
+      placer.placeRun(s, s + stretch, 10.0, side, d, -0.1, 0.1, w + 1.0, [&] { return makeFence(10.0, h); });
     } else if (u < 0.3) {
       const double d = w + rng.uniform(1.5, 5.0), h = rng.uniform(0.8, 1.8);
       const float refl = static_cast<float>(rng.uniform(0.25, 0.5));
-      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeWall(8.0, h, 0.4, refl), t + 4.0, side, d, 4.0, -0.2, 0.2, w + 1.0);
+      placer.placeRun(s, s + stretch, 8.0, side, d, -0.2, 0.2, w + 1.0, [&] { return makeWall(8.0, h, 0.4, refl); });
     } else if (u < 0.65) {
       const double d = w + rng.uniform(1.5, 4.0);
-      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeBush(rng, 8.0), t + 4.0, side, d, 4.0, -1.0, 1.0, w + 0.5);
+      placer.placeRun(s, s + stretch, 8.0, side, d, -1.0, 1.0, w + 0.5, [&] { return makeBush(rng, 8.0); });
     }
     // A row or a grove of trees near the road.
     if (rng.uniform() < 0.75) {
@@ -163,6 +211,7 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
     }
     s += stretch;
   }
+  fillOpenGround(placer, side, w + 2.0, w + 30.0, 0.25, w + 1.0, rng);
   // Bushes and utility poles.
   for (double s = rng.uniform(0.0, 5.0); s < L; s += rng.uniform(2.5, 8.0)) {
     placer.place(makeBush(rng), s, side, w + rng.uniform(1.5, 6.0), 1.0, -1.0, 1.0, w + 1.0);
@@ -180,22 +229,20 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
 // ---- highway ---------------------------------------------------------------------------------
 
 void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
-  const double L = placer.main().length();
+  const double L = placer.lane().length();
   const double w = p.roadHalfWidth();
   // The median barrier (once) and the guard rail along the shoulder.
   if (side > 0) {
-    for (double s = 0.0; s + 10.0 <= L; s += 10.0) {
-      placer.place(makeWall(10.0, 0.9, 0.5, 0.45f), s + 5.0, 1, 0.0, 5.0, -0.25, 0.25, 0.0, false);
-    }
+    placer.placeRun(0.0, L, 10.0, 1, 0.0, -0.25, 0.25, 0.0, [] { return makeWall(10.0, 0.9, 0.5, 0.45f); }, false);
   }
-  for (double s = 0.0; s + 8.0 <= L; s += 8.0) placer.place(makeGuardRail(8.0), s + 4.0, side, w + 0.3, 4.0, -0.1, 0.2, 0.0);
+  placer.placeRun(0.0, L, 8.0, side, w + 0.3, -0.1, 0.2, 0.0, [] { return makeGuardRail(8.0); });
   // Noise barriers, trees and light poles beyond it.
   for (double s = 0.0; s < L;) {
     const double stretch = rng.uniform(100.0, 400.0);
     if (rng.uniform() < 0.4) {
       const double d = w + rng.uniform(2.0, 5.0), h = rng.uniform(3.0, 5.0);
       const float refl = static_cast<float>(rng.uniform(0.25, 0.5));
-      for (double t = s; t + 8.0 <= s + stretch; t += 8.0) placer.place(makeWall(8.0, h, 0.3, refl), t + 4.0, side, d, 4.0, -0.15, 0.15, w + 1.0);
+      placer.placeRun(s, s + stretch, 8.0, side, d, -0.15, 0.15, w + 1.0, [&] { return makeWall(8.0, h, 0.3, refl); });
     } else {
       for (double t = s; t < s + stretch; t += rng.uniform(3.0, 8.0)) {
         placer.place(makeTree(rng), t, side, w + rng.uniform(5.0, 25.0), 0.4, -0.4, 0.4, w + 3.0);
@@ -211,6 +258,15 @@ void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
       placer.place(makeGantry(w + 1.0, rng), s, 1, 0.0, 0.5, -w - 1.5, w + 1.5, 0.0, false);
     }
   }
+}
+
+// ---- corridor --------------------------------------------------------------------------------
+
+/// Smooth walls close to the road and nothing else: translation along the road is unobservable
+/// from the geometry (reference notes §6.2, the degenerate case).
+void placeCorridorSide(Placer& placer, const Preset& p, int side) {
+  const double d = p.roadHalfWidth() + 1.0;
+  placer.placeRun(0.0, placer.lane().length(), 10.0, side, d, -0.2, 0.2, 0.0, [] { return makeWall(10.0, 5.0, 0.4, 0.4f); });
 }
 
 // ---- traffic ---------------------------------------------------------------------------------
@@ -324,13 +380,19 @@ void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
 }  // namespace
 
 void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const SceneOptions& options, Rng& rng) {
-  Placer placer(scene, raster);
-  for (int side : {1, -1}) {
-    Rng side_rng = rng.split();
-    switch (preset.environment) {
-      case Environment::Urban: placeUrbanSide(placer, preset, side, side_rng); break;
-      case Environment::Country: placeCountrySide(placer, preset, side, side_rng); break;
-      case Environment::Highway: placeHighwaySide(placer, preset, side, side_rng); break;
+  // The main road first, then the side streets (which get what still fits).
+  std::vector<const Lane*> lanes{&scene.plan().route.main};
+  for (const Lane& street : scene.plan().route.side_streets) lanes.push_back(&street);
+  for (const Lane* lane : lanes) {
+    Placer placer(scene, raster, *lane);
+    for (int side : {1, -1}) {
+      Rng side_rng = rng.split();
+      switch (preset.environment) {
+        case Environment::Urban: placeUrbanSide(placer, preset, side, side_rng); break;
+        case Environment::Country: placeCountrySide(placer, preset, side, side_rng); break;
+        case Environment::Highway: placeHighwaySide(placer, preset, side, side_rng); break;
+        case Environment::Corridor: placeCorridorSide(placer, preset, side); break;
+      }
     }
   }
   if (options.moving_objects) {
