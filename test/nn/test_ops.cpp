@@ -82,3 +82,21 @@ TEST(Ops, CudaMatchesCpu) {
   EXPECT_TRUE(torch::equal(farthestPointSample(xyz.cuda(), 256).cpu(), farthestPointSample(xyz, 256)));
   EXPECT_TRUE(torch::equal(knn(xyz.cuda(), xyz.cuda(), 16).cpu(), knn(xyz, xyz, 16)));
 }
+
+TEST(Ops, FusedInferenceKernelsMatchTorch) {
+  torch::manual_seed(11);
+  const auto src = torch::randn({2, 50, 7}), centre = torch::randn({2, 20, 7}), pair = torch::randn({2, 20, 5, 7});
+  const auto idx = torch::randint(0, 50, {2, 20, 5}, torch::kLong);
+  const auto logits = torch::randn({2, 20, 5, 7}) * 3.0;
+  const auto ref_gar = torch::relu(centre.unsqueeze(2) + groupPoints(src, idx) + pair);
+  const auto ref_gar2 = torch::relu(centre.unsqueeze(2) + groupPoints(src, idx));
+  const auto ref_max = std::get<0>(pair.max(2));
+  const auto ref_att = (torch::softmax(logits, 2) * pair).sum(2);
+  const auto ref_att_idx = (torch::softmax(logits, 2) * groupPoints(src, idx)).sum(2);
+  torch::NoGradGuard ng;  // the fused kernels run only without autograd
+  EXPECT_TRUE(torch::allclose(gatherAddRelu(src, idx, centre, pair), ref_gar, 1e-6, 1e-6));
+  EXPECT_TRUE(torch::allclose(gatherAddRelu(src, idx, centre, {}), ref_gar2, 1e-6, 1e-6));
+  EXPECT_TRUE(torch::equal(maxOverNeighbours(pair), ref_max));
+  EXPECT_TRUE(torch::allclose(attentionPool(logits, pair), ref_att, 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(attentionPool(logits, src, idx), ref_att_idx, 1e-5, 1e-6));
+}

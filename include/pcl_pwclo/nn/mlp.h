@@ -69,6 +69,12 @@ struct SharedMlpImpl : torch::nn::Module {
 };
 TORCH_MODULE(SharedMlp);
 
+/// Floating-point operations (2 per multiply-add) of the linear layers run so far, process-wide;
+/// for the benchmark's FLOP rate. Reset with resetFlopCount().
+int64_t flopCount();
+void resetFlopCount();
+void addFlops(int64_t flops);
+
 /// Xavier-uniform weights and zero biases for every Linear below `module` (spec §1.1).
 void initXavier(torch::nn::Module& module);
 

@@ -25,6 +25,18 @@ torch::Tensor gatherPoints(const torch::Tensor& points, const torch::Tensor& idx
 /// points [B, N, C] at idx [B, M, K] -> [B, M, K, C] (differentiable in points).
 torch::Tensor groupPoints(const torch::Tensor& points, const torch::Tensor& idx);
 
+/// Fused inference kernels (no autograd; CPU float; used in eval mode under NoGradGuard, where
+/// they give the same values as the composed torch ops they replace):
+/// relu(source[idx] + centre + pair): source [B, N, C], idx [B, M, K], centre [B, M, C] or
+/// [1, 1, C], pair [B, M, K, C] or undefined -> [B, M, K, C].
+torch::Tensor gatherAddRelu(const torch::Tensor& source, const torch::Tensor& idx, const torch::Tensor& centre,
+                            const torch::Tensor& pair);
+/// max over the K axis of [B, M, K, C] -> [B, M, C].
+torch::Tensor maxOverNeighbours(const torch::Tensor& x);
+/// sum_k softmax_k(logits)[b, m, k, c] * values[b, m, k, c]; values either [B, M, K, C], or
+/// [B, N, C] gathered at idx [B, M, K]. -> [B, M, C] (Eqs. 3 and 5).
+torch::Tensor attentionPool(const torch::Tensor& logits, const torch::Tensor& values, const torch::Tensor& idx = {});
+
 /// Brute-force references for the tests: the same contracts as above, O(N M) time and memory.
 torch::Tensor farthestPointSampleBruteForce(const torch::Tensor& xyz, int64_t npoint);
 torch::Tensor knnBruteForce(const torch::Tensor& query, const torch::Tensor& reference, int64_t k,

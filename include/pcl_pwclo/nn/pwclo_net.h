@@ -60,6 +60,9 @@ struct PwcloNetImpl : torch::nn::Module {
   PoseHead pose_head_l3{nullptr};           ///< Eqs. 7-8
   std::array<WarpRefinement, 3> refine{WarpRefinement{nullptr}, WarpRefinement{nullptr}, WarpRefinement{nullptr}};
   PwcloLoss loss{nullptr};                  ///< the learnable s_x, s_q of Eq. 15
+  /// When set, encode() and forward() add their stage times here (benchmarks).
+  void setProfile(StageTimes* times);
+  StageTimes* profile = nullptr;
 };
 TORCH_MODULE(PwcloNet);
 

@@ -6,6 +6,10 @@
 
 #include <torch/torch.h>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "pcl_pwclo/nn/config.h"
 #include "pcl_pwclo/nn/cost_volume.h"
 #include "pcl_pwclo/nn/mlp.h"
@@ -22,6 +26,13 @@ torch::Tensor quatInverse(const torch::Tensor& q);
 torch::Tensor quatRotate(const torch::Tensor& q, const torch::Tensor& points);
 /// Eq. 9: p' = q [0, p] q^-1 + t for points [B, N, 3], q [B, 4], t [B, 3].
 torch::Tensor warpPoints(const torch::Tensor& points, const torch::Tensor& q, const torch::Tensor& t);
+
+/// Wall-clock milliseconds per named stage, filled when a module's `profile` points at one
+/// (benchmarks only; CPU timing, no device synchronisation).
+struct StageTimes {
+  std::vector<std::pair<std::string, double>> ms;
+  void add(const std::string& name, double t);
+};
 
 /// One level's state passed to the next finer level.
 struct LevelState {
@@ -45,6 +56,7 @@ struct WarpRefinementImpl : torch::nn::Module {
   SharedMlp embedding{nullptr};  ///< Eq. 10 (l*_costvolume_predict)
   SharedMlp mask{nullptr};       ///< Eq. 11 (l*_w_predict); absent at l0 in release mode
   PoseHead pose_head{nullptr};   ///< Eq. 12
+  StageTimes* profile = nullptr;
 };
 TORCH_MODULE(WarpRefinement);
 

@@ -31,7 +31,7 @@ torch::Tensor CostVolumeImpl::forward(const torch::Tensor& xyz1, const torch::Te
   const auto fe = matching_mlp->forward(parts, idx_q);          // Eq. 2
   const auto u = geometry_pc2->forward(g_q, idx_q);
   const auto logits_q = attention_pc2->forward({PairPart::pair(u), PairPart::pair(fe)}, idx_q);
-  const auto pe = (torch::softmax(logits_q, 2) * fe).sum(2);    // Eq. 3: softmax over K_q
+  const auto pe = attentionPool(logits_q, fe);  // Eq. 3: softmax over K_q, per channel
 
   // Stage 2, patch-to-patch within PC1 (Eqs. 4-5).
   const auto idx_p = knn(xyz1, xyz1, options.k());
@@ -42,7 +42,7 @@ torch::Tensor CostVolumeImpl::forward(const torch::Tensor& xyz1, const torch::Te
                                        idx_p);
   const auto logits_p =
       attention_pc1->forward({PairPart::pair(v), PairPart::centre(f1), PairPart::source(pe)}, idx_p);
-  return (torch::softmax(logits_p, 2) * groupPoints(pe, idx_p)).sum(2);  // Eq. 5
+  return attentionPool(logits_p, pe, idx_p);  // Eq. 5: softmax over K
 }
 
 }  // namespace pwclo::nn

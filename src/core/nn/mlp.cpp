@@ -1,10 +1,27 @@
 // Shared MLPs (spec §1.1) with the exact split first layer and BatchNorm folding.
 #include "pcl_pwclo/nn/mlp.h"
 
+#include <atomic>
+
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/nn/ops.h"
 
 namespace pwclo::nn {
+namespace {
+std::atomic<int64_t> g_flops{0};
+torch::Tensor countedLinear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+  g_flops += 2 * (x.numel() / x.size(-1)) * w.size(0) * w.size(1);
+  return torch::nn::functional::linear(x, w, b);
+}
+torch::Tensor countedMatmul(const torch::Tensor& x, const torch::Tensor& wt) {
+  g_flops += 2 * (x.numel() / x.size(-1)) * wt.size(0) * wt.size(1);
+  return torch::matmul(x, wt);
+}
+}  // namespace
+
+int64_t flopCount() { return g_flops.load(); }
+void resetFlopCount() { g_flops = 0; }
+void addFlops(int64_t f) { g_flops += f; }
 
 SharedMlpImpl::SharedMlpImpl(const SharedMlpOptions& o) : options(o) {
   int64_t in = o.in_channels();
@@ -40,7 +57,7 @@ torch::Tensor SharedMlpImpl::rest(torch::Tensor h) {
   for (size_t i = 1; i < fc.size(); ++i) {
     torch::Tensor w, b;
     layerWeights(i, w, b);
-    h = finish(i, torch::nn::functional::linear(h, w, b));
+    h = finish(i, countedLinear(h, w, b));
   }
   return h;
 }
@@ -48,7 +65,7 @@ torch::Tensor SharedMlpImpl::rest(torch::Tensor h) {
 torch::Tensor SharedMlpImpl::forward(const torch::Tensor& x) {
   torch::Tensor w, b;
   layerWeights(0, w, b);
-  return rest(finish(0, torch::nn::functional::linear(x, w, b)));
+  return rest(finish(0, countedLinear(x, w, b)));
 }
 
 torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const torch::Tensor& idx) {
@@ -71,7 +88,7 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
         case PairPart::Kind::Offset: cat.push_back(groupPoints(p.a, idx) - p.b.unsqueeze(2)); break;
       }
     }
-    y = torch::nn::functional::linear(torch::cat(cat, -1), w, b);
+    y = countedLinear(torch::cat(cat, -1), w, b);
   } else {
     // W x = sum over parts of W_part x_part; per-point parts once per point (Sec. "split").
     torch::Tensor centre = b.view({1, 1, -1}), source, pair;
@@ -81,15 +98,17 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
       const auto wp = w.narrow(1, col, p.channels());
       col += p.channels();
       switch (p.kind) {
-        case PairPart::Kind::Pair: acc(pair, torch::matmul(p.a, wp.t())); break;
-        case PairPart::Kind::Centre: centre = centre + torch::matmul(p.a, wp.t()); break;
-        case PairPart::Kind::Source: acc(source, torch::matmul(p.a, wp.t())); break;
+        case PairPart::Kind::Pair: acc(pair, countedMatmul(p.a, wp.t())); break;
+        case PairPart::Kind::Centre: centre = centre + countedMatmul(p.a, wp.t()); break;
+        case PairPart::Kind::Source: acc(source, countedMatmul(p.a, wp.t())); break;
         case PairPart::Kind::Offset:
-          acc(source, torch::matmul(p.a, wp.t()));
-          centre = centre - torch::matmul(p.b, wp.t());
+          acc(source, countedMatmul(p.a, wp.t()));
+          centre = centre - countedMatmul(p.b, wp.t());
           break;
       }
     }
+    const bool fused = fold_batchnorm && !is_training() && !torch::GradMode::is_enabled() && source.defined();
+    if (fused) return rest(gatherAddRelu(source, idx, centre, pair));  // one pass: gather + add + ReLU
     y = centre.unsqueeze(2);  // [B, M, 1, out] (or [1, 1, 1, out])
     if (source.defined()) y = y + groupPoints(source, idx);
     if (pair.defined()) y = y + pair;

@@ -143,14 +143,17 @@ torch::Tensor farthestPointSample(const torch::Tensor& xyz_in, int64_t npoint) {
         const float* c = pb + 3 * last;
         float bestd = -1.f;
         int64_t besti = 0;
-        for (int64_t i = 0; i < N; ++i) {
-          const float d = std::min(mind[i], dist2(c, pb + 3 * i));
-          mind[i] = d;
-          if (d > bestd) {
-            bestd = d;
+        const float cx = c[0], cy = c[1], cz = c[2];
+        float* md = mind.data();
+        for (int64_t i = 0; i < N; ++i) {  // vectorisable: same arithmetic as dist2
+          const float dx = pb[3 * i] - cx, dy = pb[3 * i + 1] - cy, dz = pb[3 * i + 2] - cz;
+          md[i] = std::min(md[i], dx * dx + dy * dy + dz * dz);
+        }
+        for (int64_t i = 0; i < N; ++i)
+          if (md[i] > bestd) {
+            bestd = md[i];
             besti = i;
           }
-        }
         last = besti;
         o[b * npoint + m] = besti;
       }
@@ -195,6 +198,109 @@ torch::Tensor groupPoints(const torch::Tensor& points, const torch::Tensor& idx)
   auto offset = (torch::arange(B, idx.options()) * N).view({B, 1, 1});
   auto flat = (idx + offset).reshape({-1});
   return points.reshape({B * N, C}).index_select(0, flat).view({B, M, K, C});
+}
+
+namespace {
+bool fusable(std::initializer_list<const torch::Tensor*> ts) {
+  if (torch::GradMode::is_enabled()) return false;
+  for (const auto* t : ts)
+    if (t->defined() && (!t->device().is_cpu() || t->scalar_type() != torch::kFloat)) return false;
+  return true;
+}
+}  // namespace
+
+torch::Tensor gatherAddRelu(const torch::Tensor& source_in, const torch::Tensor& idx_in, const torch::Tensor& centre_in,
+                            const torch::Tensor& pair_in) {
+  if (!fusable({&source_in, &centre_in, &pair_in}) || !idx_in.device().is_cpu()) {
+    auto y = centre_in.unsqueeze(2) + groupPoints(source_in, idx_in);
+    if (pair_in.defined()) y = y + pair_in;
+    return torch::relu(y);
+  }
+  const auto source = source_in.contiguous(), idx = idx_in.contiguous(), centre = centre_in.contiguous();
+  const auto pair = pair_in.defined() ? pair_in.contiguous() : pair_in;
+  const int64_t B = idx.size(0), M = idx.size(1), K = idx.size(2), N = source.size(1), C = source.size(2);
+  const bool shared_centre = centre.size(0) == 1 && centre.size(1) == 1 && M * B > 1;
+  auto out = torch::empty({B, M, K, C}, source.options());
+  const float* src = source.data_ptr<float>();
+  const float* ctr = centre.data_ptr<float>();
+  const float* pr = pair.defined() ? pair.data_ptr<float>() : nullptr;
+  const int64_t* ix = idx.data_ptr<int64_t>();
+  float* o = out.data_ptr<float>();
+  at::parallel_for(0, B * M, 16, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      const int64_t b = r / M;
+      const float* c = shared_centre ? ctr : ctr + r * C;
+      for (int64_t k = 0; k < K; ++k) {
+        const int64_t pk = r * K + k;
+        const float* s = src + (b * N + ix[pk]) * C;
+        float* d = o + pk * C;
+        if (pr) {
+          const float* p = pr + pk * C;
+          for (int64_t j = 0; j < C; ++j) d[j] = std::max(0.f, s[j] + c[j] + p[j]);
+        } else {
+          for (int64_t j = 0; j < C; ++j) d[j] = std::max(0.f, c[j] + s[j]);
+        }
+      }
+    }
+  });
+  return out;
+}
+
+torch::Tensor maxOverNeighbours(const torch::Tensor& x_in) {
+  if (!fusable({&x_in})) return std::get<0>(x_in.max(2));
+  const auto x = x_in.contiguous();
+  const int64_t B = x.size(0), M = x.size(1), K = x.size(2), C = x.size(3);
+  auto out = torch::empty({B, M, C}, x.options());
+  const float* p = x.data_ptr<float>();
+  float* o = out.data_ptr<float>();
+  at::parallel_for(0, B * M, 16, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      float* d = o + r * C;
+      const float* s = p + r * K * C;
+      for (int64_t j = 0; j < C; ++j) d[j] = s[j];
+      for (int64_t k = 1; k < K; ++k)
+        for (int64_t j = 0; j < C; ++j) d[j] = std::max(d[j], s[k * C + j]);
+    }
+  });
+  return out;
+}
+
+torch::Tensor attentionPool(const torch::Tensor& logits_in, const torch::Tensor& values_in, const torch::Tensor& idx_in) {
+  if (!fusable({&logits_in, &values_in}) || (idx_in.defined() && !idx_in.device().is_cpu())) {
+    const auto v = idx_in.defined() ? groupPoints(values_in, idx_in) : values_in;
+    return (torch::softmax(logits_in, 2) * v).sum(2);
+  }
+  const auto logits = logits_in.contiguous(), values = values_in.contiguous();
+  const auto idx = idx_in.defined() ? idx_in.contiguous() : idx_in;
+  const int64_t B = logits.size(0), M = logits.size(1), K = logits.size(2), C = logits.size(3);
+  const int64_t N = idx.defined() ? values.size(1) : 0;
+  auto out = torch::empty({B, M, C}, logits.options());
+  const float* lg = logits.data_ptr<float>();
+  const float* vv = values.data_ptr<float>();
+  const int64_t* ix = idx.defined() ? idx.data_ptr<int64_t>() : nullptr;
+  float* o = out.data_ptr<float>();
+  at::parallel_for(0, B * M, 16, [&](int64_t r0, int64_t r1) {
+    std::vector<float> mx(C), den(C), num(C);
+    for (int64_t r = r0; r < r1; ++r) {
+      const int64_t b = r / M;
+      const float* l = lg + r * K * C;
+      for (int64_t j = 0; j < C; ++j) mx[j] = l[j];
+      for (int64_t k = 1; k < K; ++k)
+        for (int64_t j = 0; j < C; ++j) mx[j] = std::max(mx[j], l[k * C + j]);
+      std::fill(den.begin(), den.end(), 0.f);
+      std::fill(num.begin(), num.end(), 0.f);
+      for (int64_t k = 0; k < K; ++k) {
+        const float* v = ix ? vv + (b * N + ix[r * K + k]) * C : vv + (r * K + k) * C;
+        for (int64_t j = 0; j < C; ++j) {
+          const float e = std::exp(l[k * C + j] - mx[j]);
+          den[j] += e;
+          num[j] += e * v[j];
+        }
+      }
+      for (int64_t j = 0; j < C; ++j) o[r * C + j] = num[j] / den[j];
+    }
+  });
+  return out;
 }
 
 torch::Tensor farthestPointSampleBruteForce(const torch::Tensor& xyz_in, int64_t npoint) {

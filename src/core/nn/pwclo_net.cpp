@@ -1,12 +1,25 @@
 // PWCLO-Net, the whole network (CVPR 2021, Fig. 2; spec §1.2-1.5).
 #include "pcl_pwclo/nn/pwclo_net.h"
 
+#include <chrono>
 #include <map>
 
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/nn/ops.h"
 
 namespace pwclo::nn {
+
+namespace {
+double nowMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+void PwcloNetImpl::setProfile(StageTimes* times) {
+  profile = times;
+  for (auto& r : refine)
+    if (r) r->profile = times;
+}
 
 int PwcloOutput::finest() const {
   for (int l = 0; l < 4; ++l)
@@ -57,6 +70,7 @@ Pyramid PwcloNetImpl::encode(const torch::Tensor& xyz) {
   if (xyz.dim() != 3 || xyz.size(2) != 3 || xyz.size(1) != config.num_points)
     throw Error("PWCLO-Net input must be [B, " + std::to_string(config.num_points) + ", 3], got " + c10::str(xyz.sizes()));
   Pyramid p;
+  const double t0 = profile ? nowMs() : 0.0;
   torch::Tensor x = xyz, f;
   for (int l = 0; l < 4; ++l) {
     auto out = set_conv[l]->forward(x, f);
@@ -67,11 +81,19 @@ Pyramid PwcloNetImpl::encode(const torch::Tensor& xyz) {
       p.l3_group_idx = set_conv[l]->last_group_idx;
     }
   }
+  if (profile) profile->add("pyramid (PC1 + PC2)", nowMs() - t0);
   return p;
 }
 
 PwcloOutput PwcloNetImpl::forward(const Pyramid& pc1, const Pyramid& pc2) {
   PwcloOutput out;
+  double t0 = profile ? nowMs() : 0.0;
+  auto lap = [&](const char* name) {
+    if (!profile) return;
+    const double t1 = nowMs();
+    profile->add(name, t1 - t0);
+    t0 = t1;
+  };
   LevelState& l3 = out.levels[3];
   l3.xyz = pc1.xyz[3];
   if (config.ablate_first_embedding_last_level) {
@@ -82,12 +104,15 @@ PwcloOutput PwcloNetImpl::forward(const Pyramid& pc1, const Pyramid& pc2) {
     torch::Tensor e_init;
     if (config.initialCostVolumeLive() || is_training())
       e_init = cost_volume_initial->forward(pc1.xyz[2], pc1.features[2], pc2.xyz[2], pc2.features[2]);
+    lap("initial cost volume");
     const auto group = config.embedding_k == config.levels[3].k ? pc1.l3_group_idx : torch::Tensor();
     l3.embedding = set_conv_embedding_l3->forward(pc1.xyz[2], config.initialCostVolumeLive() ? e_init : torch::Tensor(),
                                                   pc1.l3_centre_idx, group).features;
   }
+  lap("l3 embedding");
   if (mask_l3) l3.mask = mask_l3->forward(torch::cat({pc1.features[3], l3.embedding}, -1));  // Eq. 6
   std::tie(l3.q, l3.t) = pose_head_l3->forward(l3.embedding, l3.mask);                       // Eqs. 7-8
+  lap("l3 mask + pose");
   if (!config.ablate_no_warp_refinement) {
     for (int l = 2; l >= 0; --l)
       out.levels[l] = refine[l]->forward(pc1.xyz[l], pc1.features[l], pc2.xyz[l], pc2.features[l], out.levels[l + 1]);

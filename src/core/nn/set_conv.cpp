@@ -34,7 +34,7 @@ SetConvOutput SetConvImpl::forward(const torch::Tensor& xyz, const torch::Tensor
     if (options.mode() == Mode::Paper) parts.push_back(PairPart::centre(gatherPoints(features, centre_idx)));
   }
   auto h = mlp->forward(parts, group_idx);
-  return {centres, std::get<0>(h.max(2)), centre_idx};
+  return {centres, maxOverNeighbours(h), centre_idx};
 }
 
 }  // namespace pwclo::nn

@@ -18,7 +18,7 @@ torch::Tensor SetUpConvImpl::forward(const torch::Tensor& fine_xyz, const torch:
                                      torch::Tensor idx) {
   if (!idx.defined()) idx = knn(fine_xyz, coarse_xyz, options.k());
   const auto h = mlp1->forward({PairPart::source(coarse_features), PairPart::offset(coarse_xyz, fine_xyz)}, idx);
-  const auto pooled = std::get<0>(h.max(2));
+  const auto pooled = maxOverNeighbours(h);
   return mlp2->forward(torch::cat({pooled, fine_features}, -1));
 }
 

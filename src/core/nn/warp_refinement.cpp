@@ -3,7 +3,24 @@
 
 #include "pcl_pwclo/nn/ops.h"
 
+#include <chrono>
+
 namespace pwclo::nn {
+
+void StageTimes::add(const std::string& name, double t) {
+  for (auto& [n, v] : ms)
+    if (n == name) {
+      v += t;
+      return;
+    }
+  ms.emplace_back(name, t);
+}
+
+namespace {
+double nowMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
 
 torch::Tensor quatMultiply(const torch::Tensor& a, const torch::Tensor& b) {
   const auto aw = a.select(-1, 0), ax = a.select(-1, 1), ay = a.select(-1, 2), az = a.select(-1, 3);
@@ -60,9 +77,16 @@ WarpRefinementImpl::WarpRefinementImpl(const ModelConfig& c, int l, int64_t feat
 
 LevelState WarpRefinementImpl::forward(const torch::Tensor& xyz1, const torch::Tensor& f1, const torch::Tensor& xyz2,
                                        const torch::Tensor& f2, const LevelState& coarse) {
+  double t0 = profile ? nowMs() : 0.0;
+  const std::string tag = "refine l" + std::to_string(level) + ": ";
   // Eq. 9: warp PC1's original level-l points by the coarse pose.
   const auto warped = config.ablate_no_pose_warping ? xyz1 : warpPoints(xyz1, coarse.q, coarse.t);
   const auto cv = cost_volume->forward(warped, f1, xyz2, f2);
+  if (profile) {
+    const double t1 = nowMs();
+    profile->add(tag + "warp + cost volume", t1 - t0);
+    t0 = t1;
+  }
   // Set up-conv of the coarse embedding and mask (un-warped xyz at both levels; shared grouping).
   const auto up_idx = knn(xyz1, coarse.xyz, config.upconv_k);
   const auto up_e = upconv_embedding->forward(xyz1, coarse.xyz, coarse.embedding, f1, up_idx);
@@ -77,11 +101,17 @@ LevelState WarpRefinementImpl::forward(const torch::Tensor& xyz1, const torch::T
       out.mask = mask ? mask->forward(torch::cat({up_m, out.embedding, f1}, -1)) : up_m;  // Eq. 11
     }
   }
+  if (profile) {
+    const double t1 = nowMs();
+    profile->add(tag + "up-conv + embedding + mask", t1 - t0);
+    t0 = t1;
+  }
   const auto [dq, dt] = pose_head->forward(out.embedding, out.mask);  // Eq. 12
   // Eq. 13: q = dq * q_c; t = R(dq) t_c + dt (residual) or R(q_c) t_c + dt (the release).
   out.q = quatMultiply(dq, coarse.q);
   const auto& rot = config.residualComposition() ? dq : coarse.q;
   out.t = quatRotate(rot, coarse.t.unsqueeze(1)).squeeze(1) + dt;
+  if (profile) profile->add(tag + "pose", nowMs() - t0);
   return out;
 }
 
