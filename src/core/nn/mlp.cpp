@@ -1,6 +1,9 @@
 // Shared MLPs (spec §1.1) with the exact split first layer and BatchNorm folding.
 #include "pcl_pwclo/nn/mlp.h"
 
+#include <ATen/Parallel.h>
+
+#include <algorithm>
 #include <atomic>
 
 #include "pcl_pwclo/core/error.h"
@@ -9,9 +12,26 @@
 namespace pwclo::nn {
 namespace {
 std::atomic<int64_t> g_flops{0};
-torch::Tensor countedLinear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
-  g_flops += 2 * (x.numel() / x.size(-1)) * w.size(0) * w.size(1);
-  return torch::nn::functional::linear(x, w, b);
+// x [..., in] W^T + b; with `fuse_relu` (inference) the bias and ReLU go in one in-place pass
+// over the GEMM's output.
+torch::Tensor countedLinear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b,
+                            bool fuse_relu = false) {
+  const int64_t rows = x.numel() / x.size(-1);
+  g_flops += 2 * rows * w.size(0) * w.size(1);
+  auto shape = x.sizes().vec();
+  shape.back() = w.size(0);
+  auto y = torch::mm(x.reshape({rows, x.size(-1)}), w.t());
+  if (!fuse_relu || torch::GradMode::is_enabled() || !y.device().is_cpu() || y.scalar_type() != torch::kFloat)
+    return fuse_relu ? torch::relu(y + b).view(shape) : (y + b).view(shape);
+  const auto bc = b.contiguous();
+  const int64_t C = w.size(0);
+  float* d = y.data_ptr<float>();
+  const float* bb = bc.data_ptr<float>();
+  at::parallel_for(0, rows, 256, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r)
+      for (int64_t j = 0; j < C; ++j) d[r * C + j] = std::max(0.f, d[r * C + j] + bb[j]);
+  });
+  return y.view(shape);
 }
 torch::Tensor countedMatmul(const torch::Tensor& x, const torch::Tensor& wt) {
   g_flops += 2 * (x.numel() / x.size(-1)) * wt.size(0) * wt.size(1);
@@ -54,10 +74,11 @@ torch::Tensor SharedMlpImpl::finish(size_t i, torch::Tensor y) {
 }
 
 torch::Tensor SharedMlpImpl::rest(torch::Tensor h) {
+  const bool folded = fold_batchnorm && !is_training();
   for (size_t i = 1; i < fc.size(); ++i) {
     torch::Tensor w, b;
     layerWeights(i, w, b);
-    h = finish(i, countedLinear(h, w, b));
+    h = folded ? countedLinear(h, w, b, true) : finish(i, countedLinear(h, w, b));
   }
   return h;
 }
@@ -65,7 +86,8 @@ torch::Tensor SharedMlpImpl::rest(torch::Tensor h) {
 torch::Tensor SharedMlpImpl::forward(const torch::Tensor& x) {
   torch::Tensor w, b;
   layerWeights(0, w, b);
-  return rest(finish(0, countedLinear(x, w, b)));
+  const bool folded = fold_batchnorm && !is_training();
+  return rest(folded ? countedLinear(x, w, b, true) : finish(0, countedLinear(x, w, b)));
 }
 
 torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const torch::Tensor& idx) {
