@@ -2,7 +2,8 @@
 // eval mode: forward time split by stage, FLOPs per forward and their rate against a plain matrix
 // product of the same total work; FPS and kNN alone. Prints figures; not a timed test.
 //
-//   bench_pwclo_forward [--threads T] [--repeats R] [--mode paper|release] [--plain] [--device cpu|cuda]
+//   bench_pwclo_forward [--threads T] [--repeats R] [--mode paper|release] [--plain] [--malloc-default]
+//                       [--device cpu|cuda]
 #include <torch/torch.h>
 
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <string>
 
+#include "pcl_pwclo/core/pose_estimator.h"
 #include "pcl_pwclo/nn/ops.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
 
@@ -30,7 +32,7 @@ torch::Tensor scan(int n, int seed) {
 int main(int argc, char** argv) {
   int threads = 0, repeats = 5;
   std::string mode = "paper", device = "cpu";
-  bool plain = false;
+  bool plain = false, malloc_default = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
@@ -38,15 +40,18 @@ int main(int argc, char** argv) {
     else if (a == "--mode" && i + 1 < argc) mode = argv[++i];
     else if (a == "--device" && i + 1 < argc) device = argv[++i];
     else if (a == "--plain") plain = true;
+    else if (a == "--malloc-default") malloc_default = true;
     else {
-      std::fprintf(stderr, "usage: %s [--threads T] [--repeats R] [--mode paper|release] [--plain] [--device cpu|cuda]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--threads T] [--repeats R] [--mode paper|release] [--plain] [--malloc-default] [--device cpu|cuda]\n", argv[0]);
       return 2;
     }
   }
   if (threads > 0) torch::set_num_threads(threads);
+  if (!malloc_default) pwclo::tuneAllocatorForInference();
   const torch::Device dev(device);
   std::printf("PWCLO-Net forward benchmark: mode %s, N = 8192, batch 1, %d torch threads, device %s, %s\n", mode.c_str(),
               torch::get_num_threads(), device.c_str(), plain ? "plain layers" : "split first layers + folded BN");
+  std::printf("allocator: %s\n", malloc_default ? "glibc defaults" : "tuneAllocatorForInference()");
   torch::NoGradGuard ng;
 
   // Point ops alone.

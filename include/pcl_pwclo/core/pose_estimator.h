@@ -24,7 +24,14 @@ struct EstimatorOptions {
   std::string device = "cpu";  ///< "cpu" or "cuda" / "cuda:N" (pwclo::Error when unavailable)
   int threads = 0;             ///< > 0: torch::set_num_threads(threads) (process-wide); 0: leave as is
   std::uint64_t seed = 0;      ///< torch seed for randomInit (weights) and nothing else at inference
+  bool tune_allocator = true;  ///< call tuneAllocatorForInference() (process-wide; see there)
 };
+
+/// Makes glibc keep freed large blocks (up to 32 MB) in the heap instead of unmapping them, so
+/// the network's per-layer buffers are not page-faulted in afresh on every forward: 2-4x faster
+/// CPU inference with a libtorch that has no caching CPU allocator (Debian's). Process-wide
+/// (mallopt); a no-op off glibc. Idempotent.
+void tuneAllocatorForInference();
 
 /// A scan's feature pyramid (xyz + features per level), computed once by PoseEstimator::encode.
 /// Cheap to copy (shared, immutable); usable only with the estimator that made it.

@@ -133,29 +133,39 @@ torch::Tensor farthestPointSample(const torch::Tensor& xyz_in, int64_t npoint) {
   const float* p = xyz.data_ptr<float>();
   int64_t* o = out.data_ptr<int64_t>();
   at::parallel_for(0, B, 1, [&](int64_t b0, int64_t b1) {
-    std::vector<float> mind(N);
+    // Structure of arrays, padded to a multiple of 8 lanes (padding never wins: distance -1).
+    const int64_t Np = (N + 7) / 8 * 8;
+    std::vector<float> X(Np), Y(Np), Z(Np), mind(Np);
     for (int64_t b = b0; b < b1; ++b) {
       const float* pb = p + b * N * 3;
-      std::fill(mind.begin(), mind.end(), 1e10f);
+      for (int64_t i = 0; i < N; ++i) X[i] = pb[3 * i], Y[i] = pb[3 * i + 1], Z[i] = pb[3 * i + 2];
+      std::fill(mind.begin(), mind.begin() + N, 1e10f);
+      std::fill(mind.begin() + N, mind.end(), -1.f);
       int64_t last = 0;
       o[b * npoint] = 0;
       for (int64_t m = 1; m < npoint; ++m) {
-        const float* c = pb + 3 * last;
-        float bestd = -1.f;
-        int64_t besti = 0;
-        const float cx = c[0], cy = c[1], cz = c[2];
+        const float cx = X[last], cy = Y[last], cz = Z[last];
         float* md = mind.data();
-        for (int64_t i = 0; i < N; ++i) {  // vectorisable: same arithmetic as dist2
-          const float dx = pb[3 * i] - cx, dy = pb[3 * i + 1] - cy, dz = pb[3 * i + 2] - cz;
+        for (int64_t i = 0; i < N; ++i) {  // vectorisable: the same arithmetic as dist2
+          const float dx = X[i] - cx, dy = Y[i] - cy, dz = Z[i] - cz;
           md[i] = std::min(md[i], dx * dx + dy * dy + dz * dz);
         }
-        for (int64_t i = 0; i < N; ++i)
-          if (md[i] > bestd) {
-            bestd = md[i];
-            besti = i;
+        // argmax, first index on ties: per-lane first maxima, then the lowest index among equals.
+        float lv[8];
+        int32_t li[8];
+        for (int l = 0; l < 8; ++l) lv[l] = -2.f, li[l] = 0;
+        for (int64_t i = 0; i < Np; i += 8)
+          for (int l = 0; l < 8; ++l) {
+            const float d = md[i + l];
+            const bool better = d > lv[l];
+            lv[l] = better ? d : lv[l];
+            li[l] = better ? static_cast<int32_t>(i + l) : li[l];
           }
-        last = besti;
-        o[b * npoint + m] = besti;
+        int best = 0;
+        for (int l = 1; l < 8; ++l)
+          if (lv[l] > lv[best] || (lv[l] == lv[best] && li[l] < li[best])) best = l;
+        last = li[best];
+        o[b * npoint + m] = last;
       }
     }
   });

@@ -3,11 +3,27 @@
 
 #include <atomic>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
 #include "pcl_pwclo/nn/weights_io.h"
 
 namespace pwclo {
+
+void tuneAllocatorForInference() {
+#if defined(__GLIBC__)
+  static const bool done = [] {
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);  // glibc's maximum on 64-bit
+    mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+    mallopt(M_TOP_PAD, 64 * 1024 * 1024);
+    return true;
+  }();
+  (void)done;
+#endif
+}
 
 struct EncodedCloud::Data {
   nn::Pyramid pyramid;
@@ -50,6 +66,7 @@ torch::Device parseDevice(const std::string& name) {
 
 std::unique_ptr<PoseEstimator::Impl> makeImpl(nn::PwcloNet net, const EstimatorOptions& o) {
   if (o.threads > 0) torch::set_num_threads(o.threads);
+  if (o.tune_allocator) tuneAllocatorForInference();
   auto impl = std::make_unique<PoseEstimator::Impl>();
   impl->device = parseDevice(o.device);
   impl->net = std::move(net);
