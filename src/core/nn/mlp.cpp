@@ -129,8 +129,27 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
           break;
       }
     }
-    const bool fused = fold_batchnorm && !is_training() && !torch::GradMode::is_enabled() && source.defined();
-    if (fused) return rest(gatherAddRelu(source, idx, centre, pair));  // one pass: gather + add + ReLU
+    const bool fused = fold_batchnorm && !is_training() && !torch::GradMode::is_enabled() && centre.is_cpu() &&
+                       centre.scalar_type() == torch::kFloat;
+    if (fused && source.defined()) return rest(gatherAddRelu(source, idx, centre, pair));  // gather + add + ReLU
+    if (fused && pair.defined() && pair.is_contiguous()) {
+      // relu(pair + centre) in place on the fresh per-pair product: one pass.
+      const auto c = centre.contiguous();
+      const int64_t C = w.size(0), rows = B * M;
+      const bool shared = c.size(0) == 1 && c.size(1) == 1;
+      float* d = pair.data_ptr<float>();
+      const float* cc = c.data_ptr<float>();
+      at::parallel_for(0, rows, 16, [&](int64_t r0, int64_t r1) {
+        for (int64_t r = r0; r < r1; ++r) {
+          const float* cr = shared ? cc : cc + r * C;
+          for (int64_t k = 0; k < K; ++k) {
+            float* dr = d + (r * K + k) * C;
+            for (int64_t j = 0; j < C; ++j) dr[j] = std::max(0.f, dr[j] + cr[j]);
+          }
+        }
+      });
+      return rest(pair);
+    }
     y = centre.unsqueeze(2);  // [B, M, 1, out] (or [1, 1, 1, out])
     if (source.defined()) y = y + groupPoints(source, idx);
     if (pair.defined()) y = y + pair;
