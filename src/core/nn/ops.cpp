@@ -24,7 +24,7 @@ inline float dist2(const float* a, const float* b) {
   return dx * dx + dy * dy + dz * dz;
 }
 
-// A KD-tree over one cloud: median splits on the widest axis, leaves of up to 8 points.
+// A KD-tree over one cloud: median splits on the widest axis, leaves of up to 16 points.
 class KdTree {
  public:
   KdTree(const float* pts, int n) : pts_(pts), perm_(n) {
@@ -71,7 +71,7 @@ class KdTree {
     node.begin = begin;
     node.end = end;
     node.left = node.right = -1;
-    if (end - begin > 8) {
+    if (end - begin > 16) {
       int axis = 0;
       for (int a = 1; a < 3; ++a)
         if (node.hi[a] - node.lo[a] > node.hi[axis] - node.lo[axis]) axis = a;
