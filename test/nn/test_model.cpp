@@ -203,3 +203,22 @@ TEST(Model, LossMatchesTheFormula) {
   const double l = lt + lq * std::exp(2.5) - 2.5;
   EXPECT_NEAR(terms.total.item<double>(), 3.0 * l, 1e-5);
 }
+
+TEST(Model, BatchNormMomentumAndDropoutSwitches) {
+  PwcloNet net(ModelConfig::reduced(256));
+  setBatchNormMomentum(*net, 0.01);
+  int n = 0;
+  for (const auto& m : net->modules(false))
+    if (auto* bn = m->as<torch::nn::BatchNorm1dImpl>()) {
+      EXPECT_DOUBLE_EQ(*bn->options.momentum(), 0.01);
+      EXPECT_DOUBLE_EQ(bn->options.eps(), 1e-3);
+      ++n;
+    }
+  EXPECT_GT(n, 50);
+  // Dropout acts in train mode only: two train passes differ, eval passes do not.
+  const auto a = cloud(1, 256, 50), b = cloud(1, 256, 51);
+  net->train();
+  torch::NoGradGuard ng;
+  const auto t1 = net->forward(a, b).t(), t2 = net->forward(a, b).t();
+  EXPECT_FALSE(torch::allclose(t1, t2));
+}

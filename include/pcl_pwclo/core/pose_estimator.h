@@ -63,6 +63,8 @@ struct PoseEstimate {
                                          ///< channels (sums to 1; uniform without a mask)
 };
 
+/// encode() and estimate() are const and keep no per-call state, so one estimator may serve
+/// several threads (torch's intra-op threads are shared process-wide).
 class PoseEstimator {
  public:
   /// Loads a weight file written by save() or `pwclo_model --out`; throws pwclo::Error naming

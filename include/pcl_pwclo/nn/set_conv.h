@@ -30,6 +30,7 @@ struct SetConvOutput {
   torch::Tensor xyz;       ///< [B, M, 3]
   torch::Tensor features;  ///< [B, M, C_out]
   torch::Tensor centre_idx;  ///< [B, M] indices into the input cloud
+  torch::Tensor group_idx;   ///< [B, M, K] the kNN grouping (E^3 reuses l3's)
 };
 
 struct SetConvImpl : torch::nn::Module {
@@ -42,7 +43,6 @@ struct SetConvImpl : torch::nn::Module {
 
   SetConvOptions options;
   SharedMlp mlp{nullptr};
-  torch::Tensor last_group_idx;  ///< the grouping of the last call (reused by E^3)
 };
 TORCH_MODULE(SetConv);
 

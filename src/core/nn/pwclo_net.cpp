@@ -78,7 +78,7 @@ Pyramid PwcloNetImpl::encode(const torch::Tensor& xyz) {
     p.features[l] = f = out.features;
     if (l == 3) {
       p.l3_centre_idx = out.centre_idx;
-      p.l3_group_idx = set_conv[l]->last_group_idx;
+      p.l3_group_idx = out.group_idx;
     }
   }
   if (profile) profile->add("pyramid (PC1 + PC2)", nowMs() - t0);

@@ -24,7 +24,6 @@ SetConvOutput SetConvImpl::forward(const torch::Tensor& xyz, const torch::Tensor
   if (!centre_idx.defined()) centre_idx = farthestPointSample(xyz, options.npoint());
   auto centres = gatherPoints(xyz, centre_idx);
   if (!group_idx.defined()) group_idx = knn(centres, xyz, options.k());
-  last_group_idx = group_idx;
   // Eq. 1: the per-neighbour input.
   std::vector<PairPart> parts{PairPart::offset(xyz, centres)};
   if (options.mode() == Mode::Release) {
@@ -34,7 +33,7 @@ SetConvOutput SetConvImpl::forward(const torch::Tensor& xyz, const torch::Tensor
     if (options.mode() == Mode::Paper) parts.push_back(PairPart::centre(gatherPoints(features, centre_idx)));
   }
   auto h = mlp->forward(parts, group_idx);
-  return {centres, maxOverNeighbours(h), centre_idx};
+  return {centres, maxOverNeighbours(h), centre_idx, group_idx};
 }
 
 }  // namespace pwclo::nn
