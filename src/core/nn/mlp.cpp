@@ -1,10 +1,47 @@
 // Shared MLPs (spec §1.1) with the exact split first layer and BatchNorm folding.
 #include "pcl_pwclo/nn/mlp.h"
 
+#include <ATen/Parallel.h>
+
+#include <algorithm>
+#include <atomic>
+
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/nn/ops.h"
 
 namespace pwclo::nn {
+namespace {
+std::atomic<int64_t> g_flops{0};
+// x [..., in] W^T + b; with `fuse_relu` (inference) the bias and ReLU go in one in-place pass
+// over the GEMM's output.
+torch::Tensor countedLinear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b,
+                            bool fuse_relu = false) {
+  const int64_t rows = x.numel() / x.size(-1);
+  g_flops += 2 * rows * w.size(0) * w.size(1);
+  auto shape = x.sizes().vec();
+  shape.back() = w.size(0);
+  auto y = torch::mm(x.reshape({rows, x.size(-1)}), w.t());
+  if (!fuse_relu || torch::GradMode::is_enabled() || !y.device().is_cpu() || y.scalar_type() != torch::kFloat)
+    return fuse_relu ? torch::relu(y + b).view(shape) : (y + b).view(shape);
+  const auto bc = b.contiguous();
+  const int64_t C = w.size(0);
+  float* d = y.data_ptr<float>();
+  const float* bb = bc.data_ptr<float>();
+  at::parallel_for(0, rows, 256, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r)
+      for (int64_t j = 0; j < C; ++j) d[r * C + j] = std::max(0.f, d[r * C + j] + bb[j]);
+  });
+  return y.view(shape);
+}
+torch::Tensor countedMatmul(const torch::Tensor& x, const torch::Tensor& wt) {
+  g_flops += 2 * (x.numel() / x.size(-1)) * wt.size(0) * wt.size(1);
+  return torch::matmul(x, wt);
+}
+}  // namespace
+
+int64_t flopCount() { return g_flops.load(); }
+void resetFlopCount() { g_flops = 0; }
+void addFlops(int64_t f) { g_flops += f; }
 
 SharedMlpImpl::SharedMlpImpl(const SharedMlpOptions& o) : options(o) {
   int64_t in = o.in_channels();
@@ -37,10 +74,11 @@ torch::Tensor SharedMlpImpl::finish(size_t i, torch::Tensor y) {
 }
 
 torch::Tensor SharedMlpImpl::rest(torch::Tensor h) {
+  const bool folded = fold_batchnorm && !is_training();
   for (size_t i = 1; i < fc.size(); ++i) {
     torch::Tensor w, b;
     layerWeights(i, w, b);
-    h = finish(i, torch::nn::functional::linear(h, w, b));
+    h = folded ? countedLinear(h, w, b, true) : finish(i, countedLinear(h, w, b));
   }
   return h;
 }
@@ -48,7 +86,8 @@ torch::Tensor SharedMlpImpl::rest(torch::Tensor h) {
 torch::Tensor SharedMlpImpl::forward(const torch::Tensor& x) {
   torch::Tensor w, b;
   layerWeights(0, w, b);
-  return rest(finish(0, torch::nn::functional::linear(x, w, b)));
+  const bool folded = fold_batchnorm && !is_training();
+  return rest(folded ? countedLinear(x, w, b, true) : finish(0, countedLinear(x, w, b)));
 }
 
 torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const torch::Tensor& idx) {
@@ -71,7 +110,7 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
         case PairPart::Kind::Offset: cat.push_back(groupPoints(p.a, idx) - p.b.unsqueeze(2)); break;
       }
     }
-    y = torch::nn::functional::linear(torch::cat(cat, -1), w, b);
+    y = countedLinear(torch::cat(cat, -1), w, b);
   } else {
     // W x = sum over parts of W_part x_part; per-point parts once per point (Sec. "split").
     torch::Tensor centre = b.view({1, 1, -1}), source, pair;
@@ -81,14 +120,35 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
       const auto wp = w.narrow(1, col, p.channels());
       col += p.channels();
       switch (p.kind) {
-        case PairPart::Kind::Pair: acc(pair, torch::matmul(p.a, wp.t())); break;
-        case PairPart::Kind::Centre: centre = centre + torch::matmul(p.a, wp.t()); break;
-        case PairPart::Kind::Source: acc(source, torch::matmul(p.a, wp.t())); break;
+        case PairPart::Kind::Pair: acc(pair, countedMatmul(p.a, wp.t())); break;
+        case PairPart::Kind::Centre: centre = centre + countedMatmul(p.a, wp.t()); break;
+        case PairPart::Kind::Source: acc(source, countedMatmul(p.a, wp.t())); break;
         case PairPart::Kind::Offset:
-          acc(source, torch::matmul(p.a, wp.t()));
-          centre = centre - torch::matmul(p.b, wp.t());
+          acc(source, countedMatmul(p.a, wp.t()));
+          centre = centre - countedMatmul(p.b, wp.t());
           break;
       }
+    }
+    const bool fused = fold_batchnorm && !is_training() && !torch::GradMode::is_enabled() && centre.is_cpu() &&
+                       centre.scalar_type() == torch::kFloat;
+    if (fused && source.defined()) return rest(gatherAddRelu(source, idx, centre, pair));  // gather + add + ReLU
+    if (fused && pair.defined() && pair.is_contiguous()) {
+      // relu(pair + centre) in place on the fresh per-pair product: one pass.
+      const auto c = centre.contiguous();
+      const int64_t C = w.size(0), rows = B * M;
+      const bool shared = c.size(0) == 1 && c.size(1) == 1;
+      float* d = pair.data_ptr<float>();
+      const float* cc = c.data_ptr<float>();
+      at::parallel_for(0, rows, 16, [&](int64_t r0, int64_t r1) {
+        for (int64_t r = r0; r < r1; ++r) {
+          const float* cr = shared ? cc : cc + r * C;
+          for (int64_t k = 0; k < K; ++k) {
+            float* dr = d + (r * K + k) * C;
+            for (int64_t j = 0; j < C; ++j) dr[j] = std::max(0.f, dr[j] + cr[j]);
+          }
+        }
+      });
+      return rest(pair);
     }
     y = centre.unsqueeze(2);  // [B, M, 1, out] (or [1, 1, 1, out])
     if (source.defined()) y = y + groupPoints(source, idx);
