@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 work=${1:-work}
 frames=${2:-60}
 mkdir -p "$work"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_BUILD_TESTS=OFF -DPWCLO_BUILD_EXAMPLES=OFF >/dev/null
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target pwclo_synth pwclo_odometry pwclo_eval
 
 echo; echo "== 1. a synthetic urban sequence with moving objects ($frames frames)"

@@ -4,7 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 jobs=$(nproc)
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_BUILD_TESTS=ON -DPWCLO_BUILD_BENCHMARKS=OFF
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_BUILD_TESTS=ON -DPWCLO_BUILD_EXAMPLES=ON -DPWCLO_WITH_PCL=ON
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 1200
 # The parsers of outside input under libFuzzer with ASan + UBSan, bounded (scripts/fuzz.sh).

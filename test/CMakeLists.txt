@@ -32,3 +32,10 @@ pwclo_add_tests(train pwclo_core pwclo::torch)
 if(PWCLO_WITH_PCL)
   pwclo_add_tests(pcl pcl_pwclo)
 endif()
+
+# The installed package works for a downstream project (configure, build, run).
+if(PWCLO_WITH_PCL)
+  add_test(NAME package_downstream_project
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(package_downstream_project PROPERTIES LABELS package TIMEOUT 600)
+endif()

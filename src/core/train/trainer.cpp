@@ -20,6 +20,7 @@
 #include "pcl_pwclo/core/metrics.h"
 #include "pcl_pwclo/core/metrics_plot.h"
 #include "pcl_pwclo/core/pair_loader.h"
+#include "pcl_pwclo/core/pose_estimator.h"
 #include "pcl_pwclo/core/progress.h"
 #include "pcl_pwclo/nn/mlp.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
@@ -238,6 +239,7 @@ TrainSummary train(const TrainOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   if (o.batch_size == 0) throw Error("--batch-size must be at least 1");
   if (o.threads > 0) torch::set_num_threads(o.threads);
+  tuneAllocatorForInference();  // keeps glibc from re-mapping every layer's buffers each step (2x)
   const torch::Device device = parseTrainDevice(o.device);
   o.model.validate();
   const bool writer = o.rank == 0;
