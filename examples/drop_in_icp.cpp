@@ -10,20 +10,13 @@
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-Cloud::Ptr load(const std::string& path) {
-  const pwclo::Scan scan = pcl_pwclo::readScanFile(path);  // or pcl::io::loadPCDFile
-  Cloud::Ptr cloud(new Cloud);
-  for (Eigen::Index i = 0; i < scan.rows(); ++i) cloud->push_back(pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2)));
-  return cloud;
-}
-
 int main(int argc, char** argv) {
   if (argc != 3) {
     std::cerr << "usage: drop_in_icp SOURCE TARGET\n";
     return 2;
   }
   try {
-    Cloud::Ptr source = load(argv[1]), target = load(argv[2]);
+    Cloud::Ptr source = pcl_pwclo::loadCloudXYZ(argv[1]), target = pcl_pwclo::loadCloudXYZ(argv[2]);  // or pcl::io::loadPCDFile
 
     // pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> reg;     // before
     pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;     // after: the one changed line

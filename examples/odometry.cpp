@@ -22,9 +22,7 @@ int main(int argc, char** argv) {
     std::vector<double> times{0.0};
     Eigen::Matrix4f velocity = Eigen::Matrix4f::Identity();  // constant-velocity guess
     for (std::size_t j = 0; j < folder->size(); ++j) {
-      const pwclo::Scan scan = folder->scan(j);
-      Cloud::Ptr cloud(new Cloud);
-      for (Eigen::Index i = 0; i < scan.rows(); ++i) cloud->push_back(pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2)));
+      Cloud::Ptr cloud = pcl_pwclo::toCloudXYZ(folder->scan(j));
       if (j == 0) {
         reg.setInputTarget(cloud);
         continue;

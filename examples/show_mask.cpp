@@ -12,13 +12,6 @@
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-Cloud::Ptr load(const std::string& path) {
-  const pwclo::Scan scan = pcl_pwclo::readScanFile(path);
-  Cloud::Ptr cloud(new Cloud);
-  for (Eigen::Index i = 0; i < scan.rows(); ++i) cloud->push_back(pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2)));
-  return cloud;
-}
-
 int main(int argc, char** argv) {
   if (argc < 4) {
     std::cerr << "usage: show_mask SOURCE TARGET OUT_PREFIX [MODEL]\n";
@@ -27,8 +20,8 @@ int main(int argc, char** argv) {
   try {
     pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
     if (argc > 4) reg.setModelPath(argv[4]);
-    reg.setInputSource(load(argv[1]));
-    reg.setInputTarget(load(argv[2]));
+    reg.setInputSource(pcl_pwclo::loadCloudXYZ(argv[1]));
+    reg.setInputTarget(pcl_pwclo::loadCloudXYZ(argv[2]));
     Cloud aligned;
     reg.align(aligned);
     const auto mask = reg.getEmbeddingMask();

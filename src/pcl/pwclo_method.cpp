@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "pcl_pwclo/core/model_path.h"
+#include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/registration.h"
 
 namespace pcl_pwclo {
@@ -40,10 +41,7 @@ class PwcloOdometry : public OdometryMethod {
 
   pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3& guess, FrameTiming& timing, bool& converged) override {
     auto t0 = Clock::now();
-    Cloud::Ptr cloud(new Cloud);
-    cloud->resize(static_cast<std::size_t>(scan.rows()));
-    for (Eigen::Index i = 0; i < scan.rows(); ++i) (*cloud)[std::size_t(i)] = pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2));
-    cloud->is_dense = false;
+    Cloud::Ptr cloud = toCloudXYZ(scan);
     timing.preprocess_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     timing.register_ms = 0.0;
     converged = true;

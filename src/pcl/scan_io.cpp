@@ -86,6 +86,16 @@ pwclo::Scan readScanFile(const std::string& path) {
   return scan;
 }
 
+pcl::PointCloud<pcl::PointXYZ>::Ptr toCloudXYZ(const pwclo::Scan& scan) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize(static_cast<std::size_t>(scan.rows()));
+  for (Eigen::Index i = 0; i < scan.rows(); ++i) (*cloud)[std::size_t(i)] = pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2));
+  cloud->is_dense = false;
+  return cloud;
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr loadCloudXYZ(const std::string& path) { return toCloudXYZ(readScanFile(path)); }
+
 std::unique_ptr<pwclo::ScanFolder> makeScanFolder(const std::string& folder) {
   return std::make_unique<pwclo::ScanFolder>(folder, std::vector<std::string>{".bin", ".pcd", ".ply"}, readScanFile);
 }

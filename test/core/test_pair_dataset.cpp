@@ -6,6 +6,7 @@
 #include "pcl_pwclo/core/metrics_input.h"
 #include "pcl_pwclo/core/pair_loader.h"
 #include "test_util.h"
+#include "world_dataset.h"
 
 using namespace pwclo;
 
@@ -16,22 +17,10 @@ void writeTinyDataset(const std::string& root, const std::string& seq, std::size
   Points world(3000, 3);
   for (Eigen::Index i = 0; i < world.rows(); ++i)
     world.row(i) << float(rng.uniform(-25, 40)), float(rng.uniform(-25, 25)), float(rng.uniform(-1.0, 4));
-  const Calibration calib = kittiSequence00Calibration();
   std::vector<SE3> lidar{SE3::Identity()};
   for (std::size_t j = 1; j < frames; ++j)
     lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 0.02), Vec3(1.0, 0.0, 0.0)));
-  std::vector<SE3> cam;
-  for (std::size_t j = 0; j < frames; ++j) {
-    Points local = world;
-    transformPoints(local, inverse(lidar[j]));
-    Scan s(local.rows(), 4);
-    s.leftCols<3>() = local;
-    s.col(3).setConstant(0.3f);
-    writeVelodyneBin(kittiScanPath(root, seq, j), s);
-    cam.push_back(lidarToCamera(lidar[j], calib.Tr));
-  }
-  writeCalibration(root + "/sequences/" + seq + "/calib.txt", calib);
-  if (with_gt) writePosesKitti(root + "/poses/" + seq + ".txt", cam);
+  pwclo_test::writeWorldDataset(root, seq, world, lidar, with_gt);
 }
 
 PreprocessOptions small() {

@@ -15,6 +15,7 @@
 #include "pcl_pwclo/core/trainer.h"
 #include "pcl_pwclo/train/distributed.h"
 #include "test_util.h"
+#include "world_dataset.h"
 
 using namespace pwclo;
 
@@ -29,21 +30,10 @@ void writeDataset(const std::string& root, const std::string& seq, std::size_t f
     world.row(i) << float(x), float(kind == 0 ? rng.uniform(-20, 20) : (kind == 1 ? 7.0 : -6.0)),
         float(kind == 0 ? -1.0 : rng.uniform(-1.0, 4.0));
   }
-  std::vector<SE3> lidar{SE3::Identity()}, cam;
+  std::vector<SE3> lidar{SE3::Identity()};
   for (std::size_t j = 1; j < frames; ++j)
     lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 0.01 * rng.normal()), Vec3(0.8 + 0.2 * rng.uniform(), 0, 0)));
-  const Calibration calib = kittiSequence00Calibration();
-  for (std::size_t j = 0; j < frames; ++j) {
-    Points local = world;
-    transformPoints(local, inverse(lidar[j]));
-    Scan s(local.rows(), 4);
-    s.leftCols<3>() = local;
-    s.col(3).setConstant(0.5f);
-    writeVelodyneBin(kittiScanPath(root, seq, j), s);
-    cam.push_back(lidarToCamera(lidar[j], calib.Tr));
-  }
-  writeCalibration(root + "/sequences/" + seq + "/calib.txt", calib);
-  writePosesKitti(root + "/poses/" + seq + ".txt", cam);
+  pwclo_test::writeWorldDataset(root, seq, world, lidar);
 }
 
 TrainOptions tinyOptions(const std::string& root, const std::string& out) {

@@ -1,6 +1,9 @@
 // Scan input through PCL: KITTI .bin, PCD and PLY files as x y z reflectance rows.
 #pragma once
 
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
 #include <memory>
 #include <string>
 
@@ -12,6 +15,11 @@ namespace pcl_pwclo {
 /// `intensity` field when the file has one (else 0). Throws pwclo::Error naming the path for a
 /// missing, unreadable or unsupported file.
 pwclo::Scan readScanFile(const std::string& path);
+
+/// The x y z of a scan as a PCL cloud (reflectance dropped; NaN rows kept, is_dense = false).
+pcl::PointCloud<pcl::PointXYZ>::Ptr toCloudXYZ(const pwclo::Scan& scan);
+/// readScanFile, then toCloudXYZ.
+pcl::PointCloud<pcl::PointXYZ>::Ptr loadCloudXYZ(const std::string& path);
 
 /// A folder of .bin, .pcd and .ply scans, sorted by file name, as a sequence without ground truth.
 std::unique_ptr<pwclo::ScanFolder> makeScanFolder(const std::string& folder);
