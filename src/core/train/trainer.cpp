@@ -317,7 +317,7 @@ TrainSummary train(const TrainOptions& o) {
     if (!val_set || !writer) return;
     const Validation v = validate(net, *val_set, device, o.progress);
     char row[256];
-    std::snprintf(row, sizeof row, "%lld,%lld,%.6f,%.6f,%s\n", (long long)step, (long long)(step * global_batch),
+    std::snprintf(row, sizeof row, "%lld,%lld,%.6f,%.6f,\"%s\"\n", (long long)step, (long long)(step * global_batch),
                   v.t_rel_pct, v.r_rel, v.lengths.c_str());
     std::ofstream(val_path, std::ios::app) << row;
     if (v.t_rel_pct >= 0 && (best_val < 0 || v.t_rel_pct < best_val)) {
