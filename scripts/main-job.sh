@@ -28,7 +28,10 @@ fi
 echo; echo "== 2. odometry: $methods"
 results=()
 for m in $methods; do
-  build/pwclo_odometry --method "$m" --dataset "$work/data" --sequence 00 --out "$work/results/$m" --guess constant-velocity --quiet
+  # PCL's methods start each pair at the previous pair's motion; the shipped model (an early,
+  # reduced one: docs/model-card.md) is steadier from the identity.
+  guess=constant-velocity; [ "$m" = pwclo ] && guess=identity
+  build/pwclo_odometry --method "$m" --dataset "$work/data" --sequence 00 --out "$work/results/$m" --guess "$guess" --quiet
   results+=(--result-dir "$work/results/$m")
 done
 
