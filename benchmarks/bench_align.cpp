@@ -17,6 +17,7 @@
 
 #include "pcl_pwclo/core/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
+#include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/registration.h"
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
@@ -84,24 +85,17 @@ pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr makePwclo() {
 }
 pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr makeIcp() {
   auto r = pcl::make_shared<pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
-  r->setMaxCorrespondenceDistance(1.0);
-  r->setMaximumIterations(50);
-  r->setTransformationEpsilon(1e-6);
+  pcl_pwclo::applyCorrespondenceOptions(*r, pcl_pwclo::BaselineOptions{});
   return r;
 }
 pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr makeGicp() {
   auto r = pcl::make_shared<pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
-  r->setMaxCorrespondenceDistance(1.0);
-  r->setMaximumIterations(50);
-  r->setTransformationEpsilon(1e-6);
+  pcl_pwclo::applyCorrespondenceOptions(*r, pcl_pwclo::BaselineOptions{});
   return r;
 }
 pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr makeNdt() {
   auto r = pcl::make_shared<pcl::NormalDistributionsTransform<pcl::PointXYZ, pcl::PointXYZ>>();
-  r->setResolution(1.0f);
-  r->setStepSize(0.1);
-  r->setMaximumIterations(35);
-  r->setTransformationEpsilon(1e-4);
+  pcl_pwclo::applyNdtOptions(*r, pcl_pwclo::BaselineOptions{});
   return r;
 }
 

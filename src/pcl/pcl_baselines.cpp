@@ -133,17 +133,13 @@ std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const Base
          << " iterations, epsilon " << o.transformation_epsilon;
   if (name == "icp") {
     auto reg = std::make_shared<pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
-    reg->setMaxCorrespondenceDistance(o.max_correspondence_m);
-    reg->setMaximumIterations(o.max_iterations);
-    reg->setTransformationEpsilon(o.transformation_epsilon);
+    applyCorrespondenceOptions(*reg, o);
     return std::make_unique<PclOdometry<pcl::PointXYZ, decltype(reg)::element_type>>(
         name, describe(o, "point-to-point, " + common.str()), reg, xyz);
   }
   if (name == "icp_plane") {
     auto reg = std::make_shared<pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>();
-    reg->setMaxCorrespondenceDistance(o.max_correspondence_m);
-    reg->setMaximumIterations(o.max_iterations);
-    reg->setTransformationEpsilon(o.transformation_epsilon);
+    applyCorrespondenceOptions(*reg, o);
     const int k = o.normal_k;
     auto prep = [o, k](const pwclo::Scan& s) { return withNormals(downsample(s, o), k); };
     return std::make_unique<PclOdometry<pcl::PointNormal, decltype(reg)::element_type>>(
@@ -151,18 +147,13 @@ std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const Base
   }
   if (name == "gicp") {
     auto reg = std::make_shared<pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
-    reg->setMaxCorrespondenceDistance(o.max_correspondence_m);
-    reg->setMaximumIterations(o.max_iterations);
-    reg->setTransformationEpsilon(o.transformation_epsilon);
+    applyCorrespondenceOptions(*reg, o);
     return std::make_unique<PclOdometry<pcl::PointXYZ, decltype(reg)::element_type>>(
         name, describe(o, "GICP (covariances from 20 neighbours, BFGS), " + common.str()), reg, xyz);
   }
   if (name == "ndt") {
     auto reg = std::make_shared<pcl::NormalDistributionsTransform<pcl::PointXYZ, pcl::PointXYZ>>();
-    reg->setResolution(float(o.ndt_resolution_m));
-    reg->setStepSize(o.ndt_step_m);
-    reg->setMaximumIterations(o.ndt_max_iterations);
-    reg->setTransformationEpsilon(o.ndt_epsilon);
+    applyNdtOptions(*reg, o);
     std::ostringstream p;
     p << "NDT resolution " << o.ndt_resolution_m << " m, step " << o.ndt_step_m << " m, max "
       << o.ndt_max_iterations << " iterations, epsilon " << o.ndt_epsilon;

@@ -25,6 +25,23 @@ struct BaselineOptions {
   double ndt_epsilon = 1e-4;         ///< PCL's tutorial value 0.01 stops 1.13's NDT after one step
 };
 
+/// The shared settings of ICP, ICP point-to-plane and GICP: correspondence distance, iterations, epsilon.
+template <typename Reg>
+void applyCorrespondenceOptions(Reg& reg, const BaselineOptions& o) {
+  reg.setMaxCorrespondenceDistance(o.max_correspondence_m);
+  reg.setMaximumIterations(o.max_iterations);
+  reg.setTransformationEpsilon(o.transformation_epsilon);
+}
+
+/// The settings of NDT (a pcl::NormalDistributionsTransform).
+template <typename Ndt>
+void applyNdtOptions(Ndt& reg, const BaselineOptions& o) {
+  reg.setResolution(float(o.ndt_resolution_m));
+  reg.setStepSize(o.ndt_step_m);
+  reg.setMaximumIterations(o.ndt_max_iterations);
+  reg.setTransformationEpsilon(o.ndt_epsilon);
+}
+
 /// The names accepted by makeBaseline: icp, icp_plane, gicp, ndt.
 const std::vector<std::string>& baselineNames();
 
