@@ -8,6 +8,7 @@
 #endif
 
 #include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/nn/interop.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
 #include "pcl_pwclo/nn/weights_io.h"
 
@@ -49,39 +50,16 @@ std::uint64_t nextId() {
   return n++;
 }
 
-torch::Device parseDevice(const std::string& name) {
-  if (name == "cpu") return torch::kCPU;
-  if (name.rfind("cuda", 0) == 0) {
-    if (!torch::cuda::is_available())
-      throw Error("device '" + name + "' requested, but this build of libtorch has no CUDA or no CUDA device is visible; "
-                  "use device \"cpu\" (or build against a CUDA libtorch with -DTorch_DIR)");
-    try {
-      return torch::Device(name);
-    } catch (const c10::Error&) {
-      throw Error("bad device '" + name + "'; use cpu, cuda or cuda:N");
-    }
-  }
-  throw Error("unknown device '" + name + "'; use cpu, cuda or cuda:N");
-}
-
 std::unique_ptr<PoseEstimator::Impl> makeImpl(nn::PwcloNet net, const EstimatorOptions& o) {
   if (o.threads > 0) torch::set_num_threads(o.threads);
   if (o.tune_allocator) tuneAllocatorForInference();
   auto impl = std::make_unique<PoseEstimator::Impl>();
-  impl->device = parseDevice(o.device);
+  impl->device = nn::parseDevice(o.device);
   impl->net = std::move(net);
   impl->net->to(impl->device);
   impl->net->eval();
   impl->id = nextId();
   return impl;
-}
-
-SE3 toSE3(const torch::Tensor& q, const torch::Tensor& t) {
-  const auto qc = q.to(torch::kCPU, torch::kDouble).contiguous();
-  const auto tc = t.to(torch::kCPU, torch::kDouble).contiguous();
-  const Quat qq(qc[0][0].item<double>(), qc[0][1].item<double>(), qc[0][2].item<double>(), qc[0][3].item<double>());
-  const Vec3 tt(tc[0][0].item<double>(), tc[0][1].item<double>(), tc[0][2].item<double>());
-  return makeSE3(quatNormalize(qq), tt);
 }
 
 }  // namespace
@@ -127,7 +105,7 @@ PoseEstimate PoseEstimator::estimate(const EncodedCloud& source, const EncodedCl
   for (int l = 0; l < 4; ++l) {
     if (!out.levels[l].q.defined()) continue;
     e.has_level[l] = true;
-    e.level_transforms[l] = toSE3(out.levels[l].q, out.levels[l].t);
+    e.level_transforms[l] = nn::poseFromTensors(out.levels[l].q, out.levels[l].t);
   }
   const int f = out.finest();
   e.transform = e.level_transforms[f];

@@ -22,6 +22,7 @@
 #include "pcl_pwclo/core/pair_loader.h"
 #include "pcl_pwclo/core/pose_estimator.h"
 #include "pcl_pwclo/core/progress.h"
+#include "pcl_pwclo/nn/interop.h"
 #include "pcl_pwclo/nn/mlp.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
 #include "pcl_pwclo/nn/weights_io.h"
@@ -46,18 +47,6 @@ double peakRssMiB() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return double(u.ru_maxrss) / 1024.0;
-}
-
-torch::Device parseTrainDevice(const std::string& name) {
-  if (name == "cpu") return torch::kCPU;
-  if (name.rfind("cuda", 0) == 0) {
-    if (!torch::cuda::is_available()) {
-      throw Error("--device " + name + ": this libtorch has no CUDA or no GPU is visible; use --device cpu "
-                  "or build against a CUDA libtorch (-DTorch_DIR)");
-    }
-    return torch::Device(name);
-  }
-  throw Error("--device '" + name + "': use cpu, cuda or cuda:N");
 }
 
 /// [B, N, 3] float tensors and the [B, 4] / [B, 3] ground truth of a batch.
@@ -85,12 +74,6 @@ BatchTensors toTensors(const std::vector<PairSample>& batch, const torch::Device
   t.q_gt = t.q_gt.to(device);
   t.t_gt = t.t_gt.to(device);
   return t;
-}
-
-SE3 poseOf(const torch::Tensor& q, const torch::Tensor& t, std::int64_t b) {
-  const auto qc = q.to(torch::kCPU, torch::kDouble), tc = t.to(torch::kCPU, torch::kDouble);
-  const Quat qq(qc[b][0].item<double>(), qc[b][1].item<double>(), qc[b][2].item<double>(), qc[b][3].item<double>());
-  return makeSE3(quatNormalize(qq), Vec3(tc[b][0].item<double>(), tc[b][1].item<double>(), tc[b][2].item<double>()));
 }
 
 /// Segment lengths for validation: KITTI's 100..800 m when the path is long enough, else 10..80 m.
@@ -124,7 +107,7 @@ Validation validate(nn::PwcloNet& net, const PairDataset& val, const torch::Devi
       std::vector<PairSample> one{p};
       const BatchTensors t = toTensors(one, device);
       const auto out = net->forward(t.pc1, t.pc2);
-      lidar.push_back(lidar.back() * poseOf(out.q(), out.t(), 0));
+      lidar.push_back(lidar.back() * nn::poseFromTensors(out.q(), out.t()));
       bar.advance();
     }
     bar.finish();
@@ -240,7 +223,7 @@ TrainSummary train(const TrainOptions& o) {
   if (o.batch_size == 0) throw Error("--batch-size must be at least 1");
   if (o.threads > 0) torch::set_num_threads(o.threads);
   tuneAllocatorForInference();  // keeps glibc from re-mapping every layer's buffers each step (2x)
-  const torch::Device device = parseTrainDevice(o.device);
+  const torch::Device device = nn::parseDevice(o.device);
   o.model.validate();
   const bool writer = o.rank == 0;
 
