@@ -16,6 +16,7 @@
 #include "pcl_pwclo/core/file_io.h"
 #include "pcl_pwclo/core/kitti.h"
 #include "pcl_pwclo/core/progress.h"
+#include "pcl_pwclo/core/synth/labels.h"
 
 namespace pwclo::synth {
 namespace fs = std::filesystem;
@@ -25,17 +26,6 @@ std::string frameName(std::size_t i, const char* ext) {
   char name[32];
   std::snprintf(name, sizeof name, "%06zu%s", i, ext);
   return name;
-}
-
-void writeLabels(const std::string& path, const std::vector<std::uint32_t>& labels) {
-  static_assert(sizeof(std::uint32_t) == 4, "labels are uint32");
-  writeFileAtomic(
-      path,
-      [&](std::ostream& out) {
-        out.write(reinterpret_cast<const char*>(labels.data()),
-                  static_cast<std::streamsize>(labels.size() * sizeof(std::uint32_t)));
-      },
-      /*binary=*/true);
 }
 
 void checkSequenceName(const std::string& seq) {
