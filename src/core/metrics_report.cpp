@@ -99,6 +99,17 @@ std::string jsonPerLength(const MetricOptions& o, const std::vector<ErrorMean>& 
 
 namespace {
 
+// The q-quantile (nearest rank) of the one-frame errors of a sequence, frame 0 excluded.
+double pairQuantile(const SequenceEvaluation& s, double q, bool rotation) {
+  std::vector<double> v;
+  for (const FrameError& f : s.frame_errors)
+    if (f.frame > 0) v.push_back(rotation ? f.relative_r_deg : f.relative_t_m);
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * double(v.size())));  // nearest rank, 1-based
+  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+}
+
 // Drops the spaces that the cell padding leaves at the end of each line.
 std::string trimLineEnds(const std::string& text) {
   std::istringstream in(text);
@@ -160,6 +171,26 @@ std::string formatTable(const Evaluation& ev) {
     out << pad(m.name, name_w + 1, true);
     for (const auto& s : m.sequences) {
       out << "|" << pad(fixed(s.ate_m, 2), 7) << " " << pad(std::to_string(s.records.size()), 7) << "  ";
+    }
+    out << "\n";
+  }
+
+  const std::size_t wide = 29;  // "  t50   t95    r50   r95   "
+  out << "\nOne-pair errors (frame i-1 -> i, the KITTI error of a one-frame segment; pairs.csv has each): "
+         "median and 95th percentile of the translation error [m] and the rotation error [deg]\n\n";
+  out << pad("Method", name_w + 1, true);
+  for (const auto& seq : ev.sequences) out << "|" << centre(seq, wide);
+  out << "\n" << std::string(name_w + 1, ' ');
+  for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "|" << centre("t50    t95    r50    r95", wide);
+  out << "\n" << std::string(name_w + 1, '-');
+  for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "+" << std::string(wide, '-');
+  out << "\n";
+  for (const auto& m : ev.methods) {
+    out << pad(m.name, name_w + 1, true);
+    for (const auto& s : m.sequences) {
+      out << "|" << pad(fixed(pairQuantile(s, 0.5, false), 3), 6) << " " << pad(fixed(pairQuantile(s, 0.95, false), 3), 6)
+          << " " << pad(fixed(pairQuantile(s, 0.5, true), 3), 6) << " " << pad(fixed(pairQuantile(s, 0.95, true), 3), 6)
+          << "  ";
     }
     out << "\n";
   }
@@ -244,13 +275,27 @@ std::string formatRecordsCsv(const Evaluation& ev) {
   return out.str();
 }
 
+std::string formatPairsCsv(const Evaluation& ev) {
+  std::ostringstream out;
+  out << "method,sequence,frame,relative_t_m,relative_r_deg,position_error_m,distance_m\n";
+  for (const auto& m : ev.methods)
+    for (const auto& s : m.sequences)
+      for (const FrameError& f : s.frame_errors)
+        if (f.frame > 0)
+          out << csvField(m.name) << "," << csvField(s.sequence) << "," << f.frame << "," << full(f.relative_t_m, "")
+              << "," << full(f.relative_r_deg, "") << "," << full(f.position_error_m, "") << ","
+              << full(f.distance_m, "") << "\n";
+  return out.str();
+}
+
 void writeReports(const std::string& out_dir, const Evaluation& ev) {
   namespace fs = std::filesystem;
   // Format everything first: a failure leaves no file at all.
   const std::pair<const char*, std::string> files[] = {{"table.txt", formatTable(ev)},
                                                        {"metrics.csv", formatCsv(ev)},
                                                        {"metrics.json", formatJson(ev)},
-                                                       {"records.csv", formatRecordsCsv(ev)}};
+                                                       {"records.csv", formatRecordsCsv(ev)},
+                                                       {"pairs.csv", formatPairsCsv(ev)}};
   for (const auto& [name, text] : files) {
     writeFileAtomic((fs::path(out_dir) / name).string(), [&](std::ostream& o) { o << text; });
   }

@@ -242,3 +242,35 @@ TEST(MetricsReport, FoldersOfTheSameNameKeepTheirPaths) {
   EXPECT_EQ(ev.methods[0].name, tmp.file("a/run"));
   EXPECT_EQ(ev.methods[1].name, tmp.file("b/run"));
 }
+
+// One-pair errors by hand: ground truth 1 m a frame along z; the result moves 1 m a frame except
+// pairs 3 (1.5 m) and 7 (0.8 m): errors 0, 0, 0.5, 0, 0, 0, 0.2, 0, 0, 0 over 10 pairs.
+TEST(MetricsReport, OnePairErrorsAreEachPairsOwnAndTheirQuantiles) {
+  pwclo_test::TempDir tmp;
+  pwclo_test::writeText(tmp.file("gt/05.txt"), straightText(11, 1.0));
+  std::string text;
+  double z = 0.0;
+  for (int i = 0; i <= 10; ++i) {
+    if (i > 0) z += i == 3 ? 1.5 : (i == 7 ? 0.8 : 1.0);
+    SE3 T = SE3::Identity();
+    T(2, 3) = z;
+    text += poseLine(T);
+  }
+  pwclo_test::writeText(tmp.file("m/05.txt"), text);
+  MetricOptions o;
+  o.lengths_m = {5};
+  const Evaluation ev = evaluateFolders(tmp.file("gt"), {tmp.file("m")}, {}, o);
+  const std::string csv = formatPairsCsv(ev);
+  std::istringstream in(csv);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 11u);  // header + 10 pairs (frame 0 has no pair)
+  EXPECT_EQ(lines[0], "method,sequence,frame,relative_t_m,relative_r_deg,position_error_m,distance_m");
+  EXPECT_EQ(lines[3].rfind("m,05,3,0.5,0,", 0), 0u) << lines[3];
+  EXPECT_EQ(lines[7].rfind("m,05,7,0.2", 0), 0u) << lines[7];  // 0.2 up to rounding
+  EXPECT_EQ(lines[1].rfind("m,05,1,0,0,", 0), 0u) << lines[1];
+  // nearest-rank quantiles of {0 x 8, 0.2, 0.5}: median 0, p95 = the 10th value = 0.5
+  const std::string table = formatTable(ev);
+  EXPECT_NE(table.find("One-pair errors"), std::string::npos) << table;
+  EXPECT_NE(table.find("0.000  0.500  0.000  0.000"), std::string::npos) << table;
+}

@@ -24,8 +24,10 @@ std::string formatJson(const Evaluation& ev);
 /// records.csv: every record (method, sequence, first_frame, last_frame, length_m, t_err_pct,
 /// r_err_deg_per_100m, speed_mps).
 std::string formatRecordsCsv(const Evaluation& ev);
+/// Every pair (frame i-1 -> i) of every method and sequence: its one-frame relative errors.
+std::string formatPairsCsv(const Evaluation& ev);
 
-/// Writes table.txt, metrics.csv, metrics.json and records.csv into `out_dir` (atomically).
+/// Writes table.txt, metrics.csv, metrics.json, records.csv and pairs.csv into `out_dir` (atomically).
 void writeReports(const std::string& out_dir, const Evaluation& ev);
 
 }  // namespace pwclo

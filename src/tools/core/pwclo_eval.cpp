@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
       "per sequence (12 numbers a line, camera frame, one line per ground-truth frame), and is\n"
       "one method, named after the folder. Poses whose rotation is off by more than 1e-5 are\n"
       "orthonormalised with a warning; by more than 1e-2, the file is rejected.\n\n"
-      "Output (--out, default eval_results): table.txt, metrics.csv, metrics.json, records.csv\n"
+      "Output (--out, default eval_results): table.txt, metrics.csv, metrics.json, records.csv, pairs.csv\n"
       "(every record) and plots/ (gnuplot: traj_NN.png top-down x-z trajectories, length_NN.png\n"
       "and length_all.png errors vs segment length, frames_NN.png errors along the trajectory;\n"
       "the .gp scripts and data stay next to them: cd plots && gnuplot NAME.gp redraws\n"
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
       for (const auto& s : m.sequences) frames += s.frames;
     std::printf("\nevaluated %zu method(s) x %zu sequence(s), %zu poses, in %.3f s (reading and metric)\n",
                 ev.methods.size(), ev.sequences.size(), frames, eval_s);
-    std::printf("wrote %s/{table.txt,metrics.csv,metrics.json,records.csv}%s\n", out_dir.c_str(),
+    std::printf("wrote %s/{table.txt,metrics.csv,metrics.json,records.csv,pairs.csv}%s\n", out_dir.c_str(),
                 no_plots ? "" : (" and " + std::to_string(pngs) + " plot(s) in " + out_dir + "/plots").c_str());
   } catch (const pwclo::Error& e) {
     std::cerr << "pwclo_eval: error: " << e.what() << std::endl;
