@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
 #include "pcl_pwclo/core/file_io.h"
@@ -158,42 +159,33 @@ std::string formatTable(const Evaluation& ev) {
     out << pair(m.mean_of_sequences) << pair(m.pooled) << "\n";
   }
 
-  out << "\nATE [m] (translation RMSE after a rigid Umeyama alignment, no scale) and the number of "
-         "records per sequence\n\n";
-  out << pad("Method", name_w + 1, true);
-  for (const auto& seq : ev.sequences) out << "|" << centre(seq, cell);
-  out << "\n" << std::string(name_w + 1, ' ');
-  for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "|" << centre("ATE   records", cell);
-  out << "\n" << std::string(name_w + 1, '-');
-  for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "+" << std::string(cell, '-');
-  out << "\n";
-  for (const auto& m : ev.methods) {
-    out << pad(m.name, name_w + 1, true);
-    for (const auto& s : m.sequences) {
-      out << "|" << pad(fixed(s.ate_m, 2), 7) << " " << pad(std::to_string(s.records.size()), 7) << "  ";
-    }
+  // A per-sequence table: a title, the sequences over `columns`, then one row per method.
+  auto perSequence = [&](const std::string& title, const std::string& columns, std::size_t width,
+                         const std::function<std::string(const SequenceEvaluation&)>& cells) {
+    out << "\n" << title << "\n\n" << pad("Method", name_w + 1, true);
+    for (const auto& seq : ev.sequences) out << "|" << centre(seq, width);
+    out << "\n" << std::string(name_w + 1, ' ');
+    for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "|" << centre(columns, width);
+    out << "\n" << std::string(name_w + 1, '-');
+    for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "+" << std::string(width, '-');
     out << "\n";
-  }
-
-  const std::size_t wide = 29;  // "  t50   t95    r50   r95   "
-  out << "\nOne-pair errors (frame i-1 -> i, the KITTI error of a one-frame segment; pairs.csv has each): "
-         "median and 95th percentile of the translation error [m] and the rotation error [deg]\n\n";
-  out << pad("Method", name_w + 1, true);
-  for (const auto& seq : ev.sequences) out << "|" << centre(seq, wide);
-  out << "\n" << std::string(name_w + 1, ' ');
-  for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "|" << centre("t50    t95    r50    r95", wide);
-  out << "\n" << std::string(name_w + 1, '-');
-  for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "+" << std::string(wide, '-');
-  out << "\n";
-  for (const auto& m : ev.methods) {
-    out << pad(m.name, name_w + 1, true);
-    for (const auto& s : m.sequences) {
-      out << "|" << pad(fixed(pairQuantile(s, 0.5, false), 3), 6) << " " << pad(fixed(pairQuantile(s, 0.95, false), 3), 6)
-          << " " << pad(fixed(pairQuantile(s, 0.5, true), 3), 6) << " " << pad(fixed(pairQuantile(s, 0.95, true), 3), 6)
-          << "  ";
+    for (const auto& m : ev.methods) {
+      out << pad(m.name, name_w + 1, true);
+      for (const auto& s : m.sequences) out << "|" << cells(s) << "  ";
+      out << "\n";
     }
-    out << "\n";
-  }
+  };
+  perSequence("ATE [m] (translation RMSE after a rigid Umeyama alignment, no scale) and the number of records per sequence",
+              "ATE   records", cell, [&](const SequenceEvaluation& s) {
+                return pad(fixed(s.ate_m, 2), 7) + " " + pad(std::to_string(s.records.size()), 7);
+              });
+  perSequence("One-pair errors (frame i-1 -> i, the KITTI error of a one-frame segment; pairs.csv has each): median and "
+              "95th percentile of the translation error [m] and the rotation error [deg]",
+              "t50    t95    r50    r95", 29, [&](const SequenceEvaluation& s) {
+                return pad(fixed(pairQuantile(s, 0.5, false), 3), 6) + " " + pad(fixed(pairQuantile(s, 0.95, false), 3), 6) +
+                       " " + pad(fixed(pairQuantile(s, 0.5, true), 3), 6) + " " +
+                       pad(fixed(pairQuantile(s, 0.95, true), 3), 6);
+              });
   return trimLineEnds(out.str());
 }
 
