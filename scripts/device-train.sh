@@ -3,8 +3,8 @@
 # CMake and ninja, but no PCL, no Eigen, no CLI11 and no internet (the project's device machine):
 #   1. builds pwclo_synth and pwclo_train against PyTorch's libtorch with PWCLO_WITH_PCL=OFF,
 #   2. writes the synthetic training and validation sequences (scripts/make-synthetic-dataset.sh),
-#   3. trains on CUDA until MINUTES have passed (checkpoints every 100 steps; --resume when the
-#      output folder already holds a checkpoint), and
+#   3. trains on CUDA until MINUTES have passed (pwclo_train --time-limit: it then validates and
+#      writes the checkpoint and final model; --resume when RUN_DIR already holds a checkpoint), and
 #   4. copies checkpoint.pt, best.pwclo, final.pwclo (if any), the logs and loss.png to $OUT (8 files
 #      at most come back from the device machine: these seven and device.log).
 #
@@ -40,8 +40,14 @@ t0=$(date +%s)
 stamp() { echo "[$(( $(date +%s) - t0 )) s] $*"; }
 
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader || true
-torch_dir=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')/Torch
-stamp "torch $(python3 -c 'import torch; print(torch.__version__, torch.version.cuda)')"
+# Smoke test on a CPU machine with Debian's libtorch: PWCLO_TORCH_DIR=/usr/lib/x86_64-linux-gnu/cmake/Torch
+# PWCLO_DEVICE=cpu PWCLO_DATA_SCALE=0.04 OUT=/tmp/dev scripts/device-train.sh 3 512 /tmp/dev_run
+if [ -n "${PWCLO_TORCH_DIR:-}" ]; then
+  torch_dir=$PWCLO_TORCH_DIR
+else
+  torch_dir=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')/Torch
+  stamp "torch $(python3 -c 'import torch; print(torch.__version__, torch.version.cuda)')"
+fi
 cmake -S . -B build-device -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_WITH_PCL=OFF \
   -DPWCLO_BUILD_TESTS=OFF -DPWCLO_BUILD_EXAMPLES=OFF -DTorch_DIR="$torch_dir" \
   -DCMAKE_PREFIX_PATH="$PWD/.eigen" -DCMAKE_CUDA_ARCHITECTURES=90 > /tmp/pwclo_cmake.log 2>&1 \
@@ -49,8 +55,8 @@ cmake -S . -B build-device -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_WITH_PCL=
 ninja -C build-device pwclo_synth pwclo_train > /tmp/pwclo_build.log 2>&1 || { tail -40 /tmp/pwclo_build.log; exit 1; }
 stamp "built"
 
-data=/tmp/pwclo_synth_data
-[ -d "$data/sequences/06" ] || PWCLO_SYNTH=build-device/pwclo_synth scripts/make-synthetic-dataset.sh "$data" 1.0 "$(nproc)"
+data=${PWCLO_DATA:-/tmp/pwclo_synth_data}
+[ -d "$data/sequences/06" ] || PWCLO_SYNTH=build-device/pwclo_synth scripts/make-synthetic-dataset.sh "$data" "${PWCLO_DATA_SCALE:-1.0}" "$(nproc)"
 stamp "data written"
 
 resume=()
@@ -59,12 +65,14 @@ budget=$(( minutes * 60 - ($(date +%s) - t0) ))
 [ "$budget" -gt 30 ] || { echo "$0: no time left to train (budget ${minutes} min)"; exit 1; }
 stamp "training for $budget s (N = $points, ${resume[*]:-fresh})"
 set +e
-timeout -s INT "$budget" build-device/pwclo_train --dataset "$data" --train 00-05 --val 06 --num-points "$points" \
-  --device cuda --steps 1000000 --checkpoint-every 100 --validate-every 500 --log-every 10 --workers 8 \
-  --out "$run_dir" "${resume[@]}" --quiet
+# --time-limit ends the run after a step with validation, checkpoint and final model; timeout is
+# only the backstop (SIGINT does the same once more).
+timeout -s INT $(( budget + 60 )) build-device/pwclo_train --dataset "$data" --train 00-05 --val 06 --num-points "$points" \
+  --device "${PWCLO_DEVICE:-cuda}" --steps 1000000 --checkpoint-every 100 --validate-every 500 --log-every 10 --workers 8 \
+  --time-limit "$(python3 -c "print($budget / 60)")" --out "$run_dir" "${resume[@]}" --quiet
 status=$?
 set -e
-stamp "pwclo_train ended with status $status (124/130: the time limit)"
+stamp "pwclo_train ended with status $status"
 for f in checkpoint.pt best.pwclo final.pwclo train_log.csv val_log.csv config.txt loss.png; do
   [ -f "$run_dir/$f" ] && cp "$run_dir/$f" "$out/"
 done

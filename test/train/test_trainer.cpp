@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -107,6 +108,39 @@ TEST(Trainer, LossFallsThenResumeContinuesBitExactly) {
   train(b);
   EXPECT_EQ(readFileBytes(dir.file("a/final.pwclo")), readFileBytes(dir.file("b/final.pwclo")));
   EXPECT_EQ(column(dir.file("b/train_log.csv"), 3), loss);
+}
+
+// A stop request (pwclo_train's SIGINT handler) or a time limit ends the run after the current
+// step exactly as the end does (checkpoint, final model), and --resume then continues bit-exactly.
+TEST(Trainer, AStopRequestOrATimeLimitEndsLikeTheEndAndResumes) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 12, 1);
+  TrainOptions straight = tinyOptions(dir.file("data"), dir.file("straight"));
+  straight.max_steps = 4;
+  EXPECT_FALSE(train(straight).stopped_early);
+
+  TrainOptions o = tinyOptions(dir.file("data"), dir.file("stopped"));
+  o.max_steps = 4;
+  std::atomic<bool> stop{true};
+  o.stop_requested = &stop;
+  const TrainSummary first = train(o);
+  EXPECT_TRUE(first.stopped_early);
+  EXPECT_EQ(first.steps, 1);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("stopped/final.pwclo")));
+  EXPECT_EQ(column(dir.file("stopped/train_log.csv"), 0), std::vector<double>{1});
+
+  stop = false;
+  o.resume = true;
+  o.time_limit_s = 1e-9;  // one more step, then the limit
+  const TrainSummary second = train(o);
+  EXPECT_TRUE(second.stopped_early);
+  EXPECT_EQ(second.steps, 2);
+
+  o.time_limit_s = 0;
+  const TrainSummary third = train(o);
+  EXPECT_FALSE(third.stopped_early);
+  EXPECT_EQ(third.steps, 4);
+  EXPECT_EQ(readFileBytes(dir.file("straight/final.pwclo")), readFileBytes(dir.file("stopped/final.pwclo")));
 }
 
 TEST(Trainer, BadInput) {

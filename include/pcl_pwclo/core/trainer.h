@@ -7,6 +7,8 @@
 //   augmentation of PC1 (spec §3.4).
 #pragma once
 
+#include <atomic>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -42,6 +44,12 @@ struct TrainOptions {
   std::uint64_t seed = 1;
   bool resume = false;                     ///< continue from out_dir/checkpoint.pt exactly
   bool progress = true;
+  /// Stop after the step at which this much wall time has passed (0: no limit), then validate and
+  /// write the checkpoint and final.pwclo as at the end: a time-boxed run loses nothing.
+  double time_limit_s = 0.0;
+  /// When set (e.g. by a SIGINT handler), stop after the current step the same way. Every rank
+  /// stops at the same step (the flag is all-reduced).
+  const std::atomic<bool>* stop_requested = nullptr;
 
   // Data-parallel training (c10d); rank 0 writes the outputs.
   int rank = 0, world_size = 1;
@@ -51,6 +59,7 @@ struct TrainSummary {
   std::int64_t steps = 0, samples = 0;
   double final_loss = 0.0, best_val_t_rel_pct = -1.0, wall_s = 0.0, peak_rss_mib = 0.0;
   std::string final_model, best_model;
+  bool stopped_early = false;  ///< by time_limit_s or stop_requested, before max_steps
 };
 
 /// Runs (or resumes) training; writes out_dir/{checkpoint.pt, final.pwclo, best.pwclo, train_log.csv,

@@ -24,6 +24,9 @@ class Distributed {
   void allReduceGradients(torch::nn::Module& module);
   /// Waits for every rank.
   void barrier();
+  /// True on every rank when `flag` is true on any (an all-reduce of one value; `flag` itself when
+  /// not distributed). Lets all ranks stop at the same step.
+  bool anyRank(bool flag);
 
   struct Impl;
 

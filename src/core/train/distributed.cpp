@@ -78,6 +78,19 @@ void Distributed::broadcastParameters(torch::nn::Module& module) {
 #endif
 }
 
+bool Distributed::anyRank(bool flag) {
+  if (!enabled()) return flag;
+#ifdef PWCLO_WITH_GLOO
+  std::vector<at::Tensor> one{torch::full({1}, flag ? 1.0f : 0.0f)};
+  c10d::AllreduceOptions max;
+  max.reduceOp = c10d::ReduceOp::MAX;
+  impl_->group->allreduce(one, max)->wait();
+  return one[0].item<float>() > 0.5f;
+#else
+  return flag;
+#endif
+}
+
 void Distributed::allReduceGradients(torch::nn::Module& module) {
   if (!enabled()) return;
 #ifdef PWCLO_WITH_GLOO

@@ -348,6 +348,13 @@ TrainSummary train(const TrainOptions& o) {
       saveCheckpoint(ckpt, net, opt, step, best_val);
       writeLossPlot(o.out_dir);
     }
+    bool stop = o.stop_requested && o.stop_requested->load();
+    stop = stop || (o.time_limit_s > 0 &&
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= o.time_limit_s);
+    if (dist.anyRank(stop) && step < max_steps) {
+      summary.stopped_early = true;
+      break;
+    }
   }
   bar.finish();
   if (o.validate_every == 0 || step % o.validate_every != 0) runValidation();

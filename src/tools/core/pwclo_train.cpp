@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +16,26 @@
 #include "pcl_pwclo/core/trainer.h"
 
 namespace {
+
+// SIGINT / SIGTERM: the first asks the trainer to stop after the current step and write what it
+// writes at the end; a second one ends the process at once.
+std::atomic<bool> g_stop{false};
+extern "C" void onStopSignal(int sig) {
+  if (g_stop.exchange(true)) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  const char msg[] = "\npwclo_train: stopping after this step (validation, checkpoint, final model); again to quit at once\n";
+  (void)!write(2, msg, sizeof msg - 1);
+}
+void installStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 int envInt(const char* name, int fallback) {
   const char* v = std::getenv(name);
@@ -88,6 +110,11 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of weights, order, sampling and augmentation")->capture_default_str();
   app.add_option("--nproc", nproc, "data-parallel processes on this machine")->capture_default_str();
   app.add_flag("--resume", o.resume, "continue exactly from --out/checkpoint.pt");
+  double time_limit_min = 0;
+  app.add_option("--time-limit", time_limit_min,
+                 "minutes of wall time, then stop after the current step as at the end (validation, checkpoint, "
+                 "final model; SIGINT / SIGTERM do the same); 0: none")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   bool no_augment = false, quiet = false;
   app.add_flag("--no-augment", no_augment, "no augmentation of PC1");
   app.add_flag("--quiet", quiet, "no progress line");
@@ -112,10 +139,14 @@ int main(int argc, char** argv) {
     o.world_size = envInt("WORLD_SIZE", 1);
     if (o.threads == 0) o.threads = std::max(1, int(std::thread::hardware_concurrency()) / std::max(1, o.world_size));
     if (o.rank != 0) o.progress = false;
+    o.time_limit_s = time_limit_min * 60.0;
+    o.stop_requested = &g_stop;
+    installStopHandlers();
     const pwclo::TrainSummary s = pwclo::train(o);
     if (o.rank == 0) {
       std::printf("trained %lld steps (%lld samples) in %.0f s; final loss %.4f; peak RSS %.0f MiB\n", (long long)s.steps,
                   (long long)s.samples, s.wall_s, s.final_loss, s.peak_rss_mib);
+      if (s.stopped_early) std::printf("stopped early (time limit or signal); continue with --resume\n");
       std::printf("final model: %s\n", s.final_model.c_str());
       if (!s.best_model.empty()) std::printf("best model: %s (validation t_rel %.3f %%)\n", s.best_model.c_str(), s.best_val_t_rel_pct);
     }
