@@ -83,25 +83,9 @@ void writeTimingsCsv(const std::string& path, const OdometryResult& result) {
 }
 
 TimingSummary summarizeTimings(const std::vector<FrameTiming>& timings) {
-  TimingSummary s;
   std::vector<double> v;
   for (std::size_t j = 1; j < timings.size(); ++j) v.push_back(timings[j].total_ms());
-  s.pairs = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  // Nearest-rank percentiles.
-  auto pct = [&](double p) {
-    const std::size_t k = static_cast<std::size_t>(std::ceil(p / 100.0 * double(v.size())));
-    return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
-  };
-  s.median_ms = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  s.p90_ms = pct(90);
-  s.p99_ms = pct(99);
-  s.max_ms = v.back();
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean_ms = sum / double(v.size());
-  return s;
+  return pwclo::summarizeLatencies(std::move(v));
 }
 
 }  // namespace pcl_pwclo

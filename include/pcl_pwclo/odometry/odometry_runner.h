@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/core/latency.h"
 #include "pcl_pwclo/odometry/odometry_method.h"
 
 namespace pcl_pwclo {
@@ -38,10 +39,7 @@ OdometryResult runOdometry(OdometryMethod& method, const std::vector<pwclo::Scan
 void writeTimingsCsv(const std::string& path, const OdometryResult& result);
 
 /// Median, p90, p99 and max of the per-pair total times (frames >= 1), in ms.
-struct TimingSummary {
-  double median_ms = 0, p90_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0;
-  std::size_t pairs = 0;
-};
+using TimingSummary = pwclo::LatencySummary;
 TimingSummary summarizeTimings(const std::vector<FrameTiming>& timings);
 
 }  // namespace pcl_pwclo
