@@ -110,6 +110,8 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
       requireSameFrameCount(gt[k], poseFile(ev.gt_dir, sequences[k]), results[m][k], path);
     }
   }
+  std::vector<std::optional<MethodTiming>> timings;
+  for (const std::string& dir : result_dirs) timings.push_back(readMethodTiming(dir, sequences));
 
   // Methods are named after their folders; two folders of the same name keep their paths instead.
   std::vector<std::string> folder_names, names;
@@ -133,6 +135,7 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
       }
     }
     computeAverages(method, options);
+    method.timing = std::move(timings[m]);
     ev.methods.push_back(std::move(method));
   }
   return ev;

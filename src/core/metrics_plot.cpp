@@ -3,6 +3,7 @@
 // next to the PNGs, so a figure can be restyled and rerun with `gnuplot NAME.gp`.
 #include "pcl_pwclo/core/metrics_plot.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -62,6 +63,11 @@ class PlotWriter {
       figs.push_back(errorsAlongTrajectory(k));
     }
     figs.push_back(errorsVsLength(ev_.sequences.size()));  // pooled over all sequences
+    bool timed = false;
+    for (const auto& m : ev_.methods) timed = timed || m.timing.has_value();
+    if (timed) {
+      for (std::size_t k = 0; k < ev_.sequences.size(); ++k) figs.push_back(timePerPair(k));
+    }
     return figs;
   }
   const std::string& dir() const { return dir_; }
@@ -155,6 +161,28 @@ class PlotWriter {
     }
     s << "unset multiplot\n";
     return {"frames_" + seq, s.str()};
+  }
+
+  // The time of every frame pair along the sequence, one line per method with timings (log scale:
+  // the methods differ by orders of magnitude, and the tail is what this figure is for).
+  Figure timePerPair(std::size_t k) {
+    const std::string& seq = ev_.sequences[k];
+    std::ostringstream s;
+    s << "set title " << gpString("Sequence " + seq + ": time per frame pair") << "\n"
+      << "set xlabel 'Frame'\nset ylabel 'Time per pair [ms] (log scale)'\nset logscale y\nset grid\n"
+      << "set key outside bottom center horizontal\nplot ";
+    bool first = true;
+    for (std::size_t m = 0; m < ev_.methods.size(); ++m) {
+      if (!ev_.methods[m].timing) continue;
+      std::ostringstream d;
+      const std::vector<double>& ms = ev_.methods[m].timing->sequences[k].pair_ms;
+      for (std::size_t j = 0; j < ms.size(); ++j) d << j + 1 << ' ' << num(std::max(ms[j], 1e-3)) << '\n';
+      s << (first ? "" : ", \\\n  ") << gpString(data("time_" + seq + "_m" + std::to_string(m) + ".dat", d.str()))
+        << " using 1:2 with lines lw 1.5 title " << legend(m);
+      first = false;
+    }
+    s << "\n";
+    return {"time_" + seq, s.str()};
   }
 
   std::string dir_;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <sstream>
+#include <vector>
 
 #include "pcl_pwclo/core/file_io.h"
 
@@ -122,6 +123,20 @@ std::string trimLineEnds(const std::string& text) {
   return out;
 }
 
+bool anyTiming(const Evaluation& ev) {
+  for (const auto& m : ev.methods)
+    if (m.timing) return true;
+  return false;
+}
+
+std::string threadsText(int threads) { return threads < 0 ? "mixed" : threads == 0 ? "-" : std::to_string(threads); }
+
+std::string peakText(const MethodTiming& t) { return fixed(t.peak_rss_mib, 0); }
+
+constexpr const char* kTimingNote =
+    "time per frame pair = pwclo_odometry's preprocessing + registration (scans pre-loaded, not "
+    "timed), over every pair of the sequences; peak memory = the largest peak RSS of the runs";
+
 }  // namespace
 
 std::string formatTable(const Evaluation& ev) {
@@ -186,7 +201,84 @@ std::string formatTable(const Evaluation& ev) {
                        " " + pad(fixed(pairQuantile(s, 0.5, true), 3), 6) + " " +
                        pad(fixed(pairQuantile(s, 0.95, true), 3), 6);
               });
+
+  if (anyTiming(ev)) {
+    out << "\nTime per frame pair [ms] and peak memory [MiB] (" << kTimingNote << ")\n\n";
+    const std::size_t w = 9;
+    out << pad("Method", name_w + 1, true) << "|" << pad("median", w) << pad("p90", w) << pad("p99", w)
+        << pad("max", w) << pad("pairs", w) << "  |" << pad("peak MiB", w) << " |" << pad("threads", 8)
+        << " | guess\n";
+    out << std::string(name_w + 1, '-') << "+" << std::string(5 * w + 2, '-') << "+" << std::string(w + 1, '-')
+        << "+" << std::string(9, '-') << "+" << std::string(19, '-') << "\n";
+    for (const auto& m : ev.methods) {
+      out << pad(m.name, name_w + 1, true) << "|";
+      if (!m.timing) {
+        out << pad("-", w) << pad("-", w) << pad("-", w) << pad("-", w) << pad("-", w) << "  |" << pad("-", w)
+            << " |" << pad("-", 8) << " | -\n";
+        continue;
+      }
+      const MethodTiming& t = *m.timing;
+      out << pad(fixed(t.pooled.median_ms, 1), w) << pad(fixed(t.pooled.p90_ms, 1), w)
+          << pad(fixed(t.pooled.p99_ms, 1), w) << pad(fixed(t.pooled.max_ms, 1), w)
+          << pad(std::to_string(t.pooled.pairs), w) << "  |" << pad(peakText(t), w) << " |"
+          << pad(threadsText(t.threads), 8) << " | " << (t.guess.empty() ? "-" : t.guess) << "\n";
+    }
+  }
   return trimLineEnds(out.str());
+}
+
+std::string formatMarkdownTable(const Evaluation& ev) {
+  const bool timing = anyTiming(ev);
+  std::ostringstream out;
+  out << "t_rel [%] / r_rel [deg/100 m] per sequence and the mean of the sequences (the paper's "
+         "Table 1 columns; "
+      << ev.options.describeLengths() << ")";
+  if (timing) out << "; " << kTimingNote;
+  out << ".\n\n| Method |";
+  for (const auto& seq : ev.sequences) out << " " << seq << " |";
+  out << " Mean |";
+  if (timing) out << " ms median | p90 | p99 | max | peak MiB | threads | guess |";
+  out << "\n|---|";
+  for (std::size_t k = 0; k <= ev.sequences.size(); ++k) out << "---:|";
+  if (timing) out << "---:|---:|---:|---:|---:|---:|---|";
+  out << "\n";
+  auto pair = [](const ErrorMean& m) {
+    return " " + fixed(m.t_rel_pct, 2) + " / " + fixed(m.r_rel_deg_per_100m, 2) + " |";
+  };
+  for (const auto& m : ev.methods) {
+    out << "| " << m.name << " |";
+    for (const auto& s : m.sequences) out << pair(s.mean);
+    out << pair(m.mean_of_sequences);
+    if (timing && m.timing) {
+      const MethodTiming& t = *m.timing;
+      out << " " << fixed(t.pooled.median_ms, 1) << " | " << fixed(t.pooled.p90_ms, 1) << " | "
+          << fixed(t.pooled.p99_ms, 1) << " | " << fixed(t.pooled.max_ms, 1) << " | " << peakText(t) << " | "
+          << threadsText(t.threads) << " | " << (t.guess.empty() ? "-" : t.guess) << " |";
+    } else if (timing) {
+      out << " - | - | - | - | - | - | - |";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string formatTimingsCsv(const Evaluation& ev) {
+  std::ostringstream out;
+  out << "method,sequence,pairs,median_ms,p90_ms,p99_ms,max_ms,mean_ms,peak_rss_mib,threads,guess\n";
+  auto row = [&](const std::string& method, const std::string& seq, const LatencySummary& l, double peak,
+                 int threads, const std::string& guess) {
+    out << csvField(method) << "," << csvField(seq) << "," << l.pairs << "," << full(l.median_ms, "") << ","
+        << full(l.p90_ms, "") << "," << full(l.p99_ms, "") << "," << full(l.max_ms, "") << ","
+        << full(l.mean_ms, "") << "," << full(peak, "") << "," << threadsText(threads) << "," << csvField(guess)
+        << "\n";
+  };
+  for (const auto& m : ev.methods) {
+    if (!m.timing) continue;
+    for (const SequenceTiming& t : m.timing->sequences)
+      row(m.name, t.sequence, t.summary, t.peak_rss_mib, t.threads, t.guess);
+    row(m.name, "all", m.timing->pooled, m.timing->peak_rss_mib, m.timing->threads, m.timing->guess);
+  }
+  return out.str();
 }
 
 std::string formatCsv(const Evaluation& ev) {
@@ -211,6 +303,33 @@ std::string formatCsv(const Evaluation& ev) {
   }
   return out.str();
 }
+
+namespace {
+
+std::string jsonLatency(const LatencySummary& l) {
+  std::ostringstream s;
+  s << "\"pairs\": " << l.pairs << ", \"median_ms\": " << full(l.median_ms, "null")
+    << ", \"p90_ms\": " << full(l.p90_ms, "null") << ", \"p99_ms\": " << full(l.p99_ms, "null")
+    << ", \"max_ms\": " << full(l.max_ms, "null") << ", \"mean_ms\": " << full(l.mean_ms, "null");
+  return s.str();
+}
+
+std::string jsonTiming(const std::optional<MethodTiming>& timing) {
+  if (!timing) return "null";
+  std::ostringstream s;
+  s << "{" << jsonLatency(timing->pooled) << ", \"peak_rss_mib\": " << full(timing->peak_rss_mib, "null")
+    << ", \"threads\": " << timing->threads << ", \"guess\": " << jsonString(timing->guess)
+    << ",\n        \"sequences\": [";
+  for (std::size_t k = 0; k < timing->sequences.size(); ++k) {
+    const SequenceTiming& t = timing->sequences[k];
+    s << (k ? "," : "") << "\n          {\"sequence\": " << jsonString(t.sequence) << ", " << jsonLatency(t.summary)
+      << ", \"peak_rss_mib\": " << full(t.peak_rss_mib, "null") << ", \"threads\": " << t.threads << "}";
+  }
+  s << "\n        ]}";
+  return s.str();
+}
+
+}  // namespace
 
 std::string formatJson(const Evaluation& ev) {
   const MetricOptions& o = ev.options;
@@ -244,7 +363,8 @@ std::string formatJson(const Evaluation& ev) {
     out << "\n      ],\n"
         << "      \"mean_of_sequences\": " << jsonMean(m.mean_of_sequences) << ",\n"
         << "      \"pooled\": " << jsonMean(m.pooled) << ",\n"
-        << "      \"pooled_per_length\": " << jsonPerLength(o, m.pooled_per_length, "      ") << "\n"
+        << "      \"pooled_per_length\": " << jsonPerLength(o, m.pooled_per_length, "      ") << ",\n"
+        << "      \"timing\": " << jsonTiming(m.timing) << "\n"
         << "    }";
   }
   out << "\n  ]\n}\n";
@@ -283,11 +403,13 @@ std::string formatPairsCsv(const Evaluation& ev) {
 void writeReports(const std::string& out_dir, const Evaluation& ev) {
   namespace fs = std::filesystem;
   // Format everything first: a failure leaves no file at all.
-  const std::pair<const char*, std::string> files[] = {{"table.txt", formatTable(ev)},
-                                                       {"metrics.csv", formatCsv(ev)},
-                                                       {"metrics.json", formatJson(ev)},
-                                                       {"records.csv", formatRecordsCsv(ev)},
-                                                       {"pairs.csv", formatPairsCsv(ev)}};
+  std::vector<std::pair<const char*, std::string>> files = {{"table.txt", formatTable(ev)},
+                                                            {"table.md", formatMarkdownTable(ev)},
+                                                            {"metrics.csv", formatCsv(ev)},
+                                                            {"metrics.json", formatJson(ev)},
+                                                            {"records.csv", formatRecordsCsv(ev)},
+                                                            {"pairs.csv", formatPairsCsv(ev)}};
+  if (anyTiming(ev)) files.emplace_back("timings.csv", formatTimingsCsv(ev));
   for (const auto& [name, text] : files) {
     writeFileAtomic((fs::path(out_dir) / name).string(), [&](std::ostream& o) { o << text; });
   }

@@ -1,13 +1,16 @@
 // One evaluation: methods (result folders) x sequences against the ground truth, with the KITTI
-// metric's records and its three labelled averages, ATE and per-frame errors. What pwclo_eval
-// prints, writes and plots is computed here.
+// metric's records and its three labelled averages, ATE and per-frame errors, and the time per
+// frame pair where the folders hold pwclo_odometry's timings. What pwclo_eval prints, writes and
+// plots is computed here.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "pcl_pwclo/core/metrics.h"
 #include "pcl_pwclo/core/metrics_input.h"
+#include "pcl_pwclo/core/metrics_timing.h"
 #include "pcl_pwclo/core/metrics_trajectory.h"
 
 namespace pwclo {
@@ -33,6 +36,7 @@ struct MethodEvaluation {
   ErrorMean mean_of_sequences;        ///< arithmetic mean of the per-sequence values (paper)
   ErrorMean pooled;                   ///< mean over every record of every sequence (devkit)
   std::vector<ErrorMean> pooled_per_length;  ///< per length, over all sequences' records
+  std::optional<MethodTiming> timing;  ///< from NN_timings.csv / NN_summary.txt (none: not there)
 };
 
 struct Evaluation {
@@ -50,8 +54,9 @@ SequenceEvaluation evaluateSequence(const std::string& sequence, const std::vect
 void computeAverages(MethodEvaluation& method, const MetricOptions& options);
 
 /// Reads `gt_root` (see groundTruthPoseDir()) and every result folder, and evaluates each method
-/// on `sequences` (empty: the sequences for which the first result folder has an NN.txt). Every
-/// input is read and checked before anything is computed; errors name the file and the fix.
+/// on `sequences` (empty: the sequences for which the first result folder has an NN.txt), with
+/// the folders' timings (readMethodTiming). Every input is read and checked before anything is
+/// computed; errors name the file and the fix.
 Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::string>& result_dirs,
                            std::vector<std::string> sequences, const MetricOptions& options,
                            const OrthonormalityPolicy& policy = {});

@@ -20,15 +20,20 @@ int main(int argc, char** argv) {
       "motion to the first frame whose ground-truth path distance exceeds L, divided by L.\n"
       "Prints, per method, t_rel [%] and r_rel [deg/100 m] for each sequence, the mean of the\n"
       "sequences (the paper's mean column) and the pooled mean over all records (the devkit's\n"
-      "stats.txt / the leaderboard), then ATE [m] after a rigid Umeyama alignment (no scale).\n\n"
+      "stats.txt / the leaderboard), then ATE [m] after a rigid Umeyama alignment (no scale),\n"
+      "and, where a folder holds pwclo_odometry's NN_timings.csv / NN_summary.txt, the time per\n"
+      "frame pair over all its pairs (median, p90, p99, max), peak memory, threads and guess.\n\n"
       "Input: --gt-dir is a KITTI dataset root holding poses/NN.txt, or a folder holding NN.txt\n"
       "directly (e.g. data/kitti_gt_poses). Each --result-dir holds NN.txt, one KITTI pose file\n"
       "per sequence (12 numbers a line, camera frame, one line per ground-truth frame), and is\n"
       "one method, named after the folder. Poses whose rotation is off by more than 1e-5 are\n"
       "orthonormalised with a warning; by more than 1e-2, the file is rejected.\n\n"
-      "Output (--out, default eval_results): table.txt, metrics.csv, metrics.json, records.csv, pairs.csv\n"
-      "(every record) and plots/ (gnuplot: traj_NN.png top-down x-z trajectories, length_NN.png\n"
-      "and length_all.png errors vs segment length, frames_NN.png errors along the trajectory;\n"
+      "Output (--out, default eval_results): table.txt, table.md (one Markdown row per method:\n"
+      "t_rel / r_rel per sequence, the mean, the time per pair), metrics.csv, metrics.json,\n"
+      "records.csv (every record), pairs.csv (every frame pair's errors), timings.csv (with\n"
+      "timings) and plots/ (gnuplot: traj_NN.png top-down x-z trajectories, length_NN.png and\n"
+      "length_all.png errors vs segment length, frames_NN.png errors along the trajectory,\n"
+      "time_NN.png time per frame pair;\n"
       "the .gp scripts and data stay next to them: cd plots && gnuplot NAME.gp redraws\n"
       "a figure). Without gnuplot the tables are still written.\n"
       "Every file is written atomically: a failed run leaves no half-written file.\n\n"
@@ -83,7 +88,7 @@ int main(int argc, char** argv) {
       for (const auto& s : m.sequences) frames += s.frames;
     std::printf("\nevaluated %zu method(s) x %zu sequence(s), %zu poses, in %.3f s (reading and metric)\n",
                 ev.methods.size(), ev.sequences.size(), frames, eval_s);
-    std::printf("wrote %s/{table.txt,metrics.csv,metrics.json,records.csv,pairs.csv}%s\n", out_dir.c_str(),
+    std::printf("wrote %s/{table.txt,table.md,metrics.csv,metrics.json,records.csv,pairs.csv}%s\n", out_dir.c_str(),
                 no_plots ? "" : (" and " + std::to_string(pngs) + " plot(s) in " + out_dir + "/plots").c_str());
   } catch (const pwclo::Error& e) {
     std::cerr << "pwclo_eval: error: " << e.what() << std::endl;
