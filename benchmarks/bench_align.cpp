@@ -1,4 +1,5 @@
-// Single-pair alignment for every method (Google Benchmark), in fast_gicp's three modes:
+// Single-pair alignment for every method (PWCLO-Net, PCL's ICP point-to-point, point-to-plane, GICP
+// and NDT; Google Benchmark), in fast_gicp's three modes:
 //   cold      a fresh registration object per pair (model load excluded: shared, loaded once)
 //   repeated  the same object, both inputs set again each time (every cloud re-processed)
 //   reuse     the same object, inputs set once (PWCLO: both pyramids cached; PCL: target tree kept)
@@ -24,8 +25,11 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace {
 
+using NormalCloud = pcl::PointCloud<pcl::PointNormal>;
+
 struct Pair {
   Cloud::Ptr source, target, source_ds, target_ds;
+  NormalCloud::Ptr source_normals, target_normals;  // of the downsampled pair, for point-to-plane
 };
 
 const Pair& pair() {
@@ -46,6 +50,9 @@ const Pair& pair() {
     grid.filter(*q.source_ds);
     grid.setInputCloud(q.target);
     grid.filter(*q.target_ds);
+    const pcl_pwclo::BaselineOptions options;
+    q.source_normals = pcl_pwclo::estimateNormals(q.source_ds, options.normal_k);
+    q.target_normals = pcl_pwclo::estimateNormals(q.target_ds, options.normal_k);
     return q;
   }();
   return p;
@@ -53,22 +60,21 @@ const Pair& pair() {
 
 enum Mode { kCold = 0, kRepeated = 1, kReuse = 2 };
 
-template <typename Make>
-void runAlign(benchmark::State& state, Make make, bool downsampled) {
-  const Pair& p = pair();
-  const auto& src = downsampled ? p.source_ds : p.source;
-  const auto& tgt = downsampled ? p.target_ds : p.target;
+template <typename PointT, typename Make>
+void runAlign(benchmark::State& state, Make make, const typename pcl::PointCloud<PointT>::Ptr& src,
+              const typename pcl::PointCloud<PointT>::Ptr& tgt) {
+  using PointCloud = pcl::PointCloud<PointT>;
   auto reg = make();
   reg->setInputSource(src);
   reg->setInputTarget(tgt);
-  Cloud out;
+  PointCloud out;
   for (auto _ : state) {
     if (state.range(0) == kCold) {
       reg = make();
       reg->setInputSource(src);
       reg->setInputTarget(tgt);
     } else if (state.range(0) == kRepeated) {
-      Cloud::Ptr s(new Cloud(*src)), t(new Cloud(*tgt));  // new clouds: nothing can be cached
+      typename PointCloud::Ptr s(new PointCloud(*src)), t(new PointCloud(*tgt));  // nothing can be cached
       reg->setInputSource(s);
       reg->setInputTarget(t);
     }
@@ -88,6 +94,11 @@ pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr makeIcp() {
   pcl_pwclo::applyCorrespondenceOptions(*r, pcl_pwclo::BaselineOptions{});
   return r;
 }
+pcl::Registration<pcl::PointNormal, pcl::PointNormal>::Ptr makeIcpPlane() {
+  auto r = pcl::make_shared<pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>();
+  pcl_pwclo::applyCorrespondenceOptions(*r, pcl_pwclo::BaselineOptions{});
+  return r;
+}
 pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr makeGicp() {
   auto r = pcl::make_shared<pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
   pcl_pwclo::applyCorrespondenceOptions(*r, pcl_pwclo::BaselineOptions{});
@@ -99,17 +110,22 @@ pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr makeNdt() {
   return r;
 }
 
-void BM_Pwclo(benchmark::State& s) { runAlign(s, makePwclo, false); }
-void BM_PclIcp(benchmark::State& s) { runAlign(s, makeIcp, true); }
-void BM_PclGicp(benchmark::State& s) { runAlign(s, makeGicp, true); }
-void BM_PclNdt(benchmark::State& s) { runAlign(s, makeNdt, true); }
+void BM_Pwclo(benchmark::State& s) { runAlign<pcl::PointXYZ>(s, makePwclo, pair().source, pair().target); }
+void BM_PclIcp(benchmark::State& s) { runAlign<pcl::PointXYZ>(s, makeIcp, pair().source_ds, pair().target_ds); }
+void BM_PclIcpPlane(benchmark::State& s) {
+  runAlign<pcl::PointNormal>(s, makeIcpPlane, pair().source_normals, pair().target_normals);
+}
+void BM_PclGicp(benchmark::State& s) { runAlign<pcl::PointXYZ>(s, makeGicp, pair().source_ds, pair().target_ds); }
+void BM_PclNdt(benchmark::State& s) { runAlign<pcl::PointXYZ>(s, makeNdt, pair().source_ds, pair().target_ds); }
 
 }  // namespace
 
 // Arg: 0 cold, 1 repeated, 2 reuse. PCL's methods get the 0.25 m voxel-downsampled pair (the
-// downsampling itself is not timed here); PWCLO-Net gets the raw scans and samples its N points.
+// downsampling, and point-to-plane's normals, are not timed here); PWCLO-Net gets the raw scans
+// and samples its N points.
 BENCHMARK(BM_Pwclo)->Arg(kCold)->Arg(kRepeated)->Arg(kReuse)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PclIcp)->Arg(kCold)->Arg(kRepeated)->Arg(kReuse)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PclIcpPlane)->Arg(kCold)->Arg(kRepeated)->Arg(kReuse)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PclGicp)->Arg(kCold)->Arg(kRepeated)->Arg(kReuse)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PclNdt)->Arg(kCold)->Arg(kRepeated)->Arg(kReuse)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -41,31 +41,6 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr downsample(const pwclo::Scan& scan, const Ba
   return out;
 }
 
-pcl::PointCloud<pcl::PointNormal>::Ptr withNormals(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int k) {
-  pcl::PointCloud<pcl::Normal> normals;
-  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
-  ne.setInputCloud(cloud);
-  ne.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
-  ne.setKSearch(k);
-  ne.compute(normals);
-  pcl::PointCloud<pcl::PointNormal>::Ptr out(new pcl::PointCloud<pcl::PointNormal>);
-  out->reserve(cloud->size());
-  for (std::size_t i = 0; i < cloud->size(); ++i) {
-    const auto& n = normals[i];
-    if (!std::isfinite(n.normal_x)) continue;  // too few neighbours for a plane
-    pcl::PointNormal p;
-    p.x = (*cloud)[i].x;
-    p.y = (*cloud)[i].y;
-    p.z = (*cloud)[i].z;
-    p.normal_x = n.normal_x;
-    p.normal_y = n.normal_y;
-    p.normal_z = n.normal_z;
-    p.curvature = n.curvature;
-    out->push_back(p);
-  }
-  return out;
-}
-
 /// Scan-to-scan odometry with a PCL registration `Reg` over point type `PointT`: the previous
 /// scan's preprocessed cloud is kept and becomes the next target.
 template <typename PointT, typename Reg>
@@ -121,6 +96,31 @@ std::string describe(const BaselineOptions& o, const std::string& extra) {
 
 }  // namespace
 
+pcl::PointCloud<pcl::PointNormal>::Ptr estimateNormals(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int k) {
+  pcl::PointCloud<pcl::Normal> normals;
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setInputCloud(cloud);
+  ne.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+  ne.setKSearch(k);
+  ne.compute(normals);
+  pcl::PointCloud<pcl::PointNormal>::Ptr out(new pcl::PointCloud<pcl::PointNormal>);
+  out->reserve(cloud->size());
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    const auto& n = normals[i];
+    if (!std::isfinite(n.normal_x)) continue;  // too few neighbours for a plane
+    pcl::PointNormal p;
+    p.x = (*cloud)[i].x;
+    p.y = (*cloud)[i].y;
+    p.z = (*cloud)[i].z;
+    p.normal_x = n.normal_x;
+    p.normal_y = n.normal_y;
+    p.normal_z = n.normal_z;
+    p.curvature = n.curvature;
+    out->push_back(p);
+  }
+  return out;
+}
+
 const std::vector<std::string>& baselineNames() {
   static const std::vector<std::string> names{"icp", "icp_plane", "gicp", "ndt"};
   return names;
@@ -141,7 +141,7 @@ std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const Base
     auto reg = std::make_shared<pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>();
     applyCorrespondenceOptions(*reg, o);
     const int k = o.normal_k;
-    auto prep = [o, k](const pwclo::Scan& s) { return withNormals(downsample(s, o), k); };
+    auto prep = [o, k](const pwclo::Scan& s) { return estimateNormals(downsample(s, o), k); };
     return std::make_unique<PclOdometry<pcl::PointNormal, decltype(reg)::element_type>>(
         name, describe(o, "point-to-plane (normals from " + std::to_string(k) + " neighbours, timed as preprocessing), " + common.str()), reg, prep);
   }

@@ -4,6 +4,9 @@
 // setting of fast_gicp's and small_gicp's benchmarks). PCL 1.13's four are single-threaded.
 #pragma once
 
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +44,10 @@ void applyNdtOptions(Ndt& reg, const BaselineOptions& o) {
   reg.setMaximumIterations(o.ndt_max_iterations);
   reg.setTransformationEpsilon(o.ndt_epsilon);
 }
+
+/// `cloud` with surface normals from its `k` nearest neighbours (what ICP point-to-plane needs);
+/// points whose neighbourhood gives no plane are dropped.
+pcl::PointCloud<pcl::PointNormal>::Ptr estimateNormals(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int k);
 
 /// The names accepted by makeBaseline: icp, icp_plane, gicp, ndt.
 const std::vector<std::string>& baselineNames();
