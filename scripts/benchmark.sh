@@ -1,0 +1,242 @@
+#!/usr/bin/env bash
+# The comparison of docs/benchmarks.md in one command: every method on the same sequences, the
+# KITTI metric and the time per frame pair in one table (PWCLO-Net's Table 1 layout), plots, the
+# thread sweep of PWCLO-Net, both of its guess policies, ablation models, micro-benchmarks.
+# Run with --help for the options.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# shellcheck source=scripts/lib/benchmark-common.sh
+source scripts/lib/benchmark-common.sh
+
+usage() {
+  cat <<EOF
+Usage: scripts/benchmark.sh [OPTIONS]
+
+Runs pwclo_odometry for every method on the same sequences (scans pre-loaded; scan-to-scan),
+then pwclo_eval, and prints one row per method: t_rel [%] / r_rel [deg/100 m] per sequence and
+their mean, ms per frame pair over all pairs (median, p90, p99, max), peak memory, threads and
+initial guess. PWCLO-Net runs once per guess policy and thread count (rows pwclo-id-tN,
+pwclo-cv-tN); PCL 1.13's ICP, ICP point-to-plane, GICP and NDT are single-threaded (threads 1).
+Finished runs are kept and skipped when the command is run again (see --force).
+
+Data (default: the synthetic held-out test sequences 07-10 with moving objects, generated into
+OUT/data):
+  --data ROOT          a dataset in KITTI layout: ROOT/sequences/NN/velodyne/*.bin and
+                       ROOT/poses/NN.txt (e.g. KITTI odometry's dataset/ folder for 07-10)
+  --generate           write the synthetic test sequences (07-10 only) into ROOT where missing
+  --sequences LIST     comma-separated sequences (default 07,08,09,10)
+  --frames N           frames per generated sequence (default 120; existing data is used whole)
+
+Methods:
+  --methods LIST       any of pwclo,icp,icp_plane,gicp,ndt (default all)
+  --model FILE         PWCLO-Net weight file (default models/pwclo_default.pwclo)
+  --threads LIST       PWCLO-Net's thread sweep (default 1..all cores: $(seq -s, 1 "$(nproc)"))
+  --guesses LIST       PWCLO-Net's initial guess policies (default identity,constant-velocity)
+  --pcl-guess POLICY   the guess of PCL's methods (default constant-velocity)
+  --ablation NAME=FILE an extra PWCLO-Net row pwclo-NAME with model FILE (Table 3 ablations,
+                       e.g. no_mask=runs/ablate_no_mask/best.pwclo); repeatable; runs with the
+                       first guess policy and the largest thread count
+
+Evaluation and output:
+  --out DIR            output folder (default work/bench): results/ROW/NN.{txt,tum,_timings.csv,
+                       _summary.txt}, eval/ (pwclo_eval: table.txt, table.md, CSV, JSON, plots/
+                       with traj_NN.png and time_NN.png), machine.txt, runs.log, micro/
+  --lengths LIST       segment lengths in metres (default: 10,20,...,80 when every sequence is
+                       synthetic, else pwclo_eval's: KITTI's 100..800)
+  --step N             start-frame step of the metric (default pwclo_eval's: 10)
+  --micro              also run build/benchmarks/bench_align (every method: cold, repeated,
+                       reuse; 5 repetitions, medians) and bench_pwclo_forward (1 and all threads)
+  --docs DIR           copy table.md, the trajectory and time plots, machine.txt and the
+                       micro-benchmark output into DIR (e.g. docs/benchmarks)
+  --force              rerun every run even when its results exist
+  -h, --help           this text
+
+Environment: PWCLO_BUILD_DIR (default build) holds the tools.
+
+Examples:
+  scripts/benchmark.sh                                  # synthetic 07-10, 120 frames each
+  scripts/benchmark.sh --data /data/kitti/dataset --out runs/kitti --model my.pwclo
+  scripts/benchmark.sh --micro --docs docs/benchmarks   # what docs/benchmarks.md shows
+EOF
+}
+
+build=${PWCLO_BUILD_DIR:-build}
+data="" out=work/bench model=models/pwclo_default.pwclo frames=120 sequences=07,08,09,10
+methods=pwclo,icp,icp_plane,gicp,ndt threads=$(seq -s, 1 "$(nproc)") guesses=identity,constant-velocity
+pcl_guess=constant-velocity lengths="" step="" generate=0 micro=0 docs="" force=0
+ablations=()
+
+value() { if [ $# -lt 2 ] || [ -z "$2" ]; then pwclo_die "$1 needs a value (see --help)"; fi; }
+while [ $# -gt 0 ]; do
+  case $1 in
+    -h | --help) usage; exit 0 ;;
+    --generate) generate=1; shift; continue ;;
+    --micro) micro=1; shift; continue ;;
+    --force) force=1; shift; continue ;;
+    --data | --out | --model | --frames | --sequences | --methods | --threads | --guesses | --pcl-guess | \
+      --ablation | --lengths | --step | --docs) value "$@" ;;
+    *) pwclo_die "unknown argument '$1' (see --help)" ;;
+  esac
+  case $1 in
+    --data) data=$2 ;;
+    --out) out=$2 ;;
+    --model) model=$2 ;;
+    --frames) frames=$2 ;;
+    --sequences) sequences=$2 ;;
+    --methods) methods=$2 ;;
+    --threads) threads=$2 ;;
+    --guesses) guesses=$2 ;;
+    --pcl-guess) pcl_guess=$2 ;;
+    --ablation) ablations+=("$2") ;;
+    --lengths) lengths=$2 ;;
+    --step) step=$2 ;;
+    --docs) docs=$2 ;;
+  esac
+  shift 2
+done
+
+# ---- check every argument before anything runs ------------------------------------------------
+list() { tr ',' ' ' <<<"$1"; }
+[[ $frames =~ ^[0-9]+$ && $frames -ge 2 ]] || pwclo_die "--frames '$frames': give a whole number of frames, at least 2"
+[[ -z $step || $step =~ ^[1-9][0-9]*$ ]] || pwclo_die "--step '$step': give a positive whole number of frames"
+for s in $(list "$sequences"); do
+  [[ $s =~ ^[0-9]{2}$ ]] || pwclo_die "--sequences: '$s' is not a sequence name (two digits, e.g. 07,08,09,10)"
+done
+run_pwclo=0
+for m in $(list "$methods"); do
+  case $m in
+    pwclo) run_pwclo=1 ;;
+    icp | icp_plane | gicp | ndt) ;;
+    *) pwclo_die "--methods: unknown method '$m'; choose from pwclo,icp,icp_plane,gicp,ndt" ;;
+  esac
+done
+max_threads=0
+for t in $(list "$threads"); do
+  [[ $t =~ ^[1-9][0-9]*$ ]] || pwclo_die "--threads: '$t' is not a positive thread count (e.g. 1,2)"
+  [ "$t" -gt "$max_threads" ] && max_threads=$t
+done
+[ "$max_threads" -gt 0 ] || pwclo_die "--threads: give at least one thread count"
+for g in $(list "$guesses") $pcl_guess; do
+  [[ $g == identity || $g == constant-velocity ]] || pwclo_die "guess policy '$g': choose identity or constant-velocity"
+done
+first_guess=$(list "$guesses" | awk '{print $1}')
+[ -n "$first_guess" ] || pwclo_die "--guesses: give at least one policy"
+if [ "$run_pwclo" = 1 ] && [ ! -f "$model" ]; then
+  pwclo_die "--model $model: no such file. Give a PWCLO-Net weight file (.pwclo; pwclo_train writes best.pwclo and final.pwclo), or leave pwclo out of --methods"
+fi
+for a in "${ablations[@]}"; do
+  name=${a%%=*} file=${a#*=}
+  [[ $a == *=* && $name =~ ^[A-Za-z0-9_]+$ ]] || pwclo_die "--ablation '$a': give NAME=FILE, NAME of letters, digits and _ (e.g. no_mask=runs/no_mask/best.pwclo)"
+  [ -f "$file" ] || pwclo_die "--ablation $name: model $file: no such file (train the ablation model first: docs/benchmarks.md, ablations)"
+done
+
+if [ -z "$data" ]; then
+  data=$out/data generate=1
+elif [ ! -d "$data" ] && [ "$generate" = 0 ]; then
+  pwclo_die "--data $data: no such folder. Give a dataset root in KITTI layout ($data/sequences/NN/velodyne/*.bin, $data/poses/NN.txt), or add --generate to write the synthetic test sequences 07-10 there"
+fi
+tools=(pwclo_odometry pwclo_eval)
+[ "$generate" = 1 ] && tools+=(pwclo_synth)
+[ "$micro" = 1 ] && tools+=(benchmarks/bench_align benchmarks/bench_pwclo_forward)
+pwclo_require_tools "$build" "${tools[@]}"
+
+# ---- data --------------------------------------------------------------------------------------
+synthetic=1
+for s in $(list "$sequences"); do
+  if [ ! -d "$data/sequences/$s/velodyne" ]; then
+    if [ "$generate" = 0 ]; then
+      pwclo_die "$data/sequences/$s/velodyne: missing. Give a KITTI-layout root that has sequence $s, choose other --sequences, or add --generate (synthetic 07-10)"
+    fi
+    args=$(pwclo_test_sequence_args "$s") ||
+      pwclo_die "sequence $s: only the test sequences 07-10 can be generated here; write others with build/pwclo_synth --out $data --sequence $s"
+    echo "generating synthetic test sequence $s ($frames frames) in $data"
+    # shellcheck disable=SC2086  # the preset arguments are words
+    "$build/pwclo_synth" --out "$data" --sequence "$s" --frames "$frames" --quiet $args
+  fi
+  [ -f "$data/poses/$s.txt" ] ||
+    pwclo_die "$data/poses/$s.txt: no ground truth for sequence $s (KITTI has it for 00-10 only); choose other --sequences"
+  [ -f "$data/sequences/$s/synth.txt" ] || synthetic=0
+  n=$(find "$data/sequences/$s/velodyne" -name '*.bin' | wc -l)
+  [ "$generate" = 1 ] && [ "$n" != "$frames" ] &&
+    echo "note: $data/sequences/$s has $n frames (not --frames $frames): it is used whole; delete it to regenerate"
+done
+if [ -z "$lengths" ] && [ "$synthetic" = 1 ]; then lengths=10,20,30,40,50,60,70,80; fi
+
+# ---- the rows of the table: NAME METHOD GUESS THREADS MODEL -------------------------------------
+rows=()
+short() { [ "$1" = identity ] && echo id || echo cv; }
+for m in $(list "$methods"); do
+  if [ "$m" = pwclo ]; then
+    for g in $(list "$guesses"); do
+      for t in $(list "$threads"); do rows+=("pwclo-$(short "$g")-t$t pwclo $g $t $model"); done
+    done
+  else
+    rows+=("$m $m $pcl_guess 1 -")
+  fi
+done
+for a in "${ablations[@]}"; do rows+=("pwclo-${a%%=*} pwclo $first_guess $max_threads ${a#*=}"); done
+
+mkdir -p "$out/results"
+pwclo_machine_report "$build" >"$out/machine.txt"
+cat "$out/machine.txt"
+echo
+
+# ---- odometry ----------------------------------------------------------------------------------
+total=$((${#rows[@]} * $(list "$sequences" | wc -w)))
+k=0 start=$SECONDS
+for row in "${rows[@]}"; do
+  read -r name method guess nthreads weights <<<"$row"
+  for s in $(list "$sequences"); do
+    k=$((k + 1))
+    dir=$out/results/$name
+    if [ "$force" = 0 ] && [ -f "$dir/$s.txt" ] && [ -f "$dir/${s}_timings.csv" ]; then
+      echo "[$k/$total] $name $s: done before, kept ($dir; --force reruns)"
+      continue
+    fi
+    extra=()
+    [ "$method" = pwclo ] && extra=(--model "$weights" --threads "$nthreads")
+    echo "[$k/$total] $name $s ($((SECONDS - start)) s so far)"
+    load0=$(cut -d' ' -f1 /proc/loadavg) t0=$SECONDS
+    "$build/pwclo_odometry" --method "$method" --dataset "$data" --sequence "$s" --out "$dir" --guess "$guess" \
+      --quiet "${extra[@]}"
+    echo "$(date -u +%FT%TZ) $name $s wall_s=$((SECONDS - t0)) load_before=$load0 load_after=$(cut -d' ' -f1 /proc/loadavg)" >>"$out/runs.log"
+  done
+done
+
+# ---- the table and the plots -------------------------------------------------------------------
+dirs=()
+for row in "${rows[@]}"; do dirs+=(--result-dir "$out/results/${row%% *}"); done
+eval_args=(--gt-dir "$data" "${dirs[@]}" --sequences "$sequences" --out "$out/eval")
+[ -n "$lengths" ] && eval_args+=(--lengths "$lengths")
+[ -n "$step" ] && eval_args+=(--step "$step")
+echo
+"$build/pwclo_eval" "${eval_args[@]}" >"$out/eval.log"
+echo "== The comparison (PCL 1.13's ICP, ICP point-to-plane, GICP and NDT are single-threaded)"
+echo
+cat "$out/eval/table.md"
+echo
+echo "full tables: $out/eval/table.txt; plots: $out/eval/plots/traj_NN.png (trajectories), time_NN.png (time per pair)"
+
+# ---- micro-benchmarks --------------------------------------------------------------------------
+if [ "$micro" = 1 ]; then
+  mkdir -p "$out/micro"
+  echo; echo "== bench_align: one pair, every method, cold / repeated / reuse (medians of 5 repetitions)"
+  PWCLO_MODEL=$model PWCLO_BENCH_DATA=$out/micro/data "$build/benchmarks/bench_align" --benchmark_repetitions=5 \
+    --benchmark_report_aggregates_only=true --benchmark_out="$out/micro/bench_align.json" \
+    --benchmark_out_format=json | tee "$out/micro/bench_align.txt"
+  for t in 1 "$max_threads"; do
+    echo; echo "== bench_pwclo_forward --threads $t (the full paper network, N = 8192)"
+    "$build/benchmarks/bench_pwclo_forward" --threads "$t" --repeats 5 | tee "$out/micro/bench_pwclo_forward_t$t.txt"
+    [ "$max_threads" = 1 ] && break
+  done
+fi
+
+if [ -n "$docs" ]; then
+  mkdir -p "$docs"
+  cp "$out/eval/table.md" "$out/machine.txt" "$docs/"
+  cp "$out/eval/plots/"traj_*.png "$out/eval/plots/"time_*.png "$docs/" 2>/dev/null ||
+    echo "note: no PNG plots to copy (is gnuplot installed? apt-get install gnuplot-nox)"
+  [ -d "$out/micro" ] && cp "$out/micro/"*.txt "$docs/"
+  echo "copied the table, plots and machine report to $docs/"
+fi
+echo "done in $((SECONDS - start)) s"
