@@ -80,7 +80,14 @@ class PlotWriter {
     return "data/" + name;
   }
 
-  std::string legend(std::size_t m) const { return gpString(ev_.methods[m].name); }
+  // A method's legend entry and its colour: the same in every figure, never the ground truth's
+  // black (gnuplot's own cycle reaches black at the 8th line).
+  std::string legend(std::size_t m) const {
+    static const char* const kColours[] = {"#9400d3", "#009e73", "#56b4e9", "#e69f00", "#f0e442", "#0072b2",
+                                           "#e51e10", "#a0522d", "#ff69b4", "#808000", "#00ced1", "#8a8a8a"};
+    return std::string("lc rgb '") + kColours[m % (sizeof kColours / sizeof *kColours)] + "' title " +
+           gpString(ev_.methods[m].name);
+  }
 
   Figure trajectory(std::size_t k) {
     const std::string& seq = ev_.sequences[k];
@@ -94,7 +101,7 @@ class PlotWriter {
       std::ostringstream d;
       for (const Vec3& p : ev_.methods[m].sequences[k].result_positions) d << num(p.x()) << ' ' << num(p.z()) << '\n';
       s << ", \\\n  " << gpString(data("traj_" + seq + "_m" + std::to_string(m) + ".dat", d.str()))
-        << " using 1:2 with lines lw 1.5 title " << legend(m);
+        << " using 1:2 with lines lw 1.5 " << legend(m);
     }
     s << ", \\\n  " << gpString(data("traj_" + seq + "_gt.dat", gt.str()))
       << " every ::0::0 using 1:2 with points pt 4 ps 2 lw 2 lc rgb 'black' title 'Start'\n";
@@ -125,7 +132,7 @@ class PlotWriter {
       s << "set ylabel " << (col == 2 ? "'Translation error [%]'" : "'Rotation error [deg/100 m]'") << "\nplot ";
       for (std::size_t m = 0; m < files.size(); ++m) {
         s << (m ? ", \\\n  " : "") << gpString(files[m]) << " using 1:" << col
-          << " with linespoints pt 7 title " << legend(m);
+          << " with linespoints pt 7 " << legend(m);
       }
       s << "\n";
     }
@@ -155,7 +162,7 @@ class PlotWriter {
       s << "set ylabel " << labels[col - 2] << "\nplot ";
       for (std::size_t m = 0; m < files.size(); ++m) {
         s << (m ? ", \\\n  " : "") << gpString(files[m]) << " using 1:" << col
-          << " with lines title " << legend(m);
+          << " with lines " << legend(m);
       }
       s << "\n";
     }
@@ -178,7 +185,7 @@ class PlotWriter {
       const std::vector<double>& ms = ev_.methods[m].timing->sequences[k].pair_ms;
       for (std::size_t j = 0; j < ms.size(); ++j) d << j + 1 << ' ' << num(std::max(ms[j], 1e-3)) << '\n';
       s << (first ? "" : ", \\\n  ") << gpString(data("time_" + seq + "_m" + std::to_string(m) + ".dat", d.str()))
-        << " using 1:2 with lines lw 1.5 title " << legend(m);
+        << " using 1:2 with lines lw 1.5 " << legend(m);
       first = false;
     }
     s << "\n";
