@@ -40,14 +40,16 @@ Methods:
 Evaluation and output:
   --out DIR            output folder (default work/bench): results/ROW/NN.{txt,tum,_timings.csv,
                        _summary.txt}, eval/ (pwclo_eval: table.txt, table.md, CSV, JSON, plots/
-                       with traj_NN.png and time_NN.png), machine.txt, runs.log, micro/
+                       with traj_NN.png and time_NN.png), machine.txt (CPU, versions, flags),
+                       runs.log (one line per run: wall time, load before and after), micro/
   --lengths LIST       segment lengths in metres (default: 10,20,...,80 when every sequence is
                        synthetic, else pwclo_eval's: KITTI's 100..800)
   --step N             start-frame step of the metric (default pwclo_eval's: 10)
   --micro              also run build/benchmarks/bench_align (every method: cold, repeated,
                        reuse; 5 repetitions, medians) and bench_pwclo_forward (1 and all threads)
-  --docs DIR           copy table.md, the trajectory and time plots, machine.txt and the
-                       micro-benchmark output into DIR (e.g. docs/benchmarks)
+  --docs DIR           copy table.md, table.txt, the trajectory and time plots, machine.txt,
+                       runs.log (wall time and load of every run) and the micro-benchmark
+                       output into DIR (e.g. docs/benchmarks)
   --force              rerun every run even when its results exist
   -h, --help           this text
 
@@ -177,8 +179,8 @@ done
 for a in "${ablations[@]}"; do rows+=("pwclo-${a%%=*} pwclo $first_guess $max_threads ${a#*=}"); done
 
 mkdir -p "$out/results"
-pwclo_machine_report "$build" >"$out/machine.txt"
-cat "$out/machine.txt"
+machine=$(pwclo_machine_report "$build")
+echo "$machine"
 echo
 
 # ---- odometry ----------------------------------------------------------------------------------
@@ -200,8 +202,11 @@ for row in "${rows[@]}"; do
     "$build/pwclo_odometry" --method "$method" --dataset "$data" --sequence "$s" --out "$dir" --guess "$guess" \
       --quiet "${extra[@]}"
     echo "$(date -u +%FT%TZ) $name $s wall_s=$((SECONDS - t0)) load_before=$load0 load_after=$(cut -d' ' -f1 /proc/loadavg)" >>"$out/runs.log"
+    ran=1
   done
 done
+# The machine behind the timings: written by the invocation that ran something, kept otherwise.
+if [ "${ran:-0}" = 1 ] || [ ! -f "$out/machine.txt" ]; then echo "$machine" >"$out/machine.txt"; fi
 
 # ---- the table and the plots -------------------------------------------------------------------
 dirs=()
@@ -233,7 +238,8 @@ fi
 
 if [ -n "$docs" ]; then
   mkdir -p "$docs"
-  cp "$out/eval/table.md" "$out/machine.txt" "$docs/"
+  cp "$out/eval/table.md" "$out/eval/table.txt" "$out/machine.txt" "$docs/"
+  [ -f "$out/runs.log" ] && cp "$out/runs.log" "$docs/"
   cp "$out/eval/plots/"traj_*.png "$out/eval/plots/"time_*.png "$docs/" 2>/dev/null ||
     echo "note: no PNG plots to copy (is gnuplot installed? apt-get install gnuplot-nox)"
   [ -d "$out/micro" ] && cp "$out/micro/"*.txt "$docs/"
