@@ -120,7 +120,7 @@ TEST(OdometryRunner, TrajectoryOfAConstantMotionWithConstantVelocityGuess) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
 }
 
-TEST(OdometryRunner, TimingSummaryPercentiles) {
+TEST(OdometryRunner, TimingSummarySkipsFrameZero) {
   std::vector<FrameTiming> t(1);  // frame 0 is not a pair
   t[0].register_ms = 1000;
   for (int i = 1; i <= 100; ++i) {
@@ -128,11 +128,9 @@ TEST(OdometryRunner, TimingSummaryPercentiles) {
     f.register_ms = i;
     t.push_back(f);
   }
-  const auto s = summarizeTimings(t);
+  const auto s = summarizeTimings(t);  // the percentiles themselves: test_metrics_timing (Latency)
   EXPECT_EQ(s.pairs, 100u);
+  EXPECT_DOUBLE_EQ(s.max_ms, 100);  // not frame 0's 1000 ms
   EXPECT_DOUBLE_EQ(s.median_ms, 50.5);
-  EXPECT_DOUBLE_EQ(s.p90_ms, 90);
-  EXPECT_DOUBLE_EQ(s.p99_ms, 99);
-  EXPECT_DOUBLE_EQ(s.max_ms, 100);
   EXPECT_PWCLO_ERROR(parseGuessPolicy("zero"), "identity or constant-velocity");
 }
