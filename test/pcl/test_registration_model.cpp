@@ -1,0 +1,114 @@
+// PWCLORegistration with the shipped model: it recovers known transforms of a generated scan and
+// real consecutive pairs of a generated sequence, and the inverse problem gives the inverse.
+//
+// The tolerances are the shipped model's measured accuracy, not wishes: docs/model-card.md
+// ("Per-pair accuracy and the tests' tolerances") gives the per-pair error percentiles on the
+// held-out test sequences (scripts/model-card-eval.sh) from which they come. Retraining the model
+// means re-measuring them there and updating both places.
+#include <gtest/gtest.h>
+
+#include <pcl/common/transforms.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "pcl_pwclo/core/geometry.h"
+#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/core/model_path.h"
+#include "pcl_pwclo/io/scan_io.h"
+#include "pcl_pwclo/registration.h"
+#include "test_util.h"
+
+using namespace pcl_pwclo;
+using pwclo::SE3;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+namespace {
+// docs/model-card.md, "Per-pair accuracy and the tests' tolerances".
+constexpr double kTranslationTolM = 0.25;  // p95 on 07-09: 0.12-0.15 m, with margin
+constexpr double kRotationTolDeg = 1.0;    // p95 on 07-09: 0.54-0.61 deg, with margin
+
+struct PoseError {
+  double t_m, r_deg;
+};
+PoseError poseError(const SE3& estimate, const SE3& truth) {
+  const SE3 e = pwclo::inverse(truth) * estimate;
+  const double c = std::clamp((e.topLeftCorner<3, 3>().trace() - 1.0) / 2.0, -1.0, 1.0);
+  return {e.topRightCorner<3, 1>().norm(), std::acos(c) * 180.0 / M_PI};
+}
+
+class RegistrationModel : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new pwclo_test::TempDir;
+    const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --out " + dir_->file("synth") +
+                            " --frames 4 --preset urban --seed 11 --quiet";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static Cloud::Ptr scan(int i) { return loadCloudXYZ(pwclo::kittiScanPath(dir_->file("synth"), "00", std::size_t(i))); }
+  static SE3 align(const Cloud::Ptr& source, const Cloud::Ptr& target) {
+    PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;  // the shipped model, the paper's defaults
+    reg.setNumThreads(2);
+    reg.setInputSource(source);
+    reg.setInputTarget(target);
+    Cloud out;
+    reg.align(out);
+    EXPECT_TRUE(reg.hasConverged());
+    return reg.getFinalTransformation().cast<double>();
+  }
+  static pwclo_test::TempDir* dir_;
+};
+pwclo_test::TempDir* RegistrationModel::dir_ = nullptr;
+}  // namespace
+
+TEST_F(RegistrationModel, TheShippedModelIsFound) { EXPECT_FALSE(pwclo::defaultModelPath().empty()); }
+
+// A scan and the same scan moved by T^-1: the network must find T (inside the training range of
+// the paper's augmentation: forward motion up to ~2 m, yaw up to 4.5 degrees).
+TEST_F(RegistrationModel, RecoversKnownTransformsOfAScan) {
+  const Cloud::Ptr target = scan(0);
+  const std::vector<SE3> truths = {
+      pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(0.8, 0.0, 0.0)),
+      pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 2.0 * M_PI / 180), pwclo::Vec3(1.2, 0.1, 0.0)),
+      pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), -3.0 * M_PI / 180), pwclo::Vec3(0.5, -0.2, 0.02)),
+  };
+  for (const SE3& T : truths) {
+    Cloud::Ptr source(new Cloud);
+    pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
+    const PoseError e = poseError(align(source, target), T);
+    EXPECT_LT(e.t_m, kTranslationTolM) << "truth\n" << T;
+    EXPECT_LT(e.r_deg, kRotationTolDeg) << "truth\n" << T;
+    // and far better than not moving at all
+    const double moved = T.block<3, 1>(0, 3).norm();
+    EXPECT_LT(e.t_m, 0.5 * moved) << "truth\n" << T;
+  }
+}
+
+// Consecutive scans of a generated sequence (real LiDAR resampling and moving objects): the
+// ground-truth relative pose is recovered.
+TEST_F(RegistrationModel, RecoversTheMotionOfConsecutiveScans) {
+  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  for (int j = 1; j < 4; ++j) {
+    const SE3 truth = seq.relativeLidar(std::size_t(j));
+    const PoseError e = poseError(align(scan(j), scan(j - 1)), truth);
+    EXPECT_LT(e.t_m, kTranslationTolM) << "pair " << j << " truth\n" << truth;
+    EXPECT_LT(e.r_deg, kRotationTolDeg) << "pair " << j;
+  }
+}
+
+// A -> B then B -> A composes to about the identity. The motion is small (0.3 m, 1 degree) so that
+// both it and its inverse lie inside the training range (the paper's augmentation moves PC1 by
+// up to 1 m along the direction of travel, either way).
+TEST_F(RegistrationModel, TheInverseProblemGivesTheInverse) {
+  const SE3 T = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), M_PI / 180), pwclo::Vec3(0.3, 0.05, 0.0));
+  const Cloud::Ptr a = scan(0);
+  Cloud::Ptr b(new Cloud);
+  pcl::transformPointCloud(*a, *b, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
+  const SE3 forward = align(b, a);   // ~T
+  const SE3 backward = align(a, b);  // ~T^-1
+  const PoseError loop = poseError(forward * backward, SE3::Identity());
+  EXPECT_LT(loop.t_m, 2 * kTranslationTolM) << "forward\n" << forward << "\nbackward\n" << backward;
+  EXPECT_LT(loop.r_deg, 2 * kRotationTolDeg);
+  EXPECT_LT(poseError(backward, pwclo::inverse(T)).t_m, kTranslationTolM);
+}
