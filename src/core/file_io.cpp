@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -20,10 +22,31 @@ std::string readFileBytes(const std::string& path) {
   if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open for reading (" + std::strerror(errno) + ")");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::string bytes;
+  const auto size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : 0;
+  if (size > 0 && !ec) {
+    // One allocation of the file's size: peak memory = the file, not 2-3x (docs/robustness.md).
+    bytes.resize(static_cast<std::size_t>(size));
+    in.read(bytes.data(), static_cast<std::streamsize>(size));
+    if (static_cast<std::uintmax_t>(in.gcount()) != size) {
+      throw Error(path + ": read " + std::to_string(in.gcount()) + " of " + std::to_string(size) +
+                  " bytes (the file changed while it was read, or a read error)");
+    }
+    return bytes;
+  }
+  // A pipe, a device (/dev/stdin, <(...)) or a file of no stated size (/proc): read in chunks up to
+  // kMaxStreamBytes, so that an endless source such as /dev/zero ends in an error instead of
+  // exhausting memory.
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    if (bytes.size() + static_cast<std::size_t>(in.gcount()) > kMaxStreamBytes) {
+      throw Error(path + ": not a regular file and longer than " + std::to_string(kMaxStreamBytes >> 20) +
+                  " MiB; copy it to a regular file first");
+    }
+    bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw Error(path + ": read error");
-  return ss.str();
+  return bytes;
 }
 
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write,
@@ -37,7 +60,9 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
                   ec.message() + "); choose a writable output folder");
     }
   }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  // Unique per process and per call: two threads writing the same path never share a temporary.
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   {
     std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
     if (!out) {
@@ -51,11 +76,13 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
       fs::remove(tmp, ec);
       throw;
     }
-    out.flush();
-    if (!out) {
-      out.close();
+    // close() flushes the last buffer: a full disk or a file-size limit (EFBIG) shows here.
+    out.close();
+    if (out.fail()) {
+      const int err = errno;
       fs::remove(tmp, ec);
-      throw Error(path + ": write failed (disk full?); nothing was written");
+      throw Error(path + ": write failed (" + std::strerror(err) + "; disk full or file too large?); " +
+                  "nothing was written and an existing file was left as it was");
     }
   }
   fs::rename(tmp, target, ec);
@@ -66,18 +93,30 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
 }
 
 bool parseNumbers(const std::string& line, std::vector<double>& out) {
+  // std::from_chars, not strtod: independent of the C locale (a host program's setlocale("de_DE")
+  // would make strtod stop at the '.' of "1.5"), 2-3x faster on large pose files, and an embedded
+  // NUL is a bad token instead of the silent end of the line.
   out.clear();
-  const char* p = line.c_str();
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  const char* p = line.data();
+  const char* const end = p + line.size();
   while (true) {
-    while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n') ++p;
-    if (*p == '\0') return true;
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(p, &end);
-    if (end == p) return false;
-    if (*end != '\0' && *end != ' ' && *end != '\t' && *end != '\r' && *end != '\n') return false;
+    while (p < end && space(*p)) ++p;
+    if (p == end) return true;
+    const char* token_end = p;
+    while (token_end < end && !space(*token_end)) ++token_end;
+    const char* first = p;
+    if (*first == '+') {  // strtod's leading '+', which from_chars does not take
+      ++first;
+      if (first < token_end && *first == '-') return false;
+    }
+    double v = 0.0;
+    const auto [stop, ec] = std::from_chars(first, token_end, v);
+    if (stop != token_end || (ec != std::errc() && ec != std::errc::result_out_of_range)) return false;
+    // Out of double's range: +-Inf or 0 as strtod gives (the callers reject the Inf).
+    if (ec == std::errc::result_out_of_range) v = std::strtod(std::string(first, token_end).c_str(), nullptr);
     out.push_back(v);
-    p = end;
+    p = token_end;
   }
 }
 

@@ -3,6 +3,7 @@
 // that a failure never leaves a half-written result.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -10,10 +11,15 @@
 
 namespace pwclo {
 
-/// The whole file as bytes; throws pwclo::Error naming the path when it cannot be read.
+/// The most readFileBytes takes from a file that is not a regular file (a pipe, a device).
+constexpr std::size_t kMaxStreamBytes = std::size_t{256} << 20;
+
+/// The whole file as bytes; throws pwclo::Error naming the path when it cannot be read. Memory:
+/// the file's size (one allocation) for a regular file; at most kMaxStreamBytes from a pipe or
+/// device (an endless one such as /dev/zero gets an error, not all the memory).
 std::string readFileBytes(const std::string& path);
 
-/// Writes through `write` into `path` atomically: the data goes to `path.tmp.<pid>` first, which
+/// Writes through `write` into `path` atomically: the data goes to `path.tmp.<pid>.<n>` first, which
 /// is renamed to `path` only when `write` returned and the stream is good. Creates missing parent
 /// folders. Throws pwclo::Error naming the path (and removes the temporary) on any failure.
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& write,
