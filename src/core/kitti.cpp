@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <sstream>
 
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/core/file_io.h"
@@ -37,12 +36,31 @@ SE3 se3FromRow12(const std::vector<double>& v, std::size_t offset = 0) {
   return T;
 }
 
-std::vector<std::string> splitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(line);
-  return lines;
+// The lines of a text, one at a time into a reused buffer (std::getline's rules: split at '\n',
+// a last line without '\n' counts). No copy of the whole text as lines: a 10-million-line pose
+// file costs its bytes plus the poses (docs/robustness.md).
+class Lines {
+ public:
+  explicit Lines(const std::string& text) : text_(text) {}
+  bool next() {
+    if (pos_ >= text_.size()) return false;
+    const std::size_t end = std::min(text_.find('\n', pos_), text_.size());
+    line_.assign(text_, pos_, end - pos_);
+    pos_ = end + 1;
+    ++number_;
+    return true;
+  }
+  const std::string& line() const { return line_; }
+  std::size_t number() const { return number_; }  ///< 1-based, for path:line messages
+
+ private:
+  const std::string& text_;
+  std::size_t pos_ = 0, number_ = 0;
+  std::string line_;
+};
+
+std::size_t countLines(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
 }
 
 bool isBlank(const std::string& line) {
@@ -86,13 +104,14 @@ void writeVelodyneBin(const std::string& path, const Scan& scan) {
 Calibration readCalibration(const std::string& path) { return parseCalibration(readFileBytes(path), path); }
 
 Calibration parseCalibration(const std::string& text, const std::string& path) {
-  const std::vector<std::string> lines = splitLines(text);
+  Lines lines(text);
   Calibration calib;
   for (auto& P : calib.P) P.setZero();
   bool have_tr = false;
   std::vector<double> values;
-  for (std::size_t n = 0; n < lines.size(); ++n) {
-    const std::string& line = lines[n];
+  while (lines.next()) {
+    const std::string& line = lines.line();
+    const std::size_t n = lines.number() - 1;
     if (isBlank(line)) continue;
     const auto colon = line.find(':');
     if (colon == std::string::npos) {
@@ -164,13 +183,15 @@ Calibration kittiSequence00Calibration() {
 std::vector<double> readTimes(const std::string& path) { return parseTimes(readFileBytes(path), path); }
 
 std::vector<double> parseTimes(const std::string& text, const std::string& path) {
-  const std::vector<std::string> lines = splitLines(text);
+  Lines lines(text);
   std::vector<double> times, values;
-  for (std::size_t n = 0; n < lines.size(); ++n) {
-    if (isBlank(lines[n])) continue;
-    if (!parseNumbers(lines[n], values) || values.size() != 1 || !std::isfinite(values[0])) {
-      throw Error(where(path, n + 1) + ": expected one finite time in seconds per line, got '" +
-                  lines[n] + "'");
+  times.reserve(countLines(text));
+  while (lines.next()) {
+    const std::string& line = lines.line();
+    if (isBlank(line)) continue;
+    if (!parseNumbers(line, values) || values.size() != 1 || !std::isfinite(values[0])) {
+      throw Error(where(path, lines.number()) + ": expected one finite time in seconds per line, got '" +
+                  line + "'");
     }
     times.push_back(values[0]);
   }
@@ -192,13 +213,14 @@ void writeTimes(const std::string& path, const std::vector<double>& times) {
 std::vector<SE3> readPosesKitti(const std::string& path) { return parsePosesKitti(readFileBytes(path), path); }
 
 std::vector<SE3> parsePosesKitti(const std::string& text, const std::string& path) {
-  const std::vector<std::string> lines = splitLines(text);
+  Lines lines(text);
   std::vector<SE3> poses;
-  poses.reserve(lines.size());
+  poses.reserve(countLines(text));  // one allocation, no doubling
   std::vector<double> values;
-  for (std::size_t n = 0; n < lines.size(); ++n) {
-    if (isBlank(lines[n])) continue;
-    if (!parseNumbers(lines[n], values)) {
+  while (lines.next()) {
+    const std::size_t n = lines.number() - 1;
+    if (isBlank(lines.line())) continue;
+    if (!parseNumbers(lines.line(), values)) {
       throw Error(where(path, n + 1) + ": not a list of numbers; a KITTI pose line holds the 12 "
                   "numbers of a row-major 3x4 [R|t]");
     }
@@ -250,13 +272,15 @@ std::vector<SE3> readPosesTum(const std::string& path, std::vector<double>* time
 }
 
 std::vector<SE3> parsePosesTum(const std::string& text, const std::string& path, std::vector<double>* times) {
-  const std::vector<std::string> lines = splitLines(text);
+  Lines lines(text);
   std::vector<SE3> poses;
   if (times) times->clear();
   std::vector<double> v;
-  for (std::size_t n = 0; n < lines.size(); ++n) {
-    if (isBlank(lines[n]) || lines[n].find_first_not_of(" \t") == lines[n].find('#')) continue;
-    if (!parseNumbers(lines[n], v) || v.size() != 8 || !allFinite(v)) {
+  while (lines.next()) {
+    const std::string& line = lines.line();
+    const std::size_t n = lines.number() - 1;
+    if (isBlank(line) || line.find_first_not_of(" \t") == line.find('#')) continue;
+    if (!parseNumbers(line, v) || v.size() != 8 || !allFinite(v)) {
       throw Error(where(path, n + 1) + ": a TUM line needs 8 finite numbers: timestamp tx ty tz qx qy qz qw");
     }
     const Quat q(v[7], v[4], v[5], v[6]);
