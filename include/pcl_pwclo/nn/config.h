@@ -37,6 +37,14 @@ struct PyramidLevel {
   std::vector<int> mlp;   ///< shared MLP widths
 };
 
+/// Bounds that validate() enforces (the paper's network is far inside them: N = 8192, widths
+/// <= 256, k <= 32): a weight file's config outside them is corrupt, and rejecting it bounds the
+/// memory a model can ask for before a single tensor is read.
+constexpr int kMaxNumPoints = 1 << 17;  ///< 131072 points per scan
+constexpr int kMaxWidth = 1024;         ///< MLP widths (pose_hidden: 4x)
+constexpr int kMaxMlpLayers = 8;        ///< layers per MLP width list
+constexpr int kMaxNeighbours = 256;     ///< every k (kNN group, cost-volume and up-conv neighbours)
+
 /// Everything that fixes the network's shape and behaviour; the defaults are the paper's.
 /// A reduced model for tests is one change: e.g. `num_points = 512` and `levels[i].npoint` smaller.
 struct ModelConfig {

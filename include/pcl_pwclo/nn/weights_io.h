@@ -1,5 +1,6 @@
-// PWCLO-Net weight files: magic "PWCLONET", format version, the ModelConfig (text), then every
-// named parameter and buffer (BatchNorm running statistics included), and an end marker.
+// PWCLO-Net weight files (layout: weights_format.h): magic "PWCLONET", format version, the
+// ModelConfig (text), then every named parameter and buffer (BatchNorm running statistics
+// included), and an end marker.
 // Loading checks magic, version, end marker (truncation), the config and every name and shape, and
 // throws pwclo::Error naming the path and what is wrong.
 #pragma once
@@ -10,10 +11,9 @@
 
 #include "pcl_pwclo/nn/config.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
+#include "pcl_pwclo/nn/weights_format.h"
 
 namespace pwclo::nn {
-
-constexpr std::uint32_t kWeightsFormatVersion = 1;
 
 /// Writes `net` (its config, parameters and buffers) to `path` atomically.
 void saveWeights(const PwcloNet& net, const std::string& path);

@@ -2,6 +2,7 @@
 #include "pcl_pwclo/nn/config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -65,7 +66,38 @@ std::vector<int> parseInts(const std::string& s) {
 }  // namespace
 
 void ModelConfig::validate() const {
-  check(num_points >= 8, "num_points = " + std::to_string(num_points) + " (need at least 8)");
+  // Upper bounds too: the config comes from a weight file, and a corrupt or hostile one must get
+  // an error, not a network of a billion-wide layers (docs/robustness.md, "Memory bounds").
+  check(num_points >= 8 && num_points <= kMaxNumPoints,
+        "num_points = " + std::to_string(num_points) + " (need 8 .. " + std::to_string(kMaxNumPoints) + ")");
+  const auto widths = [](const std::vector<int>& mlp, const std::string& name) {
+    check(mlp.size() <= static_cast<std::size_t>(kMaxMlpLayers),
+          name + " has " + std::to_string(mlp.size()) + " layers (at most " + std::to_string(kMaxMlpLayers) + ")");
+    for (int w : mlp)
+      check(w >= 1 && w <= kMaxWidth, name + " has a width " + std::to_string(w) + " (need 1 .. " +
+                                          std::to_string(kMaxWidth) + ")");
+  };
+  const auto neighbours = [](int k, const std::string& name) {
+    check(k <= kMaxNeighbours, name + " = " + std::to_string(k) + " (at most " + std::to_string(kMaxNeighbours) + ")");
+  };
+  for (int i = 0; i < 4; ++i) {
+    widths(levels[i].mlp, "levels[" + std::to_string(i) + "].mlp");
+    neighbours(levels[i].k, "levels[" + std::to_string(i) + "].k");
+  }
+  widths(embedding_mlp, "embedding_mlp");
+  widths(cost_mlp1, "cost_mlp1");
+  widths(cost_mlp2, "cost_mlp2");
+  widths(predict_mlp, "predict_mlp");
+  widths(upconv_mlp1, "upconv_mlp1");
+  widths(upconv_mlp2, "upconv_mlp2");
+  neighbours(embedding_k, "embedding_k");
+  neighbours(initial_kq, "initial_kq");
+  neighbours(refine_kq, "refine_kq");
+  neighbours(cost_k, "cost_k");
+  neighbours(upconv_k, "upconv_k");
+  check(pose_hidden >= 1 && pose_hidden <= 4 * kMaxWidth,
+        "pose_hidden = " + std::to_string(pose_hidden) + " (need 1 .. " + std::to_string(4 * kMaxWidth) + ")");
+  check(std::isfinite(bn_eps) && std::isfinite(bn_momentum), "bn_eps and bn_momentum must be finite");
   int prev = num_points;
   for (int i = 0; i < 4; ++i) {
     const auto& l = levels[i];

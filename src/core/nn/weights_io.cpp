@@ -2,6 +2,7 @@
 #include "pcl_pwclo/nn/weights_io.h"
 
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -10,9 +11,6 @@
 
 namespace pwclo::nn {
 namespace {
-
-constexpr char kMagic[8] = {'P', 'W', 'C', 'L', 'O', 'N', 'E', 'T'};
-constexpr char kEnd[8] = {'P', 'W', 'C', 'L', 'O', 'E', 'N', 'D'};
 
 template <typename T>
 void put(std::ostream& o, const T& v) {
@@ -24,34 +22,6 @@ void putString(std::ostream& o, const std::string& s) {
   o.write(s.data(), static_cast<std::streamsize>(s.size()));
 }
 
-class Reader {
- public:
-  Reader(std::string bytes, std::string path) : b_(std::move(bytes)), path_(std::move(path)) {}
-  template <typename T>
-  T get(const char* what) {
-    T v;
-    std::memcpy(&v, take(sizeof(T), what), sizeof(T));
-    return v;
-  }
-  const char* take(std::size_t n, const char* what) {
-    if (n > b_.size() - pos_)
-      throw Error(path_ + ": truncated weight file (ends inside " + what + " at byte " + std::to_string(pos_) +
-                  " of " + std::to_string(b_.size()) + "); re-copy or re-export the model");
-    const char* p = b_.data() + pos_;
-    pos_ += n;
-    return p;
-  }
-  std::string getString(const char* what) {
-    const auto n = get<std::uint64_t>(what);
-    return std::string(take(n, what), n);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string b_, path_;
-  std::size_t pos_ = 0;
-};
-
 std::map<std::string, torch::Tensor> namedTensors(const PwcloNet& net) {
   std::map<std::string, torch::Tensor> m;
   for (const auto& p : net->named_parameters(true)) m[p.key()] = p.value();
@@ -59,15 +29,15 @@ std::map<std::string, torch::Tensor> namedTensors(const PwcloNet& net) {
   return m;
 }
 
-ModelConfig readHeader(Reader& r) {
-  const char* magic = r.take(8, "the magic number");
-  if (std::memcmp(magic, kMagic, 8) != 0)
-    throw Error(r.path() + ": not a PWCLO-Net weight file (no PWCLONET magic); give a file written by pwclo_model or pwclo_train");
-  const auto version = r.get<std::uint32_t>("the format version");
-  if (version != kWeightsFormatVersion)
-    throw Error(r.path() + ": weight file format version " + std::to_string(version) + ", this build reads version " +
-                std::to_string(kWeightsFormatVersion) + "; re-export the model with this build");
-  return ModelConfig::deserialize(r.getString("the config"), r.path());
+/// The bytes a file holding `tensors` after a header of `header_bytes` has (the layout in
+/// weights_format.h): a longer file is refused before it is read, so memory stays the model's size.
+std::uintmax_t expectedFileSize(std::size_t header_bytes, const std::map<std::string, torch::Tensor>& tensors) {
+  std::uintmax_t n = header_bytes + 8 + 8;  // + tensor count + end marker
+  for (const auto& [name, t] : tensors) {
+    const std::uintmax_t element = t.scalar_type() == torch::kLong ? 8 : 4;
+    n += 8 + name.size() + 1 + 4 + 8 * static_cast<std::uintmax_t>(t.dim()) + element * static_cast<std::uintmax_t>(t.numel());
+  }
+  return n;
 }
 
 std::string firstDifference(const std::string& a, const std::string& b) {
@@ -87,7 +57,7 @@ void saveWeights(const PwcloNet& net, const std::string& path) {
   writeFileAtomic(
       path,
       [&](std::ostream& o) {
-        o.write(kMagic, 8);
+        o.write(kWeightsMagic, 8);
         put<std::uint32_t>(o, kWeightsFormatVersion);
         putString(o, net->config.serialize());
         put<std::uint64_t>(o, tensors.size());
@@ -100,34 +70,46 @@ void saveWeights(const PwcloNet& net, const std::string& path) {
           for (auto s : cf.sizes()) put<std::int64_t>(o, s);
           o.write(static_cast<const char*>(cf.data_ptr()), static_cast<std::streamsize>(cf.nbytes()));
         }
-        o.write(kEnd, 8);
+        o.write(kWeightsEnd, 8);
       },
       /*binary=*/true);
 }
 
-ModelConfig readWeightsConfig(const std::string& path) {
-  Reader r(readFileBytes(path), path);
-  return readHeader(r);
-}
+ModelConfig readWeightsConfig(const std::string& path) { return readWeightsHeader(path); }
 
 void loadWeightsInto(PwcloNet& net, const std::string& path) {
-  Reader r(readFileBytes(path), path);
-  const auto cfg = readHeader(r);
+  std::size_t header_bytes = 0;
+  const auto cfg = readWeightsHeader(path, &header_bytes);
   const auto diff = firstDifference(cfg.serialize(), net->config.serialize());
   if (!diff.empty())
     throw Error(path + ": the weight file is for another model configuration (" + diff +
                 "); load it with its own config (PoseEstimator / loadWeights build it from the file)");
+  {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    const auto expected = expectedFileSize(header_bytes, namedTensors(net));
+    if (!ec && size > expected)
+      throw Error(path + ": " + std::to_string(size) + " bytes, but a model of its configuration takes " +
+                  std::to_string(expected) + "; the file has trailing data or is not one model; re-export it");
+  }
+  const std::string file = readFileBytes(path);
+  WeightsReader r(file, path);
+  parseWeightsHeader(r);
   auto tensors = namedTensors(net);
   const auto count = r.get<std::uint64_t>("the tensor count");
   if (count != tensors.size())
     throw Error(path + ": the file holds " + std::to_string(count) + " tensors, the network has " +
                 std::to_string(tensors.size()) + "; the file does not match this build's network");
-  torch::NoGradGuard ng;
+  // Check the whole file before the first copy: a bad file leaves `net` as it was (no half-loaded
+  // network). The sources point into `file` (no second copy of the weights).
+  std::vector<std::pair<torch::Tensor, torch::Tensor>> staged;
+  staged.reserve(tensors.size());
   for (std::uint64_t i = 0; i < count; ++i) {
-    const auto name = r.getString("a tensor name");
+    const auto name = r.getString("a tensor name", 4096);
     auto it = tensors.find(name);
     if (it == tensors.end()) throw Error(path + ": unknown tensor '" + name + "' (not in this network)");
     const auto dtype = r.get<std::uint8_t>("a tensor type");
+    if (dtype > 1) throw Error(path + ": tensor '" + name + "' has a corrupt element type " + std::to_string(dtype));
     const auto ndim = r.get<std::uint32_t>("a tensor rank");
     if (ndim > 8) throw Error(path + ": tensor '" + name + "' has a corrupt rank " + std::to_string(ndim));
     std::vector<int64_t> shape(ndim);
@@ -141,12 +123,13 @@ void loadWeightsInto(PwcloNet& net, const std::string& path) {
       throw Error(path + ": tensor '" + name + "' has the wrong element type");
     const auto bytes = static_cast<std::size_t>(dst.numel()) * (type == torch::kLong ? 8 : 4);
     const char* data = r.take(bytes, ("tensor '" + name + "'").c_str());
-    auto src = torch::from_blob(const_cast<char*>(data), shape, torch::TensorOptions().dtype(type)).clone();
-    dst.copy_(src);
+    staged.emplace_back(dst, torch::from_blob(const_cast<char*>(data), shape, torch::TensorOptions().dtype(type)));
     tensors.erase(it);
   }
   const char* end = r.take(8, "the end marker");
-  if (std::memcmp(end, kEnd, 8) != 0) throw Error(path + ": corrupt weight file (no end marker after the tensors)");
+  if (std::memcmp(end, kWeightsEnd, 8) != 0) throw Error(path + ": corrupt weight file (no end marker after the tensors)");
+  torch::NoGradGuard ng;
+  for (auto& [dst, src] : staged) dst.copy_(src);
 }
 
 PwcloNet loadWeights(const std::string& path) {
