@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/core/kitti.h"
@@ -25,6 +27,40 @@ std::string lowerExtension(const std::string& path) {
 
 bool hasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
   return std::any_of(blob.fields.begin(), blob.fields.end(), [&](const pcl::PCLPointField& f) { return f.name == name; });
+}
+
+/// The element counts a PLY header declares ("element vertex 1000000000" would make PCL allocate
+/// for them before reading a byte): each element takes at least one byte of the file.
+void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (int n = 0; n < 10000 && std::getline(in, line); ++n) {
+    if (line.rfind("end_header", 0) == 0) return;
+    std::istringstream words(line);
+    std::string keyword, name;
+    double count = 0;
+    if (words >> keyword >> name >> count && keyword == "element" && !(count <= double(file_size))) {
+      throw pwclo::Error(path + ": the PLY header declares " + std::to_string(count) + " '" + name + "' elements, but the file " +
+                         "has only " + std::to_string(file_size) + " bytes; the file is corrupt or truncated");
+    }
+  }
+}
+
+/// A PCD header's point count against the file's size (PCL allocates WIDTH x HEIGHT x point size
+/// before it reads the data): ascii >= 1 byte a point, binary = the point size, compressed (LZF)
+/// >= 1/128 of it.
+void checkPcdCounts(const std::string& path, const pcl::PCLPointCloud2& header, int data_type, unsigned int data_idx,
+                    std::uintmax_t file_size) {
+  const std::uintmax_t points = std::uintmax_t{header.width} * header.height;
+  const std::uintmax_t bytes = points * header.point_step;
+  const bool fits = data_type == 0   ? points <= file_size
+                    : data_type == 1 ? data_idx + bytes <= file_size
+                                     : bytes <= 128 * file_size;
+  if (!fits) {
+    throw pwclo::Error(path + ": the PCD header declares " + std::to_string(header.width) + " x " +
+                       std::to_string(header.height) + " points of " + std::to_string(header.point_step) +
+                       " bytes, more than the file's " + std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
+  }
 }
 
 }  // namespace
@@ -55,8 +91,10 @@ pwclo::Scan readScanFile(const std::string& path) {
         throw pwclo::Error(path + ": cannot parse the .pcd file (no valid PCD header with FIELDS); "
                            "the file is corrupt or not a point cloud");
       }
+      checkPcdCounts(path, header, data_type, data_idx, std::filesystem::file_size(path));
       rc = reader.read(path, blob);
     } else {
+      checkPlyCounts(path, std::filesystem::file_size(path));
       pcl::PLYReader reader;
       rc = reader.read(path, blob);
     }
@@ -67,6 +105,15 @@ pwclo::Scan readScanFile(const std::string& path) {
   if (!hasField(blob, "x") || !hasField(blob, "y") || !hasField(blob, "z")) {
     throw pwclo::Error(path + ": the cloud has no x, y, z fields");
   }
+  // fromPCLPointCloud2 trusts width x height x point_step; a reader that returned less data than
+  // that would make it read past the buffer.
+  if (std::uint64_t{blob.width} * blob.height * blob.point_step > blob.data.size()) {
+    throw pwclo::Error(path + ": the cloud's size (" + std::to_string(blob.width) + " x " + std::to_string(blob.height) +
+                       " points) does not match its data (" + std::to_string(blob.data.size()) + " bytes); the file is corrupt");
+  }
+  // No points: an empty scan. (PCL 1.13's fromPCLPointCloud2 takes &cloud[0] of an empty cloud,
+  // undefined behaviour that UBSan reports; found by fuzz_scan_file.)
+  if (std::uint64_t{blob.width} * blob.height == 0) return pwclo::Scan(0, 4);
   pwclo::Scan scan;
   if (hasField(blob, "intensity")) {
     pcl::PointCloud<pcl::PointXYZI> cloud;

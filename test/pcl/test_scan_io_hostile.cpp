@@ -1,0 +1,106 @@
+// Hostile PCD / PLY headers through readScanFile (issue 9): point counts that the file cannot
+// hold (PCL would allocate WIDTH x HEIGHT x point size, or one record per declared PLY element,
+// before reading a byte: 10^9 points = 16 GB), an overflowing WIDTH x HEIGHT, and scans under
+// paths with spaces and unicode. Each is a pwclo::Error naming the path, or the scan.
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include "pcl_pwclo/io/scan_io.h"
+#include "test_util.h"
+
+namespace {
+std::string pcdHeader(const std::string& width, const std::string& height, const std::string& data,
+                      const std::string& points = "") {
+  return "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " + width +
+         "\nHEIGHT " + height + "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+         (points.empty() ? std::to_string(std::stoull(width) * std::stoull(height)) : points) +
+         "\nDATA " + data + "\n";
+}
+}  // namespace
+
+TEST(ScanIOHostile, PcdHeaderWithMorePointsThanTheFileHolds) {
+  pwclo_test::TempDir dir;
+  for (const std::string data : {"ascii", "binary", "binary_compressed"}) {
+    SCOPED_TRACE(data);
+    const std::string path = dir.file("huge_" + data + ".pcd");
+    pwclo_test::writeText(path, pcdHeader("1000000000", "1", data) + "1 2 3 4\n");
+    EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "huge_" + data + ".pcd: the PCD header declares 1000000000 x 1 points");
+  }
+  // 65536 x 65536 = 2^32 points: 0 in PCL's 32-bit arithmetic, caught in 64 bits.
+  const std::string path = dir.file("overflow.pcd");
+  pwclo_test::writeText(path, pcdHeader("65536", "65536", "binary", "0") + std::string(64, '\0'));
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "65536 x 65536 points of 16 bytes");
+  // One binary point short: refused before PCL reads past the end.
+  const std::string short_path = dir.file("short.pcd");
+  pwclo_test::writeText(short_path, pcdHeader("3", "1", "binary") + std::string(2 * 16, '\0'));
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(short_path), "short.pcd");
+}
+
+// A PCD whose header ends up with no points (here a second FIELDS line and no WIDTH): an empty
+// scan, without PCL's &cloud[0] on an empty cloud (fuzz_scan_file crash c55e2c68, UBSan).
+TEST(ScanIOHostile, PcdWithoutPointsIsAnEmptyScan) {
+  pwclo_test::TempDir dir;
+  const std::string path = dir.file("fuzz-c55e2c68.pcd");
+  pwclo_test::writeText(path,
+                        "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZd Data file "
+                        "format\nVERSION 0.7\nFIELDS IDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                        "1 2 3 0.5\n-4 5.5 0.25 0\n10 -20 1.5 1\n");
+  try {
+    const auto scan = pcl_pwclo::readScanFile(path);
+    EXPECT_EQ(scan.rows(), 0);
+    EXPECT_EQ(scan.cols(), 4);
+  } catch (const pwclo::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fuzz-c55e2c68.pcd"), std::string::npos) << e.what();
+  }
+  // A well-formed PCD of zero points, the same.
+  pwclo_test::writeText(dir.file("zero.pcd"), pcdHeader("0", "1", "ascii"));
+  const auto zero = pcl_pwclo::readScanFile(dir.file("zero.pcd"));
+  EXPECT_EQ(zero.rows(), 0);
+}
+
+TEST(ScanIOHostile, PlyHeaderWithMoreElementsThanTheFileHolds) {
+  pwclo_test::TempDir dir;
+  const std::string path = dir.file("huge.ply");
+  pwclo_test::writeText(path,
+                        "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
+                        "property float y\nproperty float z\nend_header\n" + std::string(12, '\0'));
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "huge.ply: the PLY header declares 1000000000 'vertex' elements");
+  // An exact, small PLY still reads.
+  const std::string ok = dir.file("ok.ply");
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  cloud.push_back(pcl::PointXYZI(1.5f));
+  cloud[0].x = 1;
+  cloud[0].y = 2;
+  cloud[0].z = 3;
+  pcl::io::savePLYFileBinary(ok, cloud);
+  const auto scan = pcl_pwclo::readScanFile(ok);
+  ASSERT_EQ(scan.rows(), 1);
+  EXPECT_EQ(scan(0, 2), 3.0f);
+  EXPECT_EQ(scan(0, 3), 1.5f);
+}
+
+// PCL's writers and readers take the path as bytes: spaces and UTF-8 work for .pcd, .ply, .bin.
+TEST(ScanIOHostile, PathsWithSpacesAndUnicode) {
+  pwclo_test::TempDir dir;
+  const std::string folder = dir.file("scans \xE2\x80\x94 r\xC3\xA9sum\xC3\xA9 \xE6\x89\xAB\xE6\x8F\x8F");
+  std::filesystem::create_directories(folder);
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  for (int i = 0; i < 5; ++i) {
+    pcl::PointXYZI p(0.1f * float(i));
+    p.x = float(i);
+    p.y = -float(i);
+    p.z = 0.5f;
+    cloud.push_back(p);
+  }
+  pcl::io::savePCDFileBinary(folder + "/000000 a.pcd", cloud);
+  pcl::io::savePLYFileASCII(folder + "/000001 \xC3\xB6.ply", cloud);
+  for (const std::string name : {"/000000 a.pcd", "/000001 \xC3\xB6.ply"}) {
+    const auto scan = pcl_pwclo::readScanFile(folder + name);
+    ASSERT_EQ(scan.rows(), 5) << name;
+    EXPECT_EQ(scan(4, 1), -4.0f) << name;
+    EXPECT_NEAR(scan(4, 3), 0.4f, 1e-6) << name;
+  }
+  const auto seq = pcl_pwclo::makeScanFolder(folder);
+  EXPECT_EQ(seq->size(), 2u);
+}
