@@ -1,30 +1,48 @@
 # libFuzzer targets for every parser of outside input, built with clang, ASan and UBSan.
-# A project of its own (no torch, no PCL: the parsers are compiled in directly) so that it builds
-# in seconds:
+# A project of its own (no torch: the parsers are compiled in directly; PCL's io library only for
+# fuzz_scan_file) so that it builds in a minute or two:
 #   CC=clang CXX=clang++ cmake -S fuzz -B build-fuzz -G Ninja && ninja -C build-fuzz
 #   scripts/fuzz.sh [seconds-per-target]        (builds, then runs each target)
 cmake_minimum_required(VERSION 3.18)
-project(pcl_pwclo_fuzz LANGUAGES CXX)
+# C: Debian's PCL config pulls VTK, whose config needs MPI::MPI_C.
+project(pcl_pwclo_fuzz LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): CXX=clang++ cmake -S fuzz ...")
 endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io)
 set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 add_library(pwclo_parsers STATIC
   ${ROOT}/src/core/file_io.cpp ${ROOT}/src/core/geometry.cpp ${ROOT}/src/core/kitti.cpp
-  ${ROOT}/src/core/logging.cpp ${ROOT}/src/core/random.cpp)
+  ${ROOT}/src/core/logging.cpp ${ROOT}/src/core/random.cpp
+  ${ROOT}/src/core/nn/config.cpp ${ROOT}/src/core/nn/weights_format.cpp)  # the weight header: no torch
 target_include_directories(pwclo_parsers PUBLIC ${ROOT}/include)
 target_link_libraries(pwclo_parsers PUBLIC Eigen3::Eigen)
 target_compile_options(pwclo_parsers PUBLIC -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+
+# readScanFile (PCD / PLY through PCL's readers, our checks around them).
+add_library(pwclo_scan_io STATIC ${ROOT}/src/pcl/scan_io.cpp ${ROOT}/src/core/scan_folder.cpp)
+target_include_directories(pwclo_scan_io PUBLIC ${PCL_INCLUDE_DIRS})
+target_compile_definitions(pwclo_scan_io PUBLIC ${PCL_DEFINITIONS})
+target_link_libraries(pwclo_scan_io PUBLIC pwclo_parsers pcl_io pcl_common)
 
 file(GLOB targets CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(src ${targets})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE pwclo_parsers)
+  if(name STREQUAL "fuzz_scan_file")
+    target_link_libraries(${name} PRIVATE pwclo_scan_io)
+  elseif(name MATCHES "^fuzz_cli_")
+    # The tools' command lines (src/tools/*/<tool>_cli.h), parsed in process.
+    target_include_directories(${name} PRIVATE ${ROOT}/src/tools/core ${ROOT}/src/tools/pcl)
+    target_link_libraries(${name} PRIVATE CLI11::CLI11)
+  endif()
   target_compile_options(${name} PRIVATE ${SAN})
   target_link_options(${name} PRIVATE ${SAN})
 endforeach()

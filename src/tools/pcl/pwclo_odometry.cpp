@@ -14,6 +14,7 @@
 #include "pcl_pwclo/odometry/odometry_runner.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/odometry/pwclo_method.h"
+#include "pwclo_odometry_cli.h"
 
 namespace fs = std::filesystem;
 
@@ -26,50 +27,10 @@ double peakRssMiB() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "pwclo_odometry - scan-to-scan LiDAR odometry over a sequence.\n\n"
-      "Registers every scan j against scan j-1 (T maps scan j into scan j-1; P_j = P_{j-1} T) with\n"
-      "the chosen method, after pre-loading all scans so that disk reads are not timed. Writes, in\n"
-      "--out DIR:\n"
-      "  NN.txt            KITTI poses in the camera frame (Tr of the sequence's calib.txt), so that\n"
-      "                    `pwclo_eval --result-dir DIR` reads it; for --scans, the sensor frame\n"
-      "  NN.tum            the same trajectory in TUM format (sensor frame, times.txt or 0.1 s steps)\n"
-      "  NN_timings.csv    per frame: preprocess_ms, register_ms, total_ms, converged\n"
-      "  NN_summary.txt    method, parameters, time per pair (median, p90, p99, max), peak memory\n\n"
-      "Methods: icp (point-to-point), icp_plane (point-to-plane, IterativeClosestPointWithNormals),\n"
-      "gicp, ndt: PCL 1.13's, single-threaded, with shared parameters (voxel 0.25 m, maximum\n"
-      "correspondence distance 1.0 m). pwclo: PWCLO-Net through PWCLORegistration with swap reuse\n"
-      "(each scan encoded once), the shipped model unless --model is given.\n\n"
-      "Examples:\n"
-      "  pwclo_odometry --method gicp --dataset /data/kitti --sequence 07 --out results/gicp\n"
-      "  pwclo_odometry --method icp --scans my_scans/ --out results/icp --guess constant-velocity\n"};
-  std::string method_name, dataset, sequence = "00", scans_dir, out_dir, guess_name = "constant-velocity";
-  std::size_t first = 0, frames = 0;
-  bool quiet = false;
-  pcl_pwclo::BaselineOptions base;
-  pcl_pwclo::RegistrationOptions net;
-  int net_iterations = 1;
-  app.add_option("--method", method_name, "icp | icp_plane | gicp | ndt | pwclo")->required();
-  auto* ds = app.add_option("--dataset", dataset, "KITTI-layout dataset root (holds sequences/NN and poses/NN.txt)");
-  app.add_option("--sequence", sequence, "sequence folder name under ROOT/sequences")->capture_default_str();
-  auto* sc = app.add_option("--scans", scans_dir, "a folder of .bin / .pcd / .ply scans, sorted by name (no ground truth)");
-  ds->excludes(sc);
-  app.add_option("--out", out_dir, "output folder")->required();
-  app.add_option("--guess", guess_name, "initial guess of each pair: identity | constant-velocity")
-      ->capture_default_str()->check(CLI::IsMember({"identity", "constant-velocity"}));
-  app.add_option("--first", first, "first frame")->capture_default_str();
-  app.add_option("--frames", frames, "number of frames (0: to the end; pwclo_eval needs the whole sequence)")->capture_default_str();
-  app.add_option("--voxel", base.voxel_m, "PCL methods: voxel size in metres")->capture_default_str();
-  app.add_option("--max-correspondence", base.max_correspondence_m, "ICP / ICP plane / GICP: maximum correspondence distance in metres")->capture_default_str();
-  app.add_option("--max-iterations", base.max_iterations, "ICP / ICP plane / GICP: maximum iterations")->capture_default_str();
-  app.add_option("--max-range", base.max_range_m, "PCL methods: drop points farther than this (0: keep all)")->capture_default_str();
-  app.add_option("--ndt-resolution", base.ndt_resolution_m, "NDT: voxel resolution in metres")->capture_default_str();
-  app.add_option("--model", net.model_path, "pwclo: model file (default: the shipped model)");
-  app.add_option("--device", net.device, "pwclo: cpu | cuda | cuda:N")->capture_default_str();
-  app.add_option("--threads", net.threads, "pwclo: libtorch threads (0: all cores)")->capture_default_str();
-  app.add_option("--iterations", net_iterations, "pwclo: network runs per pair on the re-warped source")->capture_default_str();
-  app.add_option("--seed", net.seed, "pwclo: point-sampling seed")->capture_default_str();
-  app.add_flag("--quiet", quiet, "no progress lines");
+  CLI::App app;
+  pwclo_tools::OdometryArgs args;
+  pwclo_tools::setupOdometryCli(app, args);
+  auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, quiet, base, net, net_iterations] = args;
   CLI11_PARSE(app, argc, argv);
 
   try {
