@@ -29,6 +29,16 @@ bool hasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
   return std::any_of(blob.fields.begin(), blob.fields.end(), [&](const pcl::PCLPointField& f) { return f.name == name; });
 }
 
+/// A field fromPCLPointCloud2 may copy as one float: FLOAT32, inside the point. (PCL copies
+/// 4 bytes at the field's offset whatever its SIZE says: "SIZE 1" for x read past the buffer,
+/// found by fuzz_scan_file; a FLOAT64 x would silently be 0.)
+bool isFloatField(const pcl::PCLPointCloud2& blob, const std::string& name) {
+  return std::any_of(blob.fields.begin(), blob.fields.end(), [&](const pcl::PCLPointField& f) {
+    return f.name == name && f.datatype == pcl::PCLPointField::FLOAT32 && f.count >= 1 &&
+           std::uint64_t{f.offset} + 4 <= blob.point_step;
+  });
+}
+
 /// The element counts a PLY header declares ("element vertex 1000000000" would make PCL allocate
 /// for them before reading a byte): each element takes at least one byte of the file.
 void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
@@ -105,6 +115,10 @@ pwclo::Scan readScanFile(const std::string& path) {
   if (!hasField(blob, "x") || !hasField(blob, "y") || !hasField(blob, "z")) {
     throw pwclo::Error(path + ": the cloud has no x, y, z fields");
   }
+  if (!isFloatField(blob, "x") || !isFloatField(blob, "y") || !isFloatField(blob, "z")) {
+    throw pwclo::Error(path + ": x, y and z must be 32-bit float fields (TYPE F, SIZE 4) inside the point; "
+                       "convert the cloud (e.g. pcl_convert_pcd_ascii_binary, or save it as PointXYZ)");
+  }
   // fromPCLPointCloud2 trusts width x height x point_step; a reader that returned less data than
   // that would make it read past the buffer.
   if (std::uint64_t{blob.width} * blob.height * blob.point_step > blob.data.size()) {
@@ -115,7 +129,8 @@ pwclo::Scan readScanFile(const std::string& path) {
   // undefined behaviour that UBSan reports; found by fuzz_scan_file.)
   if (std::uint64_t{blob.width} * blob.height == 0) return pwclo::Scan(0, 4);
   pwclo::Scan scan;
-  if (hasField(blob, "intensity")) {
+  // An intensity of another type (uint8 / uint16 in some drivers' files) is not used: reflectance 0.
+  if (isFloatField(blob, "intensity")) {
     pcl::PointCloud<pcl::PointXYZI> cloud;
     pcl::fromPCLPointCloud2(blob, cloud);
     scan.resize(static_cast<Eigen::Index>(cloud.size()), 4);

@@ -46,17 +46,39 @@ TEST(ScanIOHostile, PcdWithoutPointsIsAnEmptyScan) {
                         "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZd Data file "
                         "format\nVERSION 0.7\nFIELDS IDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
                         "1 2 3 0.5\n-4 5.5 0.25 0\n10 -20 1.5 1\n");
-  try {
-    const auto scan = pcl_pwclo::readScanFile(path);
-    EXPECT_EQ(scan.rows(), 0);
-    EXPECT_EQ(scan.cols(), 4);
-  } catch (const pwclo::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("fuzz-c55e2c68.pcd"), std::string::npos) << e.what();
-  }
+  const auto scan = pcl_pwclo::readScanFile(path);
+  EXPECT_EQ(scan.rows(), 0);
+  EXPECT_EQ(scan.cols(), 4);
   // A well-formed PCD of zero points, the same.
   pwclo_test::writeText(dir.file("zero.pcd"), pcdHeader("0", "1", "ascii"));
   const auto zero = pcl_pwclo::readScanFile(dir.file("zero.pcd"));
   EXPECT_EQ(zero.rows(), 0);
+}
+
+// Field sizes that disagree with the type (fuzz_scan_file crash 2a1776ee: "SIZE 1 0 0 0" made
+// fromPCLPointCloud2 copy 4 bytes out of 1-byte points, a heap overflow) and 64-bit x y z (PCL
+// would leave them 0): a clear error.
+TEST(ScanIOHostile, FieldsThatAreNotFloatsInsideThePoint) {
+  pwclo_test::TempDir dir;
+  const std::string overflow = dir.file("fuzz-2a1776ee.pcd");
+  std::string body = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 1 0 0 0\n"
+                     "POINTS 3\nDATA binary\n";
+  body += std::string("\x00\x00\x80\x3f\x00\x00\x00\x40\x00\x00\x00\x00\x20\x41\x00\x00\xa0\xc1\x00\x00\xc0\x3f\x00\x00\x80\x3f", 26);
+  pwclo_test::writeText(overflow, body);
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(overflow), "fuzz-2a1776ee.pcd");
+  const std::string doubles = dir.file("double.pcd");
+  pwclo_test::writeText(doubles,
+                        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                        "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1.5 2.5 3.5\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(doubles), "double.pcd: x, y and z must be 32-bit float fields");
+  // A uint8 intensity is not used (reflectance 0); x y z still read.
+  const std::string u8 = dir.file("u8.pcd");
+  pwclo_test::writeText(u8,
+                        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 1\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\n"
+                        "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1.5 2.5 3.5 200\n");
+  const auto scan = pcl_pwclo::readScanFile(u8);
+  ASSERT_EQ(scan.rows(), 1);
+  EXPECT_EQ(scan.row(0), Eigen::RowVector4f(1.5f, 2.5f, 3.5f, 0.0f));
 }
 
 TEST(ScanIOHostile, PlyHeaderWithMoreElementsThanTheFileHolds) {
