@@ -12,6 +12,9 @@ cmake --build "$build"
 mkdir -p "$build/crashes"
 status=0
 for exe in "$build"/fuzz_*; do
+  # Only the executables (a second run finds the .log files of the first beside them).
+  case "$exe" in *.log) continue ;; esac
+  [ -f "$exe" ] && [ -x "$exe" ] || continue
   name=$(basename "$exe"); seed=fuzz/corpus/${name#fuzz_}; work="$build/corpus/${name#fuzz_}"
   mkdir -p "$work"
   echo "== $name: ${seconds} s (seeds: $seed)"
@@ -19,6 +22,6 @@ for exe in "$build"/fuzz_*; do
        -artifact_prefix="$build/crashes/${name}-" -print_final_stats=1 "$work" "$seed" 2>"$build/$name.log"; then
     echo "$name: FAILED (see $build/$name.log and $build/crashes/)"; status=1
   fi
-  grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|stat::new_units_added" "$build/$name.log" | tr '\n' ' '; echo
+  grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|stat::new_units_added" "$build/$name.log" | tr '\n' ' ' || true; echo
 done
 exit $status

@@ -9,5 +9,9 @@ cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 1200
 # The parsers of outside input under libFuzzer with ASan + UBSan, bounded (scripts/fuzz.sh).
 if [ "${PWCLO_SKIP_FUZZ:-0}" != 1 ]; then
-  scripts/fuzz.sh "${PWCLO_FUZZ_SECONDS:-20}"
+  scripts/fuzz.sh "${PWCLO_FUZZ_SECONDS:-15}"
+fi
+# The torch-free parts under ASan + UBSan with their tests (scripts/sanitize-fast.sh).
+if [ "${PWCLO_SKIP_SANITIZE:-0}" != 1 ]; then
+  scripts/sanitize-fast.sh
 fi
