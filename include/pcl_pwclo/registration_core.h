@@ -31,6 +31,9 @@ class RegistrationCore {
   /// Loads (or fetches from the process-wide cache) the model of options().model_path; throws
   /// pwclo::Error naming the path when it is missing or corrupt. Called lazily by align().
   void loadModel();
+  /// The loaded model (null before loadModel()). Cores with the same model file (however the path
+  /// is spelt) and device hold the same object: one load per process, shared read-only.
+  const std::shared_ptr<const pwclo::PoseEstimator>& model() const { return model_; }
   /// Drops the model and every cache (after changing the model, device or preprocessing options).
   void invalidate();
 

@@ -43,6 +43,9 @@ RegistrationCore::~RegistrationCore() = default;
 
 void RegistrationCore::loadModel() {
   if (model_) return;
+  // Before the cache: a cached model would skip the estimator's own setting (setNumThreads(n)
+  // then held only for the first object of a model).
+  if (options_.threads > 0) pwclo::setInferenceThreads(options_.threads);
   const std::string path = options_.model_path.empty() ? pwclo::defaultModelPath() : options_.model_path;
   pwclo::EstimatorOptions o;
   o.device = options_.device;

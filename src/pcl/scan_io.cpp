@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -39,6 +40,13 @@ bool isFloatField(const pcl::PCLPointCloud2& blob, const std::string& name) {
   });
 }
 
+/// "%.0f" of a count (a header may declare 1e30 elements).
+std::string count(double n) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.0f", n);
+  return buf;
+}
+
 /// The element counts a PLY header declares ("element vertex 1000000000" would make PCL allocate
 /// for them before reading a byte): each element takes at least one byte of the file.
 void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
@@ -48,28 +56,55 @@ void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
     if (line.rfind("end_header", 0) == 0) return;
     std::istringstream words(line);
     std::string keyword, name;
-    double count = 0;
-    if (words >> keyword >> name >> count && keyword == "element" && !(count <= double(file_size))) {
-      throw pwclo::Error(path + ": the PLY header declares " + std::to_string(count) + " '" + name + "' elements, but the file " +
+    double elements = 0;
+    if (words >> keyword >> name >> elements && keyword == "element" && !(elements <= double(file_size))) {
+      throw pwclo::Error(path + ": the PLY header declares " + count(elements) + " '" + name + "' elements, but the file " +
                          "has only " + std::to_string(file_size) + " bytes; the file is corrupt or truncated");
     }
   }
 }
 
-/// A PCD header's point count against the file's size (PCL allocates WIDTH x HEIGHT x point size
-/// before it reads the data): ascii >= 1 byte a point, binary = the point size, compressed (LZF)
-/// >= 1/128 of it.
-void checkPcdCounts(const std::string& path, const pcl::PCLPointCloud2& header, int data_type, unsigned int data_idx,
-                    std::uintmax_t file_size) {
-  const std::uintmax_t points = std::uintmax_t{header.width} * header.height;
-  const std::uintmax_t bytes = points * header.point_step;
-  const bool fits = data_type == 0   ? points <= file_size
-                    : data_type == 1 ? data_idx + bytes <= file_size
-                                     : bytes <= 128 * file_size;
-  if (!fits) {
-    throw pwclo::Error(path + ": the PCD header declares " + std::to_string(header.width) + " x " +
-                       std::to_string(header.height) + " points of " + std::to_string(header.point_step) +
-                       " bytes, more than the file's " + std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
+/// A PCD header's point count against the file's size, read here because PCL 1.13's own
+/// readHeader already allocates (and zero-fills) POINTS x point size bytes: "POINTS 1000000000"
+/// cost 16 GB. Ascii takes >= 1 byte a point, binary the point size, compressed (LZF) >= 1/128.
+void checkPcdCounts(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line, key;
+  double width = 1, height = 1, points = 0, point_bytes = 0;
+  std::vector<double> sizes, counts;
+  // PCL reads these into 32-bit unsigned integers, where "-1" becomes 4294967295.
+  const auto wrap = [](double v) { return v < 0 ? v + 4294967296.0 : v; };
+  for (int n = 0; n < 10000 && std::getline(in, line); ++n) {
+    std::istringstream words(line);
+    if (!(words >> key)) continue;
+    if (key == "SIZE" || key == "COUNT") {
+      auto& v = key == "SIZE" ? sizes : counts;
+      v.clear();
+      for (double x; words >> x;) v.push_back(wrap(x));
+    } else if (key == "WIDTH") {
+      words >> width;
+      width = wrap(width);
+    } else if (key == "HEIGHT") {
+      words >> height;
+      height = wrap(height);
+    } else if (key == "POINTS") {
+      words >> points;
+      points = wrap(points);
+    } else if (key == "DATA") {
+      std::string type;
+      words >> type;
+      for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1.0);
+      const double declared = std::max(points, width * height);
+      const double bytes = declared * std::max(point_bytes, 1.0);
+      const double size = double(file_size);
+      const bool fits = type == "binary" ? bytes <= size : type == "binary_compressed" ? bytes <= 128 * size : declared <= size;
+      if (!fits) {
+        throw pwclo::Error(path + ": the PCD header declares " + count(width) + " x " + count(height) + " points (POINTS " +
+                           count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +
+                           std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
+      }
+      return;
+    }
   }
 }
 
@@ -84,6 +119,12 @@ pwclo::Scan readScanFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw pwclo::Error(path + ": file not found (check the path)");
 
+  // Before PCL sees the file: its header parsers allocate for the declared point counts.
+  if (ext == ".pcd") {
+    checkPcdCounts(path, std::filesystem::file_size(path));
+  } else {
+    checkPlyCounts(path, std::filesystem::file_size(path));
+  }
   pcl::PCLPointCloud2 blob;
   int rc = -1;
   try {
@@ -101,10 +142,8 @@ pwclo::Scan readScanFile(const std::string& path) {
         throw pwclo::Error(path + ": cannot parse the .pcd file (no valid PCD header with FIELDS); "
                            "the file is corrupt or not a point cloud");
       }
-      checkPcdCounts(path, header, data_type, data_idx, std::filesystem::file_size(path));
       rc = reader.read(path, blob);
     } else {
-      checkPlyCounts(path, std::filesystem::file_size(path));
       pcl::PLYReader reader;
       rc = reader.read(path, blob);
     }

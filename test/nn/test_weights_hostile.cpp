@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -37,6 +38,20 @@ long peakMemoryMiB() {
 }
 /// Linux: writing "5" to clear_refs resets VmHWM to the current RSS.
 void resetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+/// The reduced model with every width / 8: the same ~100 tensors (hence the same sections) in
+/// 1/64 of the bytes, so that the ~1,400 truncated copies stay cheap (3.4 MB each otherwise:
+/// 8 minutes under ASan on the 2-core machine). A uniform scale keeps every width relation.
+ModelConfig narrowConfig() {
+  ModelConfig c = ModelConfig::reduced(256);
+  const auto shrink = [](std::vector<int>& widths) {
+    for (int& w : widths) w = std::max(1, w / 8);
+  };
+  for (auto& level : c.levels) shrink(level.mlp);
+  for (auto* v : {&c.embedding_mlp, &c.cost_mlp1, &c.cost_mlp2, &c.predict_mlp, &c.upconv_mlp1, &c.upconv_mlp2}) shrink(*v);
+  c.pose_hidden = c.pose_hidden / 8;
+  return c;
+}
 
 /// A section of the file: its first byte and the name the loader gives it in its error.
 struct Section {
@@ -94,21 +109,26 @@ std::vector<Section> sectionsOf(const std::string& b) {
 }
 }  // namespace
 
-// Every section boundary, and one byte past each: a truncated-file error naming the section
-// where the file ends (with the byte offset), never a crash.
+// Every section boundary (and one byte past those of the header and the first tensor): a
+// truncated-file error naming the section where the file ends (with the byte offset), never a
+// crash.
 TEST(WeightsHostile, TruncatedAtEverySectionBoundary) {
   pwclo_test::TempDir dir;
-  PwcloNet net(ModelConfig::reduced(256));
+  PwcloNet net(narrowConfig());
   const auto good = dir.file("good.pwclo");
   saveWeights(net, good);
   const std::string bytes = readAll(good);
   const auto sections = sectionsOf(bytes);
   ASSERT_GT(sections.size(), 300u);  // 5 header sections + 6-7 per tensor, about 100 tensors
-  PwcloNet target(ModelConfig::reduced(256));
+  EXPECT_LT(bytes.size(), 200000u);
+  PwcloNet target(narrowConfig());
   const auto path = dir.file("cut.pwclo");
   std::vector<std::size_t> cuts;
-  for (const Section& s : sections) cuts.insert(cuts.end(), {s.begin, s.begin + 1});
-  int checked = 0;
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    cuts.push_back(sections[i].begin);
+    if (i < 12) cuts.push_back(sections[i].begin + 1);  // one byte into the header's and the first tensor's sections
+  }
+  std::size_t checked = 0;
   for (std::size_t cut : cuts) {
     if (cut >= bytes.size()) continue;
     // The section holding byte `cut` (the one the reader was in when the file ended).
@@ -119,7 +139,7 @@ TEST(WeightsHostile, TruncatedAtEverySectionBoundary) {
     EXPECT_PWCLO_ERROR(loadWeightsInto(target, path), "truncated weight file (ends inside " + sections[k].name);
     ++checked;
   }
-  EXPECT_GT(checked, 600);
+  EXPECT_EQ(checked, cuts.size());  // every cut lies inside the file
   // The full file minus its last byte, through the path a user takes (loadWeights builds the net).
   pwclo_test::writeText(path, bytes.substr(0, bytes.size() - 1));
   EXPECT_PWCLO_ERROR(loadWeights(path), "truncated weight file (ends inside the end marker");

@@ -77,7 +77,8 @@ TEST(ScanIO, BadInput) {
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("junk.ply")), "junk.ply: cannot parse");
   pwclo_test::writeText(dir.file("half.pcd"), "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
                         "COUNT 1 1 1\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA binary\nabc");
-  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("half.pcd")), "half.pcd: cannot parse");
+  // Refused before PCL reads it: 10 binary points of 12 bytes do not fit (test_scan_io_hostile.cpp).
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("half.pcd")), "half.pcd: the PCD header declares 10 x 1 points");
   pwclo_test::writeText(dir.file("x.xyz"), "1 2 3\n");
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("x.xyz")), "unsupported scan format");
 }

@@ -19,6 +19,7 @@ std::string pcdHeader(const std::string& width, const std::string& height, const
 }
 }  // namespace
 
+// Also a memory check: this test ran with 17.8 GB peak RSS before the header was read by us.
 TEST(ScanIOHostile, PcdHeaderWithMorePointsThanTheFileHolds) {
   pwclo_test::TempDir dir;
   for (const std::string data : {"ascii", "binary", "binary_compressed"}) {
@@ -26,11 +27,16 @@ TEST(ScanIOHostile, PcdHeaderWithMorePointsThanTheFileHolds) {
     const std::string path = dir.file("huge_" + data + ".pcd");
     pwclo_test::writeText(path, pcdHeader("1000000000", "1", data) + "1 2 3 4\n");
     EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "huge_" + data + ".pcd: the PCD header declares 1000000000 x 1 points");
+    // Refused before PCL's readHeader, which allocates POINTS x 16 bytes (16 GB here) itself.
   }
+  // POINTS -1 (4294967295 in PCL's unsigned parse): refused as well.
+  const std::string negative = dir.file("negative.pcd");
+  pwclo_test::writeText(negative, pcdHeader("1", "1", "ascii", "-1") + "1 2 3 4\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(negative), "(POINTS 4294967295)");
   // 65536 x 65536 = 2^32 points: 0 in PCL's 32-bit arithmetic, caught in 64 bits.
   const std::string path = dir.file("overflow.pcd");
   pwclo_test::writeText(path, pcdHeader("65536", "65536", "binary", "0") + std::string(64, '\0'));
-  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "65536 x 65536 points of 16 bytes");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "65536 x 65536 points (POINTS 0) of 16 bytes");
   // One binary point short: refused before PCL reads past the end.
   const std::string short_path = dir.file("short.pcd");
   pwclo_test::writeText(short_path, pcdHeader("3", "1", "binary") + std::string(2 * 16, '\0'));

@@ -27,6 +27,14 @@ struct EstimatorOptions {
   bool tune_allocator = true;  ///< call tuneAllocatorForInference() (process-wide; see there)
 };
 
+/// libtorch's intra-op thread count (torch::get_num_threads; process-wide).
+int inferenceThreads();
+/// Sets it (torch::set_num_threads; process-wide, every estimator and any other torch user of the
+/// process). pcl_pwclo never calls it on its own: only for EstimatorOptions::threads > 0 (at each
+/// PoseEstimator construction) and PWCLORegistration::setNumThreads(n > 0) (at each model load,
+/// cached model or not). Throws pwclo::Error for threads < 1.
+void setInferenceThreads(int threads);
+
 /// Makes glibc keep freed large blocks (up to 32 MB) in the heap instead of unmapping them, so
 /// the network's per-layer buffers are not page-faulted in afresh on every forward: 2-4x faster
 /// CPU inference with a libtorch that has no caching CPU allocator (Debian's). Process-wide
@@ -51,7 +59,8 @@ class EncodedCloud {
 
 /// One pair's estimate.
 struct PoseEstimate {
-  SE3 transform = SE3::Identity();       ///< T: source -> target (the output level l0)
+  SE3 transform = SE3::Identity();       ///< T: source -> target (the output level l0); all NaN when
+                                         ///< the network's output was non-finite (degenerate input)
   /// Per level l = 0 (output) .. 3 (coarse); levels without a pose (no warp-refinement) are the
   /// identity and `has_level[l]` is false.
   std::array<SE3, 4> level_transforms{SE3::Identity(), SE3::Identity(), SE3::Identity(), SE3::Identity()};

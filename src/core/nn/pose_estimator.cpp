@@ -2,6 +2,7 @@
 #include "pcl_pwclo/core/pose_estimator.h"
 
 #include <atomic>
+#include <limits>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -24,6 +25,13 @@ void tuneAllocatorForInference() {
   }();
   (void)done;
 #endif
+}
+
+int inferenceThreads() { return torch::get_num_threads(); }
+
+void setInferenceThreads(int threads) {
+  if (threads < 1) throw Error("setInferenceThreads: need at least 1 thread, got " + std::to_string(threads));
+  if (torch::get_num_threads() != threads) torch::set_num_threads(threads);
 }
 
 struct EncodedCloud::Data {
@@ -51,7 +59,7 @@ std::uint64_t nextId() {
 }
 
 std::unique_ptr<PoseEstimator::Impl> makeImpl(nn::PwcloNet net, const EstimatorOptions& o) {
-  if (o.threads > 0) torch::set_num_threads(o.threads);
+  if (o.threads > 0) setInferenceThreads(o.threads);
   if (o.tune_allocator) tuneAllocatorForInference();
   auto impl = std::make_unique<PoseEstimator::Impl>();
   impl->device = nn::parseDevice(o.device);
@@ -105,7 +113,14 @@ PoseEstimate PoseEstimator::estimate(const EncodedCloud& source, const EncodedCl
   for (int l = 0; l < 4; ++l) {
     if (!out.levels[l].q.defined()) continue;
     e.has_level[l] = true;
-    e.level_transforms[l] = nn::poseFromTensors(out.levels[l].q, out.levels[l].t);
+    // A degenerate or overflowing input (coordinates of 1e30 with the crop opened) can make the
+    // output non-finite or the quaternion zero: a NaN transform, which the callers report as not
+    // converged, instead of quatNormalize's exception (test_registration_hostile.cpp).
+    const auto& q = out.levels[l].q;
+    const bool usable = torch::isfinite(q).all().item<bool>() && torch::isfinite(out.levels[l].t).all().item<bool>() &&
+                        q.norm().item<double>() > 0.0;
+    e.level_transforms[l] = usable ? nn::poseFromTensors(q, out.levels[l].t)
+                                   : SE3::Constant(std::numeric_limits<double>::quiet_NaN());
   }
   const int f = out.finest();
   e.transform = e.level_transforms[f];
