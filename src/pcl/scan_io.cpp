@@ -52,7 +52,7 @@ std::string count(double n) {
 void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  for (int n = 0; n < 10000 && std::getline(in, line); ++n) {
+  while (std::getline(in, line)) {  // to the header's end (memory: one line, at most the file)
     if (line.rfind("end_header", 0) == 0) return;
     std::istringstream words(line);
     std::string keyword, name;
@@ -69,12 +69,12 @@ void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
 /// cost 16 GB. Ascii takes >= 1 byte a point, binary the point size, compressed (LZF) >= 1/128.
 void checkPcdCounts(const std::string& path, std::uintmax_t file_size) {
   std::ifstream in(path, std::ios::binary);
-  std::string line, key;
+  std::string line, key, type;
   double width = 1, height = 1, points = 0, point_bytes = 0;
   std::vector<double> sizes, counts;
   // PCL reads these into 32-bit unsigned integers, where "-1" becomes 4294967295.
   const auto wrap = [](double v) { return v < 0 ? v + 4294967296.0 : v; };
-  for (int n = 0; n < 10000 && std::getline(in, line); ++n) {
+  while (std::getline(in, line)) {  // to the header's end (memory: one line, at most the file)
     std::istringstream words(line);
     if (!(words >> key)) continue;
     if (key == "SIZE" || key == "COUNT") {
@@ -91,20 +91,21 @@ void checkPcdCounts(const std::string& path, std::uintmax_t file_size) {
       words >> points;
       points = wrap(points);
     } else if (key == "DATA") {
-      std::string type;
       words >> type;
-      for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1.0);
-      const double declared = std::max(points, width * height);
-      const double bytes = declared * std::max(point_bytes, 1.0);
-      const double size = double(file_size);
-      const bool fits = type == "binary" ? bytes <= size : type == "binary_compressed" ? bytes <= 128 * size : declared <= size;
-      if (!fits) {
-        throw pwclo::Error(path + ": the PCD header declares " + count(width) + " x " + count(height) + " points (POINTS " +
-                           count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +
-                           std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
-      }
-      return;
+      break;
     }
+  }
+  // Also without a DATA line (PCL's readHeader allocates for POINTS all the same; fuzz_scan_file
+  // crash 36e943dc): then the ascii rule.
+  for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1.0);
+  const double declared = std::max(points, width * height);
+  const double bytes = declared * std::max(point_bytes, 1.0);
+  const double size = double(file_size);
+  const bool fits = type == "binary" ? bytes <= size : type == "binary_compressed" ? bytes <= 128 * size : declared <= size;
+  if (!fits) {
+    throw pwclo::Error(path + ": the PCD header declares " + count(width) + " x " + count(height) + " points (POINTS " +
+                       count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +
+                       std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
   }
 }
 

@@ -33,6 +33,10 @@ TEST(ScanIOHostile, PcdHeaderWithMorePointsThanTheFileHolds) {
   const std::string negative = dir.file("negative.pcd");
   pwclo_test::writeText(negative, pcdHeader("1", "1", "ascii", "-1") + "1 2 3 4\n");
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(negative), "(POINTS 4294967295)");
+  // No DATA line (fuzz_scan_file crash 36e943dc: PCL's readHeader still allocated POINTS x size).
+  const std::string no_data = dir.file("no-data.pcd");
+  pwclo_test::writeText(no_data, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nPOINTS 1777777777777\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(no_data), "(POINTS 1777777777777)");
   // 65536 x 65536 = 2^32 points: 0 in PCL's 32-bit arithmetic, caught in 64 bits.
   const std::string path = dir.file("overflow.pcd");
   pwclo_test::writeText(path, pcdHeader("65536", "65536", "binary", "0") + std::string(64, '\0'));
