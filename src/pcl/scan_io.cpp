@@ -9,7 +9,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/core/kitti.h"
@@ -27,6 +30,85 @@ bool hasField(const pcl::PCLPointCloud2& blob, const std::string& name) {
   return std::any_of(blob.fields.begin(), blob.fields.end(), [&](const pcl::PCLPointField& f) { return f.name == name; });
 }
 
+/// A field fromPCLPointCloud2 may copy as one float: FLOAT32, inside the point. (PCL copies
+/// 4 bytes at the field's offset whatever its SIZE says: "SIZE 1" for x read past the buffer,
+/// found by fuzz_scan_file; a FLOAT64 x would silently be 0.)
+bool isFloatField(const pcl::PCLPointCloud2& blob, const std::string& name) {
+  return std::any_of(blob.fields.begin(), blob.fields.end(), [&](const pcl::PCLPointField& f) {
+    return f.name == name && f.datatype == pcl::PCLPointField::FLOAT32 && f.count >= 1 &&
+           std::uint64_t{f.offset} + 4 <= blob.point_step;
+  });
+}
+
+/// "%.0f" of a count (a header may declare 1e30 elements).
+std::string count(double n) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.0f", n);
+  return buf;
+}
+
+/// The element counts a PLY header declares ("element vertex 1000000000" would make PCL allocate
+/// for them before reading a byte): each element takes at least one byte of the file.
+void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line)) {  // to the header's end (memory: one line, at most the file)
+    if (line.rfind("end_header", 0) == 0) return;
+    std::istringstream words(line);
+    std::string keyword, name;
+    double elements = 0;
+    if (words >> keyword >> name >> elements && keyword == "element" && !(elements <= double(file_size))) {
+      throw pwclo::Error(path + ": the PLY header declares " + count(elements) + " '" + name + "' elements, but the file " +
+                         "has only " + std::to_string(file_size) + " bytes; the file is corrupt or truncated");
+    }
+  }
+}
+
+/// A PCD header's point count against the file's size, read here because PCL 1.13's own
+/// readHeader already allocates (and zero-fills) POINTS x point size bytes: "POINTS 1000000000"
+/// cost 16 GB. Ascii takes >= 1 byte a point, binary the point size, compressed (LZF) >= 1/128.
+void checkPcdCounts(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line, key, type;
+  double width = 1, height = 1, points = 0, point_bytes = 0;
+  std::vector<double> sizes, counts;
+  // PCL reads these into 32-bit unsigned integers, where "-1" becomes 4294967295.
+  const auto wrap = [](double v) { return v < 0 ? v + 4294967296.0 : v; };
+  while (std::getline(in, line)) {  // to the header's end (memory: one line, at most the file)
+    std::istringstream words(line);
+    if (!(words >> key)) continue;
+    if (key == "SIZE" || key == "COUNT") {
+      auto& v = key == "SIZE" ? sizes : counts;
+      v.clear();
+      for (double x; words >> x;) v.push_back(wrap(x));
+    } else if (key == "WIDTH") {
+      words >> width;
+      width = wrap(width);
+    } else if (key == "HEIGHT") {
+      words >> height;
+      height = wrap(height);
+    } else if (key == "POINTS") {
+      words >> points;
+      points = wrap(points);
+    } else if (key == "DATA") {
+      words >> type;
+      break;
+    }
+  }
+  // Also without a DATA line (PCL's readHeader allocates for POINTS all the same; fuzz_scan_file
+  // crash 36e943dc): then the ascii rule.
+  for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1.0);
+  const double declared = std::max(points, width * height);
+  const double bytes = declared * std::max(point_bytes, 1.0);
+  const double size = double(file_size);
+  const bool fits = type == "binary" ? bytes <= size : type == "binary_compressed" ? bytes <= 128 * size : declared <= size;
+  if (!fits) {
+    throw pwclo::Error(path + ": the PCD header declares " + count(width) + " x " + count(height) + " points (POINTS " +
+                       count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +
+                       std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
+  }
+}
+
 }  // namespace
 
 pwclo::Scan readScanFile(const std::string& path) {
@@ -38,6 +120,12 @@ pwclo::Scan readScanFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw pwclo::Error(path + ": file not found (check the path)");
 
+  // Before PCL sees the file: its header parsers allocate for the declared point counts.
+  if (ext == ".pcd") {
+    checkPcdCounts(path, std::filesystem::file_size(path));
+  } else {
+    checkPlyCounts(path, std::filesystem::file_size(path));
+  }
   pcl::PCLPointCloud2 blob;
   int rc = -1;
   try {
@@ -67,8 +155,22 @@ pwclo::Scan readScanFile(const std::string& path) {
   if (!hasField(blob, "x") || !hasField(blob, "y") || !hasField(blob, "z")) {
     throw pwclo::Error(path + ": the cloud has no x, y, z fields");
   }
+  if (!isFloatField(blob, "x") || !isFloatField(blob, "y") || !isFloatField(blob, "z")) {
+    throw pwclo::Error(path + ": x, y and z must be 32-bit float fields (TYPE F, SIZE 4) inside the point; "
+                       "convert the cloud (e.g. pcl_convert_pcd_ascii_binary, or save it as PointXYZ)");
+  }
+  // fromPCLPointCloud2 trusts width x height x point_step; a reader that returned less data than
+  // that would make it read past the buffer.
+  if (std::uint64_t{blob.width} * blob.height * blob.point_step > blob.data.size()) {
+    throw pwclo::Error(path + ": the cloud's size (" + std::to_string(blob.width) + " x " + std::to_string(blob.height) +
+                       " points) does not match its data (" + std::to_string(blob.data.size()) + " bytes); the file is corrupt");
+  }
+  // No points: an empty scan. (PCL 1.13's fromPCLPointCloud2 takes &cloud[0] of an empty cloud,
+  // undefined behaviour that UBSan reports; found by fuzz_scan_file.)
+  if (std::uint64_t{blob.width} * blob.height == 0) return pwclo::Scan(0, 4);
   pwclo::Scan scan;
-  if (hasField(blob, "intensity")) {
+  // An intensity of another type (uint8 / uint16 in some drivers' files) is not used: reflectance 0.
+  if (isFloatField(blob, "intensity")) {
     pcl::PointCloud<pcl::PointXYZI> cloud;
     pcl::fromPCLPointCloud2(blob, cloud);
     scan.resize(static_cast<Eigen::Index>(cloud.size()), 4);

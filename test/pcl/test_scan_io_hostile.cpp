@@ -1,0 +1,138 @@
+// Hostile PCD / PLY headers through readScanFile (issue 9): point counts that the file cannot
+// hold (PCL would allocate WIDTH x HEIGHT x point size, or one record per declared PLY element,
+// before reading a byte: 10^9 points = 16 GB), an overflowing WIDTH x HEIGHT, and scans under
+// paths with spaces and unicode. Each is a pwclo::Error naming the path, or the scan.
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include "pcl_pwclo/io/scan_io.h"
+#include "test_util.h"
+
+namespace {
+std::string pcdHeader(const std::string& width, const std::string& height, const std::string& data,
+                      const std::string& points = "") {
+  return "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " + width +
+         "\nHEIGHT " + height + "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+         (points.empty() ? std::to_string(std::stoull(width) * std::stoull(height)) : points) +
+         "\nDATA " + data + "\n";
+}
+}  // namespace
+
+// Also a memory check: this test ran with 17.8 GB peak RSS before the header was read by us.
+TEST(ScanIOHostile, PcdHeaderWithMorePointsThanTheFileHolds) {
+  pwclo_test::TempDir dir;
+  for (const std::string data : {"ascii", "binary", "binary_compressed"}) {
+    SCOPED_TRACE(data);
+    const std::string path = dir.file("huge_" + data + ".pcd");
+    pwclo_test::writeText(path, pcdHeader("1000000000", "1", data) + "1 2 3 4\n");
+    EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "huge_" + data + ".pcd: the PCD header declares 1000000000 x 1 points");
+    // Refused before PCL's readHeader, which allocates POINTS x 16 bytes (16 GB here) itself.
+  }
+  // POINTS -1 (4294967295 in PCL's unsigned parse): refused as well.
+  const std::string negative = dir.file("negative.pcd");
+  pwclo_test::writeText(negative, pcdHeader("1", "1", "ascii", "-1") + "1 2 3 4\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(negative), "(POINTS 4294967295)");
+  // No DATA line (fuzz_scan_file crash 36e943dc: PCL's readHeader still allocated POINTS x size).
+  const std::string no_data = dir.file("no-data.pcd");
+  pwclo_test::writeText(no_data, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nPOINTS 1777777777777\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(no_data), "(POINTS 1777777777777)");
+  // 65536 x 65536 = 2^32 points: 0 in PCL's 32-bit arithmetic, caught in 64 bits.
+  const std::string path = dir.file("overflow.pcd");
+  pwclo_test::writeText(path, pcdHeader("65536", "65536", "binary", "0") + std::string(64, '\0'));
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "65536 x 65536 points (POINTS 0) of 16 bytes");
+  // One binary point short: refused before PCL reads past the end.
+  const std::string short_path = dir.file("short.pcd");
+  pwclo_test::writeText(short_path, pcdHeader("3", "1", "binary") + std::string(2 * 16, '\0'));
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(short_path), "short.pcd");
+}
+
+// A PCD whose header ends up with no points (here a second FIELDS line and no WIDTH): an empty
+// scan, without PCL's &cloud[0] on an empty cloud (fuzz_scan_file crash c55e2c68, UBSan).
+TEST(ScanIOHostile, PcdWithoutPointsIsAnEmptyScan) {
+  pwclo_test::TempDir dir;
+  const std::string path = dir.file("fuzz-c55e2c68.pcd");
+  pwclo_test::writeText(path,
+                        "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZd Data file "
+                        "format\nVERSION 0.7\nFIELDS IDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                        "1 2 3 0.5\n-4 5.5 0.25 0\n10 -20 1.5 1\n");
+  const auto scan = pcl_pwclo::readScanFile(path);
+  EXPECT_EQ(scan.rows(), 0);
+  EXPECT_EQ(scan.cols(), 4);
+  // A well-formed PCD of zero points, the same.
+  pwclo_test::writeText(dir.file("zero.pcd"), pcdHeader("0", "1", "ascii"));
+  const auto zero = pcl_pwclo::readScanFile(dir.file("zero.pcd"));
+  EXPECT_EQ(zero.rows(), 0);
+}
+
+// Field sizes that disagree with the type (fuzz_scan_file crash 2a1776ee: "SIZE 1 0 0 0" made
+// fromPCLPointCloud2 copy 4 bytes out of 1-byte points, a heap overflow) and 64-bit x y z (PCL
+// would leave them 0): a clear error.
+TEST(ScanIOHostile, FieldsThatAreNotFloatsInsideThePoint) {
+  pwclo_test::TempDir dir;
+  const std::string overflow = dir.file("fuzz-2a1776ee.pcd");
+  std::string body = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 1 0 0 0\n"
+                     "POINTS 3\nDATA binary\n";
+  body += std::string("\x00\x00\x80\x3f\x00\x00\x00\x40\x00\x00\x00\x00\x20\x41\x00\x00\xa0\xc1\x00\x00\xc0\x3f\x00\x00\x80\x3f", 26);
+  pwclo_test::writeText(overflow, body);
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(overflow), "fuzz-2a1776ee.pcd");
+  const std::string doubles = dir.file("double.pcd");
+  pwclo_test::writeText(doubles,
+                        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                        "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1.5 2.5 3.5\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(doubles), "double.pcd: x, y and z must be 32-bit float fields");
+  // A uint8 intensity is not used (reflectance 0); x y z still read.
+  const std::string u8 = dir.file("u8.pcd");
+  pwclo_test::writeText(u8,
+                        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 1\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\n"
+                        "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1.5 2.5 3.5 200\n");
+  const auto scan = pcl_pwclo::readScanFile(u8);
+  ASSERT_EQ(scan.rows(), 1);
+  EXPECT_EQ(scan.row(0), Eigen::RowVector4f(1.5f, 2.5f, 3.5f, 0.0f));
+}
+
+TEST(ScanIOHostile, PlyHeaderWithMoreElementsThanTheFileHolds) {
+  pwclo_test::TempDir dir;
+  const std::string path = dir.file("huge.ply");
+  pwclo_test::writeText(path,
+                        "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
+                        "property float y\nproperty float z\nend_header\n" + std::string(12, '\0'));
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "huge.ply: the PLY header declares 1000000000 'vertex' elements");
+  // An exact, small PLY still reads.
+  const std::string ok = dir.file("ok.ply");
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  cloud.push_back(pcl::PointXYZI(1.5f));
+  cloud[0].x = 1;
+  cloud[0].y = 2;
+  cloud[0].z = 3;
+  pcl::io::savePLYFileBinary(ok, cloud);
+  const auto scan = pcl_pwclo::readScanFile(ok);
+  ASSERT_EQ(scan.rows(), 1);
+  EXPECT_EQ(scan(0, 2), 3.0f);
+  EXPECT_EQ(scan(0, 3), 1.5f);
+}
+
+// PCL's writers and readers take the path as bytes: spaces and UTF-8 work for .pcd, .ply, .bin.
+TEST(ScanIOHostile, PathsWithSpacesAndUnicode) {
+  pwclo_test::TempDir dir;
+  const std::string folder = dir.file("scans \xE2\x80\x94 r\xC3\xA9sum\xC3\xA9 \xE6\x89\xAB\xE6\x8F\x8F");
+  std::filesystem::create_directories(folder);
+  pcl::PointCloud<pcl::PointXYZI> cloud;
+  for (int i = 0; i < 5; ++i) {
+    pcl::PointXYZI p(0.1f * float(i));
+    p.x = float(i);
+    p.y = -float(i);
+    p.z = 0.5f;
+    cloud.push_back(p);
+  }
+  pcl::io::savePCDFileBinary(folder + "/000000 a.pcd", cloud);
+  pcl::io::savePLYFileASCII(folder + "/000001 \xC3\xB6.ply", cloud);
+  for (const std::string name : {"/000000 a.pcd", "/000001 \xC3\xB6.ply"}) {
+    const auto scan = pcl_pwclo::readScanFile(folder + name);
+    ASSERT_EQ(scan.rows(), 5) << name;
+    EXPECT_EQ(scan(4, 1), -4.0f) << name;
+    EXPECT_NEAR(scan(4, 3), 0.4f, 1e-6) << name;
+  }
+  const auto seq = pcl_pwclo::makeScanFolder(folder);
+  EXPECT_EQ(seq->size(), 2u);
+}
