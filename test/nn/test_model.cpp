@@ -129,7 +129,7 @@ TEST(Model, PaperBackwardReachesEveryParameter) {
   PwcloNet net(c);
   const auto out = net->forward(cloud(2, 256, 6), cloud(2, 256, 7));
   auto gt_q = torch::tensor({1.f, 0.f, 0.f, 0.f}).repeat({2, 1});
-  auto gt_t = torch::tensor({0.5f, 0.f, 0.f}).repeat({2, 1});
+  auto gt_t = torch::full({2, 3}, 10.f);  // far from every output: no gradient cancels across the batch
   net->loss->forward(out, gt_q, gt_t).total.backward();
   for (const auto& p : net->named_parameters()) {
     ASSERT_TRUE(p.value().grad().defined()) << p.key();
@@ -141,7 +141,10 @@ TEST(Model, ReleaseInitialCostVolumeGetsNoGradient) {
   auto c = ModelConfig::reduced(256, Mode::Release);
   PwcloNet net(c);
   const auto out = net->forward(cloud(2, 256, 8), cloud(2, 256, 9));
-  net->loss->forward(out, torch::tensor({1.f, 0.f, 0.f, 0.f}).repeat({2, 1}), torch::zeros({2, 3})).total.backward();
+  // A translation target far from every output (10 m): the L1 terms of both pairs pull the same way,
+  // so no bias gradient can cancel to exactly 0 across the batch (with t_gt = 0 the two pairs'
+  // signs cancelled now and then, failing the test for a random initialisation).
+  net->loss->forward(out, torch::tensor({1.f, 0.f, 0.f, 0.f}).repeat({2, 1}), torch::full({2, 3}, 10.f)).total.backward();
   for (const auto& p : net->named_parameters()) {
     const bool dead = p.key().rfind("cost_volume_initial.", 0) == 0;
     const bool has = p.value().grad().defined() && p.value().grad().abs().sum().item<double>() > 0.0;
