@@ -58,6 +58,22 @@ class WarningCapture {
   pwclo::WarningSink previous_;
 };
 
+/// Peak resident memory since the last resetPeakMemory(), in MiB (/proc/self/status VmHWM).
+inline double peakMemoryMiB() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  double kb = -1;
+  while (in >> key) {
+    if (key == "VmHWM:") {
+      in >> kb;
+      break;
+    }
+  }
+  return kb / 1024.0;
+}
+/// Linux: writing "5" to clear_refs resets VmHWM to the current RSS.
+inline void resetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
 }  // namespace pwclo_test
 
 /// Expects `statement` to throw pwclo::Error whose message contains `substring`.

@@ -14,20 +14,6 @@
 #include "test_util.h"
 
 namespace {
-/// Peak resident memory since the last resetPeakMemory(), in MiB (/proc/self/status VmHWM).
-double peakMemoryMiB() {
-  std::ifstream in("/proc/self/status");
-  std::string key;
-  double kb = -1;
-  while (in >> key) {
-    if (key == "VmHWM:") {
-      in >> kb;
-      break;
-    }
-  }
-  return kb / 1024.0;
-}
-void resetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 std::size_t poseLines() {
   const char* v = std::getenv("PWCLO_POSE_LINES");
@@ -48,12 +34,12 @@ TEST(LargeInputs, PoseFileOfMillionsOfLines) {
     for (std::size_t i = 0; i < n % 10000; ++i) out << line;
   }
   const double file_mib = double(n * line.size()) / (1 << 20);
-  resetPeakMemory();
-  const double base = peakMemoryMiB();
+  pwclo_test::resetPeakMemory();
+  const double base = pwclo_test::peakMemoryMiB();
   const auto t0 = std::chrono::steady_clock::now();
   const auto poses = pwclo::readPosesKitti(path);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double used = peakMemoryMiB() - base;
+  const double used = pwclo_test::peakMemoryMiB() - base;
   ASSERT_EQ(poses.size(), n);
   EXPECT_EQ(poses.back()(1, 3), -2.25);
   EXPECT_EQ(poses.back()(2, 3), 3.125);

@@ -23,21 +23,6 @@ std::string readAll(const std::string& p) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
-/// Peak resident memory since the last resetPeakMemory(), in MiB (/proc/self/status VmHWM).
-long peakMemoryMiB() {
-  std::ifstream in("/proc/self/status");
-  std::string key;
-  long kb = -1;
-  while (in >> key) {
-    if (key == "VmHWM:") {
-      in >> kb;
-      break;
-    }
-  }
-  return kb / 1024;
-}
-/// Linux: writing "5" to clear_refs resets VmHWM to the current RSS.
-void resetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 /// The reduced model with every width / 8: the same ~100 tensors (hence the same sections) in
 /// 1/64 of the bytes, so that the ~1,400 truncated copies stay cheap (3.4 MB each otherwise:
@@ -247,14 +232,14 @@ TEST(WeightsHostile, LargeAndEndlessFilesAreRefusedWithoutReadingThem) {
   const auto model_size = std::filesystem::file_size(trailing);
   std::filesystem::resize_file(trailing, model_size + (std::uintmax_t{1} << 30));
 
-  resetPeakMemory();
-  const long base = peakMemoryMiB();
+  pwclo_test::resetPeakMemory();
+  const double base = pwclo_test::peakMemoryMiB();
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_PWCLO_ERROR(loadWeights(big), "not a PWCLO-Net weight file");
   EXPECT_PWCLO_ERROR(loadWeights(trailing), "has trailing data");
   EXPECT_PWCLO_ERROR(loadWeights("/dev/zero"), "/dev/zero: not a PWCLO-Net weight file");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(peakMemoryMiB() - base, 32) << "MiB more than before the three loads";
+  EXPECT_LT(pwclo_test::peakMemoryMiB() - base, 32) << "MiB more than before the three loads";
   EXPECT_LT(seconds, 5.0);
   // One byte of trailing data is refused as well (a file is one model, exactly).
   std::filesystem::resize_file(trailing, model_size + 1);
