@@ -7,9 +7,10 @@ jobs=$(nproc)
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_BUILD_TESTS=ON -DPWCLO_BUILD_EXAMPLES=ON -DPWCLO_WITH_PCL=ON
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 1200
-# The parsers of outside input under libFuzzer with ASan + UBSan, bounded (scripts/fuzz.sh).
+# The parsers of outside input under libFuzzer with ASan + UBSan, bounded and reproducible
+# (scripts/fuzz.sh --ci: seed 1, fixed executions); PWCLO_FUZZ_SECONDS=N explores at random instead.
 if [ "${PWCLO_SKIP_FUZZ:-0}" != 1 ]; then
-  scripts/fuzz.sh "${PWCLO_FUZZ_SECONDS:-15}"
+  if [ -n "${PWCLO_FUZZ_SECONDS:-}" ]; then scripts/fuzz.sh "$PWCLO_FUZZ_SECONDS"; else scripts/fuzz.sh --ci; fi
 fi
 # The torch-free parts under ASan + UBSan with their tests (scripts/sanitize-fast.sh).
 if [ "${PWCLO_SKIP_SANITIZE:-0}" != 1 ]; then

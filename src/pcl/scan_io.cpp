@@ -64,13 +64,15 @@ void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
   }
 }
 
-/// A PCD header's point count against the file's size, read here because PCL 1.13's own
-/// readHeader already allocates (and zero-fills) POINTS x point size bytes: "POINTS 1000000000"
-/// cost 16 GB. Ascii takes >= 1 byte a point, binary the point size, compressed (LZF) >= 1/128.
+/// A PCD header's point count and field sizes against the file's size, read here because PCL
+/// 1.13's own readHeader already allocates (and zero-fills) POINTS x point size bytes:
+/// "POINTS 1000000000" cost 16 GB, and so did 3 points with "SIZE 4 4 77777777774" (fuzz_scan_file
+/// oom 7ec3048c, found in CI). A field is 1, 2, 4 or 8 bytes (the PCD format); ascii takes >= 1
+/// byte a value, binary the point size, compressed (LZF) >= 1/128 of it.
 void checkPcdCounts(const std::string& path, std::uintmax_t file_size) {
   std::ifstream in(path, std::ios::binary);
   std::string line, key, type;
-  double width = 1, height = 1, points = 0, point_bytes = 0;
+  double width = 1, height = 1, points = 0, point_bytes = 0, values = 0;
   std::vector<double> sizes, counts;
   // PCL reads these into 32-bit unsigned integers, where "-1" becomes 4294967295.
   const auto wrap = [](double v) { return v < 0 ? v + 4294967296.0 : v; };
@@ -95,13 +97,23 @@ void checkPcdCounts(const std::string& path, std::uintmax_t file_size) {
       break;
     }
   }
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) {
+      throw pwclo::Error(path + ": the PCD header's SIZE of field " + std::to_string(i + 1) + " is " + count(sizes[i]) +
+                         "; a PCD field is 1, 2, 4 or 8 bytes; the file is corrupt");
+    }
+    const double n = i < counts.size() ? counts[i] : 1.0;
+    point_bytes += sizes[i] * n;
+    values += n;
+  }
   // Also without a DATA line (PCL's readHeader allocates for POINTS all the same; fuzz_scan_file
   // crash 36e943dc): then the ascii rule.
-  for (std::size_t i = 0; i < sizes.size(); ++i) point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1.0);
   const double declared = std::max(points, width * height);
   const double bytes = declared * std::max(point_bytes, 1.0);
   const double size = double(file_size);
-  const bool fits = type == "binary" ? bytes <= size : type == "binary_compressed" ? bytes <= 128 * size : declared <= size;
+  const bool fits = type == "binary"              ? bytes <= size
+                    : type == "binary_compressed" ? bytes <= 128 * size
+                                                  : declared * std::max(values, 1.0) <= size;
   if (!fits) {
     throw pwclo::Error(path + ": the PCD header declares " + count(width) + " x " + count(height) + " points (POINTS " +
                        count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +

@@ -75,7 +75,12 @@ TEST(ScanIOHostile, FieldsThatAreNotFloatsInsideThePoint) {
                      "POINTS 3\nDATA binary\n";
   body += std::string("\x00\x00\x80\x3f\x00\x00\x00\x40\x00\x00\x00\x00\x20\x41\x00\x00\xa0\xc1\x00\x00\xc0\x3f\x00\x00\x80\x3f", 26);
   pwclo_test::writeText(overflow, body);
-  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(overflow), "fuzz-2a1776ee.pcd");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(overflow), "fuzz-2a1776ee.pcd: the PCD header's SIZE of field 2 is 0");
+  // 1-byte fields of the format's sizes pass the header check; x y z are still not floats.
+  const std::string bytes = dir.file("bytes.pcd");
+  pwclo_test::writeText(bytes, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 1 1 1\nTYPE U U U\nCOUNT 1 1 1\nWIDTH 2\n"
+                               "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n\x01\x02\x03\x04\x05\x06");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(bytes), "bytes.pcd: x, y and z must be 32-bit float fields");
   const std::string doubles = dir.file("double.pcd");
   pwclo_test::writeText(doubles,
                         "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
@@ -89,6 +94,31 @@ TEST(ScanIOHostile, FieldsThatAreNotFloatsInsideThePoint) {
   const auto scan = pcl_pwclo::readScanFile(u8);
   ASSERT_EQ(scan.rows(), 1);
   EXPECT_EQ(scan.row(0), Eigen::RowVector4f(1.5f, 2.5f, 3.5f, 0.0f));
+}
+
+// A field SIZE outside 1, 2, 4, 8 (fuzz_scan_file oom 7ec3048c, found by CI: 3 ascii points of
+// "SIZE 4 4 77777777774" made PCL's readHeader allocate 6.4 GB) and an ascii file with fewer
+// bytes than values (COUNT 1000000000 of one field): refused before PCL, within a small memory bound.
+TEST(ScanIOHostile, PcdFieldSizesAndCountsThatTheFileCannotHold) {
+  pwclo_test::TempDir dir;
+  const std::string points = "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n1 2 3\n-4 5.5 0.25\n1 -20 1.5\n";
+  const std::string huge = dir.file("fuzz-7ec3048c.pcd");
+  pwclo_test::writeText(huge, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 77777777774\nTYPE F F F\nCOUNT 2 1 1\n" + points);
+  pwclo_test::resetPeakMemory();
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(huge), "fuzz-7ec3048c.pcd: the PCD header's SIZE of field 3 is 77777777774");
+  const std::string three = dir.file("three.pcd");
+  pwclo_test::writeText(three, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nCOUNT 1 1 1\n" + points);
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(three), "three.pcd: the PCD header's SIZE of field 3 is 3; a PCD field is 1, 2, 4 or 8 bytes");
+  const std::string counts = dir.file("counts.pcd");
+  pwclo_test::writeText(counts, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 100000000\n" + points);
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(counts), "counts.pcd: the PCD header declares 3 x 1 points (POINTS 3) of 400000008 bytes");
+  EXPECT_LT(pwclo_test::peakMemoryMiB(), 1024.0);
+  // The same points with the format's sizes: read.
+  const std::string good = dir.file("good.pcd");
+  pwclo_test::writeText(good, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n" + points);
+  const auto scan = pcl_pwclo::readScanFile(good);
+  ASSERT_EQ(scan.rows(), 3);
+  EXPECT_EQ(scan.row(2), Eigen::RowVector4f(1.0f, -20.0f, 1.5f, 0.0f));
 }
 
 TEST(ScanIOHostile, PlyHeaderWithMoreElementsThanTheFileHolds) {

@@ -27,6 +27,12 @@ enum class TranslationComposition {
 std::string modeName(Mode mode);
 /// Parses "paper", "paper-no-centre" or "release"; throws pwclo::Error otherwise.
 Mode parseMode(const std::string& name);
+
+struct ModelConfig;
+/// Switches one of the paper's Table 3 ablations on by name: no-mask, independent-masks,
+/// no-pose-warping, no-warp-refinement, first-embedding-last-level (underscores work too);
+/// throws pwclo::Error listing the names for any other.
+void applyAblation(ModelConfig& config, const std::string& name);
 std::string compositionName(TranslationComposition c);
 TranslationComposition parseComposition(const std::string& name);
 

@@ -26,6 +26,19 @@ Mode parseMode(const std::string& name) {
   throw Error("unknown model mode '" + name + "'; use paper, paper-no-centre or release");
 }
 
+void applyAblation(ModelConfig& c, const std::string& name) {
+  std::string n = name;
+  std::replace(n.begin(), n.end(), '_', '-');
+  if (n == "no-mask") c.ablate_no_mask = true;
+  else if (n == "independent-masks") c.ablate_independent_masks = true;
+  else if (n == "no-pose-warping") c.ablate_no_pose_warping = true;
+  else if (n == "no-warp-refinement") c.ablate_no_warp_refinement = true;
+  else if (n == "first-embedding-last-level") c.ablate_first_embedding_last_level = true;
+  else
+    throw Error("unknown ablation '" + name + "' (the paper's Table 3); use no-mask, independent-masks, "
+                "no-pose-warping, no-warp-refinement or first-embedding-last-level");
+}
+
 std::string compositionName(TranslationComposition c) {
   switch (c) {
     case TranslationComposition::ModeDefault: return "mode-default";

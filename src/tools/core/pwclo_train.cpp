@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
       "  pwclo_train --dataset /data/kitti --train 00-06 --val 07 --out runs/paper\n"
       "  pwclo_train --dataset data/synth --train 00-05 --val 06 --num-points 2048 --out runs/small\n"
       "  pwclo_train --dataset data/synth --train 00-05 --out runs/small --resume\n"
-      "  pwclo_train --dataset data/synth --train 00-05 --nproc 2 --out runs/ddp\n"};
+      "  pwclo_train --dataset data/synth --train 00-05 --nproc 2 --out runs/ddp\n"
+      "  pwclo_train --dataset data/synth --train 00-05 --num-points 2048 --ablate no-mask --out runs/no_mask\n"};
   pwclo::TrainOptions o;
   std::string train = "00-06", val, mode = "paper";
   int num_points = 8192, nproc = 1;
@@ -115,6 +116,10 @@ int main(int argc, char** argv) {
                  "minutes of wall time, then stop after the current step as at the end (validation, checkpoint, "
                  "final model; SIGINT / SIGTERM do the same); 0: none")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  std::vector<std::string> ablations;
+  app.add_option("--ablate", ablations,
+                 "train an ablation of the paper's Table 3 (repeatable): no-mask, independent-masks, "
+                 "no-pose-warping, no-warp-refinement, first-embedding-last-level; stored in the model file");
   bool no_augment = false, quiet = false;
   app.add_flag("--no-augment", no_augment, "no augmentation of PC1");
   app.add_flag("--quiet", quiet, "no progress line");
@@ -127,6 +132,8 @@ int main(int argc, char** argv) {
     const pwclo::nn::Mode m = pwclo::nn::parseMode(mode);
     o.model = num_points == 8192 ? pwclo::nn::ModelConfig{} : pwclo::nn::ModelConfig::reduced(num_points, m);
     o.model.mode = m;
+    for (const std::string& a : ablations) pwclo::nn::applyAblation(o.model, a);
+    o.model.validate();
     o.augment = !no_augment;
     o.progress = !quiet;
     if (nproc > 1 && !std::getenv("PWCLO_TRAIN_CHILD")) {
