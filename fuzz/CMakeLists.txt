@@ -15,7 +15,18 @@ find_package(CLI11 REQUIRED)
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io)
 set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
-set(SAN -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+# PWCLO_FUZZ_SANITIZERS="" builds the targets with libFuzzer alone: run them under glibc's
+# checking allocator (LD_PRELOAD=libc_malloc_debug.so.0 MALLOC_CHECK_=3) to catch heap overflows
+# inside PCL, which is not instrumented (ASan only sees them later, as a corrupted chunk header).
+set(PWCLO_FUZZ_SANITIZERS "address,undefined" CACHE STRING "sanitizers besides libFuzzer (comma-separated; empty: none)")
+if(PWCLO_FUZZ_SANITIZERS STREQUAL "")
+  set(SAN_LIST fuzzer)
+  set(SAN_NO_LINK fuzzer-no-link)
+else()
+  set(SAN_LIST fuzzer,${PWCLO_FUZZ_SANITIZERS})
+  set(SAN_NO_LINK fuzzer-no-link,${PWCLO_FUZZ_SANITIZERS})
+endif()
+set(SAN -fsanitize=${SAN_LIST} -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 add_library(pwclo_parsers STATIC
   ${ROOT}/src/core/file_io.cpp ${ROOT}/src/core/geometry.cpp ${ROOT}/src/core/kitti.cpp
@@ -23,7 +34,7 @@ add_library(pwclo_parsers STATIC
   ${ROOT}/src/core/nn/config.cpp ${ROOT}/src/core/nn/weights_format.cpp)  # the weight header: no torch
 target_include_directories(pwclo_parsers PUBLIC ${ROOT}/include)
 target_link_libraries(pwclo_parsers PUBLIC Eigen3::Eigen)
-target_compile_options(pwclo_parsers PUBLIC -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+target_compile_options(pwclo_parsers PUBLIC -fsanitize=${SAN_NO_LINK} -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 # readScanFile (PCD / PLY through PCL's readers, our checks around them).
 add_library(pwclo_scan_io STATIC ${ROOT}/src/pcl/scan_io.cpp ${ROOT}/src/core/scan_folder.cpp)
