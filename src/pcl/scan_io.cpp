@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "pcl_pwclo/core/error.h"
@@ -64,43 +65,67 @@ void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
   }
 }
 
-/// A PCD header's point count and field sizes against the file's size, read here because PCL
-/// 1.13's own readHeader already allocates (and zero-fills) POINTS x point size bytes:
-/// "POINTS 1000000000" cost 16 GB, and so did 3 points with "SIZE 4 4 77777777774" (fuzz_scan_file
-/// oom 7ec3048c, found in CI). A field is 1, 2, 4 or 8 bytes (the PCD format); ascii takes >= 1
-/// byte a value, binary the point size, compressed (LZF) >= 1/128 of it.
-void checkPcdCounts(const std::string& path, std::uintmax_t file_size) {
+/// A PCD header, checked before PCL 1.13 sees it: its readHeader matches keywords by prefix
+/// ("POINTSIZE" is POINTS, "FIELDSy" is FIELDS), takes repeated ones, and allocates (and
+/// zero-fills) POINTS x point size bytes at once. Malformed headers so read corrupted the heap
+/// (fuzz_scan_file crash 0bd117f7: a second "FIELDS..." line after "POINTS..."; found with
+/// glibc's checking allocator, PCL is not instrumented), "POINTS 1000000000" cost 16 GB and 3
+/// points with "SIZE 4 4 77777777774" 6.4 GB (oom 7ec3048c, found in CI). So: every line is a
+/// comment or one exact keyword, each at most once; FIELDS, SIZE, TYPE (and COUNT) agree in
+/// length; a field is 1, 2, 4 or 8 bytes (the PCD format); and the points fit the file: ascii
+/// takes >= 1 byte a value, binary the point size, compressed (LZF) >= 1/128 of it.
+void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
+  static const std::vector<std::string> keywords{"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                                 "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  const auto corrupt = [&](const std::string& what) {
+    return pwclo::Error(path + ": " + what + "; the file is corrupt or not a PCD file");
+  };
   std::ifstream in(path, std::ios::binary);
   std::string line, key, type;
   double width = 1, height = 1, points = 0, point_bytes = 0, values = 0;
+  std::map<std::string, std::size_t> entries;  // keyword -> number of values on its line
   std::vector<double> sizes, counts;
   // PCL reads these into 32-bit unsigned integers, where "-1" becomes 4294967295.
   const auto wrap = [](double v) { return v < 0 ? v + 4294967296.0 : v; };
-  while (std::getline(in, line)) {  // to the header's end (memory: one line, at most the file)
+  for (int number = 1; std::getline(in, line); ++number) {  // to DATA (memory: one line, at most the file)
     std::istringstream words(line);
-    if (!(words >> key)) continue;
+    if (!(words >> key) || key[0] == '#') continue;
+    if (std::find(keywords.begin(), keywords.end(), key) == keywords.end()) {
+      throw corrupt("line " + std::to_string(number) + " of the PCD header starts with '" + key.substr(0, 40) +
+                    "', not a PCD keyword (VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA)");
+    }
+    if (entries.count(key)) throw corrupt("the PCD header has a second " + key + " line (line " + std::to_string(number) + ")");
+    std::vector<std::string> rest;
+    for (std::string w; words >> w;) rest.push_back(w);
+    entries[key] = rest.size();
+    const auto number_at = [&](std::size_t i) {
+      double v = 0;
+      return i < rest.size() && (std::istringstream(rest[i]) >> v) ? wrap(v) : 0.0;
+    };
     if (key == "SIZE" || key == "COUNT") {
       auto& v = key == "SIZE" ? sizes : counts;
-      v.clear();
-      for (double x; words >> x;) v.push_back(wrap(x));
+      for (std::size_t i = 0; i < rest.size(); ++i) v.push_back(number_at(i));
     } else if (key == "WIDTH") {
-      words >> width;
-      width = wrap(width);
+      width = number_at(0);
     } else if (key == "HEIGHT") {
-      words >> height;
-      height = wrap(height);
+      height = number_at(0);
     } else if (key == "POINTS") {
-      words >> points;
-      points = wrap(points);
+      points = number_at(0);
     } else if (key == "DATA") {
-      words >> type;
+      type = rest.empty() ? "" : rest[0];
       break;
+    }
+  }
+  for (const char* k : {"SIZE", "TYPE", "COUNT"}) {
+    if (entries.count(k) && entries[k] != entries["FIELDS"]) {
+      throw corrupt("the PCD header's " + std::string(k) + " line has " + std::to_string(entries[k]) + " entries for " +
+                    std::to_string(entries["FIELDS"]) + " FIELDS");
     }
   }
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) {
-      throw pwclo::Error(path + ": the PCD header's SIZE of field " + std::to_string(i + 1) + " is " + count(sizes[i]) +
-                         "; a PCD field is 1, 2, 4 or 8 bytes; the file is corrupt");
+      throw corrupt("the PCD header's SIZE of field " + std::to_string(i + 1) + " is " + count(sizes[i]) +
+                    "; a PCD field is 1, 2, 4 or 8 bytes");
     }
     const double n = i < counts.size() ? counts[i] : 1.0;
     point_bytes += sizes[i] * n;
@@ -134,7 +159,7 @@ pwclo::Scan readScanFile(const std::string& path) {
 
   // Before PCL sees the file: its header parsers allocate for the declared point counts.
   if (ext == ".pcd") {
-    checkPcdCounts(path, std::filesystem::file_size(path));
+    checkPcdHeader(path, std::filesystem::file_size(path));
   } else {
     checkPlyCounts(path, std::filesystem::file_size(path));
   }

@@ -72,7 +72,7 @@ TEST(ScanIO, BadInput) {
   TempDir dir;
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("none.pcd")), "file not found");
   pwclo_test::writeText(dir.file("junk.pcd"), "this is not a point cloud\n");
-  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("junk.pcd")), "junk.pcd: cannot parse");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("junk.pcd")), "junk.pcd: line 1 of the PCD header starts with 'this', not a PCD keyword");
   pwclo_test::writeText(dir.file("junk.ply"), "this is not a point cloud\n");
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("junk.ply")), "junk.ply: cannot parse");
   pwclo_test::writeText(dir.file("half.pcd"), "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"

@@ -47,22 +47,35 @@ TEST(ScanIOHostile, PcdHeaderWithMorePointsThanTheFileHolds) {
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(short_path), "short.pcd");
 }
 
-// A PCD whose header ends up with no points (here a second FIELDS line and no WIDTH): an empty
-// scan, without PCL's &cloud[0] on an empty cloud (fuzz_scan_file crash c55e2c68, UBSan).
-TEST(ScanIOHostile, PcdWithoutPointsIsAnEmptyScan) {
+// A PCD header that PCL 1.13 would misread: a line that is no keyword (here "SIZd...", which
+// left fuzz_scan_file crash c55e2c68 with no points and PCL's &cloud[0] on an empty cloud), a
+// second FIELDS line after a "POINTSIZE" one (crash 0bd117f7: PCL matches keywords by prefix, and
+// that header corrupted the heap), SIZE / TYPE / COUNT lines of another length than FIELDS:
+// an error naming the file and the line. A well-formed PCD of zero points is an empty scan.
+TEST(ScanIOHostile, MalformedPcdHeadersAreErrorsAndZeroPointsAnEmptyScan) {
   pwclo_test::TempDir dir;
   const std::string path = dir.file("fuzz-c55e2c68.pcd");
   pwclo_test::writeText(path,
                         "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZd Data file "
                         "format\nVERSION 0.7\nFIELDS IDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
                         "1 2 3 0.5\n-4 5.5 0.25 0\n10 -20 1.5 1\n");
-  const auto scan = pcl_pwclo::readScanFile(path);
-  EXPECT_EQ(scan.rows(), 0);
-  EXPECT_EQ(scan.cols(), 4);
-  // A well-formed PCD of zero points, the same.
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(path), "fuzz-c55e2c68.pcd: line 4 of the PCD header starts with 'SIZd', not a PCD keyword");
+  const std::string heap = dir.file("fuzz-0bd117f7.pcd");
+  pwclo_test::writeText(heap, std::string("# .P ;;;\xff\xff\xff;;; 1\0)l`RSO5.v7p\nFIELDSy z in\x80tensity\nPOINTSIZE? 1 N 5.7p\n"
+                                          "FIELDSy\x82\x82\x82" "0# .PC> v1.7) z iR?", 99));
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(heap), "fuzz-0bd117f7.pcd: line 2 of the PCD header starts with 'FIELDSy', not a PCD keyword");
+  const std::string twice = dir.file("twice.pcd");
+  pwclo_test::writeText(twice, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nPOINTS 1\nFIELDS x y z intensity\nDATA ascii\n1 2 3\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(twice), "twice.pcd: the PCD header has a second FIELDS line (line 6)");
+  const std::string types = dir.file("types.pcd");
+  pwclo_test::writeText(types, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                               "POINTS 1\nDATA ascii\n1 2 3\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(types), "types.pcd: the PCD header's TYPE line has 2 entries for 3 FIELDS");
+  // A well-formed PCD of zero points: an empty scan.
   pwclo_test::writeText(dir.file("zero.pcd"), pcdHeader("0", "1", "ascii"));
   const auto zero = pcl_pwclo::readScanFile(dir.file("zero.pcd"));
   EXPECT_EQ(zero.rows(), 0);
+  EXPECT_EQ(zero.cols(), 4);
 }
 
 // Field sizes that disagree with the type (fuzz_scan_file crash 2a1776ee: "SIZE 1 0 0 0" made
