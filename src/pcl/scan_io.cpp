@@ -72,8 +72,9 @@ void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
 /// glibc's checking allocator, PCL is not instrumented), "POINTS 1000000000" cost 16 GB and 3
 /// points with "SIZE 4 4 77777777774" 6.4 GB (oom 7ec3048c, found in CI). So: every line is a
 /// comment or one exact keyword, each at most once; FIELDS, SIZE, TYPE (and COUNT) agree in
-/// length; a field is 1, 2, 4 or 8 bytes (the PCD format); and the points fit the file: ascii
-/// takes >= 1 byte a value, binary the point size, compressed (LZF) >= 1/128 of it.
+/// length; a field is 1, 2, 4 or 8 bytes of a TYPE that has that size (the PCD format); and the
+/// points fit the file: ascii takes >= 1 byte a value, binary the point size, compressed (LZF)
+/// >= 1/128 of it.
 void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
   static const std::vector<std::string> keywords{"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                                  "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
@@ -85,6 +86,7 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
   double width = 1, height = 1, points = 0, point_bytes = 0, values = 0;
   std::map<std::string, std::size_t> entries;  // keyword -> number of values on its line
   std::vector<double> sizes, counts;
+  std::vector<std::string> types;
   // PCL reads these into 32-bit unsigned integers, where "-1" becomes 4294967295.
   const auto wrap = [](double v) { return v < 0 ? v + 4294967296.0 : v; };
   for (int number = 1; std::getline(in, line); ++number) {  // to DATA (memory: one line, at most the file)
@@ -102,7 +104,9 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
       double v = 0;
       return i < rest.size() && (std::istringstream(rest[i]) >> v) ? wrap(v) : 0.0;
     };
-    if (key == "SIZE" || key == "COUNT") {
+    if (key == "TYPE") {
+      types = rest;
+    } else if (key == "SIZE" || key == "COUNT") {
       auto& v = key == "SIZE" ? sizes : counts;
       for (std::size_t i = 0; i < rest.size(); ++i) v.push_back(number_at(i));
     } else if (key == "WIDTH") {
@@ -143,6 +147,17 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
     throw pwclo::Error(path + ": the PCD header declares " + count(width) + " x " + count(height) + " points (POINTS " +
                        count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +
                        std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
+  }
+  // Each field's TYPE agrees with its SIZE: without a TYPE line PCL 1.13 reads ascii values as
+  // 4-byte floats into fields of any SIZE ("SIZE 4 4 1", no TYPE: 3 bytes past the last point,
+  // fuzz_scan_file crash 700e54e9 under glibc's checking allocator).
+  if (entries.count("FIELDS") && !entries.count("TYPE")) throw corrupt("the PCD header has no TYPE line");
+  for (std::size_t i = 0; i < types.size() && i < sizes.size(); ++i) {
+    const bool ok = types[i] == "F" ? (sizes[i] == 4 || sizes[i] == 8) : (types[i] == "I" || types[i] == "U");
+    if (!ok) {
+      throw corrupt("the PCD header's field " + std::to_string(i + 1) + " has TYPE '" + types[i].substr(0, 8) + "' and SIZE " +
+                    count(sizes[i]) + " (TYPE F has SIZE 4 or 8, I and U 1, 2, 4 or 8)");
+    }
   }
 }
 

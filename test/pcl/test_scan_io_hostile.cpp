@@ -50,7 +50,8 @@ TEST(ScanIOHostile, PcdHeaderWithMorePointsThanTheFileHolds) {
 // A PCD header that PCL 1.13 would misread: a line that is no keyword (here "SIZd...", which
 // left fuzz_scan_file crash c55e2c68 with no points and PCL's &cloud[0] on an empty cloud), a
 // second FIELDS line after a "POINTSIZE" one (crash 0bd117f7: PCL matches keywords by prefix, and
-// that header corrupted the heap), SIZE / TYPE / COUNT lines of another length than FIELDS:
+// that header corrupted the heap), SIZE / TYPE / COUNT lines of another length than FIELDS, no
+// TYPE or a TYPE of another size:
 // an error naming the file and the line. A well-formed PCD of zero points is an empty scan.
 TEST(ScanIOHostile, MalformedPcdHeadersAreErrorsAndZeroPointsAnEmptyScan) {
   pwclo_test::TempDir dir;
@@ -71,6 +72,16 @@ TEST(ScanIOHostile, MalformedPcdHeadersAreErrorsAndZeroPointsAnEmptyScan) {
   pwclo_test::writeText(types, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
                                "POINTS 1\nDATA ascii\n1 2 3\n");
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(types), "types.pcd: the PCD header's TYPE line has 2 entries for 3 FIELDS");
+  // No TYPE line and a 1-byte z (crash 700e54e9: PCL wrote 4-byte floats into it, past the
+  // last point); a float of 1 byte.
+  const std::string no_type = dir.file("fuzz-700e54e9.pcd");
+  pwclo_test::writeText(no_type, "# .PCD SION 0.7\nFIELDS x y z\nSIZE 4 4  1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                                 "1 2 3\n-4 5.5 0.25\n10 -20 1.5\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(no_type), "fuzz-700e54e9.pcd: the PCD header has no TYPE line");
+  const std::string float1 = dir.file("float1.pcd");
+  pwclo_test::writeText(float1, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 1\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
+                                "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(float1), "float1.pcd: the PCD header's field 3 has TYPE 'F' and SIZE 1");
   // A well-formed PCD of zero points: an empty scan.
   pwclo_test::writeText(dir.file("zero.pcd"), pcdHeader("0", "1", "ascii"));
   const auto zero = pcl_pwclo::readScanFile(dir.file("zero.pcd"));
