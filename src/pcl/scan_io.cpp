@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/core/file_io.h"
 #include "pcl_pwclo/core/kitti.h"
 
 namespace pcl_pwclo {
@@ -89,7 +90,9 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
   std::vector<std::string> types;
   // PCL reads these into 32-bit unsigned integers, where "-1" becomes 4294967295.
   const auto wrap = [](double v) { return v < 0 ? v + 4294967296.0 : v; };
-  for (int number = 1; std::getline(in, line); ++number) {  // to DATA (memory: one line, at most the file)
+  int number = 0;  // header lines read
+  while (std::getline(in, line)) {  // to DATA (memory: one line, at most the file)
+    ++number;
     std::istringstream words(line);
     if (!(words >> key) || key[0] == '#') continue;
     if (std::find(keywords.begin(), keywords.end(), key) == keywords.end()) {
@@ -147,6 +150,23 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
     throw pwclo::Error(path + ": the PCD header declares " + count(width) + " x " + count(height) + " points (POINTS " +
                        count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +
                        std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
+  }
+  // Ascii data: every line the header's number of values, each a number. PCL 1.13 wrote past
+  // the cloud's buffer for a data line "SIZE 5 4 4 4" (a word, then more values than fields;
+  // fuzz_scan_file crash 90aedfd9 under glibc's checking allocator).
+  if (entries.count("DATA") && type != "binary" && type != "binary_compressed") {
+    const int header_lines = number;
+    std::vector<double> numbers;
+    for (int data_line = 1; std::getline(in, line); ++data_line) {
+      if (!pwclo::parseNumbers(line, numbers)) {
+        throw corrupt("line " + std::to_string(header_lines + data_line) + " (ascii data line " + std::to_string(data_line) +
+                      ") holds something other than numbers");
+      }
+      if (!numbers.empty() && double(numbers.size()) != values) {
+        throw corrupt("line " + std::to_string(header_lines + data_line) + " (ascii data line " + std::to_string(data_line) +
+                      ") has " + std::to_string(numbers.size()) + " values; the header's FIELDS and COUNT give " + count(values));
+      }
+    }
   }
   // Each field's TYPE agrees with its SIZE: without a TYPE line PCL 1.13 reads ascii values as
   // 4-byte floats into fields of any SIZE ("SIZE 4 4 1", no TYPE: 3 bytes past the last point,

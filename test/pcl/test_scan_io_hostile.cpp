@@ -51,7 +51,7 @@ TEST(ScanIOHostile, PcdHeaderWithMorePointsThanTheFileHolds) {
 // left fuzz_scan_file crash c55e2c68 with no points and PCL's &cloud[0] on an empty cloud), a
 // second FIELDS line after a "POINTSIZE" one (crash 0bd117f7: PCL matches keywords by prefix, and
 // that header corrupted the heap), SIZE / TYPE / COUNT lines of another length than FIELDS, no
-// TYPE or a TYPE of another size:
+// TYPE or a TYPE of another size, ascii data lines that are not the header's values:
 // an error naming the file and the line. A well-formed PCD of zero points is an empty scan.
 TEST(ScanIOHostile, MalformedPcdHeadersAreErrorsAndZeroPointsAnEmptyScan) {
   pwclo_test::TempDir dir;
@@ -82,6 +82,14 @@ TEST(ScanIOHostile, MalformedPcdHeadersAreErrorsAndZeroPointsAnEmptyScan) {
   pwclo_test::writeText(float1, "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 1\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
                                 "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(float1), "float1.pcd: the PCD header's field 3 has TYPE 'F' and SIZE 1");
+  // Ascii data lines that are not the header's values (crash 90aedfd9: PCL wrote past the cloud
+  // for a data line "SIZE 5 4 4 4"), or fewer values than the fields.
+  const std::string words = dir.file("fuzz-90aedfd9.pcd");
+  pwclo_test::writeText(words, pcdHeader("3", "1", "ascii") + "SIZE 5 4 4 4\nTYPE F F F F\nCOUN4 5.5 0.25 0\n10 -20 1.5 1\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(words), "fuzz-90aedfd9.pcd: line 12 (ascii data line 1) holds something other than numbers");
+  const std::string short_line = dir.file("short-line.pcd");
+  pwclo_test::writeText(short_line, pcdHeader("2", "1", "ascii") + "1 2 3 4\n\n5 6 7\n");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(short_line), "short-line.pcd: line 14 (ascii data line 3) has 3 values; the header's FIELDS and COUNT give 4");
   // A well-formed PCD of zero points: an empty scan.
   pwclo_test::writeText(dir.file("zero.pcd"), pcdHeader("0", "1", "ascii"));
   const auto zero = pcl_pwclo::readScanFile(dir.file("zero.pcd"));
