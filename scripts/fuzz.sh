@@ -4,9 +4,9 @@
 #        scripts/fuzz.sh --ci [build-dir]
 # The first form explores at random for a time (on demand: the longer, the more it finds); new
 # inputs accumulate in <build-dir>/corpus/<name>/. --ci (what scripts/test.sh runs) is the same
-# search made reproducible: seed 1, a fixed number of executions per target (about 15 s each on
-# a CI machine) from the seed corpus alone, so CI passes or fails the same way on every machine,
-# and a failure found there replays here with the same command.
+# search with a fixed amount of work: seed 1, a fixed number of executions per target (about 15 s
+# each on a CI machine) from the seed corpus alone, so a loaded machine searches as far as an idle
+# one (close to reproducible; libFuzzer reads the corpus in directory order).
 # Seeds: fuzz/corpus/<target without fuzz_>/; crashes go to <build-dir>/crashes/ (and the script fails).
 set -euo pipefail
 cd "$(dirname "$0")/.."
