@@ -10,6 +10,7 @@
 #include <pcl/common/transforms.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "pcl_pwclo/core/geometry.h"
@@ -35,6 +36,12 @@ PoseError poseError(const SE3& estimate, const SE3& truth) {
   const SE3 e = pwclo::inverse(truth) * estimate;
   const double c = std::clamp((e.topLeftCorner<3, 3>().trace() - 1.0) / 2.0, -1.0, 1.0);
   return {e.topRightCorner<3, 1>().norm(), std::acos(c) * 180.0 / M_PI};
+}
+
+/// Prints a measured error, so that the tolerances can be re-measured when the model changes
+/// (docs/model-card.md, "Per-pair accuracy and the tests' tolerances").
+void report(const std::string& what, const PoseError& e) {
+  std::printf("[ measured ] %-28s %.3f m  %.3f deg\n", what.c_str(), e.t_m, e.r_deg);
 }
 
 class RegistrationModel : public ::testing::Test {
@@ -77,6 +84,7 @@ TEST_F(RegistrationModel, RecoversKnownTransformsOfAScan) {
     Cloud::Ptr source(new Cloud);
     pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
     const PoseError e = poseError(align(source, target), T);
+    report("known transform", e);
     EXPECT_LT(e.t_m, kTranslationTolM) << "truth\n" << T;
     EXPECT_LT(e.r_deg, kRotationTolDeg) << "truth\n" << T;
     // and far better than not moving at all
@@ -92,6 +100,7 @@ TEST_F(RegistrationModel, RecoversTheMotionOfConsecutiveScans) {
   for (int j = 1; j < 4; ++j) {
     const SE3 truth = seq.relativeLidar(std::size_t(j));
     const PoseError e = poseError(align(scan(j), scan(j - 1)), truth);
+    report("consecutive pair " + std::to_string(j), e);
     EXPECT_LT(e.t_m, kTranslationTolM) << "pair " << j << " truth\n" << truth;
     EXPECT_LT(e.r_deg, kRotationTolDeg) << "pair " << j;
   }
@@ -108,6 +117,8 @@ TEST_F(RegistrationModel, TheInverseProblemGivesTheInverse) {
   const SE3 forward = align(b, a);   // ~T
   const SE3 backward = align(a, b);  // ~T^-1
   const PoseError loop = poseError(forward * backward, SE3::Identity());
+  report("forward * backward", loop);
+  report("backward vs T^-1", poseError(backward, pwclo::inverse(T)));
   EXPECT_LT(loop.t_m, 2 * kTranslationTolM) << "forward\n" << forward << "\nbackward\n" << backward;
   EXPECT_LT(loop.r_deg, 2 * kRotationTolDeg);
   EXPECT_LT(poseError(backward, pwclo::inverse(T)).t_m, kTranslationTolM);
