@@ -66,6 +66,23 @@ void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
   }
 }
 
+/// The ascii data of a PCD file, after its header (`header_lines` lines, already read from `in`):
+/// every non-empty line holds the header's number of values, each a number. PCL 1.13 wrote past
+/// the cloud's buffer for a data line "SIZE 5 4 4 4" (a word, then more values than fields;
+/// fuzz_scan_file crash 90aedfd9 under glibc's checking allocator). One line in memory at a time.
+template <typename Corrupt>
+void checkPcdAsciiData(std::istream& in, int header_lines, double values, const Corrupt& corrupt) {
+  std::string line;
+  std::vector<double> numbers;
+  for (int data_line = 1; std::getline(in, line); ++data_line) {
+    const std::string where = "line " + std::to_string(header_lines + data_line) + " (ascii data line " + std::to_string(data_line) + ")";
+    if (!pwclo::parseNumbers(line, numbers)) throw corrupt(where + " holds something other than numbers");
+    if (!numbers.empty() && double(numbers.size()) != values) {
+      throw corrupt(where + " has " + std::to_string(numbers.size()) + " values; the header's FIELDS and COUNT give " + count(values));
+    }
+  }
+}
+
 /// A PCD header, checked before PCL 1.13 sees it: its readHeader matches keywords by prefix
 /// ("POINTSIZE" is POINTS, "FIELDSy" is FIELDS), takes repeated ones, and allocates (and
 /// zero-fills) POINTS x point size bytes at once. Malformed headers so read corrupted the heap
@@ -73,9 +90,9 @@ void checkPlyCounts(const std::string& path, std::uintmax_t file_size) {
 /// glibc's checking allocator, PCL is not instrumented), "POINTS 1000000000" cost 16 GB and 3
 /// points with "SIZE 4 4 77777777774" 6.4 GB (oom 7ec3048c, found in CI). So: every line is a
 /// comment or one exact keyword, each at most once; FIELDS, SIZE, TYPE (and COUNT) agree in
-/// length; a field is 1, 2, 4 or 8 bytes of a TYPE that has that size (the PCD format); and the
+/// length; a field is 1, 2, 4 or 8 bytes of a TYPE that has that size (the PCD format); the
 /// points fit the file: ascii takes >= 1 byte a value, binary the point size, compressed (LZF)
-/// >= 1/128 of it.
+/// >= 1/128 of it; and ascii data is the header's numbers (checkPcdAsciiData).
 void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
   static const std::vector<std::string> keywords{"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                                  "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
@@ -151,23 +168,6 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
                        count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +
                        std::to_string(file_size) + " bytes hold; the file is corrupt or truncated");
   }
-  // Ascii data: every line the header's number of values, each a number. PCL 1.13 wrote past
-  // the cloud's buffer for a data line "SIZE 5 4 4 4" (a word, then more values than fields;
-  // fuzz_scan_file crash 90aedfd9 under glibc's checking allocator).
-  if (entries.count("DATA") && type != "binary" && type != "binary_compressed") {
-    const int header_lines = number;
-    std::vector<double> numbers;
-    for (int data_line = 1; std::getline(in, line); ++data_line) {
-      if (!pwclo::parseNumbers(line, numbers)) {
-        throw corrupt("line " + std::to_string(header_lines + data_line) + " (ascii data line " + std::to_string(data_line) +
-                      ") holds something other than numbers");
-      }
-      if (!numbers.empty() && double(numbers.size()) != values) {
-        throw corrupt("line " + std::to_string(header_lines + data_line) + " (ascii data line " + std::to_string(data_line) +
-                      ") has " + std::to_string(numbers.size()) + " values; the header's FIELDS and COUNT give " + count(values));
-      }
-    }
-  }
   // Each field's TYPE agrees with its SIZE: without a TYPE line PCL 1.13 reads ascii values as
   // 4-byte floats into fields of any SIZE ("SIZE 4 4 1", no TYPE: 3 bytes past the last point,
   // fuzz_scan_file crash 700e54e9 under glibc's checking allocator).
@@ -179,6 +179,8 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
                     count(sizes[i]) + " (TYPE F has SIZE 4 or 8, I and U 1, 2, 4 or 8)");
     }
   }
+  // Ascii data (the rest of the stream): see checkPcdAsciiData.
+  if (entries.count("DATA") && type != "binary" && type != "binary_compressed") checkPcdAsciiData(in, number, values, corrupt);
 }
 
 }  // namespace
