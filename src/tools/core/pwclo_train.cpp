@@ -133,7 +133,6 @@ int main(int argc, char** argv) {
     o.model = num_points == 8192 ? pwclo::nn::ModelConfig{} : pwclo::nn::ModelConfig::reduced(num_points, m);
     o.model.mode = m;
     for (const std::string& a : ablations) pwclo::nn::applyAblation(o.model, a);
-    o.model.validate();
     o.augment = !no_augment;
     o.progress = !quiet;
     if (nproc > 1 && !std::getenv("PWCLO_TRAIN_CHILD")) {
