@@ -140,10 +140,14 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
       break;
     }
   }
+  // (find, not operator[]: a lookup must not add a FIELDS line that the checks below then see)
+  const auto fields = entries.find("FIELDS");
+  const std::size_t nr_fields = fields == entries.end() ? 0 : fields->second;
   for (const char* k : {"SIZE", "TYPE", "COUNT"}) {
-    if (entries.count(k) && entries[k] != entries["FIELDS"]) {
-      throw corrupt("the PCD header's " + std::string(k) + " line has " + std::to_string(entries[k]) + " entries for " +
-                    std::to_string(entries["FIELDS"]) + " FIELDS");
+    const auto it = entries.find(k);
+    if (it != entries.end() && it->second != nr_fields) {
+      throw corrupt("the PCD header's " + std::string(k) + " line has " + std::to_string(it->second) + " entries for " +
+                    std::to_string(nr_fields) + " FIELDS");
     }
   }
   for (std::size_t i = 0; i < sizes.size(); ++i) {
@@ -160,9 +164,8 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
   const double declared = std::max(points, width * height);
   const double bytes = declared * std::max(point_bytes, 1.0);
   const double size = double(file_size);
-  const bool fits = type == "binary"              ? bytes <= size
-                    : type == "binary_compressed" ? bytes <= 128 * size
-                                                  : declared * std::max(values, 1.0) <= size;
+  const bool ascii = type != "binary" && type != "binary_compressed";  // as PCL: any other DATA is ascii
+  const bool fits = ascii ? declared * std::max(values, 1.0) <= size : bytes <= (type == "binary" ? 1.0 : 128.0) * size;
   if (!fits) {
     throw pwclo::Error(path + ": the PCD header declares " + count(width) + " x " + count(height) + " points (POINTS " +
                        count(points) + ") of " + count(point_bytes) + " bytes, more than the file's " +
@@ -171,7 +174,7 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
   // Each field's TYPE agrees with its SIZE: without a TYPE line PCL 1.13 reads ascii values as
   // 4-byte floats into fields of any SIZE ("SIZE 4 4 1", no TYPE: 3 bytes past the last point,
   // fuzz_scan_file crash 700e54e9 under glibc's checking allocator).
-  if (entries.count("FIELDS") && !entries.count("TYPE")) throw corrupt("the PCD header has no TYPE line");
+  if (fields != entries.end() && !entries.count("TYPE")) throw corrupt("the PCD header has no TYPE line");
   for (std::size_t i = 0; i < types.size() && i < sizes.size(); ++i) {
     const bool ok = types[i] == "F" ? (sizes[i] == 4 || sizes[i] == 8) : (types[i] == "I" || types[i] == "U");
     if (!ok) {
@@ -180,7 +183,7 @@ void checkPcdHeader(const std::string& path, std::uintmax_t file_size) {
     }
   }
   // Ascii data (the rest of the stream): see checkPcdAsciiData.
-  if (entries.count("DATA") && type != "binary" && type != "binary_compressed") checkPcdAsciiData(in, number, values, corrupt);
+  if (entries.count("DATA") && ascii) checkPcdAsciiData(in, number, values, corrupt);
 }
 
 }  // namespace
