@@ -225,6 +225,8 @@ pwclo::Scan readScanFile(const std::string& path) {
       pcl::PLYReader reader;
       rc = reader.read(path, blob);
     }
+  } catch (const pwclo::Error&) {
+    throw;  // ours, already naming the path (wrapping it again repeated the message)
   } catch (const std::exception& e) {
     throw pwclo::Error(path + ": cannot parse the " + ext + " file (" + e.what() + ")");
   }

@@ -90,6 +90,16 @@ TEST(ScanIOHostile, MalformedPcdHeadersAreErrorsAndZeroPointsAnEmptyScan) {
   const std::string short_line = dir.file("short-line.pcd");
   pwclo_test::writeText(short_line, pcdHeader("2", "1", "ascii") + "1 2 3 4\n\n5 6 7\n");
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(short_line), "short-line.pcd: line 14 (ascii data line 3) has 3 values; the header's FIELDS and COUNT give 4");
+  // No FIELDS line: PCL's header is refused, said once (not wrapped in a second "cannot parse").
+  const std::string no_fields = dir.file("no-fields.pcd");
+  pwclo_test::writeText(no_fields, "# .PCD v0.7\nSIZE\nDATA ascii\n");
+  try {
+    pcl_pwclo::readScanFile(no_fields);
+    ADD_FAILURE() << "no error for " << no_fields;
+  } catch (const pwclo::Error& e) {
+    EXPECT_EQ(std::string(e.what()), no_fields + ": cannot parse the .pcd file (no valid PCD header with FIELDS); "
+                                                  "the file is corrupt or not a point cloud");
+  }
   // A well-formed PCD of zero points: an empty scan.
   pwclo_test::writeText(dir.file("zero.pcd"), pcdHeader("0", "1", "ascii"));
   const auto zero = pcl_pwclo::readScanFile(dir.file("zero.pcd"));
