@@ -10,11 +10,9 @@
 # Seeds: fuzz/corpus/<target without fuzz_>/; crashes go to <build-dir>/crashes/ (and the script fails).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-ci=0
-if [ "${1:-}" = --ci ]; then ci=1; shift; fi
-seconds=${1:-60}
-build=${2:-build-fuzz}
-[ $ci = 1 ] && build=${1:-build-fuzz}
+ci=0 seconds=60
+if [ "${1:-}" = --ci ]; then ci=1; else seconds=${1:-60}; fi
+build=${2:-build-fuzz}  # the second argument in both forms
 CC=clang CXX=clang++ cmake -S fuzz -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$build"
 mkdir -p "$build/crashes"
@@ -38,8 +36,9 @@ for exe in "$build"/fuzz_*; do
   name=$(basename "$exe"); seed=fuzz/corpus/${name#fuzz_}; work="$build/corpus/${name#fuzz_}"
   if [ $ci = 1 ]; then
     work="$build/corpus-ci/${name#fuzz_}"; rm -rf "$work"
-    bound=(-seed=1 -runs="$(ci_runs "$name")" -max_total_time=120)
-    echo "== $name: $(ci_runs "$name") executions, seed 1 (seeds: $seed)"
+    runs=$(ci_runs "$name")
+    bound=(-seed=1 -runs="$runs" -max_total_time=120)
+    echo "== $name: $runs executions, seed 1 (seeds: $seed)"
   else
     bound=(-max_total_time="$seconds")
     echo "== $name: ${seconds} s (seeds: $seed)"
