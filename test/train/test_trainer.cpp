@@ -14,6 +14,7 @@
 #include "pcl_pwclo/core/kitti.h"
 #include "pcl_pwclo/core/preprocess.h"
 #include "pcl_pwclo/core/trainer.h"
+#include "pcl_pwclo/nn/weights_io.h"
 #include "pcl_pwclo/train/distributed.h"
 #include "test_util.h"
 #include "world_dataset.h"
@@ -141,6 +142,41 @@ TEST(Trainer, AStopRequestOrATimeLimitEndsLikeTheEndAndResumes) {
   EXPECT_FALSE(third.stopped_early);
   EXPECT_EQ(third.steps, 4);
   EXPECT_EQ(readFileBytes(dir.file("straight/final.pwclo")), readFileBytes(dir.file("stopped/final.pwclo")));
+}
+
+// --precise-bn changes the models that leave the run (validated, best, final) and nothing of the
+// run itself: the same losses, the same weights, the checkpoint's own BatchNorm statistics.
+TEST(Trainer, PreciseBatchNormChangesTheSavedModelsNotTheRun) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 12, 1);
+  writeDataset(dir.file("data"), "01", 16, 2);
+  TrainOptions plain = tinyOptions(dir.file("data"), dir.file("plain"));
+  plain.val_sequences = {"01"};
+  plain.validate_every = 3;
+  plain.keep_validated = true;
+  TrainOptions precise = plain;
+  precise.out_dir = dir.file("precise");
+  precise.precise_bn_batches = 2;
+  train(plain);
+  train(precise);
+  EXPECT_EQ(column(dir.file("plain/train_log.csv"), 3), column(dir.file("precise/train_log.csv"), 3));
+  for (const char* name : {"final.pwclo", "validated/step_0000003.pwclo", "validated/step_0000006.pwclo"}) {
+    SCOPED_TRACE(name);
+    const nn::PwcloNet a = nn::loadWeights(dir.file("plain") + "/" + name);
+    const nn::PwcloNet b = nn::loadWeights(dir.file("precise") + "/" + name);
+    for (const auto& p : a->named_parameters(true)) EXPECT_TRUE(torch::equal(p.value(), b->named_parameters(true)[p.key()])) << p.key();
+    bool stats_differ = false;
+    for (const auto& buf : a->named_buffers(true))
+      stats_differ = stats_differ || !torch::equal(buf.value(), b->named_buffers(true)[buf.key()]);
+    EXPECT_TRUE(stats_differ) << "the BatchNorm statistics must be the recalibrated ones";
+  }
+  // The run's own state: resuming either checkpoint gives the same next steps.
+  plain.max_steps = precise.max_steps = 8;
+  plain.resume = precise.resume = true;
+  plain.precise_bn_batches = precise.precise_bn_batches = 0;
+  train(plain);
+  train(precise);
+  EXPECT_EQ(readFileBytes(dir.file("plain/final.pwclo")), readFileBytes(dir.file("precise/final.pwclo")));
 }
 
 TEST(Trainer, BadInput) {

@@ -38,6 +38,13 @@ struct TrainOptions {
   double lr_min = 1e-5;
   std::int64_t checkpoint_every = 500;     ///< steps between checkpoints (and at the end)
   std::int64_t validate_every = 1000;      ///< steps between validations (0: only at the end)
+  /// Also keep the model of every validation as out_dir/validated/step_NNNNNNN.pwclo, so a model can
+  /// be chosen afterwards by another criterion than t_rel (for example t_rel and r_rel together).
+  bool keep_validated = false;
+  /// Precise BatchNorm (include/pcl_pwclo/train/precise_batchnorm.h): before each validation and
+  /// for every saved model, the BatchNorm statistics are averaged over this many training batches
+  /// (0: the running statistics as training left them). The checkpoint keeps the run's own.
+  std::size_t precise_bn_batches = 0;
   std::int64_t log_every = 10;             ///< steps between CSV log rows
   std::string device = "cpu";              ///< cpu, cuda, cuda:N
   int threads = 0;                         ///< libtorch intra-op threads (0: all cores)
@@ -66,6 +73,15 @@ struct TrainSummary {
 /// val_log.csv, loss.png, config.txt}. Throws pwclo::Error for bad input (an empty split, a sequence
 /// without ground truth, a corrupt checkpoint, an unwritable output folder).
 TrainSummary train(const TrainOptions& options);
+
+/// Stochastic Weight Averaging (Izmailov et al., UAI 2018) of saved models of one run, then
+/// precise BatchNorm (include/pcl_pwclo/train/weight_averaging.h): the mean of the models'
+/// parameters, with every BatchNorm's statistics averaged over `bn_batches` batches of the
+/// training split of `options` (dataset_root, train_sequences, batch_size, workers, seed, augment,
+/// device, threads, progress); `bn_batches` 0 averages the models' running statistics instead.
+/// One model and `bn_batches` > 0: precise BatchNorm alone. Writes the model to `out_path`.
+void averageModels(const std::vector<std::string>& model_paths, const std::string& out_path,
+                   const TrainOptions& options, std::size_t bn_batches);
 
 /// The schedules (spec §3.5-§3.6), exposed for tests.
 double learningRateAt(const TrainOptions& o, std::int64_t samples);

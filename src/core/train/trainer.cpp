@@ -7,11 +7,11 @@
 #include <ATen/CPUGeneratorImpl.h>
 
 #include <chrono>
-#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "pcl_pwclo/core/error.h"
@@ -26,7 +26,9 @@
 #include "pcl_pwclo/nn/mlp.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
 #include "pcl_pwclo/nn/weights_io.h"
+#include "pcl_pwclo/train/batch_tensors.h"
 #include "pcl_pwclo/train/distributed.h"
+#include "pcl_pwclo/train/precise_batchnorm.h"
 
 namespace pwclo {
 namespace fs = std::filesystem;
@@ -47,33 +49,6 @@ double peakRssMiB() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return double(u.ru_maxrss) / 1024.0;
-}
-
-/// [B, N, 3] float tensors and the [B, 4] / [B, 3] ground truth of a batch.
-struct BatchTensors {
-  torch::Tensor pc1, pc2, q_gt, t_gt;
-};
-
-BatchTensors toTensors(const std::vector<PairSample>& batch, const torch::Device& device) {
-  const auto B = static_cast<std::int64_t>(batch.size());
-  const auto N = batch.front().pc1.rows();
-  BatchTensors t;
-  t.pc1 = torch::empty({B, N, 3});
-  t.pc2 = torch::empty({B, N, 3});
-  t.q_gt = torch::empty({B, 4});
-  t.t_gt = torch::empty({B, 3});
-  for (std::int64_t b = 0; b < B; ++b) {
-    const PairSample& s = batch[static_cast<std::size_t>(b)];
-    std::memcpy(t.pc1[b].data_ptr<float>(), s.pc1.data(), sizeof(float) * std::size_t(N) * 3);
-    std::memcpy(t.pc2[b].data_ptr<float>(), s.pc2.data(), sizeof(float) * std::size_t(N) * 3);
-    for (int k = 0; k < 4; ++k) t.q_gt[b][k] = float(s.q_gt[k]);
-    for (int k = 0; k < 3; ++k) t.t_gt[b][k] = float(s.t_gt[k]);
-  }
-  t.pc1 = t.pc1.to(device);
-  t.pc2 = t.pc2.to(device);
-  t.q_gt = t.q_gt.to(device);
-  t.t_gt = t.t_gt.to(device);
-  return t;
 }
 
 /// Segment lengths for validation: KITTI's 100..800 m when the path is long enough, else 10..80 m.
@@ -296,17 +271,40 @@ TrainSummary train(const TrainOptions& o) {
   auto window_start = std::chrono::steady_clock::now();
   std::int64_t window_samples = 0;
   double last_loss = 0;
-  auto runValidation = [&]() {
-    if (!val_set || !writer) return;
+  // Models that leave the run (validated, best, final) carry precise BatchNorm statistics when
+  // asked; the training state (and so the checkpoint) keeps its own.
+  PairLoaderOptions bn_lo = lo;
+  bn_lo.seed = o.seed + 0x9e3779b9ULL;  // its own batches, the same at every call
+  bn_lo.rank = 0;
+  bn_lo.world_size = 1;
+  auto withPreciseBatchNorm = [&](const std::function<void()>& use) {
+    if (o.precise_bn_batches == 0) return use();
+    SavedBatchNormStats training_stats(*net);
+    recalibrateBatchNorm(net, train_set, bn_lo, o.precise_bn_batches, device, o.progress);
+    use();
+    training_stats.restore();
+  };
+  auto validateAndKeep = [&]() {
     const Validation v = validate(net, *val_set, device, o.progress);
     char row[256];
     std::snprintf(row, sizeof row, "%lld,%lld,%.6f,%.6f,\"%s\"\n", (long long)step, (long long)(step * global_batch),
                   v.t_rel_pct, v.r_rel, v.lengths.c_str());
     std::ofstream(val_path, std::ios::app) << row;
+    if (o.keep_validated) {
+      const fs::path dir = fs::path(o.out_dir) / "validated";
+      fs::create_directories(dir);
+      char name[64];
+      std::snprintf(name, sizeof name, "step_%07lld.pwclo", (long long)step);
+      nn::saveWeights(net, (dir / name).string());
+    }
     if (v.t_rel_pct >= 0 && (best_val < 0 || v.t_rel_pct < best_val)) {
       best_val = v.t_rel_pct;
       nn::saveWeights(net, (fs::path(o.out_dir) / "best.pwclo").string());
     }
+  };
+  auto runValidation = [&]() {
+    if (!val_set || !writer) return;
+    withPreciseBatchNorm([&] { validateAndKeep(); });
   };
 
   while (step < max_steps) {
@@ -361,7 +359,7 @@ TrainSummary train(const TrainOptions& o) {
   if (writer) {
     saveCheckpoint(ckpt, net, opt, step, best_val);
     summary.final_model = (fs::path(o.out_dir) / "final.pwclo").string();
-    nn::saveWeights(net, summary.final_model);
+    withPreciseBatchNorm([&] { nn::saveWeights(net, summary.final_model); });
     if (best_val >= 0) summary.best_model = (fs::path(o.out_dir) / "best.pwclo").string();
     writeLossPlot(o.out_dir);
   }

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
       "momentum schedule, the multi-level loss with learnable s_x, s_q. Writes to --out:\n"
       "  checkpoint.pt   model, optimiser, step, random state (every --checkpoint-every steps; --resume)\n"
       "  best.pwclo      the best model on the validation split by mean t_rel (needs --val)\n"
+      "  validated/      with --keep-validated: the model of every validation, step_NNNNNNN.pwclo\n"
       "  final.pwclo     the model at the end\n"
       "  train_log.csv   step, loss per level, s_x, s_q, lr, samples/s, peak RSS;  loss.png\n"
       "  val_log.csv     validation t_rel / r_rel (segments 100..800 m, or 10..80 m on short paths)\n\n"
@@ -104,6 +105,12 @@ int main(int argc, char** argv) {
   app.add_option("--lr-decay-samples", o.lr_decay_samples, "samples between x0.7 learning-rate decays")->capture_default_str();
   app.add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints")->capture_default_str();
   app.add_option("--validate-every", o.validate_every, "steps between validations (0: at the end)")->capture_default_str();
+  app.add_flag("--keep-validated", o.keep_validated,
+               "also keep the model of every validation in --out/validated/step_NNNNNNN.pwclo");
+  app.add_option("--precise-bn", o.precise_bn_batches,
+                 "validate and save models with BatchNorm statistics averaged over this many training batches "
+                 "(0: as training left them; the checkpoint keeps the run's own)")
+      ->capture_default_str();
   app.add_option("--log-every", o.log_every, "steps between log rows")->capture_default_str();
   app.add_option("--workers", o.workers, "data-pipeline threads")->capture_default_str();
   app.add_option("--threads", o.threads, "libtorch threads per process (0: all cores / nproc)")->capture_default_str();
