@@ -4,6 +4,12 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "pcl_pwclo/core/file_io.h"
 #include "pcl_pwclo/core/trainer.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
 #include "pcl_pwclo/nn/weights_io.h"
@@ -74,4 +80,31 @@ TEST(WeightAveraging, AveragedModelFileRoundTripsAndBadInputFailsClearly) {
   const std::string other = writeModel(dir, "other.pwclo", 3, 512);
   EXPECT_PWCLO_ERROR(averageWeights({a, other}), "other.pwclo: its network config differs");
   EXPECT_PWCLO_ERROR(averageWeights({a, dir.file("missing.pwclo")}), "missing.pwclo");
+}
+
+// The tool: averages what it is given, and says what it needs.
+TEST(WeightAveraging, PwcloSwaWritesTheMeanAndNamesWhatIsMissing) {
+  pwclo_test::TempDir dir;
+  const std::string a = writeModel(dir, "a.pwclo", 1), b = writeModel(dir, "b.pwclo", 2);
+  const std::string tool = std::string(PWCLO_TOOLS_DIR) + "/pwclo_swa";
+  auto run = [&](const std::string& args) {
+    const std::string log = dir.file("log.txt");
+    const int status = std::system(("'" + tool + "' " + args + " > '" + log + "' 2>&1").c_str());
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFileBytes(log));
+  };
+  const auto ok = run("--model '" + a + "' '" + b + "' --bn-batches 0 --out '" + dir.file("mean.pwclo") + "'");
+  ASSERT_EQ(ok.first, 0) << ok.second;
+  EXPECT_NE(ok.second.find("averaged 2 model(s)"), std::string::npos) << ok.second;
+  const PwcloNet written = nn::loadWeights(dir.file("mean.pwclo"));
+  const PwcloNet direct = averageWeights({a, b});
+  for (const auto& p : written->named_parameters(true))
+    EXPECT_TRUE(torch::equal(p.value(), direct->named_parameters(true)[p.key()])) << p.key();
+
+  const auto no_data = run("--model '" + a + "' --out '" + dir.file("x.pwclo") + "'");
+  EXPECT_EQ(no_data.first, 1);
+  EXPECT_NE(no_data.second.find("pwclo_swa: error: --dataset is needed"), std::string::npos) << no_data.second;
+  const auto missing_split = run("--model '" + a + "' --dataset '" + dir.file("nowhere") + "' --out '" + dir.file("x.pwclo") + "'");
+  EXPECT_EQ(missing_split.first, 1);
+  EXPECT_NE(missing_split.second.find("nowhere"), std::string::npos) << missing_split.second;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.pwclo")));
 }
