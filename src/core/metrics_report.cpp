@@ -112,6 +112,18 @@ double pairQuantile(const SequenceEvaluation& s, double q, bool rotation) {
   return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
 }
 
+// The mean signed one-pair rotation error vector (NaN when the sequence has no pair).
+Vec3 pairRotationBias(const SequenceEvaluation& s) {
+  Vec3 sum = Vec3::Zero();
+  std::size_t n = 0;
+  for (const FrameError& f : s.frame_errors)
+    if (f.frame > 0) {
+      sum += f.relative_r_axis_deg;
+      ++n;
+    }
+  return n == 0 ? Vec3::Constant(std::nan("")) : Vec3(sum / double(n));
+}
+
 // Drops the spaces that the cell padding leaves at the end of each line.
 std::string trimLineEnds(const std::string& text) {
   std::istringstream in(text);
@@ -202,7 +214,15 @@ std::string formatTable(const Evaluation& ev) {
                        pad(fixed(pairQuantile(s, 0.95, true), 3), 6);
               });
 
-  if (anyTiming(ev)) {
+  perSequence("One-pair rotation bias: the mean over the pairs of the signed rotation error [deg] about the "
+              "trajectory's axes (camera frame: x pitch, y yaw, z roll), estimate against ground truth; a bias adds "
+              "up along the trajectory",
+              "x       y       z", 29, [&](const SequenceEvaluation& s) {
+                const Vec3 b = pairRotationBias(s);
+                return pad(fixed(b.x(), 4), 8) + " " + pad(fixed(b.y(), 4), 8) + " " + pad(fixed(b.z(), 4), 8) + " ";
+              });
+
+if (anyTiming(ev)) {
     out << "\nTime per frame pair [ms] and peak memory [MiB] (" << kTimingNote << ")\n\n";
     const std::size_t w = 9;
     out << pad("Method", name_w + 1, true) << "|" << pad("median", w) << pad("p90", w) << pad("p99", w)
@@ -389,14 +409,16 @@ std::string formatRecordsCsv(const Evaluation& ev) {
 
 std::string formatPairsCsv(const Evaluation& ev) {
   std::ostringstream out;
-  out << "method,sequence,frame,relative_t_m,relative_r_deg,position_error_m,distance_m\n";
+  out << "method,sequence,frame,relative_t_m,relative_r_deg,position_error_m,distance_m,relative_r_x_deg,"
+         "relative_r_y_deg,relative_r_z_deg\n";
   for (const auto& m : ev.methods)
     for (const auto& s : m.sequences)
       for (const FrameError& f : s.frame_errors)
         if (f.frame > 0)
           out << csvField(m.name) << "," << csvField(s.sequence) << "," << f.frame << "," << full(f.relative_t_m, "")
               << "," << full(f.relative_r_deg, "") << "," << full(f.position_error_m, "") << ","
-              << full(f.distance_m, "") << "\n";
+              << full(f.distance_m, "") << "," << full(f.relative_r_axis_deg.x(), "") << ","
+              << full(f.relative_r_axis_deg.y(), "") << "," << full(f.relative_r_axis_deg.z(), "") << "\n";
   return out.str();
 }
 

@@ -68,6 +68,10 @@ std::vector<FrameError> frameErrors(const std::vector<SE3>& gt, const std::vecto
       const SegmentError s = segmentError(gt[i - 1], gt[i], result[i - 1], result[i]);
       e.relative_t_m = s.t_m;
       e.relative_r_deg = s.r_rad * 180.0 / M_PI;
+      const Mat3 dR = (relative(gt[i - 1], gt[i]).topLeftCorner<3, 3>().transpose() *
+                       relative(result[i - 1], result[i]).topLeftCorner<3, 3>());
+      const Eigen::AngleAxisd aa(dR);
+      e.relative_r_axis_deg = aa.axis() * (aa.angle() * 180.0 / M_PI);
     }
   }
   return out;

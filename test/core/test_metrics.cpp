@@ -240,6 +240,30 @@ TEST(MetricsTrajectory, AteUndoesARigidMotionButNotAScale) {
   EXPECT_GT(absoluteTrajectoryError(gt, scaled), 0.1);  // no scale correction
 }
 
+// A result that adds a yaw of +0.01 rad and a roll of -0.002 rad to every pair of a turning path:
+// each pair's signed error vector is exactly those (estimate against ground truth), on the
+// right axes, whatever the ground truth's own turn.
+TEST(MetricsTrajectory, FrameErrorsCarryTheSignedRotationErrorAboutEachAxis) {
+  std::vector<SE3> gt{SE3::Identity()};
+  const Mat3 turn = Eigen::AngleAxisd(0.03, Vec3::UnitY()).toRotationMatrix();
+  for (int i = 1; i < 15; ++i) gt.push_back(gt.back() * makeSE3(turn, Vec3(0, 0, 1.0)));
+  const Mat3 err = (Eigen::AngleAxisd(0.01, Vec3::UnitY()) * Eigen::AngleAxisd(-0.002, Vec3::UnitZ())).toRotationMatrix();
+  const SE3 offset = makeSE3(err, Vec3::Zero());
+  std::vector<SE3> result{SE3::Identity()};
+  for (std::size_t i = 1; i < gt.size(); ++i) result.push_back(result.back() * relative(gt[i - 1], gt[i]) * offset);
+  const auto frames = frameErrors(gt, result);
+  EXPECT_EQ(frames[0].relative_r_axis_deg, Vec3::Zero());
+  // The rotation vector of Ry(0.01) Rz(-0.002) (nearly (0, 0.01, -0.002) rad: they almost commute).
+  const Eigen::AngleAxisd expected(offset.topLeftCorner<3, 3>());
+  const Vec3 expected_deg = expected.axis() * expected.angle() * 180.0 / M_PI;
+  EXPECT_NEAR(expected_deg.y(), 0.5730, 1e-3);   // 0.01 rad
+  EXPECT_NEAR(expected_deg.z(), -0.1146, 1e-3);  // -0.002 rad
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    EXPECT_NEAR((frames[i].relative_r_axis_deg - expected_deg).norm(), 0.0, 1e-9) << "pair " << i;
+    EXPECT_NEAR(frames[i].relative_r_axis_deg.norm(), frames[i].relative_r_deg, 1e-9);
+  }
+}
+
 TEST(MetricsTrajectory, FrameErrorsAreTheOneFrameRelativeErrors) {
   const auto gt = straightPath(20, 1.0);
   std::vector<SE3> result{SE3::Identity()};

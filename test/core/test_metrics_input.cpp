@@ -265,7 +265,9 @@ TEST(MetricsReport, OnePairErrorsAreEachPairsOwnAndTheirQuantiles) {
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 11u);  // header + 10 pairs (frame 0 has no pair)
-  EXPECT_EQ(lines[0], "method,sequence,frame,relative_t_m,relative_r_deg,position_error_m,distance_m");
+  EXPECT_EQ(lines[0],
+            "method,sequence,frame,relative_t_m,relative_r_deg,position_error_m,distance_m,relative_r_x_deg,"
+            "relative_r_y_deg,relative_r_z_deg");
   EXPECT_EQ(lines[3].rfind("m,05,3,0.5,0,", 0), 0u) << lines[3];
   EXPECT_EQ(lines[7].rfind("m,05,7,0.2", 0), 0u) << lines[7];  // 0.2 up to rounding
   EXPECT_EQ(lines[1].rfind("m,05,1,0,0,", 0), 0u) << lines[1];
@@ -273,4 +275,7 @@ TEST(MetricsReport, OnePairErrorsAreEachPairsOwnAndTheirQuantiles) {
   const std::string table = formatTable(ev);
   EXPECT_NE(table.find("One-pair errors"), std::string::npos) << table;
   EXPECT_NE(table.find("0.000  0.500  0.000  0.000"), std::string::npos) << table;
+  // A translation-only result: no rotation bias, printed as such.
+  EXPECT_NE(table.find("One-pair rotation bias"), std::string::npos) << table;
+  EXPECT_NE(table.find("0.0000   0.0000   0.0000"), std::string::npos) << table;
 }

@@ -27,6 +27,12 @@ struct FrameError {
   /// of a one-frame segment. 0 for frame 0.
   double relative_t_m = 0.0;
   double relative_r_deg = 0.0;
+  /// The pair's rotation error as a rotation vector [deg] about the trajectory's own axes (camera
+  /// frame for KITTI poses: x pitch, y yaw, z roll), signed as the estimate against the ground
+  /// truth: log((G_{i-1}^-1 G_i)^-1 (P_{i-1}^-1 P_i)). Its norm is relative_r_deg. Its mean over
+  /// the pairs is a bias, which adds up along the trajectory (and so into r_rel) where random
+  /// errors partly cancel.
+  Vec3 relative_r_axis_deg = Vec3::Zero();
 };
 
 /// The errors of every frame (position after alignRigid(), and frame-to-frame relative errors).
