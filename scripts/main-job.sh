@@ -31,7 +31,8 @@ else
   echo "note: $model is missing (no shipped model in this checkout); PWCLO-Net is left out of the table"
 fi
 echo; echo "== 2. odometry ($methods) and 3. the KITTI metric (segments of 10..40 m: the sequence is short)"
-# PCL's methods start each pair at the previous pair's motion; the shipped model (an early,
-# reduced one: docs/model-card.md) is steadier from the identity. --force: the data is new.
+# PCL's methods start each pair at the previous pair's motion; the shipped model (a reduced one:
+# docs/model-card.md) is steadier from the identity. One libtorch thread: at N = 2048 more are no
+# faster (docs/benchmarks.md). --force: the data is new.
 PWCLO_BUILD_DIR=$build scripts/benchmark.sh --data "$work/data" --sequences 00 --out "$work" --methods "$methods" \
-  --model "$model" --threads "$(nproc)" --guesses identity --lengths 10,20,30,40 --step 5 --force
+  --model "$model" --threads 1 --guesses identity --lengths 10,20,30,40 --step 5 --force
