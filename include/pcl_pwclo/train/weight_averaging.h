@@ -4,10 +4,10 @@
 //
 // Why PWCLO-Net needs it: at the learning rates a few CPU hours allow, the weights random-walk
 // from step to step, and with them a bias of the predicted pose that is the same for every input
-// (measured on training pairs, augmented or not, in training and in inference mode: a roll and
-// pitch of a few hundredths of a degree per pair, changing sign between validations 400 steps
-// apart). A bias adds up along a trajectory and dominates r_rel; averaging models from
-// different steps averages it out. BatchNorm statistics of the averaged weights must then be
+// (pwclo_eval's one-pair rotation bias on the validation sequence: a few hundredths of a degree
+// per pair in pitch and roll, changing sign between models validated 200 steps apart;
+// docs/model-card.md). A bias adds up along a trajectory and dominated r_rel; the mean of models
+// from different steps averages it out. The BatchNorm statistics of the averaged weights are then
 // estimated afresh (precise_batchnorm.h).
 #pragma once
 
