@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_pwclo/core/pair_loader.h"
 #include "pcl_pwclo/core/preprocess.h"
 #include "pcl_pwclo/nn/config.h"
 
@@ -73,6 +74,10 @@ struct TrainSummary {
 /// val_log.csv, loss.png, config.txt}. Throws pwclo::Error for bad input (an empty split, a sequence
 /// without ground truth, a corrupt checkpoint, an unwritable output folder).
 TrainSummary train(const TrainOptions& options);
+
+/// The data-pipeline options of the training split (batch size, workers, seed, augmentation,
+/// this rank's shard).
+PairLoaderOptions trainingLoaderOptions(const TrainOptions& options);
 
 /// Stochastic Weight Averaging (Izmailov et al., UAI 2018) of saved models of one run, then
 /// precise BatchNorm (include/pcl_pwclo/train/weight_averaging.h): the mean of the models'

@@ -193,6 +193,17 @@ Resumed loadCheckpoint(const std::string& path, nn::PwcloNet& net, torch::optim:
 
 }  // namespace
 
+PairLoaderOptions trainingLoaderOptions(const TrainOptions& o) {
+  PairLoaderOptions lo;
+  lo.batch_size = o.batch_size;
+  lo.workers = o.workers;
+  lo.seed = o.seed;
+  lo.augment = o.augment;
+  lo.rank = std::size_t(o.rank);
+  lo.world_size = std::size_t(o.world_size);
+  return lo;
+}
+
 TrainSummary train(const TrainOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   if (o.batch_size == 0) throw Error("--batch-size must be at least 1");
@@ -236,13 +247,7 @@ TrainSummary train(const TrainOptions& o) {
     dist.broadcastParameters(*net);  // every rank starts from rank 0's weights
   }
 
-  PairLoaderOptions lo;
-  lo.batch_size = o.batch_size;
-  lo.workers = o.workers;
-  lo.seed = o.seed;
-  lo.augment = o.augment;
-  lo.rank = std::size_t(o.rank);
-  lo.world_size = std::size_t(o.world_size);
+  const PairLoaderOptions lo = trainingLoaderOptions(o);
   // Batches per epoch of this rank, to place the resumed step.
   const std::size_t per_epoch = PairLoader::countBatches(train_set.size(), lo);
   if (per_epoch == 0) {

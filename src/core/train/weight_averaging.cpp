@@ -43,12 +43,7 @@ void averageModels(const std::vector<std::string>& model_paths, const std::strin
     PreprocessOptions pre = o.preprocess;
     pre.num_points = net->config.num_points;
     const PairDataset data(o.dataset_root, o.train_sequences, pre, o.augmentation);
-    PairLoaderOptions lo;
-    lo.batch_size = o.batch_size;
-    lo.workers = o.workers;
-    lo.seed = o.seed;
-    lo.augment = o.augment;
-    recalibrateBatchNorm(net, data, lo, bn_batches, device, o.progress);
+    recalibrateBatchNorm(net, data, trainingLoaderOptions(o), bn_batches, device, o.progress);
   }
   net->eval();
   nn::saveWeights(net, out_path);
