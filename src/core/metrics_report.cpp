@@ -222,7 +222,7 @@ std::string formatTable(const Evaluation& ev) {
                 return pad(fixed(b.x(), 4), 8) + " " + pad(fixed(b.y(), 4), 8) + " " + pad(fixed(b.z(), 4), 8) + " ";
               });
 
-if (anyTiming(ev)) {
+  if (anyTiming(ev)) {
     out << "\nTime per frame pair [ms] and peak memory [MiB] (" << kTimingNote << ")\n\n";
     const std::size_t w = 9;
     out << pad("Method", name_w + 1, true) << "|" << pad("median", w) << pad("p90", w) << pad("p99", w)
