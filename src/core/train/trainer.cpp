@@ -360,11 +360,15 @@ TrainSummary train(const TrainOptions& o) {
     }
   }
   bar.finish();
-  if (o.validate_every == 0 || step % o.validate_every != 0) runValidation();
   if (writer) {
-    saveCheckpoint(ckpt, net, opt, step, best_val);
+    // The last validation (unless this step had one) and the final model share one recalibration.
+    const bool validate_now = val_set && (o.validate_every == 0 || step % o.validate_every != 0);
     summary.final_model = (fs::path(o.out_dir) / "final.pwclo").string();
-    withPreciseBatchNorm([&] { nn::saveWeights(net, summary.final_model); });
+    withPreciseBatchNorm([&] {
+      if (validate_now) validateAndKeep();
+      nn::saveWeights(net, summary.final_model);
+    });
+    saveCheckpoint(ckpt, net, opt, step, best_val);
     if (best_val >= 0) summary.best_model = (fs::path(o.out_dir) / "best.pwclo").string();
     writeLossPlot(o.out_dir);
   }
