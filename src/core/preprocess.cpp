@@ -59,6 +59,7 @@ PreprocessResult preprocess(const Scan& scan, const PreprocessOptions& o, Rng& r
   for (std::size_t i = 0; i < n; ++i) {
     result.points.row(static_cast<Eigen::Index>(i)) = scan.row(chosen[i]).head<3>();
   }
+  result.indices = std::move(chosen);
   return result;
 }
 

@@ -5,6 +5,7 @@
 
 #include "pcl_pwclo/core/metrics_input.h"
 #include "pcl_pwclo/core/pair_loader.h"
+#include "pcl_pwclo/core/synth/labels.h"
 #include "test_util.h"
 #include "world_dataset.h"
 
@@ -85,6 +86,52 @@ TEST(PairDatasetTest, BadSplits) {
   EXPECT_PWCLO_ERROR(PairDataset(dir.path(), {}, small()), "the split has no sequence");
   EXPECT_PWCLO_ERROR(PairDataset(dir.path(), {"00", "11"}, small()), "sequence 11 has no ground truth");
   EXPECT_PWCLO_ERROR(PairDataset(dir.path(), {"05"}, small()), "no such folder");
+}
+
+// Labels of a KITTI-layout sequence as pwclo_synth writes them: here every point with x > 10 m in
+// the scan's own frame is "moving object 0", every other one static, so a test can tell the label
+// of a sampled point from its coordinates alone.
+void writeLabelsByX(const std::string& root, const std::string& seq, std::size_t frames) {
+  const KittiSequence s(root, seq);
+  for (std::size_t j = 0; j < frames; ++j) {
+    const Scan scan = s.scan(j);
+    std::vector<std::uint32_t> labels(std::size_t(scan.rows()));
+    for (Eigen::Index i = 0; i < scan.rows(); ++i)
+      labels[std::size_t(i)] = scan(i, 0) > 10.0f ? synth::kLabelMovingFirst : 0u;
+    synth::writeLabels(synth::labelPath(root, seq, j), labels);
+  }
+}
+
+TEST(PairDatasetTest, MotionLabelsFollowTheSampledPoints) {
+  pwclo_test::TempDir dir;
+  writeTinyDataset(dir.path(), "00", 3);
+  writeLabelsByX(dir.path(), "00", 3);
+  PairDataset ds(dir.path(), {"00"}, small());
+  Rng a(3), b(3);
+  EXPECT_TRUE(ds.get(2, a, false).moving1.empty());  // off by default
+  ds.loadMotionLabels(true);
+  const PairSample p = ds.get(2, b, false);
+  ASSERT_EQ(p.moving1.size(), 256u);
+  std::size_t moving = 0;
+  for (Eigen::Index i = 0; i < p.pc1.rows(); ++i) {
+    EXPECT_EQ(p.moving1[std::size_t(i)], p.pc1(i, 0) > 10.0f ? 1.0f : 0.0f) << i;
+    moving += p.moving1[std::size_t(i)] > 0.5f;
+  }
+  EXPECT_GT(moving, 50u);   // the world spans x in [-25, 40]: both classes are well represented
+  EXPECT_LT(moving, 206u);
+  // The labels change nothing else: the same draws give the same points.
+  Rng c(3);
+  ds.loadMotionLabels(false);
+  EXPECT_TRUE((ds.get(2, c, false).pc1.array() == p.pc1.array()).all());
+}
+
+TEST(PairDatasetTest, MissingMotionLabelsNameTheFile) {
+  pwclo_test::TempDir dir;
+  writeTinyDataset(dir.path(), "00", 3);
+  PairDataset ds(dir.path(), {"00"}, small());
+  ds.loadMotionLabels(true);
+  Rng rng(1);
+  EXPECT_PWCLO_ERROR(ds.get(1, rng, false), "labels/000001.label");
 }
 
 TEST(PairLoaderTest, DeterministicWhateverTheWorkerCountAndResumesExactly) {

@@ -13,6 +13,7 @@
 #include "pcl_pwclo/core/file_io.h"
 #include "pcl_pwclo/core/kitti.h"
 #include "pcl_pwclo/core/preprocess.h"
+#include "pcl_pwclo/core/synth/labels.h"
 #include "pcl_pwclo/core/trainer.h"
 #include "pcl_pwclo/nn/weights_io.h"
 #include "pcl_pwclo/train/distributed.h"
@@ -177,6 +178,53 @@ TEST(Trainer, PreciseBatchNormChangesTheSavedModelsNotTheRun) {
   train(plain);
   train(precise);
   EXPECT_EQ(readFileBytes(dir.file("plain/final.pwclo")), readFileBytes(dir.file("precise/final.pwclo")));
+}
+
+// pwclo_synth-style labels for writeDataset's sequences: the wall at y = 7 m (in the world frame,
+// which the sensor keeps within a few cm) is "moving object 0", all else static.
+void writeWallLabels(const std::string& root, const std::string& seq) {
+  const KittiSequence s(root, seq);
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    const Scan scan = s.scan(j);
+    std::vector<std::uint32_t> labels(std::size_t(scan.rows()), 0u);
+    for (Eigen::Index i = 0; i < scan.rows(); ++i)
+      if (scan(i, 1) > 5.0f) labels[std::size_t(i)] = synth::kLabelMovingFirst;
+    synth::writeLabels(synth::labelPath(root, seq, j), labels);
+  }
+}
+
+TEST(Trainer, MaskSupervisionLowersTheMovingPointsWeight) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 12, 3);
+  writeWallLabels(dir.file("data"), "00");
+  TrainOptions o = tinyOptions(dir.file("data"), dir.file("out"));
+  o.mask_supervision = 1.0;
+  o.max_steps = 30;
+  o.checkpoint_every = 30;
+  train(o);
+  const auto mask = column(dir.file("out/train_log.csv"), 14);
+  ASSERT_EQ(mask.size(), 30u);
+  // A third of the points lie on the "moving" wall: an untrained mask's loss is near
+  // 4 levels x -log(2/3) = 1.6; supervision drives it down.
+  for (double m : mask) EXPECT_TRUE(std::isfinite(m));
+  EXPECT_GT(mask.front(), 0.5);
+  const double last = (mask[27] + mask[28] + mask[29]) / 3.0;
+  EXPECT_LT(last, 0.5 * mask.front()) << "first " << mask.front() << ", last three " << last;
+  // The paper's loss alone (the default) logs 0 in the column.
+  TrainOptions plain = tinyOptions(dir.file("data"), dir.file("out_plain"));
+  train(plain);
+  for (double m : column(dir.file("out_plain/train_log.csv"), 14)) EXPECT_EQ(m, 0.0);
+}
+
+TEST(Trainer, MaskSupervisionNeedsLabelsAndAValidWeight) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 5, 1);
+  TrainOptions o = tinyOptions(dir.file("data"), dir.file("out"));
+  o.mask_supervision = 1.0;
+  EXPECT_PWCLO_ERROR(train(o), "labels/0000");
+  EXPECT_PWCLO_ERROR(train(o), "--mask-supervision");
+  o.mask_supervision = -1.0;
+  EXPECT_PWCLO_ERROR(train(o), "--mask-supervision must be a finite weight >= 0, got -1");
 }
 
 TEST(Trainer, BadInput) {

@@ -22,6 +22,9 @@ struct PairSample {
   Vec3 t_gt;                ///< translation of T_gt, metres
   std::string sequence;     ///< sequence name
   std::size_t frame = 0;    ///< j
+  /// 1 where pc1's point lies on a moving object, else 0 (pwclo_synth's labels); empty unless the
+  /// dataset loads motion labels.
+  std::vector<float> moving1;
 };
 
 class PairDataset {
@@ -36,17 +39,25 @@ class PairDataset {
   const std::vector<std::string>& sequences() const { return names_; }
   const KittiSequence& sequence(std::size_t s) const { return *sequences_[s]; }
 
+  /// Also read pwclo_synth's per-point labels (ROOT/sequences/NN/labels) of every source scan
+  /// into PairSample::moving1, for the mask supervision (include/pcl_pwclo/nn/mask_supervision.h).
+  /// get() then throws pwclo::Error naming the label file when it is missing or does not match.
+  void loadMotionLabels(bool on) { motion_labels_ = on; }
+  bool motionLabels() const { return motion_labels_; }
+
   /// Pair `index` (0 <= index < size()), sampled with `rng`; augmented when `augment`.
   PairSample get(std::size_t index, Rng& rng, bool augment) const;
   /// (sequence number, frame j) of a pair index.
   std::pair<std::size_t, std::size_t> locate(std::size_t index) const;
 
  private:
+  std::string root_;
   std::vector<std::string> names_;
   std::vector<std::unique_ptr<KittiSequence>> sequences_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> index_;
   PreprocessOptions preprocess_;
   AugmentationOptions augmentation_;
+  bool motion_labels_ = false;
 };
 
 }  // namespace pwclo

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pcl_pwclo/core/geometry.h"
 #include "pcl_pwclo/core/random.h"
@@ -21,6 +22,7 @@ struct PreprocessOptions {
 
 struct PreprocessResult {
   Points points;                 ///< exactly num_points rows (x y z)
+  std::vector<std::uint32_t> indices;  ///< the scan row of each sampled point (labels follow it)
   std::size_t valid_count = 0;   ///< points that passed the finite / crop / ground filters
   bool with_replacement = false; ///< true when valid_count < num_points (a warning was issued)
 };

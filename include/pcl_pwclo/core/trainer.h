@@ -46,6 +46,10 @@ struct TrainOptions {
   /// for every saved model, the BatchNorm statistics are averaged over this many training batches
   /// (0: the running statistics as training left them). The checkpoint keeps the run's own.
   std::size_t precise_bn_batches = 0;
+  /// Weight lambda of the mask supervision with pwclo_synth's moving-object labels
+  /// (include/pcl_pwclo/nn/mask_supervision.h; not in the paper): 0 trains with the paper's loss
+  /// alone; > 0 reads the labels of every training scan (a dataset without them is an error).
+  double mask_supervision = 0.0;
   std::int64_t log_every = 10;             ///< steps between CSV log rows
   std::string device = "cpu";              ///< cpu, cuda, cuda:N
   int threads = 0;                         ///< libtorch intra-op threads (0: all cores)

@@ -26,9 +26,14 @@ namespace pwclo::nn {
 struct Pyramid {
   std::array<torch::Tensor, 4> xyz;       ///< [B, n_l, 3]
   std::array<torch::Tensor, 4> features;  ///< [B, n_l, C_l]
-  torch::Tensor l3_centre_idx;            ///< l3's FPS indices into l2 (E^3 reuses them)
+  /// Level l's FPS indices into level l-1 (l0's into the input cloud) [B, n_l]; E^3 reuses l3's.
+  std::array<torch::Tensor, 4> centre_idx;
   torch::Tensor l3_group_idx;             ///< l3's kNN grouping in l2
 };
+
+/// A per-point value of the input cloud [B, N] carried to every pyramid level by the FPS indices
+/// (level l: [B, n_l]), e.g. pwclo_synth's moving-object labels for the mask supervision.
+std::array<torch::Tensor, 4> carryToLevels(const Pyramid& pyramid, const torch::Tensor& per_point);
 
 /// The network's outputs, indexed by level (0 = the output level, 3 = the coarse level).
 struct PwcloOutput {

@@ -12,6 +12,7 @@ namespace pwclo {
 /// [B, N, 3] float tensors and the [B, 4] / [B, 3] ground truth of a batch.
 struct BatchTensors {
   torch::Tensor pc1, pc2, q_gt, t_gt;
+  torch::Tensor moving1;  ///< [B, N] PairSample::moving1 (undefined when the samples carry none)
 };
 
 /// Copies `batch` (every sample with the same N) into tensors on `device`.

@@ -76,10 +76,8 @@ Pyramid PwcloNetImpl::encode(const torch::Tensor& xyz) {
     auto out = set_conv[l]->forward(x, f);
     p.xyz[l] = x = out.xyz;
     p.features[l] = f = out.features;
-    if (l == 3) {
-      p.l3_centre_idx = out.centre_idx;
-      p.l3_group_idx = out.group_idx;
-    }
+    p.centre_idx[l] = out.centre_idx;
+    if (l == 3) p.l3_group_idx = out.group_idx;
   }
   if (profile) profile->add("pyramid (PC1 + PC2)", nowMs() - t0);
   return p;
@@ -107,7 +105,7 @@ PwcloOutput PwcloNetImpl::forward(const Pyramid& pc1, const Pyramid& pc2) {
     lap("initial cost volume");
     const auto group = config.embedding_k == config.levels[3].k ? pc1.l3_group_idx : torch::Tensor();
     l3.embedding = set_conv_embedding_l3->forward(pc1.xyz[2], config.initialCostVolumeLive() ? e_init : torch::Tensor(),
-                                                  pc1.l3_centre_idx, group).features;
+                                                  pc1.centre_idx[3], group).features;
   }
   lap("l3 embedding");
   if (mask_l3) l3.mask = mask_l3->forward(torch::cat({pc1.features[3], l3.embedding}, -1));  // Eq. 6
@@ -119,6 +117,13 @@ PwcloOutput PwcloNetImpl::forward(const Pyramid& pc1, const Pyramid& pc2) {
   }
   for (auto& s : out.levels)
     if (s.q.defined()) s.q = normalizeQuat(s.q);  // spec §1.5.8
+  return out;
+}
+
+std::array<torch::Tensor, 4> carryToLevels(const Pyramid& pyramid, const torch::Tensor& per_point) {
+  std::array<torch::Tensor, 4> out;
+  torch::Tensor v = per_point;
+  for (int l = 0; l < 4; ++l) out[l] = v = torch::gather(v, 1, pyramid.centre_idx[l]);
   return out;
 }
 

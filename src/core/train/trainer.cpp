@@ -23,6 +23,7 @@
 #include "pcl_pwclo/core/pose_estimator.h"
 #include "pcl_pwclo/core/progress.h"
 #include "pcl_pwclo/nn/interop.h"
+#include "pcl_pwclo/nn/mask_supervision.h"
 #include "pcl_pwclo/nn/mlp.h"
 #include "pcl_pwclo/nn/pwclo_net.h"
 #include "pcl_pwclo/nn/weights_io.h"
@@ -116,7 +117,7 @@ void writeLossPlot(const std::string& out_dir) {
   if (std::system(cmd.c_str()) != 0) warn(png + ": gnuplot failed; the CSV log is unaffected");
 }
 
-const char* kLogHeader = "step,epoch,samples,loss,loss_l0,loss_l1,loss_l2,loss_l3,s_x,s_q,lr,bn_momentum,samples_per_s,peak_rss_mib\n";
+const char* kLogHeader = "step,epoch,samples,loss,loss_l0,loss_l1,loss_l2,loss_l3,s_x,s_q,lr,bn_momentum,samples_per_s,peak_rss_mib,loss_mask\n";
 
 /// Keeps the log rows up to `step` (a resumed run rewrites what came after its checkpoint).
 void truncateLog(const std::string& path, std::int64_t step, const std::string& header) {
@@ -223,6 +224,9 @@ TrainSummary train(const TrainOptions& o) {
   PreprocessOptions pre = o.preprocess;
   pre.num_points = o.model.num_points;
   PairDataset train_set(o.dataset_root, o.train_sequences, pre, o.augmentation);
+  if (o.mask_supervision < 0 || !std::isfinite(o.mask_supervision))
+    throw Error("--mask-supervision must be a finite weight >= 0, got " + std::to_string(o.mask_supervision));
+  train_set.loadMotionLabels(o.mask_supervision > 0);
   std::unique_ptr<PairDataset> val_set;
   if (!o.val_sequences.empty()) {
     for (const auto& v : o.val_sequences)
@@ -265,7 +269,8 @@ TrainSummary train(const TrainOptions& o) {
     truncateLog(val_path, start.step, "step,samples,val_t_rel_pct,val_r_rel_deg_per_100m,lengths\n");
     writeFileAtomic((fs::path(o.out_dir) / "config.txt").string(), [&](std::ostream& f) {
       f << o.model.serialize() << "dataset=" << o.dataset_root << "\nbatch_size=" << o.batch_size
-        << "\nworld_size=" << o.world_size << "\nseed=" << o.seed << "\ndevice=" << o.device << "\n";
+        << "\nworld_size=" << o.world_size << "\nseed=" << o.seed << "\ndevice=" << o.device
+        << "\nmask_supervision=" << o.mask_supervision << "\n";
     });
   }
 
@@ -321,8 +326,15 @@ TrainSummary train(const TrainOptions& o) {
     const std::vector<PairSample> batch = loader.next();
     const BatchTensors t = toTensors(batch, device);
     opt.zero_grad();
-    const nn::PwcloOutput out = net->forward(t.pc1, t.pc2);
-    const nn::LossTerms L = net->loss->forward(out, t.q_gt, t.t_gt);
+    const nn::Pyramid pyramid1 = net->encode(t.pc1);
+    const nn::PwcloOutput out = net->forward(pyramid1, net->encode(t.pc2));
+    nn::LossTerms L = net->loss->forward(out, t.q_gt, t.t_gt);
+    double mask_loss = 0.0;
+    if (o.mask_supervision > 0) {
+      const auto term = nn::maskSupervisionLoss(out, pyramid1, t.moving1);
+      mask_loss = term.item<double>();
+      L.total = L.total + o.mask_supervision * term;
+    }
     L.total.backward();
     dist.allReduceGradients(*net);
     opt.step();
@@ -338,10 +350,10 @@ TrainSummary train(const TrainOptions& o) {
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - window_start).count();
       auto lv = [&](int l) { return L.level[l].defined() ? L.level[l].item<double>() : 0.0; };
       char row[512];
-      std::snprintf(row, sizeof row, "%lld,%zu,%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.4f,%.3f,%.1f\n",
+      std::snprintf(row, sizeof row, "%lld,%zu,%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3e,%.4f,%.3f,%.1f,%.6f\n",
                     (long long)step, loader.epoch(), (long long)(step * global_batch), last_loss, lv(0), lv(1), lv(2), lv(3),
                     net->loss->s_x.item<double>(), net->loss->s_q.item<double>(), lr, batchNormMomentumAt(samples),
-                    secs > 0 ? double(window_samples) / secs : 0.0, peakRssMiB());
+                    secs > 0 ? double(window_samples) / secs : 0.0, peakRssMiB(), mask_loss);
       std::ofstream(log_path, std::ios::app) << row;
       window_start = std::chrono::steady_clock::now();
       window_samples = 0;

@@ -111,6 +111,11 @@ int main(int argc, char** argv) {
                  "validate and save models with BatchNorm statistics averaged over this many training batches "
                  "(0: as training left them; the checkpoint keeps the run's own)")
       ->capture_default_str();
+  app.add_option("--mask-supervision", o.mask_supervision,
+                 "weight of the embedding-mask supervision with pwclo_synth's moving-object labels "
+                 "(include/pcl_pwclo/nn/mask_supervision.h; not in the paper): the mask's weight on moving points "
+                 "is pushed to 0; needs ROOT/sequences/NN/labels; 0: the paper's loss alone")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--log-every", o.log_every, "steps between log rows")->capture_default_str();
   app.add_option("--workers", o.workers, "data-pipeline threads")->capture_default_str();
   app.add_option("--threads", o.threads, "libtorch threads per process (0: all cores / nproc)")->capture_default_str();
