@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs every Debian package pcl_pwclo needs (Debian 12 "bookworm"). Idempotent; run as root.
-#   sudo scripts/install-deps.sh          build, test and benchmark dependencies
+# Installs every Debian package pcl_pwclo needs (Debian 12 "bookworm"). Idempotent.
+#   scripts/install-deps.sh          build, test and benchmark dependencies
+# As root it installs directly (containers and CI images often have no sudo); as another user it
+# re-runs itself through sudo.
 set -euo pipefail
 
 packages=(
@@ -19,11 +21,6 @@ packages=(
   clang libclang-rt-14-dev   # libFuzzer + ASan/UBSan for the fuzz targets (scripts/fuzz.sh)
 )
 
-if [ "$(id -u)" -ne 0 ]; then
-  echo "install-deps.sh: run as root (sudo scripts/install-deps.sh)" >&2
-  exit 1
-fi
-
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -31,6 +28,14 @@ done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps.sh: all ${#packages[@]} packages already installed"
   exit 0
+fi
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then
+    echo "install-deps.sh: not root: re-running through sudo to install ${missing[*]}"
+    exec sudo -- "$0" "$@"
+  fi
+  echo "install-deps.sh: installing ${missing[*]} needs root, and sudo is not installed: run this script as root" >&2
+  exit 1
 fi
 echo "install-deps.sh: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
