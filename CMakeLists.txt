@@ -116,6 +116,7 @@ function(pwclo_add_tools dir)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ${ARGN} CLI11::CLI11)
+    set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
     install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endforeach()
 endfunction()
@@ -142,11 +143,29 @@ set(PWCLO_EXPORT_TARGETS pwclo_base pwclo_core)
 if(PWCLO_WITH_PCL)
   list(APPEND PWCLO_EXPORT_TARGETS pcl_pwclo)
 endif()
+# Installed from any prefix, the libraries find each other beside themselves and the tools find
+# them in ../lib: no LD_LIBRARY_PATH (test/package runs a downstream program without it).
+set_target_properties(${PWCLO_EXPORT_TARGETS} PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS ${PWCLO_EXPORT_TARGETS} EXPORT pcl_pwcloTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/pcl_pwclo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The installed headers: every public header a downstream project can compile with what
+# find_package(pcl_pwclo) gives it (Eigen, and PCL for the adapter). The libtorch modules
+# (include/pcl_pwclo/nn and train headers that include <torch/...>) are internals of pwclo_core:
+# pwclo_core links libtorch PRIVATE, so they are not installed (test/package compiles each
+# installed header alone).
+file(GLOB_RECURSE PWCLO_HEADERS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/include/pcl_pwclo/*.h ${CMAKE_CURRENT_SOURCE_DIR}/include/pcl_pwclo/*.hpp)
+foreach(header ${PWCLO_HEADERS})
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/${header} torch_includes REGEX "^#include [<\"](torch|ATen|c10)/")
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/${header} pcl_includes REGEX "^#include [<\"]pcl/")
+  if(torch_includes OR (pcl_includes AND NOT PWCLO_WITH_PCL))
+    continue()
+  endif()
+  get_filename_component(dir ${header} DIRECTORY)
+  install(FILES include/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir})
+endforeach()
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pcl_pwclo/models
   FILES_MATCHING PATTERN "*.pwclo")
 install(EXPORT pcl_pwcloTargets NAMESPACE pcl_pwclo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_pwclo)

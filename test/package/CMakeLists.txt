@@ -1,7 +1,28 @@
-# A downstream project: find_package(pcl_pwclo) from an install prefix, link pcl_pwclo::pcl_pwclo.
+# A downstream project: find_package(pcl_pwclo) from an install prefix, link pcl_pwclo::pcl_pwclo,
+# and compile every installed header on its own (PWCLO_INCLUDE_ROOT: the prefix's include folder).
 cmake_minimum_required(VERSION 3.18)
 project(pwclo_downstream LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 find_package(pcl_pwclo REQUIRED)
 add_executable(downstream main.cpp)
 target_link_libraries(downstream PRIVATE pcl_pwclo::pcl_pwclo)
+
+if(PWCLO_INCLUDE_ROOT)
+  file(GLOB_RECURSE headers RELATIVE ${PWCLO_INCLUDE_ROOT} ${PWCLO_INCLUDE_ROOT}/pcl_pwclo/*.h
+       ${PWCLO_INCLUDE_ROOT}/pcl_pwclo/*.hpp)
+  if(NOT headers)
+    message(FATAL_ERROR "no header of pcl_pwclo under ${PWCLO_INCLUDE_ROOT}")
+  endif()
+  set(units)
+  foreach(header ${headers})
+    string(MAKE_C_IDENTIFIER ${header} id)
+    set(unit ${CMAKE_CURRENT_BINARY_DIR}/each_header/${id}.cpp)
+    file(WRITE ${unit} "#include <${header}>\n")
+    list(APPEND units ${unit})
+  endforeach()
+  list(LENGTH headers count)
+  message(STATUS "compiling each of the ${count} installed headers alone")
+  add_library(each_header OBJECT ${units})
+  target_link_libraries(each_header PRIVATE pcl_pwclo::pcl_pwclo)
+  add_dependencies(downstream each_header)
+endif()

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Installs the build tree into a temporary prefix, then configures, builds and runs the downstream project.
+# Installs the build tree into a temporary (non-system) prefix, then configures and builds the
+# downstream project (every installed header compiled alone) and runs it WITHOUT LD_LIBRARY_PATH:
+# the installed libraries must find each other by their RUNPATH. Usage: run.sh BUILD_DIR
 set -euo pipefail
 build=$1; src=$(cd "$(dirname "$0")" && pwd); work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
-cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$work/build" >/dev/null
-LD_LIBRARY_PATH="$work/prefix/lib:${LD_LIBRARY_PATH:-}" "$work/build/downstream"
+cmake -S "$src" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+  -DPWCLO_INCLUDE_ROOT="$work/prefix/include" >/dev/null
+cmake --build "$work/build" -j "$(nproc)" >/dev/null
+unset LD_LIBRARY_PATH
+"$work/build/downstream" "$work/prefix/share/pcl_pwclo/models/pwclo_default.pwclo"
