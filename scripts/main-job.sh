@@ -1,27 +1,30 @@
 #!/usr/bin/env bash
 # The main job of pcl_pwclo, end to end on a fresh machine (after scripts/install-deps.sh):
 #   1. build (Release);
-#   2. generate a short synthetic sequence with moving cars and cyclists (pwclo_synth);
+#   2. generate a short synthetic urban sequence with moving cars and cyclists along a turning
+#      stretch of the real KITTI 07 path (frames 230-349 by default: 66 m, a 119 degree turn);
 #   3. scan-to-scan odometry with the shipped PWCLO-Net model and PCL's ICP point-to-point,
 #      point-to-plane, GICP and NDT (pwclo_odometry, same data, same machine);
 #   4. the KITTI metric of every method beside the others with the time per frame pair, and plots
 #      (pwclo_eval, through scripts/benchmark.sh: the same comparison on a short sequence).
-# Usage: scripts/main-job.sh [work-dir (default ./work)] [frames (default 60)]
+# Usage: scripts/main-job.sh [work-dir (default ./work)] [frames (default 120)]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/benchmark-common.sh
 source scripts/lib/benchmark-common.sh
-case ${1:-} in -h | --help) sed -n '2,9p' "$0" | cut -c3-; exit 0 ;; esac
+case ${1:-} in -h | --help) sed -n '2,10p' "$0" | cut -c3-; exit 0 ;; esac
 work=${1:-work}
-frames=${2:-60}
+frames=${2:-120}
 [[ $frames =~ ^[0-9]+$ && $frames -ge 2 ]] || pwclo_die "frames '$frames': give a whole number of frames, at least 2"
 build=${PWCLO_BUILD_DIR:-build}
 mkdir -p "$work"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)" --target pwclo_synth pwclo_odometry pwclo_eval
 
-echo; echo "== 1. a synthetic urban sequence with moving objects ($frames frames)"
-"$build/pwclo_synth" --out "$work/data" --sequence 00 --frames "$frames" --preset urban --seed 301 --overwrite
+echo; echo "== 1. a synthetic urban sequence with moving objects ($frames frames along KITTI 07 from frame 230)"
+# KITTI 07 is used by no training sequence (docs/model-card.md); seed 301 by none either.
+"$build/pwclo_synth" --out "$work/data" --sequence 00 --frames "$frames" --preset urban --seed 301 \
+  --trajectory data/kitti_gt_poses/07.txt --trajectory-start 230 --overwrite
 
 methods=icp,icp_plane,gicp,ndt
 model=models/pwclo_default.pwclo
@@ -30,9 +33,9 @@ if [ -f "$model" ]; then
 else
   echo "note: $model is missing (no shipped model in this checkout); PWCLO-Net is left out of the table"
 fi
-echo; echo "== 2. odometry ($methods) and 3. the KITTI metric (segments of 10..40 m: the sequence is short)"
+echo; echo "== 2. odometry ($methods) and 3. the KITTI metric (segments of 10..50 m: the sequence is short)"
 # PCL's methods start each pair at the previous pair's motion; the shipped model (a reduced one:
 # docs/model-card.md) is steadier from the identity. One libtorch thread: at N = 2048 more are no
 # faster (docs/benchmarks.md). --force: the data is new.
 PWCLO_BUILD_DIR=$build scripts/benchmark.sh --data "$work/data" --sequences 00 --out "$work" --methods "$methods" \
-  --model "$model" --threads 1 --guesses identity --lengths 10,20,30,40 --step 5 --force
+  --model "$model" --threads 1 --guesses identity --lengths 10,20,30,40,50 --step 5 --force
