@@ -53,7 +53,8 @@ class RegistrationCore {
     pwclo::SE3 last_prewarp;        ///< the transform applied to the source before the last run
   };
   /// Runs the network `iterations` times, each on the source re-warped by the current estimate,
-  /// starting from `guess` (design.md: the guess pre-warps the source; final = R * G).
+  /// starting from `guess` (docs/design.md, "Frames and conventions": the guess pre-warps the
+  /// source; final = R * G).
   Result align(const pwclo::SE3& guess, int iterations);
 
   /// Sampled points of the source (in its own frame) and target, for tests and the mask getter.

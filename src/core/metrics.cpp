@@ -1,6 +1,7 @@
-// The KITTI odometry metric; the step numbers are those of ../shared/docs/kitti-metric.md, which
-// follow the devkit's evaluate_odometry.cpp (trajectoryDistances, lastFrameFromSegmentLength,
-// calcSequenceErrors, rotationError, translationError, saveStats, saveErrorPlots).
+// The KITTI odometry metric; the step numbers are those of docs/evaluation.md ("The metric,
+// exactly"), which follow the devkit's evaluate_odometry.cpp (trajectoryDistances,
+// lastFrameFromSegmentLength, calcSequenceErrors, rotationError, translationError, saveStats,
+// saveErrorPlots).
 #include "pcl_pwclo/core/metrics.h"
 
 #include <algorithm>

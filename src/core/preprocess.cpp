@@ -48,7 +48,7 @@ PreprocessResult preprocess(const Scan& scan, const PreprocessOptions& o, Rng& r
     }
     chosen.assign(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(n));
   } else {
-    // All valid points, then a with-replacement top-up (spec §3.3 step 7).
+    // All valid points, then a with-replacement top-up (docs/spec/network-spec.md §3.3 step 7).
     result.with_replacement = true;
     warn(source + ": only " + std::to_string(valid.size()) + " points after cropping and ground "
          "removal, fewer than N = " + std::to_string(n) + "; sampling with replacement");

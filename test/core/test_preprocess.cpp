@@ -1,4 +1,5 @@
-// Preprocessing (crop, ground removal, sampling) and training augmentation (spec §3.3-§3.4).
+// Preprocessing (crop, ground removal, sampling) and training augmentation
+// (docs/spec/network-spec.md §3.3-§3.4).
 #include <gtest/gtest.h>
 
 #include <cmath>

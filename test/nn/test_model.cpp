@@ -1,5 +1,5 @@
-// PWCLO-Net modules and the whole network: parameter counts (spec appendix), shapes, quaternions,
-// warping (Eq. 9), gradients, the exact speed-ups, determinism.
+// PWCLO-Net modules and the whole network: parameter counts (docs/spec/network-spec.md,
+// appendix), shapes, quaternions, warping (Eq. 9), gradients, the exact speed-ups, determinism.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 

@@ -1,4 +1,4 @@
-// Point ops (Sec. 3.2; spec §1.6) against brute-force references.
+// Point ops (Sec. 3.2; docs/spec/network-spec.md §1.6) against brute-force references.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 

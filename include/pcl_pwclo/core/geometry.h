@@ -1,5 +1,6 @@
 // Geometry in double precision: quaternions [w, x, y, z] (Hamilton product), SE(3) as 4x4
-// matrices, orthonormalisation, and the LiDAR <-> camera frame conversion of KITTI (design.md).
+// matrices, orthonormalisation, and the LiDAR <-> camera frame conversion of KITTI (docs/design.md,
+// "Frames and conventions").
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 // The KITTI odometry dataset layout: velodyne scans, calib.txt, times.txt and poses, read and
-// written exactly as the benchmark defines them (design.md, "Frames and conventions").
+// written exactly as the benchmark defines them (docs/design.md, "Frames and conventions").
 //
 //   ROOT/sequences/NN/velodyne/NNNNNN.bin   float32 x y z reflectance, sensor frame
 //   ROOT/sequences/NN/calib.txt             P0: P1: P2: P3: Tr:  (12 numbers each)

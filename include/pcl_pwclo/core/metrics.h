@@ -1,5 +1,5 @@
 // The KITTI odometry metric (t_rel, r_rel) exactly as the benchmark's development kit computes it
-// (evaluate_odometry.cpp; docs/evaluation.md and ../shared/docs/kitti-metric.md give every step).
+// (evaluate_odometry.cpp; docs/evaluation.md, "The metric, exactly", gives every step).
 //
 //   records     one per (sequence, start frame f, segment length L): the error of the motion from
 //               frame f to the first frame whose ground-truth path distance exceeds d[f] + L

@@ -1,5 +1,5 @@
 // Training and validation pairs from sequences in KITTI layout (paper, "Implementation";
-// pwclo-net-spec.md §3.1-§3.4): pairs (j-1, j) with the network's PC1 = scan j (source) and
+// docs/spec/network-spec.md §3.1-§3.4): pairs (j-1, j) with the network's PC1 = scan j (source) and
 // PC2 = scan j-1 (target), T_gt = P_{j-1}^-1 P_j in the sensor frame; frame 0 gives the pair
 // (0, 0) with the identity, as the authors' loader does.
 #pragma once

@@ -1,7 +1,8 @@
 // The PWCLO-Net inference core behind a pointer (PIMPL): no torch header reaches its users (the
 // PCL adapter, the tools). Encode a sampled scan once, reuse it as source of one pair and target
-// of the next (scan-to-scan odometry). Frames (design.md): the estimate T maps the source (PC1,
-// scan j) into the target's frame (PC2, scan j-1), the paper's warp p' = q p q^-1 + t.
+// of the next (scan-to-scan odometry). Frames (docs/design.md, "Frames and conventions"): the
+// estimate T maps the source (PC1, scan j) into the target's frame (PC2, scan j-1), the paper's
+// warp p' = q p q^-1 + t.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,6 @@
 // Scan preprocessing and training augmentation of PWCLO-Net (paper, "Data Preprocessing" and
-// "Data Augmentation"; pwclo-net-spec.md §3.3-§3.4), in the sensor frame (x forward, y left, z up).
+// "Data Augmentation"; docs/spec/network-spec.md §3.3-§3.4), in the sensor frame
+// (x forward, y left, z up).
 #pragma once
 
 #include <cstdint>
@@ -35,9 +36,9 @@ PreprocessResult preprocess(const Scan& scan, const PreprocessOptions& options, 
 /// The indices of the points that pass the finite / crop / ground filters, in scan order.
 std::vector<std::uint32_t> validPointIndices(const Scan& scan, const PreprocessOptions& options);
 
-/// Augmentation parameters (spec §3.4), in the paper's camera-frame terms: each angle is
-/// clip(sigma * randn, +-clip) * pi / 4 (sigma and clip given before the pi/4 factor), R = Rx Ry Rz;
-/// each translation clip(sigma * randn, +-clip) metres.
+/// Augmentation parameters (docs/spec/network-spec.md §3.4), in the paper's camera-frame terms:
+/// each angle is clip(sigma * randn, +-clip) * pi / 4 (sigma and clip given before the pi/4
+/// factor), R = Rx Ry Rz; each translation clip(sigma * randn, +-clip) metres.
 struct AugmentationOptions {
   double pitch_sigma = 0.01, pitch_clip = 0.02;  ///< about camera x (lateral)
   double yaw_sigma = 0.05, yaw_clip = 0.1;       ///< about camera y (vertical)
@@ -55,7 +56,7 @@ SE3 sampleAugmentation(const AugmentationOptions& options, Rng& rng);
 SE3 sensorToCameraAxes();
 
 /// Applies the augmentation to PC1 in place (p <- T_aug p) and returns the new ground truth
-/// T * T_aug^-1 (spec §3.4: PC1 <- T_aug PC1, T_gt = T_diff T_aug^-1).
+/// T * T_aug^-1 (docs/spec/network-spec.md §3.4: PC1 <- T_aug PC1, T_gt = T_diff T_aug^-1).
 SE3 augmentPair(Points& pc1, const SE3& T_gt, const SE3& T_aug);
 
 /// Applies a rigid transform to points in place, in double precision.

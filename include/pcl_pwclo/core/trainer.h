@@ -1,10 +1,10 @@
-// Training of PWCLO-Net (paper, "Implementation"; pwclo-net-spec.md §2-§3) behind a torch-free
-// interface, so that pwclo_train (and the tests) need no torch header.
+// Training of PWCLO-Net (paper, "Implementation"; docs/spec/network-spec.md §2-§3) behind a
+// torch-free interface, so that pwclo_train (and the tests) need no torch header.
 //
 //   Adam (0.9, 0.999, 1e-8); lr = 1e-3 * 0.7^floor(samples / 200,000), floor 1e-5;
 //   BatchNorm decay = min(0.99, 1 - 0.5 * 0.5^floor(samples / 200,000)) (torch momentum = 1 - decay);
 //   the multi-level loss with learnable s_x, s_q (Eqs. 14-15); batch 8; pairs (j-1, j) with
-//   augmentation of PC1 (spec §3.4).
+//   augmentation of PC1 (docs/spec/network-spec.md §3.4).
 #pragma once
 
 #include <atomic>
@@ -88,7 +88,7 @@ PairLoaderOptions trainingLoaderOptions(const TrainOptions& options);
 void averageModels(const std::vector<std::string>& model_paths, const std::string& out_path,
                    const TrainOptions& options, std::size_t bn_batches);
 
-/// The schedules (spec §3.5-§3.6), exposed for tests.
+/// The schedules (docs/spec/network-spec.md §3.5-§3.6), exposed for tests.
 double learningRateAt(const TrainOptions& o, std::int64_t samples);
 double batchNormMomentumAt(std::int64_t samples);
 

@@ -1,6 +1,6 @@
 // The configuration of PWCLO-Net (Wang et al., CVPR 2021): points per level, neighbour counts,
-// MLP widths, the mode (paper / paper-no-centre / release, see docs/pwclo-net-spec.md preface) and
-// the ablation switches of the paper's Table 3. Plain types only (no torch), so the non-torch
+// MLP widths, the mode (paper / paper-no-centre / release, see docs/spec/network-spec.md, preface)
+// and the ablation switches of the paper's Table 3. Plain types only (no torch), so the non-torch
 // inference API (core/pose_estimator.h) and the tools can use it.
 #pragma once
 
@@ -10,14 +10,14 @@
 
 namespace pwclo::nn {
 
-/// Which form of the network (spec preface).
+/// Which form of the network (docs/spec/network-spec.md, preface).
 enum class Mode {
   Paper,          ///< Eq. 1 literally: set-conv input [x_k - x_i, f_k, f_i^c]; live initial cost volume.
   PaperNoCentre,  ///< As Paper without the centre feature f_i^c (PointNet++ / HALFlow style).
   Release,        ///< The authors' released code: 6-channel set-conv inputs, dead initial cost volume.
 };
 
-/// How the refined translation is composed (spec §1.5.7).
+/// How the refined translation is composed (docs/spec/network-spec.md §1.5 step 7).
 enum class TranslationComposition {
   ModeDefault,  ///< Residual for the paper modes, Coarse for release.
   Residual,     ///< t = R(dq) t_coarse + dt (Eq. 13, the consistent composition; "fixed").
@@ -36,7 +36,7 @@ void applyAblation(ModelConfig& config, const std::string& name);
 std::string compositionName(TranslationComposition c);
 TranslationComposition parseComposition(const std::string& name);
 
-/// One level of the siamese feature pyramid (Sec. 3.2, Eq. 1; spec §1.2).
+/// One level of the siamese feature pyramid (Sec. 3.2, Eq. 1; docs/spec/network-spec.md §1.2).
 struct PyramidLevel {
   int npoint;             ///< points after farthest point sampling
   int k;                  ///< kNN group size
@@ -56,7 +56,7 @@ constexpr int kMaxNeighbours = 256;     ///< every k (kNN group, cost-volume and
 struct ModelConfig {
   Mode mode = Mode::Paper;
   int num_points = 8192;  ///< N, points of each input scan
-  /// l0..l3 = 2048 / 1024 / 256 / 64 points (spec §1.2).
+  /// l0..l3 = 2048 / 1024 / 256 / 64 points (docs/spec/network-spec.md §1.2).
   std::array<PyramidLevel, 4> levels{{{2048, 32, {8, 8, 16}},
                                       {1024, 32, {16, 16, 32}},
                                       {256, 16, {32, 32, 64}},

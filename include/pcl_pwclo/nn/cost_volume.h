@@ -1,7 +1,7 @@
-// Attentive cost volume (PWCLO-Net Sec. 3.3, Eqs. 2-5; spec §1.3), from HALFlow:
-// stage 1, point-to-patch: each PC1 point p_i attends over its K_q nearest PC2 points (Eqs. 2-3);
-// stage 2, patch-to-patch: each p_i attends over the stage-1 embeddings of its K nearest PC1
-// points (Eqs. 4-5). Attention softmaxes run over the neighbour axis, per channel.
+// Attentive cost volume (PWCLO-Net Sec. 3.3, Eqs. 2-5; docs/spec/network-spec.md §1.3), from
+// HALFlow: stage 1, point-to-patch: each PC1 point p_i attends over its K_q nearest PC2 points
+// (Eqs. 2-3); stage 2, patch-to-patch: each p_i attends over the stage-1 embeddings of its K
+// nearest PC1 points (Eqs. 4-5). Attention softmaxes run over the neighbour axis, per channel.
 #pragma once
 
 #include <torch/torch.h>

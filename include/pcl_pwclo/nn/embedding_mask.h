@@ -1,6 +1,6 @@
 // Embedding mask (PWCLO-Net Sec. 3.4, Eqs. 6-7): per-point mask logits M from [F1, E] by a shared
-// MLP (Eq. 6; spec §1.4 "flow_predictor"), and the mask-weighted pooling of the embedding:
-// W = softmax of M over the points, per channel; s = sum_i W_i * E_i (Eq. 7).
+// MLP (Eq. 6; docs/spec/network-spec.md §1.4 "flow_predictor"), and the mask-weighted pooling of
+// the embedding: W = softmax of M over the points, per channel; s = sum_i W_i * E_i (Eq. 7).
 #pragma once
 
 #include <torch/torch.h>

@@ -1,4 +1,4 @@
-// Training loss (PWCLO-Net Sec. 3.6, Eqs. 14-15; spec §2): per level
+// Training loss (PWCLO-Net Sec. 3.6, Eqs. 14-15; docs/spec/network-spec.md §2): per level
 // l = L_t exp(-s_x) + s_x + L_q exp(-s_q) + s_q with L_t the element-wise L1 (mean over batch and
 // components) and L_q the L2 norm of the quaternion difference (mean over batch); learnable
 // s_x = 0.0, s_q = -2.5 shared by the levels; total = 1.6 l3 + 0.8 l2 + 0.4 l1 + 0.2 l0.

@@ -1,5 +1,6 @@
-// Shared MLPs of PWCLO-Net (spec §1.1): a stack of 1x1 convolutions (linear layers on the channel
-// axis) each followed by BatchNorm (eps 1e-3) and ReLU; Xavier-uniform weights, zero biases.
+// Shared MLPs of PWCLO-Net (docs/spec/network-spec.md §1.1): a stack of 1x1 convolutions
+// (linear layers on the channel axis) each followed by BatchNorm (eps 1e-3) and ReLU;
+// Xavier-uniform weights, zero biases.
 //
 // The first layer of every MLP over a per-neighbour concatenation (Eqs. 1, 2, 3, 5 and the set
 // up-conv) takes its input as named parts instead of a concatenated tensor. Two exact forms:
@@ -44,7 +45,8 @@ struct SharedMlpOptions {
   TORCH_ARG(double, bn_momentum) = 0.5;
 };
 
-/// conv 1x1 + BN + ReLU per width (spec §1.1). Submodules: fc0, bn0, fc1, bn1, ...
+/// conv 1x1 + BN + ReLU per width (docs/spec/network-spec.md §1.1).
+/// Submodules: fc0, bn0, fc1, bn1, ...
 struct SharedMlpImpl : torch::nn::Module {
   explicit SharedMlpImpl(const SharedMlpOptions& options);
 
@@ -75,13 +77,15 @@ int64_t flopCount();
 void resetFlopCount();
 void addFlops(int64_t flops);
 
-/// Xavier-uniform weights and zero biases for every Linear below `module` (spec §1.1).
+/// Xavier-uniform weights and zero biases for every Linear below `module`
+/// (docs/spec/network-spec.md §1.1).
 void initXavier(torch::nn::Module& module);
 
 /// Sets the speed-up switches of every SharedMlp below `module`.
 void setFastPaths(torch::nn::Module& module, bool split_first_layer, bool fold_batchnorm);
 
-/// Sets the momentum of every BatchNorm below `module` (torch momentum = 1 - TF decay, §3.6).
+/// Sets the momentum of every BatchNorm below `module` (torch momentum = 1 - TF decay,
+/// docs/spec/network-spec.md §3.6).
 void setBatchNormMomentum(torch::nn::Module& module, double momentum);
 
 }  // namespace pwclo::nn

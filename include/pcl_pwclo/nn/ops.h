@@ -1,7 +1,8 @@
-// Point operations of PWCLO-Net (Sec. 3.2; spec §1.6): farthest point sampling, k nearest
-// neighbours, gather and group, batched on [B, N, 3] float tensors. The CPU kernels run in
-// parallel over batch and points with O(N K) memory (a KD-tree per cloud, never an N x M distance
-// matrix); CUDA tensors go through the same kernels on the host and come back on their device.
+// Point operations of PWCLO-Net (Sec. 3.2; docs/spec/network-spec.md §1.6): farthest point
+// sampling, k nearest neighbours, gather and group, batched on [B, N, 3] float tensors. The CPU
+// kernels run in parallel over batch and points with O(N K) memory (a KD-tree per cloud, never an
+// N x M distance matrix); CUDA tensors go through the same kernels on the host and come back on
+// their device.
 #pragma once
 
 #include <torch/torch.h>

@@ -1,6 +1,7 @@
-// Pose head (PWCLO-Net Sec. 3.4, Eq. 8; spec §1.4 steps 3-6): pooled embedding -> FC 64 -> 256,
-// two independent dropouts (0.5, train mode only), q = FC 256 -> 4 normalised, t = FC 256 -> 3.
-// No nonlinearity between the pooled vector and the outputs; no BatchNorm.
+// Pose head (PWCLO-Net Sec. 3.4, Eq. 8; docs/spec/network-spec.md §1.4 steps 3-6): pooled
+// embedding -> FC 64 -> 256, two independent dropouts (0.5, train mode only), q = FC 256 -> 4
+// normalised, t = FC 256 -> 3. No nonlinearity between the pooled vector and the outputs; no
+// BatchNorm.
 #pragma once
 
 #include <torch/torch.h>
@@ -26,7 +27,8 @@ struct PoseHeadImpl : torch::nn::Module {
 };
 TORCH_MODULE(PoseHead);
 
-/// q / (sqrt(sum q^2 + 1e-10) + 1e-10), as the released code (spec §1.4 step 5).
+/// q / (sqrt(sum q^2 + 1e-10) + 1e-10), as the released code
+/// (docs/spec/network-spec.md §1.4 step 5).
 torch::Tensor normalizeQuat(const torch::Tensor& q);
 
 }  // namespace pwclo::nn

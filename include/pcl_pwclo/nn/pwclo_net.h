@@ -41,7 +41,8 @@ struct PwcloOutput {
 struct PwcloNetImpl : torch::nn::Module {
   explicit PwcloNetImpl(const ModelConfig& config = {});
 
-  /// The siamese encoder: one cloud [B, N, 3] at a time (separate BN statistics per pass, §1.1).
+  /// The siamese encoder: one cloud [B, N, 3] at a time (separate BN statistics per pass,
+  /// docs/spec/network-spec.md §1.1).
   Pyramid encode(const torch::Tensor& xyz);
   /// Cost volumes, masks and poses from the two pyramids (PC1 = source, PC2 = target).
   PwcloOutput forward(const Pyramid& pc1, const Pyramid& pc2);

@@ -1,7 +1,8 @@
 // Set conv (PWCLO-Net Sec. 3.2, Eq. 1): farthest point sampling of centres, kNN grouping, a shared
 // MLP on each neighbour's [x_k - x_i, f_k, f_i^c], max-pooling over the K neighbours.
-// Inputs per mode (spec preface, §1.0): paper [offset, f_k, f_i^c]; paper-no-centre [offset, f_k];
-// release [offset, x_k] (the released code drops the features). Without features: offset alone.
+// Inputs per mode (docs/spec/network-spec.md, preface and §1.0): paper [offset, f_k, f_i^c];
+// paper-no-centre [offset, f_k]; release [offset, x_k] (the released code drops the features).
+// Without features: offset alone.
 #pragma once
 
 #include <torch/torch.h>

@@ -1,6 +1,7 @@
-// Set up-conv (PWCLO-Net Sec. 3.5, following FlowNet3D; spec §1.5 step 3): each fine point takes
-// its K = 8 nearest coarse points, runs MLP1 on [f_coarse_k, x_k - x_i], max-pools, concatenates
-// its own pyramid feature and runs MLP2. Used for the embedding E and (as logits) the mask M.
+// Set up-conv (PWCLO-Net Sec. 3.5, following FlowNet3D; docs/spec/network-spec.md §1.5 step 3):
+// each fine point takes its K = 8 nearest coarse points, runs MLP1 on [f_coarse_k, x_k - x_i],
+// max-pools, concatenates its own pyramid feature and runs MLP2. Used for the embedding E and
+// (as logits) the mask M.
 #pragma once
 
 #include <torch/torch.h>

@@ -1,7 +1,8 @@
-// Pose warp-refinement (PWCLO-Net Sec. 3.5, Eqs. 9-13; spec §1.5), one module per level l = 2, 1, 0:
-// warp PC1 by the coarse pose (Eq. 9), a residual attentive cost volume, set up-conv of the coarse
-// embedding and mask, embedding refinement (Eq. 10), mask refinement (Eq. 11), a residual pose
-// (dq, dt) (Eq. 12) and its composition with the coarse pose (Eq. 13).
+// Pose warp-refinement (PWCLO-Net Sec. 3.5, Eqs. 9-13; docs/spec/network-spec.md §1.5), one
+// module per level l = 2, 1, 0: warp PC1 by the coarse pose (Eq. 9), a residual attentive cost
+// volume, set up-conv of the coarse embedding and mask, embedding refinement (Eq. 10), mask
+// refinement (Eq. 11), a residual pose (dq, dt) (Eq. 12) and its composition with the coarse pose
+// (Eq. 13).
 #pragma once
 
 #include <torch/torch.h>

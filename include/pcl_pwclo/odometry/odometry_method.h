@@ -1,7 +1,7 @@
 // A scan-to-scan odometry method: each new scan j is registered against scan j-1.
 //
-// Direction as in PCL (design.md): the result T maps scan j (the source) into scan j-1's frame
-// (the target), so the trajectory is P_j = P_{j-1} * T.
+// Direction as in PCL (docs/design.md, "Frames and conventions"): the result T maps scan j (the
+// source) into scan j-1's frame (the target), so the trajectory is P_j = P_{j-1} * T.
 #pragma once
 
 #include <memory>

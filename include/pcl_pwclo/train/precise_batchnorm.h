@@ -4,10 +4,10 @@
 //
 // PWCLO-Net needs it after weight averaging (weight_averaging.h): the mean of several models'
 // weights has no running statistics of its own. It also replaces what the paper's schedule
-// leaves (spec §3.6: TensorFlow's decay 0.5 for the first 200,000 samples, 0.99 only after about
-// 1.2 M, so a model saved early carries the statistics of its last one or two batches). Training
-// never reads the running statistics (train mode uses each batch's own), so recalibrating them
-// changes no gradient.
+// leaves (docs/spec/network-spec.md §3.6: TensorFlow's decay 0.5 for the first 200,000 samples,
+// 0.99 only after about 1.2 M, so a model saved early carries the statistics of its last one or two
+// batches). Training never reads the running statistics (train mode uses each batch's own), so
+// recalibrating them changes no gradient.
 #pragma once
 
 #include <torch/torch.h>

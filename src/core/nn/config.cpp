@@ -1,4 +1,5 @@
-// ModelConfig: names, validation, and the text form stored in weight files (spec §1.2-1.5).
+// ModelConfig: names, validation, and the text form stored in weight files
+// (docs/spec/network-spec.md §1.2-1.5).
 #include "pcl_pwclo/nn/config.h"
 
 #include <algorithm>

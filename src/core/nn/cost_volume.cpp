@@ -1,4 +1,4 @@
-// Attentive cost volume, PWCLO-Net Sec. 3.3, Eqs. 2-5 (spec §1.3).
+// Attentive cost volume, PWCLO-Net Sec. 3.3, Eqs. 2-5 (docs/spec/network-spec.md §1.3).
 #include "pcl_pwclo/nn/cost_volume.h"
 
 #include "pcl_pwclo/nn/ops.h"

@@ -1,4 +1,4 @@
-// Embedding-mask pooling, PWCLO-Net Sec. 3.4, Eq. 7 (spec §1.4 steps 1-2).
+// Embedding-mask pooling, PWCLO-Net Sec. 3.4, Eq. 7 (docs/spec/network-spec.md §1.4 steps 1-2).
 #include "pcl_pwclo/nn/embedding_mask.h"
 
 namespace pwclo::nn {

@@ -1,4 +1,4 @@
-// Loss, PWCLO-Net Sec. 3.6, Eqs. 14-15 (spec §2).
+// Loss, PWCLO-Net Sec. 3.6, Eqs. 14-15 (docs/spec/network-spec.md §2).
 #include "pcl_pwclo/nn/loss.h"
 
 #include "pcl_pwclo/nn/pose_head.h"

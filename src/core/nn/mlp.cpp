@@ -1,4 +1,5 @@
-// Shared MLPs (spec §1.1) with the exact split first layer and BatchNorm folding.
+// Shared MLPs (docs/spec/network-spec.md §1.1) with the exact split first layer and BatchNorm
+// folding.
 #include "pcl_pwclo/nn/mlp.h"
 
 #include <ATen/Parallel.h>

@@ -1,5 +1,6 @@
-// Point operations (Sec. 3.2 of the paper; spec §1.6): FPS as in the PointNet++ kernel (start at
-// index 0), kNN with a KD-tree per cloud (exact, ties by lower index, O(N K) memory), gather/group.
+// Point operations (Sec. 3.2 of the paper; docs/spec/network-spec.md §1.6): FPS as in the
+// PointNet++ kernel (start at index 0), kNN with a KD-tree per cloud (exact, ties by lower index,
+// O(N K) memory), gather/group.
 #include "pcl_pwclo/nn/ops.h"
 
 #include <ATen/Parallel.h>

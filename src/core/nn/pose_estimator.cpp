@@ -1,4 +1,4 @@
-// PoseEstimator: the PWCLO-Net inference core behind a pointer (design.md, "pcl_pwclo").
+// PoseEstimator: the PWCLO-Net inference core behind a pointer (docs/design.md, "Libraries").
 #include "pcl_pwclo/core/pose_estimator.h"
 
 #include <atomic>

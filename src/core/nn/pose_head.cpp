@@ -1,4 +1,4 @@
-// Pose head, PWCLO-Net Sec. 3.4, Eqs. 7-8 (spec §1.4).
+// Pose head, PWCLO-Net Sec. 3.4, Eqs. 7-8 (docs/spec/network-spec.md §1.4).
 #include "pcl_pwclo/nn/pose_head.h"
 
 #include "pcl_pwclo/nn/embedding_mask.h"

@@ -1,4 +1,4 @@
-// PWCLO-Net, the whole network (CVPR 2021, Fig. 2; spec §1.2-1.5).
+// PWCLO-Net, the whole network (CVPR 2021, Fig. 2; docs/spec/network-spec.md §1.2-1.5).
 #include "pcl_pwclo/nn/pwclo_net.h"
 
 #include <chrono>
@@ -99,8 +99,9 @@ PwcloOutput PwcloNetImpl::forward(const Pyramid& pc1, const Pyramid& pc2) {
   if (config.ablate_first_embedding_last_level) {
     l3.embedding = cost_volume_initial->forward(pc1.xyz[3], pc1.features[3], pc2.xyz[3], pc2.features[3]);
   } else {
-    // The release computes the initial cost volume but never uses it (spec §1.0): it is run in
-    // training (its BN statistics move as in the release) and skipped at inference.
+    // The release computes the initial cost volume but never uses it (docs/spec/network-spec.md
+    // §1.0): it is run in training (its BN statistics move as in the release) and skipped at
+    // inference.
     torch::Tensor e_init;
     if (config.initialCostVolumeLive() || is_training())
       e_init = cost_volume_initial->forward(pc1.xyz[2], pc1.features[2], pc2.xyz[2], pc2.features[2]);
@@ -118,7 +119,7 @@ PwcloOutput PwcloNetImpl::forward(const Pyramid& pc1, const Pyramid& pc2) {
       out.levels[l] = refine[l]->forward(pc1.xyz[l], pc1.features[l], pc2.xyz[l], pc2.features[l], out.levels[l + 1]);
   }
   for (auto& s : out.levels)
-    if (s.q.defined()) s.q = normalizeQuat(s.q);  // spec §1.5.8
+    if (s.q.defined()) s.q = normalizeQuat(s.q);  // docs/spec/network-spec.md §1.5 step 8
   return out;
 }
 

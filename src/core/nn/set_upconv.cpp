@@ -1,4 +1,4 @@
-// Set up-conv, PWCLO-Net Sec. 3.5 (spec §1.5 step 3).
+// Set up-conv, PWCLO-Net Sec. 3.5 (docs/spec/network-spec.md §1.5 step 3).
 #include "pcl_pwclo/nn/set_upconv.h"
 
 #include "pcl_pwclo/nn/ops.h"

@@ -1,4 +1,4 @@
-// Pose warp-refinement, PWCLO-Net Sec. 3.5, Eqs. 9-13 (spec §1.5).
+// Pose warp-refinement, PWCLO-Net Sec. 3.5, Eqs. 9-13 (docs/spec/network-spec.md §1.5).
 #include "pcl_pwclo/nn/warp_refinement.h"
 
 #include "pcl_pwclo/nn/ops.h"

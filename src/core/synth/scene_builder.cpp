@@ -263,7 +263,7 @@ void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
 // ---- corridor --------------------------------------------------------------------------------
 
 /// Smooth walls close to the road and nothing else: translation along the road is unobservable
-/// from the geometry (reference notes §6.2, the degenerate case).
+/// from the geometry (docs/spec/synthetic-lidar.md §3.2, the degenerate case).
 void placeCorridorSide(Placer& placer, const Preset& p, int side) {
   const double d = p.roadHalfWidth() + 1.0;
   placer.placeRun(0.0, placer.lane().length(), 10.0, side, d, -0.2, 0.2, 0.0, [] { return makeWall(10.0, 5.0, 0.4, 0.4f); });

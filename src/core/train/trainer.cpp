@@ -1,5 +1,5 @@
 // pwclo_train's engine: data pipeline, optimiser and schedules, checkpoints and exact resume,
-// validation by the KITTI metric, logs (paper "Implementation"; pwclo-net-spec.md §2-§3).
+// validation by the KITTI metric, logs (paper "Implementation"; docs/spec/network-spec.md §2-§3).
 #include "pcl_pwclo/core/trainer.h"
 
 #include <sys/resource.h>

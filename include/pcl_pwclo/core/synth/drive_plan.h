@@ -1,7 +1,7 @@
 // Where the ego vehicle drives, in the plane: the route (main road and side streets) and the
 // vehicle's planar state at every frame. Either planned from a motion preset (curvature-continuous
 // straights, clothoids and arcs; speed profile with lateral and longitudinal limits and stops;
-// reference notes §6.5) or taken from a real trajectory (a KITTI ground-truth file).
+// docs/spec/synthetic-lidar.md §3.5) or taken from a real trajectory (a KITTI ground-truth file).
 #pragma once
 
 #include <cstddef>

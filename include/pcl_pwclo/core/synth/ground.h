@@ -1,6 +1,6 @@
 // The ground surface: the terrain, the road's crown (a cross-fall towards the curbs), and the
-// curb step up to the sidewalk (reference notes §6.1-§6.2). Rays are traced against it by
-// sphere tracing with the terrain's slope bound, stepping exactly onto the curb line.
+// curb step up to the sidewalk (docs/spec/synthetic-lidar.md §3.1-§3.2). Rays are traced against it
+// by sphere tracing with the terrain's slope bound, stepping exactly onto the curb line.
 #pragma once
 
 #include <Eigen/Core>

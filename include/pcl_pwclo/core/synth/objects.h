@@ -1,6 +1,6 @@
 // The things a synthetic street is made of, as parts in their own body frame (x along the
-// object, y to its left, z up from the ground at the origin; reference notes §6.2-§6.4).
-// Dimensions are drawn from `rng` within realistic ranges.
+// object, y to its left, z up from the ground at the origin; docs/spec/synthetic-lidar.md
+// §3.2-§3.4). Dimensions are drawn from `rng` within realistic ranges.
 #pragma once
 
 #include <vector>

@@ -1,6 +1,6 @@
 // Presets of the synthetic generator: how the ego vehicle drives (speeds, turns, stops), what
-// the road looks like (lanes, curbs) and what stands and moves beside it (synthetic-lidar.md,
-// "Scene and motion"; reference notes §1.7, §6.1-§6.5).
+// the road looks like (lanes, curbs) and what stands and moves beside it (docs/synthetic-data.md,
+// "Scenes" and "Motion"; docs/spec/synthetic-lidar.md §1.7, §3.1-§3.5).
 #pragma once
 
 #include <string>

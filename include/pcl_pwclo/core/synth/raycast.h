@@ -1,7 +1,7 @@
-// The ray caster: one scan of the HDL-64E through a synthetic scene (reference notes §6.6).
-// Per frame, the bodies within range are bucketed by the azimuth columns their bounding spheres
-// cover (sorted near to far, so a ray stops testing once it has a nearer hit); the ground is
-// traced last, only up to the nearest object hit. Then range noise, drop-outs, range limits of
+// The ray caster: one scan of the HDL-64E through a synthetic scene (docs/spec/synthetic-lidar.md
+// §3.6). Per frame, the bodies within range are bucketed by the azimuth columns their bounding
+// spheres cover (sorted near to far, so a ray stops testing once it has a nearer hit); the ground
+// is traced last, only up to the nearest object hit. Then range noise, drop-outs, range limits of
 // dark surfaces and the reflectance model turn hits into points.
 #pragma once
 

@@ -1,8 +1,8 @@
-// Procedural scenery and traffic along a route (reference notes §6.1-§6.4): building facades of
-// varied setback, height and relief with glass windows, poles and signs, trees and bushes,
-// walls, fences, guard rails and noise barriers, parked cars; moving cars (oncoming, overtaking,
-// a lead car, crossing at side streets) and cyclists. Everything is placed along the whole
-// route before the first frame, checked against the road and against what stands already.
+// Procedural scenery and traffic along a route (docs/spec/synthetic-lidar.md §3.1-§3.4): building
+// facades of varied setback, height and relief with glass windows, poles and signs, trees and
+// bushes, walls, fences, guard rails and noise barriers, parked cars; moving cars (oncoming,
+// overtaking, a lead car, crossing at side streets) and cyclists. Everything is placed along the
+// whole route before the first frame, checked against the road and against what stands already.
 #pragma once
 
 #include "pcl_pwclo/core/random.h"

@@ -1,6 +1,6 @@
-// The Velodyne HDL-64E as mounted on the KITTI car (synthetic-lidar.md, "Sensor"; reference notes
-// §2): 64 beams in two blocks, ~2,083 azimuth steps per revolution at 10 Hz, 120 m range, 2 cm
-// range noise, drop-outs. The sensor frame is x forward, y left, z up.
+// The Velodyne HDL-64E as mounted on the KITTI car (docs/synthetic-data.md, "Sensor";
+// docs/spec/synthetic-lidar.md §2): 64 beams in two blocks, ~2,083 azimuth steps per revolution at
+// 10 Hz, 120 m range, 2 cm range noise, drop-outs. The sensor frame is x forward, y left, z up.
 #pragma once
 
 #include <Eigen/Core>

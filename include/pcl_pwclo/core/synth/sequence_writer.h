@@ -1,4 +1,4 @@
-// Writes one synthetic sequence in the KITTI odometry layout (synthetic-lidar.md, "Output"):
+// Writes one synthetic sequence in the KITTI odometry layout (docs/synthetic-data.md, "Output"):
 //
 //   ROOT/sequences/NN/velodyne/NNNNNN.bin   float32 x y z reflectance, sensor frame
 //   ROOT/sequences/NN/labels/NNNNNN.label   uint32 per point: 0 static, 1 ground, 100 + k moving object k

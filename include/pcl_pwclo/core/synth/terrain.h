@@ -1,5 +1,5 @@
 // The smooth ground of the synthetic world: a gentle grade plus smooth value noise at two scales
-// (hills of ~1 m over ~120 m, bumps of ~2 cm over ~5 m; reference notes §6.2). Defined
+// (hills of ~1 m over ~120 m, bumps of ~2 cm over ~5 m; docs/spec/synthetic-lidar.md §3.2). Defined
 // everywhere, deterministic from a seed, with a known bound on its slope for ray marching.
 #pragma once
 

@@ -1,6 +1,6 @@
 // The ego sensor's 6-DoF trajectory in the world: the planar drive placed on the ground with the
 // sensor 1.73 m above the road, pitch and roll from the road surface plus a little body motion
-// (pitch from braking and accelerating, a slow sway; reference notes §6.5).
+// (pitch from braking and accelerating, a slow sway; docs/spec/synthetic-lidar.md §3.5).
 #pragma once
 
 #include <vector>
