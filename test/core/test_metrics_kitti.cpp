@@ -26,10 +26,10 @@ std::map<double, std::size_t> countsPerLength(const std::vector<SegmentRecord>& 
   return counts;
 }
 
-// test/data/metrics/04_perturbed_seed42.txt: kitti_ref.py's perturbation (seed 42) of the real
-// sequence 04, re-orthonormalised; the numbers below are kitti_ref.py's records() on it with a
-// general 4x4 inverse as the devkit's (pure-Python double precision). make_golden.py next to the
-// file recreates both and says why each step is there.
+// test/data/metrics/04_perturbed_seed42.txt: tools/reference/kitti_ref.py's perturbation (seed 42)
+// of the real sequence 04, re-orthonormalised; the numbers below are kitti_ref.py's records() on it
+// with a general 4x4 inverse as the devkit's (pure-Python double precision). make_golden.py next to
+// the file recreates both and says why each step is there.
 const char* kGolden04 = "/metrics/04_perturbed_seed42.txt";
 
 std::string goldenPath() { return pwclo_test::dataDir() + "/../test/data" + kGolden04; }

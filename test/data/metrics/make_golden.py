@@ -1,20 +1,26 @@
 #!/usr/bin/env python3
 """How test/data/metrics/04_perturbed_seed42.txt and the numbers in test_metrics_kitti.cpp were made.
 
-  python3 test/data/metrics/make_golden.py [PATH_TO_kitti_ref.py's folder, default ../shared/tools]
+  python3 test/data/metrics/make_golden.py [KITTI_REF_FOLDER, default tools/reference]
 
-1. kitti_ref.perturb(GT 04, seed 42): a random-walk drift of the real sequence 04.
+kitti_ref.py (tools/reference/, the team's independent reference of the metric) does the work:
+1. kitti_ref.perturb(GT 04, seed 42): a random-walk drift of the real sequence 04, with the
+   rigid-transform (transpose) inverse that kitti_ref used when the file was made (2026-12-13;
+   kitti_ref has used a general 4x4 inverse everywhere since 2026-12-16, which moves the
+   perturbation by ~1e-7 relative), so that the stored file comes out byte for byte.
 2. Each rotation re-orthonormalised (Gram-Schmidt on the rows): kitti_ref's chained products drift
    up to ~1e-4 from a rotation, which pwclo_eval would orthonormalise (with a warning) before use,
    so the stored file is made orthonormal first and both sides evaluate the same poses.
-3. kitti_ref.records() with its transpose inverse swapped for a general 4x4 inverse (Gauss-Jordan),
-   as the devkit's Matrix::inv: the real ground truth is orthonormal only to ~3e-7, which moves
-   r_rel of the 10..80 m segments by ~0.4 % under a transpose inverse.
-The tests do not run this script; they store its output.
+3. kitti_ref.records() with kitti_ref's general 4x4 inverse (Gauss-Jordan), as the devkit's
+   Matrix::inv: the real ground truth is orthonormal only to ~3e-7, which moves r_rel of the
+   10..80 m segments by ~0.4 % under a transpose inverse.
+The tests do not run this script; they store its output. Rerun, it rewrites 04_perturbed_seed42.txt
+identically (git diff shows nothing) and prints the numbers in test_metrics_kitti.cpp.
 """
 import math, os, sys
 
-sys.path.insert(0, sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "../../../../shared/tools"))
+sys.path.insert(0, sys.argv[1] if len(sys.argv) > 1 else
+                os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../tools/reference"))
 import kitti_ref as K
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -33,21 +39,16 @@ def orthonormal_rows(P):
     return [r0 + [P[0][3]], r1 + [P[1][3]], r2 + [P[2][3]], [0.0, 0.0, 0.0, 1.0]]
 
 
-def inv_general(m):
-    n = 4
-    a = [list(map(float, m[i])) + [1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]
-    for c in range(n):
-        p = max(range(c, n), key=lambda r: abs(a[r][c]))
-        a[c], a[p] = a[p], a[c]
-        a[c] = [x / a[c][c] for x in a[c]]
-        for r in range(n):
-            if r != c and a[r][c] != 0.0:
-                f = a[r][c]
-                a[r] = [x - f * y for x, y in zip(a[r], a[c])]
-    return [row[n:] for row in a]
+def inv_rigid(m):
+    """[R^T, -R^T t]: the inverse kitti_ref used until 2026-12-16 (step 1)."""
+    R = [[m[j][i] for j in range(3)] for i in range(3)]
+    t = [-sum(R[i][k] * m[k][3] for k in range(3)) for i in range(3)]
+    return [R[0] + [t[0]], R[1] + [t[1]], R[2] + [t[2]], [0.0, 0.0, 0.0, 1.0]]
 
 
+inv_general = K.inv
 gt = K.load(GT)
+K.inv = inv_rigid
 K.save([orthonormal_rows(P) for P in K.perturb(gt, 42)], OUT)
 res = K.load(OUT)
 K.inv = inv_general
