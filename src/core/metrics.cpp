@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/core/metrics_devkit.h"
 
 namespace pwclo {
 
@@ -79,6 +80,10 @@ std::vector<double> trajectoryDistances(const std::vector<SE3>& gt, MetricPrecis
 
 SegmentError segmentError(const SE3& gt_first, const SE3& gt_last, const SE3& result_first,
                           const SE3& result_last, MetricPrecision precision) {
+  // The devkit's procedure, its products and roundings (metrics_devkit.h).
+  if (precision == MetricPrecision::kDevkitFloat32) {
+    return devkitSegmentError(gt_first, gt_last, result_first, result_last);
+  }
   // Step 4: dG = G_f^-1 G_last, dP = P_f^-1 P_last (general inverses, as the devkit's Matrix::inv).
   const SE3 dG = relative(gt_first, gt_last);
   const SE3 dP = relative(result_first, result_last);
@@ -88,25 +93,10 @@ SegmentError segmentError(const SE3& gt_first, const SE3& gt_last, const SE3& re
   const Mat3 A_inv = dP.topLeftCorner<3, 3>().inverse();
   const Mat3 D = A_inv * (dG.topLeftCorner<3, 3>() - dP.topLeftCorner<3, 3>());
   const Vec3 t = A_inv * (dG.topRightCorner<3, 1>() - dP.topRightCorner<3, 1>());
-
+  // Step 5: acos(clamp((trace(R_E) - 1) / 2, -1, 1)), trace(R_E) = 3 + trace(D).
   SegmentError e;
-  if (precision == MetricPrecision::kDouble) {
-    // Step 5: acos(clamp((trace(R_E) - 1) / 2, -1, 1)), trace(R_E) = 3 + trace(D).
-    const double d = 1.0 + 0.5 * D.trace();
-    e.r_rad = std::acos(std::clamp(d, -1.0, 1.0));
-    e.t_m = t.norm();
-  } else {
-    // Devkit rotationError(): float a,b,c = E00,E11,E22; float d = 0.5*(a+b+c-1.0); acos(float).
-    const float a = static_cast<float>(1.0 + D(0, 0));
-    const float b = static_cast<float>(1.0 + D(1, 1));
-    const float c = static_cast<float>(1.0 + D(2, 2));
-    const float d = static_cast<float>(0.5 * ((a + b + c) - 1.0));
-    e.r_rad = std::acos(std::max(std::min(d, 1.0f), -1.0f));
-    // Devkit translationError(): float dx,dy,dz; sqrt in float.
-    const float dx = static_cast<float>(t.x()), dy = static_cast<float>(t.y()),
-                dz = static_cast<float>(t.z());
-    e.t_m = std::sqrt(dx * dx + dy * dy + dz * dz);
-  }
+  e.r_rad = std::acos(std::clamp(1.0 + 0.5 * D.trace(), -1.0, 1.0));
+  e.t_m = t.norm();
   return e;
 }
 

@@ -86,6 +86,9 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
     }
   }
   ev.sequences = sequences;
+  // The devkit evaluates the numbers of the files as they are (metrics_devkit.h).
+  OrthonormalityPolicy read_policy = policy;
+  if (options.precision == MetricPrecision::kDevkitFloat32) read_policy.orthonormalise = false;
 
   // Read and check everything first, so that a bad file stops the run before any output.
   std::vector<std::vector<SE3>> gt;
@@ -95,7 +98,7 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
       throw Error(path + ": no ground truth for sequence " + seq +
                   " (KITTI has ground truth for 00-10 only); choose other --sequences");
     }
-    gt.push_back(readPosesForEvaluation(path, policy));
+    gt.push_back(readPosesForEvaluation(path, read_policy));
   }
   std::vector<std::vector<std::vector<SE3>>> results(result_dirs.size());
   for (std::size_t m = 0; m < result_dirs.size(); ++m) {
@@ -106,7 +109,7 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
                     "' has no result for sequence " + sequences[k] +
                     "; add the file or evaluate fewer sequences with --sequences");
       }
-      results[m].push_back(readPosesForEvaluation(path, policy));
+      results[m].push_back(readPosesForEvaluation(path, read_policy));
       requireSameFrameCount(gt[k], poseFile(ev.gt_dir, sequences[k]), results[m][k], path);
     }
   }

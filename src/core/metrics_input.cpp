@@ -61,7 +61,7 @@ std::vector<SE3> checkRotations(std::vector<SE3> poses, const std::string& path,
                   " is accepted); check that each line is the row-major 3x4 [R|t] of a KITTI pose");
     }
     if (err > policy.use_as_is) {
-      poses[i] = orthonormalize(poses[i]);
+      if (policy.orthonormalise) poses[i] = orthonormalize(poses[i]);
       ++fixed;
       if (err > worst) {
         worst = err;
@@ -73,7 +73,10 @@ std::vector<SE3> checkRotations(std::vector<SE3> poses, const std::string& path,
     warn(path + ": " + std::to_string(fixed) + " of " + std::to_string(poses.size()) +
          " rotations were not orthonormal (worst " + formatValue(worst) + " at frame " +
          std::to_string(worst_row) + "; more than " + formatValue(policy.use_as_is) +
-         "): replaced by the nearest rotation. Orthonormalise poses before writing them");
+         (policy.orthonormalise
+              ? "): replaced by the nearest rotation. Orthonormalise poses before writing them"
+              : "): used as given, as the devkit does (devkit precision). Orthonormalise poses "
+                "before writing them"));
   }
   return poses;
 }

@@ -56,7 +56,8 @@ void computeAverages(MethodEvaluation& method, const MetricOptions& options);
 /// Reads `gt_root` (see groundTruthPoseDir()) and every result folder, and evaluates each method
 /// on `sequences` (empty: the sequences for which the first result folder has an NN.txt), with
 /// the folders' timings (readMethodTiming). Every input is read and checked before anything is
-/// computed; errors name the file and the fix.
+/// computed; errors name the file and the fix. In devkit precision the poses are evaluated as
+/// given (policy.orthonormalise is taken as false), as the devkit does.
 Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::string>& result_dirs,
                            std::vector<std::string> sequences, const MetricOptions& options,
                            const OrthonormalityPolicy& policy = {});

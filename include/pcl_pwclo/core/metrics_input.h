@@ -19,10 +19,14 @@ struct OrthonormalityPolicy {
   /// file; beyond it the pose is not a rotation (a wrong column order, a scaled matrix) and the
   /// file is rejected.
   double reject_above = 1e-2;
+  /// False: the rotations between use_as_is and reject_above are used as given (one warning per
+  /// file says so), as the devkit does; evaluateFolders() sets this in devkit precision.
+  bool orthonormalise = true;
 };
 
 /// Checks every rotation of `poses` (read from `path`, for the messages) under `policy`:
-/// orthonormalises the close ones (one warning naming the count and the worst frame) and throws
+/// orthonormalises the close ones, or keeps them as given when !policy.orthonormalise (one
+/// warning naming the count and the worst frame either way) and throws
 /// pwclo::Error naming the file, the row and the error for a far one.
 std::vector<SE3> checkRotations(std::vector<SE3> poses, const std::string& path,
                                 const OrthonormalityPolicy& policy = {});

@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
       "directly (e.g. data/kitti_gt_poses). Each --result-dir holds NN.txt, one KITTI pose file\n"
       "per sequence (12 numbers a line, camera frame, one line per ground-truth frame), and is\n"
       "one method, named after the folder. Poses whose rotation is off by more than 1e-5 are\n"
-      "orthonormalised with a warning; by more than 1e-2, the file is rejected.\n\n"
+      "orthonormalised with a warning (with --devkit-precision: used as given, as the devkit\n"
+      "does, with a warning); by more than 1e-2, the file is rejected.\n\n"
       "Output (--out, default eval_results): table.txt, table.md (one Markdown row per method:\n"
       "t_rel / r_rel per sequence, the mean, the time per pair), metrics.csv, metrics.json,\n"
       "records.csv (every record), pairs.csv (every frame pair's errors), timings.csv (with\n"
@@ -60,7 +61,9 @@ int main(int argc, char** argv) {
   app.add_option("--step", step, "start-frame step in frames (default 10, the benchmark's)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--devkit-precision", devkit,
-               "compute the segment errors and sums in float32 as the official devkit does (its "
+               "compute every record exactly as the official devkit's evaluate_odometry.cpp: the "
+               "poses as given (no orthonormalisation), its general 4x4 inverse (Gauss-Jordan, full "
+               "pivoting) and product order in double, then float32 errors, distances and sums (its "
                "stats.txt digits); default: double precision");
   app.add_option("--out", out_dir, "output folder (default eval_results)");
   app.add_flag("--no-plots", no_plots, "write the tables only");
