@@ -52,8 +52,10 @@ struct Figure {
 
 class PlotWriter {
  public:
+  // An absolute folder: gnuplot runs in it (cd), and the log and PNG paths must still name the
+  // same files when --out is relative.
   PlotWriter(const std::string& out_dir, const Evaluation& ev)
-      : dir_((fs::path(out_dir) / "plots").string()), ev_(ev) {}
+      : dir_(fs::absolute(fs::path(out_dir) / "plots").lexically_normal().string()), ev_(ev) {}
 
   std::vector<Figure> figures() {
     std::vector<Figure> figs;
@@ -89,11 +91,28 @@ class PlotWriter {
            gpString(ev_.methods[m].name);
   }
 
+  // The x-z view of every trajectory of sequence k: one square window, equal scale on both axes
+  // (as the devkit's computeRoi), its side the larger extent + 10 % and never below kMinSpanM, so
+  // that a straight route is a line in a window metres wide, not one stretched over centimetres.
+  std::string trajectoryWindow(std::size_t k) const {
+    constexpr double kMinSpanM = 10.0;
+    Eigen::AlignedBox2d box;
+    for (const Vec3& p : ev_.methods.front().sequences[k].gt_positions) box.extend(Eigen::Vector2d(p.x(), p.z()));
+    for (const auto& m : ev_.methods)
+      for (const Vec3& p : m.sequences[k].result_positions) box.extend(Eigen::Vector2d(p.x(), p.z()));
+    const double span = std::max(1.1 * box.sizes().maxCoeff(), kMinSpanM);
+    const Eigen::Vector2d c = box.center();
+    return "set xrange [" + num(c.x() - span / 2) + ":" + num(c.x() + span / 2) + "]\nset yrange [" +
+           num(c.y() - span / 2) + ":" + num(c.y() + span / 2) + "]\n";
+  }
+
   Figure trajectory(std::size_t k) {
     const std::string& seq = ev_.sequences[k];
     std::ostringstream gt, s;
     for (const Vec3& p : ev_.methods.front().sequences[k].gt_positions) gt << num(p.x()) << ' ' << num(p.z()) << '\n';
-    s << "set size ratio -1\nset xlabel 'x [m]'\nset ylabel 'z [m]'\nset key outside bottom center horizontal\n"
+    // Equal spans and scales, so both axes get the same ticks; "%g" keeps the labels short.
+    s << "set size ratio -1\n" << trajectoryWindow(k) << "set format x '%g'\nset format y '%g'\nset grid\n"
+      << "set xlabel 'x [m]'\nset ylabel 'z [m]'\nset key outside bottom center horizontal\n"
       << "set title " << gpString("Sequence " + seq + ": trajectories, top-down (x-z, camera frame)") << "\n"
       << "plot " << gpString(data("traj_" + seq + "_gt.dat", gt.str()))
       << " using 1:2 with lines lw 2 lc rgb 'black' title 'Ground truth'";
@@ -127,7 +146,8 @@ class PlotWriter {
     const std::string title = (pooled ? "All sequences (pooled)" : "Sequence " + tag) +
                               ": error vs segment length (" + ev_.options.describeLengths() + ")";
     s << "set multiplot layout 1,2 title " << gpString(title) << "\n"
-      << "set xlabel 'Segment length [m]'\nset yrange [0:*]\nset grid\n";
+      << "set xlabel 'Segment length [m]'\nset yrange [0:*]\nset grid\n"
+      << "set key outside bottom center horizontal\n";  // below the axes: never over a curve
     for (int col = 2; col <= 3; ++col) {
       s << "set ylabel " << (col == 2 ? "'Translation error [%]'" : "'Rotation error [deg/100 m]'") << "\nplot ";
       for (std::size_t m = 0; m < files.size(); ++m) {
@@ -157,7 +177,8 @@ class PlotWriter {
     std::ostringstream s;
     s << "set multiplot layout 3,1 title "
       << gpString("Sequence " + seq + ": errors along the trajectory") << "\n"
-      << "set xlabel 'Distance along the ground truth [m]'\nset grid\nset yrange [0:*]\n";
+      << "set xlabel 'Distance along the ground truth [m]'\nset grid\nset yrange [0:*]\n"
+      << "set key outside right top vertical\n";  // beside the axes: never over a curve
     for (int col = 2; col <= 4; ++col) {
       s << "set ylabel " << labels[col - 2] << "\nplot ";
       for (std::size_t m = 0; m < files.size(); ++m) {

@@ -1,6 +1,7 @@
 // pwclo_eval as a user runs it: help, tables and plots, without gnuplot, bad input leaving nothing.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -96,6 +97,76 @@ TEST_F(PwcloEval, TablesCsvJsonAndPlots) {
   for (const auto& entry : fs::recursive_directory_iterator(out)) {
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
   }
+}
+
+TEST_F(PwcloEval, RelativeOutWritesThePlots) {
+  // As scripts/main-job.sh runs it: --out relative to the working folder, two levels deep. (gnuplot
+  // runs inside plots/, so every path it is given must be absolute.)
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+  pwclo_test::TempDir tmp;
+  makeResults(tmp);
+  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir perturbed --result-dir exact --sequences 04 "
+                                 "--out work/eval", "cd '" + tmp.path() + "' &&");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  EXPECT_EQ(r.output.find("gnuplot failed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("and 4 plot(s) in work/eval/plots"), std::string::npos) << r.output;
+  for (const char* f : {"traj_04.png", "length_04.png", "length_all.png", "frames_04.png"}) {
+    const fs::path png = fs::path(tmp.file("work/eval/plots")) / f;
+    ASSERT_TRUE(fs::exists(png)) << png;
+    EXPECT_GT(fs::file_size(png), 1000u) << png;
+  }
+  for (const auto& entry : fs::recursive_directory_iterator(tmp.file("work"))) {
+    EXPECT_NE(entry.path().extension(), ".log") << entry.path();
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+  }
+}
+
+TEST_F(PwcloEval, StraightShortRouteGetsASquareWindowAndLegendsOutside) {
+  // A straight 43 m route (x = 0) and a result 3 cm to the side: the x axis is as wide as the
+  // z axis (equal scale, at least 10 m), not a few centimetres with colliding tick labels.
+  pwclo_test::TempDir tmp;
+  std::string gt, res;
+  for (int i = 0; i < 44; ++i) {
+    const std::string z = std::to_string(i) + ".0";
+    gt += "1 0 0 0 0 1 0 0 0 0 1 " + z + "\n";
+    res += "1 0 0 " + std::to_string(0.03 * i / 43.0) + " 0 1 0 0 0 0 1 " + z + "\n";
+  }
+  pwclo_test::writeText(tmp.file("gt/00.txt"), gt);
+  pwclo_test::writeText(tmp.file("m/00.txt"), res);
+  const ToolRun r = runTool(tmp, "--gt-dir '" + tmp.file("gt") + "' --result-dir '" + tmp.file("m") +
+                                 "' --lengths 10,20 --out '" + tmp.file("out") + "'");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const std::string script = readAll(tmp.file("out/plots/traj_00.gp"));
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  const auto xr = script.find("set xrange ["), yr = script.find("set yrange [");
+  ASSERT_NE(xr, std::string::npos) << script;
+  ASSERT_NE(yr, std::string::npos) << script;
+  ASSERT_EQ(std::sscanf(script.c_str() + xr, "set xrange [%lf:%lf]", &x0, &x1), 2) << script;
+  ASSERT_EQ(std::sscanf(script.c_str() + yr, "set yrange [%lf:%lf]", &y0, &y1), 2) << script;
+  EXPECT_NEAR(x1 - x0, 1.1 * 43.0, 1e-6);  // the larger extent + 10 %
+  EXPECT_NEAR(y1 - y0, 1.1 * 43.0, 1e-6);
+  EXPECT_NEAR(0.5 * (x0 + x1), 0.015, 1e-6);  // centred on the data
+  EXPECT_NEAR(0.5 * (y0 + y1), 21.5, 1e-6);
+  EXPECT_NE(script.find("set size ratio -1"), std::string::npos);
+  for (const char* f : {"traj_00.gp", "length_00.gp", "length_all.gp", "frames_00.gp"}) {
+    EXPECT_NE(readAll(tmp.file(std::string("out/plots/") + f)).find("set key outside"), std::string::npos) << f;
+  }
+}
+
+TEST_F(PwcloEval, TinyRouteGetsTheMinimumSpan) {
+  // 3 m of travel: a 10 m window, not 3.3 m.
+  pwclo_test::TempDir tmp;
+  std::string gt;
+  for (int i = 0; i < 31; ++i) gt += "1 0 0 0 0 1 0 0 0 0 1 " + std::to_string(0.1 * i) + "\n";
+  pwclo_test::writeText(tmp.file("gt/00.txt"), gt);
+  pwclo_test::writeText(tmp.file("m/00.txt"), gt);
+  const ToolRun r = runTool(tmp, "--gt-dir '" + tmp.file("gt") + "' --result-dir '" + tmp.file("m") +
+                                 "' --lengths 1,2 --out '" + tmp.file("out") + "'");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const std::string script = readAll(tmp.file("out/plots/traj_00.gp"));
+  double x0 = 0, x1 = 0;
+  ASSERT_EQ(std::sscanf(script.c_str() + script.find("set xrange ["), "set xrange [%lf:%lf]", &x0, &x1), 2);
+  EXPECT_DOUBLE_EQ(x1 - x0, 10.0);
 }
 
 TEST_F(PwcloEval, WithoutGnuplotWarnsAndStillWritesTheTables) {
