@@ -112,7 +112,7 @@ class PlotWriter {
     for (const Vec3& p : ev_.methods.front().sequences[k].gt_positions) gt << num(p.x()) << ' ' << num(p.z()) << '\n';
     // Equal spans and scales, so both axes get the same ticks; "%g" keeps the labels short.
     s << "set size ratio -1\n" << trajectoryWindow(k) << "set format x '%g'\nset format y '%g'\nset grid\n"
-      << "set xlabel 'x [m]'\nset ylabel 'z [m]'\nset key outside bottom center horizontal\n"
+      << "set xlabel 'x [m]'\nset ylabel 'z [m]'\nset key outside bottom center horizontal height 1\n"
       << "set title " << gpString("Sequence " + seq + ": trajectories, top-down (x-z, camera frame)") << "\n"
       << "plot " << gpString(data("traj_" + seq + "_gt.dat", gt.str()))
       << " using 1:2 with lines lw 2 lc rgb 'black' title 'Ground truth'";
@@ -125,6 +125,14 @@ class PlotWriter {
     s << ", \\\n  " << gpString(data("traj_" + seq + "_gt.dat", gt.str()))
       << " every ::0::0 using 1:2 with points pt 4 ps 2 lw 2 lc rgb 'black' title 'Start'\n";
     return {"traj_" + seq, s.str()};
+  }
+
+  // The x range of the length plots: every configured length, 5 % of their span (10 % of a
+  // single length) beyond the first and the last, the same in every figure.
+  std::string lengthWindow() const {
+    const auto [lo, hi] = std::minmax_element(ev_.options.lengths_m.begin(), ev_.options.lengths_m.end());
+    const double pad = *hi > *lo ? 0.05 * (*hi - *lo) : 0.1 * *hi;
+    return "set xrange [" + num(*lo - pad) + ":" + num(*hi + pad) + "]\n";
   }
 
   // k == sequences.size(): the pooled per-length means over all sequences.
@@ -147,7 +155,9 @@ class PlotWriter {
                               ": error vs segment length (" + ev_.options.describeLengths() + ")";
     s << "set multiplot layout 1,2 title " << gpString(title) << "\n"
       << "set xlabel 'Segment length [m]'\nset yrange [0:*]\nset grid\n"
-      << "set key outside bottom center horizontal\n";  // below the axes: never over a curve
+      // below the axes, never over a curve; the points inside the frame
+      << "set key outside bottom center horizontal height 1\nset offsets 0, 0, graph 0.05, 0\n"
+      << lengthWindow();
     for (int col = 2; col <= 3; ++col) {
       s << "set ylabel " << (col == 2 ? "'Translation error [%]'" : "'Rotation error [deg/100 m]'") << "\nplot ";
       for (std::size_t m = 0; m < files.size(); ++m) {
@@ -171,14 +181,15 @@ class PlotWriter {
       }
       files.push_back(data("frames_" + seq + "_m" + std::to_string(m) + ".dat", d.str()));
     }
-    const char* labels[3] = {"'Position error after rigid alignment [m]'",
+    const char* labels[3] = {"'Aligned position error [m]'",
                              "'Frame-to-frame translation error [m]'",
                              "'Frame-to-frame rotation error [deg]'"};
     std::ostringstream s;
     s << "set multiplot layout 3,1 title "
       << gpString("Sequence " + seq + ": errors along the trajectory") << "\n"
       << "set xlabel 'Distance along the ground truth [m]'\nset grid\nset yrange [0:*]\n"
-      << "set key outside right top vertical\n";  // beside the axes: never over a curve
+      // the key beside the axes, never over a curve; one left margin, so the three x axes align
+      << "set key outside right top vertical\nset lmargin 12\n";
     for (int col = 2; col <= 4; ++col) {
       s << "set ylabel " << labels[col - 2] << "\nplot ";
       for (std::size_t m = 0; m < files.size(); ++m) {
