@@ -1,6 +1,7 @@
 // pwclo_eval as a user runs it: help, tables and plots, without gnuplot, bad input leaving nothing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,7 +16,8 @@ namespace {
 
 const std::string kTool = std::string(PWCLO_TOOLS_DIR) + "/pwclo_eval";
 const std::string kGt = pwclo_test::dataDir() + "/kitti_gt_poses";
-const std::string kGolden04 = pwclo_test::dataDir() + "/../test/data/metrics/04_perturbed_seed42.txt";
+const std::string kMetricsData = pwclo_test::dataDir() + "/../test/data/metrics/";
+const std::string kGolden04 = kMetricsData + "04_perturbed_seed42.txt";
 
 struct ToolRun {
   int rc = -1;
@@ -227,6 +229,36 @@ TEST_F(PwcloEval, OtherLengthsAndDevkitPrecisionAreSaidSo) {
   EXPECT_NE(json.find("\"segment_lengths_m\": [10, 20, 30]"), std::string::npos);
   EXPECT_NE(json.find("\"step_frames\": 5"), std::string::npos);
   EXPECT_FALSE(fs::exists(out + "/plots"));
+}
+
+TEST_F(PwcloEval, DevkitPrecisionGivesTheDevkitsNumbersForPosesOffOrthonormal) {
+  // test/data/metrics/04_float_walk_seed42.devkit.txt: the devkit's stats.txt for the float walk,
+  // from make_devkit_golden.py. The tool takes the poses as given and says so.
+  pwclo_test::TempDir tmp;
+  fs::create_directories(tmp.file("walk"));
+  fs::copy_file(kMetricsData + "04_float_walk_seed42.txt", tmp.file("walk/04.txt"));
+  const std::string out = tmp.file("out");
+  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("walk") +
+                                 "' --devkit-precision --no-plots --out '" + out + "'");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("173 of 271 rotations were not orthonormal"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("used as given, as the devkit does"), std::string::npos) << r.output;
+  std::istringstream golden(readAll(kMetricsData + "04_float_walk_seed42.devkit.txt"));
+  std::string kind;
+  std::size_t records = 0;
+  float t_err = 0, r_err = 0;
+  while (golden >> kind && kind != "stats") golden.ignore(1 << 20, '\n');
+  ASSERT_TRUE(golden >> records >> t_err >> r_err);
+  // metrics.csv: method,sequence,t_rel_pct,r_rel_deg_per_100m,records,...; 10 digits name the float
+  const std::string csv = readAll(out + "/metrics.csv");
+  const auto row = csv.find("walk,pooled,");
+  ASSERT_NE(row, std::string::npos) << csv;
+  double t_pct = 0, r_deg = 0;
+  std::size_t n = 0;
+  ASSERT_EQ(std::sscanf(csv.c_str() + row, "walk,pooled,%lf,%lf,%zu", &t_pct, &r_deg, &n), 3) << csv;
+  EXPECT_EQ(n, records);
+  EXPECT_EQ(static_cast<float>(t_pct / 100.0), t_err);
+  EXPECT_EQ(static_cast<float>(r_deg / 100.0 / (180.0 / M_PI)), r_err);
 }
 
 TEST_F(PwcloEval, MissingRequiredOptionFails) {

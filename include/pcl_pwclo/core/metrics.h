@@ -22,7 +22,8 @@ namespace pwclo {
 /// How the per-segment errors are rounded.
 enum class MetricPrecision {
   kDouble,        ///< double throughout (default; what the Python ports and papers use)
-  kDevkitFloat32  ///< the devkit's float32 distances, errors and sums (reproduces its stats.txt)
+  kDevkitFloat32  ///< the devkit's procedure: its 4x4 double arithmetic, then float32 distances,
+                  ///< errors and sums (its records and stats.txt, to the float; metrics_devkit.h)
 };
 
 /// "double" or "devkit-float32".
@@ -67,7 +68,8 @@ std::vector<SegmentRecord> segmentErrors(const std::vector<SE3>& gt, const std::
                                          const MetricOptions& options = {});
 
 /// The error E = dP^-1 dG of one segment (step 4) reduced to (|t(E)|, angle(E) in rad) (step 5),
-/// before the division by L. dG = G_f^-1 G_last, dP = P_f^-1 P_last.
+/// before the division by L. dG = G_f^-1 G_last, dP = P_f^-1 P_last. In devkit precision it is
+/// devkitSegmentError() (metrics_devkit.h).
 struct SegmentError {
   double t_m = 0.0;
   double r_rad = 0.0;

@@ -2,13 +2,15 @@
 """How the devkit-precision goldens in test/data/metrics/ were made (test_metrics_devkit.cpp).
 
   python3 test/data/metrics/make_devkit_golden.py [PATH_TO_kitti_ref.py's folder, default ../shared/tools]
+  python3 test/data/metrics/make_devkit_golden.py --decompose [PATH]   (prints, writes nothing)
 
 For each case (a real ground truth NN and a seed S) it writes
   NN_float_walk_seedS.txt         the result trajectory: the ground truth with a random-walk drift,
                                   composed in float32 as an estimator with float matrices does, and
-                                  NOT re-orthonormalised (its rotations drift off orthonormal by up
-                                  to ~1e-4, so pwclo_eval's double mode orthonormalises them, with
-                                  a warning, while the devkit and the devkit mode take them as given)
+                                  NOT re-orthonormalised (its rotations drift off orthonormal, to
+                                  2.9e-5 for 04 and 2.6e-4 for 03, so pwclo_eval's double mode
+                                  orthonormalises them, with a warning, while the devkit and the
+                                  devkit mode take them as given)
   NN_float_walk_seedS.devkit.txt  every record of the KITTI devkit's evaluate_odometry.cpp on it,
                                   the per-length means and the pooled means (saveStats), for the
                                   benchmark's lengths 100..800 m step 10 and for 10..80 m step 5
@@ -31,16 +33,18 @@ it says float):
 Float32 arithmetic is emulated exactly: each float operation is done in double and rounded to
 float32 (f32, via struct). For +, -, *, / and sqrt of float32 operands the double result rounded
 to float32 is the correctly rounded float32 result (53 >= 2 * 24 + 2 bits), which is what a float
-operation gives. acos is the C library's acosf (through ctypes), as the devkit's acos(float) calls:
-glibc 2.36's acosf is not correctly rounded (it differs from the rounded double acos for 189144
-of the floats in [0.5, 1]), so the golden r_err are those of the glibc acosf of Debian 12.
+operation gives. (In the devkit's C++, sqrt and acos of a float are the float overloads, which
+libstdc++'s <math.h> declares.) acos is the C library's acosf (through ctypes), as the devkit's
+acos(float) calls: glibc 2.36's acosf is not correctly rounded (a C loop over every float x in
+[0.5, 1] found acosf(x) != (float)acos((double)x) for 189144 of them), so the golden r_err are
+those of the glibc acosf of Debian 12.
 
 The result trajectory: frame 0 is the ground truth's; then for each frame pair the ground truth's
 relative motion rel = rigid_inverse(G_{i-1}) G_i (double; [R^T -R^T t], the inverse an odometry
 takes, so that rel carries the ground truth's ~1.5e-7 non-orthonormality, which composition adds
-up: 04 ends 2.9e-5 off orthonormal, 03 2.6e-4, as composed estimates drift), its translation scaled by a bias
-(1 +- 1 %) and jittered (sigma 1 cm in x and z), turned about y by a yaw bias (+-2e-4 rad) plus
-noise (sigma 5e-4 rad) (kitti_ref.perturb's drift model), rounded to float32 and composed in
+up: 04 ends 2.9e-5 off orthonormal, 03 2.6e-4, as composed estimates drift), its translation
+scaled by a bias (1 +- 1 %) and jittered (sigma 1 cm in x and z), turned about y by a yaw bias
+(+-2e-4 rad) plus noise (sigma 5e-4 rad) (kitti_ref.perturb's drift model), rounded to float32 and composed in
 float32: P_i = P_{i-1} rel (each product and sum rounded to float32). Written as %.9e of the
 float32 values (the devkit reads them back as doubles, as pwclo_eval and this script do).
 
@@ -48,7 +52,9 @@ The tests do not run this script; they read its output.
 """
 import ctypes, ctypes.util, math, os, random, struct, sys
 
-sys.path.insert(0, sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "../../../../shared/tools"))
+DECOMPOSE = "--decompose" in sys.argv[1:]
+_args = [a for a in sys.argv[1:] if a != "--decompose"]
+sys.path.insert(0, _args[0] if _args else os.path.join(os.path.dirname(__file__), "../../../../shared/tools"))
 import kitti_ref as K
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -212,6 +218,59 @@ def orthonormality(P):
     return max(err, abs(det - 1.0))
 
 
+# ---- --decompose: double mode against devkit mode, the orthonormalisation and float apart ----
+
+def nearest_rotation(R):
+    """The nearest orthonormal matrix (the SVD one): Newton's polar iteration R <- (R + R^-T) / 2."""
+    for _ in range(30):
+        det = (R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0])
+               + R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]))
+        cof = [[R[(i + 1) % 3][(j + 1) % 3] * R[(i + 2) % 3][(j + 2) % 3] - R[(i + 1) % 3][(j + 2) % 3] * R[(i + 2) % 3][(j + 1) % 3]
+                for j in range(3)] for i in range(3)]
+        R = [[0.5 * (R[i][j] + cof[i][j] / det) for j in range(3)] for i in range(3)]
+    return R
+
+
+def orthonormalised(P):
+    R = nearest_rotation([row[:3] for row in P[:3]])
+    return [R[0] + [P[0][3]], R[1] + [P[1][3]], R[2] + [P[2][3]], [0.0, 0.0, 0.0, 1.0]]
+
+
+def double_errors(gt, res, lengths):
+    """The same procedure in double throughout (no float rounding)."""
+    d = [0.0]
+    for a, b in zip(gt, gt[1:]):
+        d.append(d[-1] + math.dist([a[i][3] for i in range(3)], [b[i][3] for i in range(3)]))
+    out = []
+    for first in range(0, len(gt), 10):
+        for length in lengths:
+            last = next((i for i in range(first, len(d)) if d[i] > d[first] + length), -1)
+            if last < 0:
+                continue
+            E = mul_devkit(inv_devkit(mul_devkit(inv_devkit(res[first]), res[last])),
+                           mul_devkit(inv_devkit(gt[first]), gt[last]))
+            t = math.sqrt(E[0][3] ** 2 + E[1][3] ** 2 + E[2][3] ** 2)
+            c = max(-1.0, min(1.0, (E[0][0] + E[1][1] + E[2][2] - 1) / 2))
+            out.append((first, last, length, t / length, math.acos(c) / length))
+    return out
+
+
+def decompose():
+    lengths = SETTINGS[0][0]
+    for seq, seed in CASES:
+        gt = K.load(os.path.join(GT_DIR, seq + ".txt"))
+        res = K.load(os.path.join(HERE, "%s_float_walk_seed%d.txt" % (seq, seed)))
+        fixed = [orthonormalised(P) if orthonormality(P) > 1e-5 else P for P in res]  # as pwclo_eval
+        for label, recs in [("double, orthonormalised (~ the double mode)", double_errors(gt, fixed, lengths)),
+                            ("double, as given", double_errors(gt, res, lengths)),
+                            ("devkit float, orthonormalised", sequence_errors(gt, fixed, lengths, 10)),
+                            ("devkit float, as given (the devkit)", sequence_errors(gt, res, lengths, 10))]:
+            n = len(recs)
+            print("%s %-44s t_rel %.6f %%  r_rel %.6f deg/100 m  (%d records, %d with r_err 0)"
+                  % (seq, label, 100 * sum(r[3] for r in recs) / n, sum(r[4] for r in recs) / n * 18000 / math.pi,
+                     n, sum(r[4] == 0.0 for r in recs)))
+
+
 def main():
     for seq, seed in CASES:
         gt = K.load(os.path.join(GT_DIR, seq + ".txt"))
@@ -242,4 +301,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    decompose() if DECOMPOSE else main()
