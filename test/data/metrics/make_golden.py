@@ -4,9 +4,9 @@
   python3 test/data/metrics/make_golden.py [PATH_TO_kitti_ref.py's folder, default ../shared/tools]
 
 1. kitti_ref.perturb(GT 04, seed 42): a random-walk drift of the real sequence 04.
-2. Each rotation re-orthonormalised (Gram-Schmidt on the rows): kitti_ref's chained products drift
-   up to ~1e-4 from a rotation, which pwclo_eval would orthonormalise (with a warning) before use,
-   so the stored file is made orthonormal first and both sides evaluate the same poses.
+2. Each rotation re-orthonormalised (Gram-Schmidt on the rows), so that the stored file is a set of
+   rotations (kitti_ref.perturb's own output is orthonormal only to the ground truth's ~1.5e-7).
+   make_devkit_golden.py makes the trajectories that are NOT orthonormal (the devkit-mode goldens).
 3. kitti_ref.records() with its transpose inverse swapped for a general 4x4 inverse (Gauss-Jordan),
    as the devkit's Matrix::inv: the real ground truth is orthonormal only to ~3e-7, which moves
    r_rel of the 10..80 m segments by ~0.4 % under a transpose inverse.
