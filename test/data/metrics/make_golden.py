@@ -8,9 +8,9 @@ kitti_ref.py (tools/reference/, the team's independent reference of the metric) 
    rigid-transform (transpose) inverse that kitti_ref used when the file was made (2026-12-13;
    kitti_ref has used a general 4x4 inverse everywhere since 2026-12-16, which moves the
    perturbation by ~1e-7 relative), so that the stored file comes out byte for byte.
-2. Each rotation re-orthonormalised (Gram-Schmidt on the rows): kitti_ref's chained products drift
-   up to ~1e-4 from a rotation, which pwclo_eval would orthonormalise (with a warning) before use,
-   so the stored file is made orthonormal first and both sides evaluate the same poses.
+2. Each rotation re-orthonormalised (Gram-Schmidt on the rows), so that the stored file is a set of
+   rotations (kitti_ref.perturb's own output is orthonormal only to the ground truth's ~1.5e-7).
+   make_devkit_golden.py makes the trajectories that are NOT orthonormal (the devkit-mode goldens).
 3. kitti_ref.records() with kitti_ref's general 4x4 inverse (Gauss-Jordan), as the devkit's
    Matrix::inv: the real ground truth is orthonormal only to ~3e-7, which moves r_rel of the
    10..80 m segments by ~0.4 % under a transpose inverse.
