@@ -1,4 +1,7 @@
+// Whether libtorch sees a CUDA device (include/pcl_pwclo/core/device.h).
 #include "pcl_pwclo/core/device.h"
+
+#include <torch/cuda.h>
 
 namespace pwclo {
 
