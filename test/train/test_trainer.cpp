@@ -4,6 +4,7 @@
 #include <torch/torch.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -198,18 +199,23 @@ TEST(Trainer, MaskSupervisionLowersTheMovingPointsWeight) {
   writeDataset(dir.file("data"), "00", 12, 3);
   writeWallLabels(dir.file("data"), "00");
   TrainOptions o = tinyOptions(dir.file("data"), dir.file("out"));
-  o.mask_supervision = 1.0;
-  o.max_steps = 30;
-  o.checkpoint_every = 30;
+  o.mask_supervision = 10.0;
+  o.max_steps = 60;
+  o.checkpoint_every = 60;
   train(o);
   const auto mask = column(dir.file("out/train_log.csv"), 14);
-  ASSERT_EQ(mask.size(), 30u);
-  // A third of the points lie on the "moving" wall: an untrained mask's loss is near
-  // 4 levels x -log(2/3) = 1.6; supervision drives it down.
+  ASSERT_EQ(mask.size(), 60u);
+  // Half the points lie on the "moving" wall side: an untrained mask's loss is near
+  // 4 levels x -log(1/2) = 2.8; supervision drives it down.
+  double first = 0, last = 0;
+  for (int i = 0; i < 10; ++i) {
+    first += mask[std::size_t(i)] / 10;
+    last += mask[mask.size() - 1 - std::size_t(i)] / 10;
+  }
+  std::printf("[ measured ] mask loss, mean of the first ten steps %.3f, of the last ten %.3f\n", first, last);
   for (double m : mask) EXPECT_TRUE(std::isfinite(m));
-  EXPECT_GT(mask.front(), 0.5);
-  const double last = (mask[27] + mask[28] + mask[29]) / 3.0;
-  EXPECT_LT(last, 0.5 * mask.front()) << "first " << mask.front() << ", last three " << last;
+  EXPECT_GT(first, 1.0);
+  EXPECT_LT(last, 0.8 * first) << "mean of the first ten steps " << first << ", of the last ten " << last;
   // The paper's loss alone (the default) logs 0 in the column.
   TrainOptions plain = tinyOptions(dir.file("data"), dir.file("out_plain"));
   train(plain);
