@@ -5,6 +5,13 @@ target_link_libraries(bench_pwclo_forward PRIVATE pwclo_core pwclo::torch)
 pwclo_use_torch_pch(bench_pwclo_forward)
 set_source_files_properties(bench_pwclo_forward.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS OFF)
 
+#   bench_train_step      one training step split into forward stages, loss, backward, Adam; the loader
+add_executable(bench_train_step bench_train_step.cpp)
+target_link_libraries(bench_train_step PRIVATE pwclo_core pwclo::torch)
+pwclo_use_torch_pch(bench_train_step)
+set_source_files_properties(bench_train_step.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS OFF)
+set_target_properties(bench_train_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+
 #   bench_align           single-pair alignment for PWCLO-Net and PCL's ICP, GICP, NDT: cold, repeated, reuse
 if(PWCLO_WITH_PCL)
   find_package(benchmark REQUIRED)

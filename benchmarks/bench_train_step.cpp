@@ -1,0 +1,139 @@
+// The training step of PWCLO-Net on this machine (issue 16, item 1): samples/s and where a step's
+// time goes — forward by stage (the network's StageTimes: pyramid of both clouds, initial cost
+// volume, E^3, mask + pose at l3, and per refinement level the warp + cost volume, up-conv +
+// embedding + mask, pose), the loss (Eqs. 14-15), backward (all modules together: libtorch's
+// autograd runs them as one graph) and the Adam step — and, with --dataset, the data loader alone
+// (PairLoader at the same batch size and workers: it must stay off the critical path). Synthetic
+// LiDAR-like clouds, train mode, the paper's model scaled to N (ModelConfig::reduced). Prints
+// figures; not a timed test. Run it once per thread count (libtorch's pool is process-wide).
+//
+//   bench_train_step [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT]
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pcl_pwclo/core/pair_loader.h"
+#include "pcl_pwclo/core/pose_estimator.h"
+#include "pcl_pwclo/nn/pwclo_net.h"
+
+using namespace pwclo::nn;
+
+namespace {
+double nowMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+torch::Tensor scans(int64_t b, int64_t n, int seed) {
+  torch::manual_seed(seed);
+  // LiDAR-like: ranges 2-30 m around the sensor, heights -1.1..3 m (above the ground removal).
+  auto a = torch::rand({b, n}) * 6.2831853, r = 2.0 + torch::rand({b, n}) * 28.0, z = torch::rand({b, n}) * 4.1 - 1.1;
+  return torch::stack({r * torch::cos(a), r * torch::sin(a), z}, -1).to(torch::kFloat);
+}
+std::vector<int64_t> parseList(const std::string& s) {
+  std::vector<int64_t> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(std::stoll(item));
+  return out;
+}
+
+struct StepTimes {
+  std::map<std::string, double> forward;  ///< by stage, summed over the measured steps
+  std::vector<std::string> order;
+  double forward_ms = 0, loss_ms = 0, backward_ms = 0, optimiser_ms = 0, step_ms = 0;
+};
+
+StepTimes measure(int64_t n, int64_t batch, int steps) {
+  torch::manual_seed(1);
+  PwcloNet net(ModelConfig::reduced(int(n)));
+  net->train();
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-4));
+  const auto pc1 = scans(batch, n, 1), pc2 = scans(batch, n, 2);
+  auto q_gt = torch::zeros({batch, 4});
+  q_gt.select(1, 0).fill_(1.0);
+  const auto t_gt = torch::zeros({batch, 3});
+  StepTimes t;
+  for (int s = -1; s < steps; ++s) {  // step -1 warms up
+    StageTimes stages;
+    net->setProfile(s >= 0 ? &stages : nullptr);
+    const double t0 = nowMs();
+    opt.zero_grad();
+    const PwcloOutput out = net->forward(pc1, pc2);
+    const double t1 = nowMs();
+    const LossTerms L = net->loss->forward(out, q_gt, t_gt);
+    const double t2 = nowMs();
+    L.total.backward();
+    const double t3 = nowMs();
+    opt.step();
+    const double t4 = nowMs();
+    net->setProfile(nullptr);
+    if (s < 0) continue;
+    for (const auto& [name, ms] : stages.ms) {
+      if (!t.forward.count(name)) t.order.push_back(name);
+      t.forward[name] += ms;
+    }
+    t.forward_ms += t1 - t0;
+    t.loss_ms += t2 - t1;
+    t.backward_ms += t3 - t2;
+    t.optimiser_ms += t4 - t3;
+    t.step_ms += t4 - t0;
+  }
+  return t;
+}
+
+double loaderMsPerBatch(const std::string& root, int64_t n, int64_t batch, int batches) {
+  pwclo::PreprocessOptions pre;
+  pre.num_points = int(n);
+  pwclo::PairDataset data(root, {"00"}, pre);
+  pwclo::PairLoaderOptions lo;
+  lo.batch_size = std::size_t(batch);
+  pwclo::PairLoader loader(data, lo);
+  loader.next();  // the workers' start
+  const double t0 = nowMs();
+  for (int i = 0; i < batches; ++i) loader.next();
+  return (nowMs() - t0) / batches;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int threads = 0, steps = 3;
+  std::string points = "2048,8192", batches = "1,4,8", dataset;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (a == "--points" && i + 1 < argc) points = argv[++i];
+    else if (a == "--batch" && i + 1 < argc) batches = argv[++i];
+    else if (a == "--steps" && i + 1 < argc) steps = std::atoi(argv[++i]);
+    else if (a == "--dataset" && i + 1 < argc) dataset = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: %s [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (threads > 0) torch::set_num_threads(threads);
+  pwclo::tuneAllocatorForInference();  // as pwclo_train
+  std::printf("PWCLO-Net training step: paper mode scaled to N, train mode, Adam, %d torch threads, %d measured steps "
+              "after one warm-up (ms per step, medians would need more steps: run twice and compare)\n",
+              torch::get_num_threads(), steps);
+  for (const int64_t n : parseList(points)) {
+    for (const int64_t b : parseList(batches)) {
+      const StepTimes t = measure(n, b, steps);
+      const double per = 1.0 / steps;
+      std::printf("\nN = %lld, batch %lld: %.1f ms per step, %.2f samples/s\n", (long long)n, (long long)b,
+                  t.step_ms * per, double(b) * 1000.0 / (t.step_ms * per));
+      std::printf("  %-44s %9.1f ms\n", "forward", t.forward_ms * per);
+      for (const auto& name : t.order) std::printf("    %-42s %9.1f ms\n", name.c_str(), t.forward.at(name) * per);
+      std::printf("  %-44s %9.1f ms\n", "loss (Eqs. 14-15)", t.loss_ms * per);
+      std::printf("  %-44s %9.1f ms\n", "backward (all modules)", t.backward_ms * per);
+      std::printf("  %-44s %9.1f ms\n", "Adam step", t.optimiser_ms * per);
+      if (!dataset.empty())
+        std::printf("  %-44s %9.1f ms (2 workers, sequence 00)\n", "data loader alone, per batch",
+                    loaderMsPerBatch(dataset, n, b, 5));
+    }
+  }
+  return 0;
+}
