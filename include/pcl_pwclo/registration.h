@@ -11,6 +11,11 @@
 // (|x|, |y| < 30 m), its ground removed (z < -1.18 m, for a sensor 1.73 m above the road) and
 // N = 8192 points sampled (seeded), as in the paper. A guess G pre-warps the source; the result is
 // R * G. Inference lives in a non-templated core behind a pointer: no torch header reaches here.
+//
+// setRefinement(Refinement::kPointToPlane or kGICP, n) adds, after the network, at most n
+// iterations of PCL's point-to-plane ICP or GICP on voxel-downsampled clouds, started from the
+// network's estimate and weighted by its embedding mask (refinement.h); getFinalTransformation()
+// is then the refined result and getLevelTransformations() still the network's.
 #pragma once
 
 #include <pcl/memory.h>
@@ -22,6 +27,7 @@
 #include <memory>
 #include <string>
 
+#include "pcl_pwclo/refinement.h"
 #include "pcl_pwclo/registration_core.h"
 
 namespace pcl_pwclo {
@@ -74,6 +80,14 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// Seed of the point sampling (default 1): the same seed gives the same result.
   void setSeed(std::uint64_t seed);
   const RegistrationOptions& getOptions() const { return core_->options(); }
+  /// The geometric refinement after the network (refinement.h): Refinement::kNone (the default:
+  /// the paper's network alone), kPointToPlane or kGICP, with at most `max_iterations` (>= 1)
+  /// iterations; the other settings keep their values (RefinementOptions' defaults at first).
+  /// Throws pwclo::Error for max_iterations < 1.
+  void setRefinement(Refinement r, int max_iterations = RefinementOptions().max_iterations);
+  /// Every setting of the refinement at once (validated: pwclo::Error naming a bad value).
+  void setRefinementOptions(const RefinementOptions& o) { refinement_.setOptions(o); }
+  const RefinementOptions& getRefinementOptions() const { return refinement_.options(); }
 
   // ---- results beyond PCL's --------------------------------------------------------------------
   /// Per output level l = 0 (final) .. 3 (coarse, 64 points), the last run's estimates composed with
@@ -85,6 +99,11 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   pcl::PointCloud<pcl::PointXYZI>::Ptr getEmbeddingMask() const { return mask_; }
   /// Network runs of the last align (setMaximumIterations; default 1).
   int getNumIterations() const { return nr_iterations_; }
+  /// ICP / GICP iterations of the last align's refinement (0 without one, or when it gave up:
+  /// then the network's estimate is the result and a PCL_WARN says so).
+  int getRefinementIterations() const { return refinement_iterations_; }
+  /// Clouds the refinement downsampled since construction (its caches at work; for tests).
+  std::size_t getRefinementPrepareCount() const { return refinement_.prepareCount(); }
   /// Clouds encoded since construction (the caches at work; for tests and benchmarks).
   std::size_t getEncodeCount() const { return core_->encodeCount(); }
 
@@ -108,6 +127,8 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   std::unique_ptr<RegistrationCore> core_;
   std::array<Matrix4, 4> level_transforms_;
   pcl::PointCloud<pcl::PointXYZI>::Ptr mask_;
+  MaskWeightedRefinement refinement_;
+  int refinement_iterations_ = 0;
 };
 
 }  // namespace pcl_pwclo

@@ -15,7 +15,8 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 class PwcloOdometry : public OdometryMethod {
  public:
-  PwcloOdometry(const RegistrationOptions& o, int iterations) : options_(o), iterations_(iterations) {
+  PwcloOdometry(const RegistrationOptions& o, int iterations, const RefinementOptions& refinement)
+      : options_(o), iterations_(iterations) {
     reg_.setModelPath(o.model_path.empty() ? pwclo::defaultModelPath() : o.model_path);
     reg_.setDevice(o.device);
     reg_.setNumThreads(o.threads);
@@ -24,6 +25,7 @@ class PwcloOdometry : public OdometryMethod {
     reg_.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
     reg_.setNumPoints(o.preprocess.num_points);
     reg_.setMaximumIterations(iterations);
+    reg_.setRefinementOptions(refinement);
     reg_.setModelPath(reg_.getModelPath());  // load now (with the device and threads above)
   }
 
@@ -34,6 +36,11 @@ class PwcloOdometry : public OdometryMethod {
     s << "PWCLO-Net, model " << o.model_path << ", device " << o.device << ", N = model's, crop |x|,|y| < "
       << o.preprocess.crop_x_m << " m, ground z < " << o.preprocess.ground_z_m << " m removed, "
       << iterations_ << " run(s) per pair, seed " << o.seed;
+    const RefinementOptions& r = reg_.getRefinementOptions();
+    if (r.method != Refinement::kNone) {
+      s << ", refinement " << refinementName(r.method) << " (mask-weighted, at most " << r.max_iterations
+        << " iterations, voxel " << r.voxel_m << " m, max correspondence " << r.max_correspondence_m << " m)";
+    }
     return s.str();
   }
   int threads() const override { return options_.threads; }
@@ -70,8 +77,9 @@ class PwcloOdometry : public OdometryMethod {
 
 }  // namespace
 
-std::unique_ptr<OdometryMethod> makePwcloMethod(const RegistrationOptions& options, int iterations) {
-  return std::make_unique<PwcloOdometry>(options, iterations);
+std::unique_ptr<OdometryMethod> makePwcloMethod(const RegistrationOptions& options, int iterations,
+                                                const RefinementOptions& refinement) {
+  return std::make_unique<PwcloOdometry>(options, iterations, refinement);
 }
 
 }  // namespace pcl_pwclo

@@ -2,6 +2,7 @@
 // compiled into libpcl_pwclo: PointXYZ, PointXYZI, PointNormal, PointXYZRGB).
 #pragma once
 
+#include <pcl/common/io.h>
 #include <pcl/common/transforms.h>
 #include <pcl/point_traits.h>
 
@@ -26,6 +27,18 @@ pwclo::Scan toScan(const pcl::PointCloud<PointT>& cloud) {
   return scan;
 }
 
+/// The cloud as x y z for the refinement (the cloud itself when it is one already).
+template <typename PointT>
+pcl::PointCloud<pcl::PointXYZ>::ConstPtr toXYZ(const typename pcl::PointCloud<PointT>::ConstPtr& cloud) {
+  if constexpr (std::is_same_v<PointT, pcl::PointXYZ>) {
+    return cloud;
+  } else {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::copyPointCloud(*cloud, *xyz);
+    return xyz;
+  }
+}
+
 }  // namespace detail
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -44,12 +57,14 @@ template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::setInputSource(const PointCloudSourceConstPtr& cloud) {
   Base::setInputSource(cloud);
   if (input_ == cloud && cloud && !cloud->empty()) core_->setSource(detail::toScan(*cloud));
+  refinement_.clearSource();  // prepared from input_ when a refinement first needs it
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::setInputTarget(const PointCloudTargetConstPtr& cloud) {
   Base::setInputTarget(cloud);
   if (target_ == cloud && cloud && !cloud->empty()) core_->setTarget(detail::toScan(*cloud));
+  refinement_.clearTarget();
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -61,6 +76,7 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::swapSourceAndTarget() 
     input_ = target_;
     target_ = old_source;
     core_->swap();
+    refinement_.swap();  // the refinement's downsampled clouds, trees, normals and covariances too
   }
   // The base class's kd-tree indexes the old target: rebuild it at the next align.
   source_cloud_updated_ = true;
@@ -70,12 +86,14 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::swapSourceAndTarget() 
 template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::clearSource() {
   core_->clearSource();
+  refinement_.clearSource();
   if (input_) core_->setSource(detail::toScan(*input_));
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::clearTarget() {
   core_->clearTarget();
+  refinement_.clearTarget();
   if (target_) core_->setTarget(detail::toScan(*target_));
   target_cloud_updated_ = true;
 }
@@ -126,6 +144,14 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::setSeed(std::uint64_t 
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setRefinement(Refinement r, int max_iterations) {
+  RefinementOptions o = refinement_.options();
+  o.method = r;
+  o.max_iterations = max_iterations;
+  refinement_.setOptions(o);
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(PointCloudSource& output, const Matrix4& guess) {
   // Output aliasing an input would be overwritten while it is read (fast_gicp #133).
   if ((input_ && output.points.data() == input_->points.data() && !input_->empty()) ||
@@ -160,6 +186,24 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
     p.y = pts(i, 1);
     p.z = pts(i, 2);
     p.intensity = i < r.estimate.mask_weights.size() ? r.estimate.mask_weights[i] : 0.0f;
+  }
+  // Learned plus geometric (refinement.h): ICP / GICP from the network's estimate, mask-weighted.
+  refinement_iterations_ = 0;
+  if (r.valid && refinement_.options().method != Refinement::kNone) {
+    if (!refinement_.hasSource()) refinement_.setSource(detail::toXYZ<PointSource>(input_));
+    if (!refinement_.hasTarget()) refinement_.setTarget(detail::toXYZ<PointTarget>(target_));
+    const MaskWeightedRefinement::Result refined = refinement_.refine(final_transformation_.template cast<float>(), *mask_);
+    if (refined.valid) {
+      // The last increment is the refinement's correction: final = correction * network's.
+      const Matrix4 network = final_transformation_;
+      final_transformation_ = refined.transform.template cast<Scalar>();
+      transformation_ = final_transformation_ * network.inverse();
+      refinement_iterations_ = refined.iterations;
+    } else {
+      PCL_WARN("[pcl_pwclo::%s::computeTransformation] the %s refinement found too few correspondences (%zu); "
+               "returning the network's estimate\n",
+               reg_name_.c_str(), refinementName(refinement_.options().method).c_str(), refined.correspondences);
+    }
   }
   // output = final * source, every other field kept.
   if constexpr (pcl::traits::has_normal_v<PointSource>) {

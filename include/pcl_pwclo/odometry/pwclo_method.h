@@ -5,11 +5,14 @@
 #include <memory>
 
 #include "pcl_pwclo/odometry/odometry_method.h"
+#include "pcl_pwclo/refinement.h"
 #include "pcl_pwclo/registration_core.h"
 
 namespace pcl_pwclo {
 
-/// `options` as for PWCLORegistration; `iterations` network runs per pair (setMaximumIterations).
-std::unique_ptr<OdometryMethod> makePwcloMethod(const RegistrationOptions& options, int iterations = 1);
+/// `options` as for PWCLORegistration; `iterations` network runs per pair (setMaximumIterations);
+/// `refinement` the geometric refinement after the network (setRefinementOptions; none by default).
+std::unique_ptr<OdometryMethod> makePwcloMethod(const RegistrationOptions& options, int iterations = 1,
+                                                const RefinementOptions& refinement = {});
 
 }  // namespace pcl_pwclo

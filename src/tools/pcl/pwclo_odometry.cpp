@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   CLI::App app;
   pwclo_tools::OdometryArgs args;
   pwclo_tools::setupOdometryCli(app, args);
-  auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, quiet, base, net, net_iterations] = args;
+  auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, quiet, base, net, net_iterations, refine_name,
+          refine] = args;
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -51,7 +52,11 @@ int main(int argc, char** argv) {
     }
     if (net.threads == 0) net.threads = static_cast<int>(std::thread::hardware_concurrency());
     net.preprocess.num_points = 0;  // the model's N
-    auto method = method_name == "pwclo" ? pcl_pwclo::makePwcloMethod(net, net_iterations)
+    refine.method = pcl_pwclo::parseRefinement(refine_name);
+    if (refine.method != pcl_pwclo::Refinement::kNone && method_name != "pwclo") {
+      throw pwclo::Error("--refine " + refine_name + " refines PWCLO-Net's estimate: use it with --method pwclo");
+    }
+    auto method = method_name == "pwclo" ? pcl_pwclo::makePwcloMethod(net, net_iterations, refine)
                                          : pcl_pwclo::makeBaseline(method_name, base);
     const auto guess = pcl_pwclo::parseGuessPolicy(guess_name);
     fs::create_directories(out_dir);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pcl_pwclo/odometry/pcl_baselines.h"
+#include "pcl_pwclo/refinement.h"
 #include "pcl_pwclo/registration_core.h"
 
 namespace pwclo_tools {
@@ -20,6 +21,8 @@ struct OdometryArgs {
   pcl_pwclo::BaselineOptions base;
   pcl_pwclo::RegistrationOptions net;
   int net_iterations = 1;
+  std::string refine_name = "none";  ///< pwclo: the refinement after the network (parseRefinement)
+  pcl_pwclo::RefinementOptions refine;
 };
 
 /// Describes the tool in `app` and binds every option to a field of `a`.
@@ -37,10 +40,14 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "Methods: icp (point-to-point), icp_plane (point-to-plane, IterativeClosestPointWithNormals),\n"
       "gicp, ndt: PCL 1.13's, single-threaded, with shared parameters (voxel 0.25 m, maximum\n"
       "correspondence distance 1.0 m). pwclo: PWCLO-Net through PWCLORegistration with swap reuse\n"
-      "(each scan encoded once), the shipped model unless --model is given.\n\n"
+      "(each scan encoded once), the shipped model unless --model is given; --refine point-to-plane\n"
+      "or gicp adds a few iterations of PCL's point-to-plane ICP or GICP after the network, from its\n"
+      "estimate, on voxel-downsampled clouds, each source point weighted by the network's embedding\n"
+      "mask (moving points pull less).\n\n"
       "Examples:\n"
       "  pwclo_odometry --method gicp --dataset /data/kitti --sequence 07 --out results/gicp\n"
-      "  pwclo_odometry --method icp --scans my_scans/ --out results/icp --guess constant-velocity\n");
+      "  pwclo_odometry --method icp --scans my_scans/ --out results/icp --guess constant-velocity\n"
+      "  pwclo_odometry --method pwclo --refine point-to-plane --dataset /data/kitti --sequence 07 --out results/pwclo_p2pl\n");
   app.add_option("--method", a.method_name, "icp | icp_plane | gicp | ndt | pwclo")->required();
   auto* ds = app.add_option("--dataset", a.dataset, "KITTI-layout dataset root (holds sequences/NN and poses/NN.txt)");
   app.add_option("--sequence", a.sequence, "sequence folder name under ROOT/sequences")->capture_default_str();
@@ -61,6 +68,16 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   app.add_option("--threads", a.net.threads, "pwclo: libtorch threads (0: all cores)")->capture_default_str();
   app.add_option("--iterations", a.net_iterations, "pwclo: network runs per pair on the re-warped source")->capture_default_str();
   app.add_option("--seed", a.net.seed, "pwclo: point-sampling seed")->capture_default_str();
+  app.add_option("--refine", a.refine_name,
+                 "pwclo: geometric refinement after the network: none (the network alone) | point-to-plane | gicp")
+      ->capture_default_str()->check(CLI::IsMember({"none", "point-to-plane", "gicp"}));
+  app.add_option("--refine-iterations", a.refine.max_iterations, "pwclo --refine: ICP / GICP iterations at most")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--refine-voxel", a.refine.voxel_m, "pwclo --refine: voxel size of both clouds in metres")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--refine-max-correspondence", a.refine.max_correspondence_m,
+                 "pwclo --refine: maximum correspondence distance in metres")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--quiet", a.quiet, "no progress lines");
 }
 
