@@ -44,7 +44,7 @@ Refinement parseRefinement(const std::string& name);
 
 struct RefinementOptions {
   Refinement method = Refinement::kNone;
-  int max_iterations = 10;              ///< ICP / GICP iterations at most (>= 1)
+  int max_iterations = 5;               ///< ICP / GICP iterations at most (>= 1)
   double voxel_m = 0.25;                ///< voxel grid of both clouds (the baselines' setting)
   double max_correspondence_m = 0.5;    ///< pairs farther apart are not used
   int neighbours = 20;                  ///< k of the normals / covariances (PCL GICP's default)

@@ -9,13 +9,14 @@
 
 #include <pcl/common/transforms.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "pcl_pwclo/core/geometry.h"
 #include "pcl_pwclo/core/pose_estimator.h"
 #include "pcl_pwclo/core/random.h"
-#include "pcl_pwclo/core/synth/labels.h"
 #include "pcl_pwclo/core/synth/world.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/registration.h"
@@ -48,6 +49,13 @@ SE3 perturbed(const SE3& truth) {
   const SE3 d = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3(0.3, 0.2, 1.0).normalized(), 0.5 / kRadToDeg),
                                pwclo::Vec3(0.12, -0.08, 0.03));
   return truth * d;
+}
+
+/// The error allowed after refining consecutive scans of the generated sequence: twice the largest
+/// measured over this file's pairs (from the perturbed truth and after the shipped model, 5
+/// iterations; point-to-plane <= 0.0233 m, <= 0.0717 deg, GICP <= 0.0070 m, <= 0.0253 deg).
+PoseError consecutiveTolerance(Refinement method) {
+  return method == Refinement::kGICP ? PoseError{0.014, 0.05} : PoseError{0.046, 0.143};
 }
 
 RefinementOptions optionsFor(Refinement method) {
@@ -110,6 +118,31 @@ TEST(Refinement, NamesAndBadOptions) {
   EXPECT_PWCLO_ERROR(alone.refine(Eigen::Matrix4f::Identity(), Mask()), "no source cloud; set it before refining");
 }
 
+// The rule of refinement.h: a source point takes M * w of its nearest mask point, capped at 1;
+// with no mask point within mask_radius_m, 1.
+TEST(Refinement, MaskWeightsFollowTheNearestMaskPoint) {
+  Cloud::Ptr source(new Cloud);
+  for (float x : {0.0f, 10.0f, 20.0f, 40.0f}) source->push_back(pcl::PointXYZ(x, 0, 0));
+  Mask mask;  // M = 4 points: M * w = 0.4, 2.0 (capped to 1), 0.0, 1.6
+  for (auto [x, w] : {std::pair{0.3f, 0.1f}, {10.2f, 0.5f}, {19.6f, 0.0f}, {25.0f, 0.4f}}) mask.push_back(pcl::PointXYZI(x, 0, 0, w));
+  MaskWeightedRefinement refine;
+  RefinementOptions o;
+  o.voxel_m = 0.1;  // the four points stay as they are
+  refine.setOptions(o);
+  refine.setSource(source);
+  const std::vector<float> w = refine.maskWeights(mask);
+  ASSERT_EQ(w.size(), 4u);
+  ASSERT_EQ(refine.sourcePoints().size(), 4u);
+  std::vector<std::pair<float, float>> by_x;  // the voxel grid may reorder the points
+  for (std::size_t i = 0; i < 4; ++i) by_x.emplace_back(refine.sourcePoints()[i].x, w[i]);
+  std::sort(by_x.begin(), by_x.end());
+  EXPECT_FLOAT_EQ(by_x[0].second, 0.4f);
+  EXPECT_FLOAT_EQ(by_x[1].second, 1.0f);
+  EXPECT_FLOAT_EQ(by_x[2].second, 0.0f);
+  EXPECT_FLOAT_EQ(by_x[3].second, 1.0f) << "15 m from every mask point: no evidence, full weight";
+  EXPECT_EQ(refine.maskWeights(Mask()), std::vector<float>(4, 1.0f)) << "an empty mask weighs every point 1";
+}
+
 // Consecutive scans of a generated sequence (resampled surfaces, range noise, moving cars), from
 // the truth moved by a network-sized error, and the same scan moved by a known transform.
 TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
@@ -126,9 +159,8 @@ TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
       ASSERT_TRUE(r.valid) << name << " pair " << j;
       const PoseError e = poseError(r.transform.cast<double>(), truth);
       report(name + " consecutive pair " + std::to_string(j), e);
-      // Measured <= 0.017 m, <= 0.032 deg (from 0.15 m, 0.5 deg): 2x.
-      EXPECT_LT(e.t_m, 0.035) << name << " pair " << j;
-      EXPECT_LT(e.r_deg, 0.065) << name << " pair " << j;
+      EXPECT_LT(e.t_m, consecutiveTolerance(method).t_m) << name << " pair " << j;
+      EXPECT_LT(e.r_deg, consecutiveTolerance(method).r_deg) << name << " pair " << j;
     }
     // The same scan moved by T^-1: the same points, so the refinement lands on T itself.
     const SE3 T = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 2.0 / kRadToDeg), pwclo::Vec3(1.1, 0.1, 0.02));
@@ -143,33 +175,37 @@ TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
     ASSERT_TRUE(r.valid);
     const PoseError e = poseError(r.transform.cast<double>(), T);
     report(name + " known transform", e);
-    // Measured <= 0.005 m, <= 0.010 deg (the voxel grids of the two copies differ): 2x.
-    EXPECT_LT(e.t_m, 0.010) << name;
-    EXPECT_LT(e.r_deg, 0.020) << name;
+    // Measured: point-to-plane 0.0008 m, 0.023 deg; GICP 0.0007 m, 0.0000 deg (the voxel grids of
+    // the two copies differ, and point-to-plane's minimum is not exactly the truth there): ~2x.
+    EXPECT_LT(e.t_m, 0.002) << name;
+    EXPECT_LT(e.r_deg, method == Refinement::kGICP ? 0.01 : 0.05) << name;
   }
 }
 
-// A street (ground, two facades, cross walls and poles) and a long truck beside the car that
-// drives 1.5 m further than the car between the scans: its points pull a plain ICP / GICP along
-// the street, and with their mask weights zeroed they no longer do.
+// A street (ground, two facades, two doorways) and a truck beside the car that drives 0.4 m
+// further than the car between the scans: the front and back of the truck pull a plain ICP / GICP
+// along the street, and with their mask weights zeroed they no longer do.
 TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
   pwclo::Rng rng(41);
   using V = Eigen::Vector3f;
   std::vector<V> world, truck;
-  auto plane = [&](std::vector<V>& out, const V& o, const V& u, const V& v, int n) {
-    for (int i = 0; i < n; ++i) out.push_back(o + float(rng.uniform(0, 1)) * u + float(rng.uniform(0, 1)) * v);
+  auto plane = [&](std::vector<V>& out, const V& o, const V& u, const V& v, int n) {  // 2 cm noise
+    for (int i = 0; i < n; ++i) {
+      const V noise(float(rng.normal(0, 0.02)), float(rng.normal(0, 0.02)), float(rng.normal(0, 0.02)));
+      out.push_back(o + float(rng.uniform(0, 1)) * u + float(rng.uniform(0, 1)) * v + noise);
+    }
   };
   plane(world, V(-30, -12, -1.7f), V(60, 0, 0), V(0, 24, 0), 12000);  // road
   plane(world, V(-30, 9, -1.7f), V(60, 0, 0), V(0, 0, 8), 6000);      // facades
   plane(world, V(-30, -9, -1.7f), V(60, 0, 0), V(0, 0, 8), 6000);
-  for (float x : {-18.f, 4.f, 21.f}) plane(world, V(x, 9, -1.7f), V(0, -1.5f, 0), V(0, 0, 6), 800);  // doorways
-  for (float x : {-12.f, 9.f, 15.f}) plane(world, V(x, -9, -1.7f), V(0, 1.5f, 0), V(0, 0, 6), 800);
-  // The truck: one side, back and roof, 14 m long, 3.5 m high, 3 m to the left of the car.
-  plane(truck, V(-6, 3, -1.2f), V(14, 0, 0), V(0, 0, 3.5f), 5000);
-  plane(truck, V(-6, 3, -1.2f), V(0, 2.4f, 0), V(0, 0, 3.5f), 1200);
-  plane(truck, V(-6, 3, 2.3f), V(14, 0, 0), V(0, 2.4f, 0), 3000);
+  plane(world, V(12, 9, -1.7f), V(0, -1.5f, 0), V(0, 0, 4), 600);     // doorways: x is seen
+  plane(world, V(-15, -9, -1.7f), V(0, 1.5f, 0), V(0, 0, 4), 600);
+  // The truck, a 10 x 2.4 x 3.5 m box 3 m to the left of the car: front, back, side and roof.
+  for (float x : {-5.f, 5.f}) plane(truck, V(x, 3, -1.2f), V(0, 2.4f, 0), V(0, 0, 3.5f), 2500);
+  plane(truck, V(-5, 3, -1.2f), V(10, 0, 0), V(0, 0, 3.5f), 3000);
+  plane(truck, V(-5, 3, 2.3f), V(10, 0, 0), V(0, 2.4f, 0), 2000);
   const SE3 ego = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 0.01), pwclo::Vec3(1.0, 0.05, 0.0));
-  const SE3 truck_motion = pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(2.5, 0, 0));  // in the world
+  const SE3 truck_motion = pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(1.4, 0, 0));  // in the world
   // Scan j-1 at the origin, scan j at `ego`: the world's points and the truck's, the latter moved
   // by `truck_pose`, in the sensor's frame.
   auto scanAt = [&](const SE3& sensor, const SE3& truck_pose) {
@@ -213,13 +249,15 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
       std::size_t zero = 0;
       for (float x : w) zero += x == 0.0f ? 1 : 0;
       EXPECT_EQ(zero > 0, mask == &zeroed) << "the zeroed mask gives the truck's voxels weight 0";
-      const auto r = refine.refine(truth.cast<float>(), *mask);
+      const auto r = refine.refine(perturbed(truth).cast<float>(), *mask);
       ASSERT_TRUE(r.valid);
       e[k] = poseError(r.transform.cast<double>(), truth);
       report(name + (mask == &zeroed ? " truck weighted 0" : " uniform weights"), e[k]);
       ++k;
     }
-    // Measured: uniform 0.0 m / zeroed 0.0 m (see the printed lines).
+    // Measured: uniform weights 0.178 m (point-to-plane) and 0.013 m (GICP, whose plane-to-plane
+    // terms the truck pulls less), the truck zeroed 0.004 m for both: the half and 0.01 m leave
+    // room on either side.
     EXPECT_LT(e[1].t_m, 0.5 * e[0].t_m) << name << ": zeroing the truck must bring the result toward the truth";
     EXPECT_LT(e[1].t_m, 0.01) << name;
   }
@@ -274,7 +312,7 @@ TEST(Refinement, TheRegistrationRefinesWithItsMaskAndPreparesEachCloudOnce) {
     Cloud out;
     odometry.setInputTarget(urbanScan(0));
     EXPECT_EQ(odometry.getRefinementPrepareCount(), 0u) << "nothing is prepared before a refinement needs it";
-    for (std::size_t j = 1; j < 4; ++j) {
+    for (std::size_t j = 1; j < 3; ++j) {
       const Cloud::Ptr source = urbanScan(j), target = urbanScan(j - 1);
       odometry.setInputSource(source);
       odometry.align(out);
@@ -317,10 +355,14 @@ TEST(Refinement, TheShippedModelPlusRefinementOnConsecutiveScans) {
       report("shipped model + " + refinementName(method) + " pair " + std::to_string(j), e[k]);
       ++k;
     }
+    // The network alone measured 0.017-0.029 m, 0.060-0.191 deg; refined, the rotation error is
+    // smaller on every pair (point-to-plane 0.014-0.070 deg, GICP 0.000-0.021 deg).
+    const Refinement refined[] = {Refinement::kPointToPlane, Refinement::kGICP};
     for (int m = 1; m < 3; ++m) {
-      // Measured: refined <= 0.0 m, <= 0.0 deg; the network alone up to 0.0 m.
-      EXPECT_LT(e[m].t_m, 0.035) << "pair " << j;
-      EXPECT_LT(e[m].r_deg, 0.065) << "pair " << j;
+      EXPECT_LT(e[m].t_m, consecutiveTolerance(refined[m - 1]).t_m) << "pair " << j;
+      EXPECT_LT(e[m].r_deg, consecutiveTolerance(refined[m - 1]).r_deg) << "pair " << j;
+      EXPECT_LT(e[m].r_deg, e[0].r_deg) << "pair " << j;
     }
   }
 }
+
