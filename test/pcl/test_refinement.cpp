@@ -12,6 +12,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <utility>
 
 #include "pcl_pwclo/core/geometry.h"
@@ -116,6 +119,17 @@ TEST(Refinement, NamesAndBadOptions) {
   MaskWeightedRefinement alone;
   alone.setOptions(optionsFor(Refinement::kPointToPlane));
   EXPECT_PWCLO_ERROR(alone.refine(Eigen::Matrix4f::Identity(), Mask()), "no source cloud; set it before refining");
+}
+
+// pwclo_odometry refuses --refine for PCL's methods (it refines the network's estimate).
+TEST(Refinement, TheToolRefusesARefinementWithoutTheNetwork) {
+  pwclo_test::TempDir dir;
+  const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_odometry --method gicp --refine gicp --scans " +
+                          dir.file("none") + " --out " + dir.file("out") + " 2> " + dir.file("err.txt");
+  EXPECT_NE(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(dir.file("err.txt"));
+  const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(err.find("--refine gicp refines PWCLO-Net's estimate: use it with --method pwclo"), std::string::npos) << err;
 }
 
 // The rule of refinement.h: a source point takes M * w of its nearest mask point, capped at 1;

@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
+    refine.method = pcl_pwclo::parseRefinement(refine_name);
+    if (refine.method != pcl_pwclo::Refinement::kNone && method_name != "pwclo") {
+      throw pwclo::Error("--refine " + refine_name + " refines PWCLO-Net's estimate: use it with --method pwclo");
+    }
     if (dataset.empty() == scans_dir.empty()) throw pwclo::Error("give either --dataset ROOT (with --sequence) or --scans FOLDER");
     std::unique_ptr<pwclo::ScanSequence> seq;
     pwclo::SE3 Tr = pwclo::SE3::Identity();
@@ -52,10 +56,6 @@ int main(int argc, char** argv) {
     }
     if (net.threads == 0) net.threads = static_cast<int>(std::thread::hardware_concurrency());
     net.preprocess.num_points = 0;  // the model's N
-    refine.method = pcl_pwclo::parseRefinement(refine_name);
-    if (refine.method != pcl_pwclo::Refinement::kNone && method_name != "pwclo") {
-      throw pwclo::Error("--refine " + refine_name + " refines PWCLO-Net's estimate: use it with --method pwclo");
-    }
     auto method = method_name == "pwclo" ? pcl_pwclo::makePwcloMethod(net, net_iterations, refine)
                                          : pcl_pwclo::makeBaseline(method_name, base);
     const auto guess = pcl_pwclo::parseGuessPolicy(guess_name);
