@@ -93,15 +93,15 @@ void hitBody(const Scene& scene, const Body& body, const Vec3& o, const Vec3& d,
 }
 
 /// One frame's scan, step by step: candidates within range, their buckets by column, then each
-/// column's 64 rays (objects near to far, then the ground), then the hits turned into points.
+/// column's rays, one per beam (objects near to far, then the ground), then the hits turned into
+/// points.
 class FrameCast {
  public:
-  static constexpr int B = SensorModel::kBeams;
-
   FrameCast(const Scene& scene, const SensorModel& sensor, const EgoTrajectory& ego, std::size_t frame, Rng& rng)
-      : scene_(scene), sensor_(sensor), cfg_(sensor.config()), ego_(ego), rng_(rng),
+      : scene_(scene), sensor_(sensor), cfg_(sensor.config()), ego_(ego), rng_(rng), B(sensor.beams()),
         time_(static_cast<double>(frame) * ego.period()), T_frame_(ego.frame(frame)),
-        T_frame_inv_(inverse(T_frame_)), rows_(B), row_labels_(B) {
+        T_frame_inv_(inverse(T_frame_)), dir_(static_cast<std::size_t>(B)), best_(static_cast<std::size_t>(B)),
+        rows_(static_cast<std::size_t>(B)), row_labels_(static_cast<std::size_t>(B)) {
     measureSweep();
     collectCandidates();
     fillBuckets();
@@ -250,9 +250,11 @@ class FrameCast {
       if (!h.hit || h.no_return) continue;
       const double u_drop = rng_.uniform(), noise = rng_.normal(), i_noise = rng_.normal(), u_dark = rng_.uniform();
       if (h.t < cfg_.min_range_m || u_drop < cfg_.dropout) continue;
-      // Dark or grazing surfaces return less far (~50 m for 10 % pavement, 120 m for bright).
+      // Dark or grazing surfaces return less far: from the dark-target range (HDL-64E: 40 m;
+      // its datasheet: ~50 m for 10 % pavement) up to the bright-target one (120 m).
       const double effective = h.retro ? 1.0 : h.reflectivity * std::sqrt(h.cos_incidence);
-      const double range_limit = std::min(cfg_.max_range_m, 40.0 + 80.0 * std::clamp(effective / 0.4, 0.0, 1.0));
+      const double dark = std::min(cfg_.dark_range_m, cfg_.max_range_m);
+      const double range_limit = dark + (cfg_.max_range_m - dark) * std::clamp(effective / 0.4, 0.0, 1.0);
       if (h.t > range_limit) continue;
       if (h.reflectivity < 0.15f && u_dark < 0.3 * (1.0 - h.cos_incidence)) continue;
       const double r = h.t + cfg_.range_noise_m * noise;
@@ -278,6 +280,7 @@ class FrameCast {
   const SensorConfig& cfg_;
   const EgoTrajectory& ego_;
   Rng& rng_;
+  const int B;  // beams
   const double time_;
   const SE3 T_frame_, T_frame_inv_;
   double margin_dist_ = 0.0, margin_angle_ = 0.0;
@@ -285,8 +288,8 @@ class FrameCast {
   std::vector<std::vector<Entry>> buckets_;
   std::vector<BodyPose> column_pose_;  // moving bodies posed at the current column's time
   std::vector<int> column_pose_k_;
-  Vec3 dir_[B];
-  RayHit best_[B];
+  std::vector<Vec3> dir_;   // per beam, the current column's ray
+  std::vector<RayHit> best_;
   std::vector<std::vector<float>> rows_;  // per beam: x y z reflectance
   std::vector<std::vector<std::uint32_t>> row_labels_;
 };

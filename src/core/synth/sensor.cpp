@@ -1,6 +1,7 @@
 #include "pcl_pwclo/core/synth/sensor.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "pcl_pwclo/core/error.h"
@@ -12,6 +13,34 @@ constexpr double kDeg = kPi / 180.0;
 
 void linspace(double from, double to, int n, std::vector<double>& out) {
   for (int i = 0; i < n; ++i) out.push_back(from + (to - from) * i / (n - 1));
+}
+
+/// A number as the user typed it (%g), for error messages.
+std::string text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// The mount limits: a sensor on a robot, a car or a mast; a tilt a spinning sensor is mounted at.
+constexpr double kMinHeight_m = 0.1, kMaxHeight_m = 10.0, kMaxPitch_deg = 45.0;
+constexpr int kMaxBeams = 256;
+
+void checkElevations(const std::vector<double>& deg) {
+  if (deg.size() < 2 || deg.size() > static_cast<std::size_t>(kMaxBeams)) {
+    throw Error("sensor: an elevation table of " + std::to_string(deg.size()) + " beams; give 2.." +
+                std::to_string(kMaxBeams) + " elevations, highest first");
+  }
+  for (std::size_t b = 0; b < deg.size(); ++b) {
+    if (!(std::abs(deg[b]) < 90.0)) {
+      throw Error("sensor: beam " + std::to_string(b) + " elevation " + text(deg[b]) +
+                  " deg is not in (-90, 90)");
+    }
+    if (b > 0 && !(deg[b] < deg[b - 1])) {
+      throw Error("sensor: beam " + std::to_string(b) + " elevation " + text(deg[b]) + " deg is not below beam " +
+                  std::to_string(b - 1) + "'s " + text(deg[b - 1]) + " deg; list the elevations highest first");
+    }
+  }
 }
 }  // namespace
 
@@ -26,6 +55,10 @@ std::vector<double> SensorModel::nominalElevationsDeg(BeamLayout layout) {
   return deg;
 }
 
+std::vector<double> SensorModel::nominalElevationsDeg(const SensorConfig& config) {
+  return config.elevations_deg.empty() ? nominalElevationsDeg(config.layout) : config.elevations_deg;
+}
+
 SensorModel::SensorModel(const SensorConfig& config, Rng& rng) : config_(config) {
   if (config.azimuth_steps < 16 || config.azimuth_steps > 100000) {
     throw Error("sensor: azimuth steps " + std::to_string(config.azimuth_steps) +
@@ -38,7 +71,20 @@ SensorModel::SensorModel(const SensorConfig& config, Rng& rng) : config_(config)
   if (!(config.dropout >= 0.0 && config.dropout < 1.0)) {
     throw Error("sensor: drop-out " + std::to_string(config.dropout) + " must lie in [0, 1)");
   }
-  for (double deg : nominalElevationsDeg(config.layout)) {
+  if (!(config.dark_range_m > 0.0)) {
+    throw Error("sensor: dark-target range " + text(config.dark_range_m) + " m must be positive");
+  }
+  if (!(config.height_m >= kMinHeight_m && config.height_m <= kMaxHeight_m)) {
+    throw Error("sensor: mount height " + text(config.height_m) + " m out of range; use " + text(kMinHeight_m) +
+                ".." + text(kMaxHeight_m) + " m above the road (--mount-height; KITTI's HDL-64E: 1.73)");
+  }
+  if (!(std::abs(config.mount_pitch_deg) <= kMaxPitch_deg)) {
+    throw Error("sensor: mount pitch " + text(config.mount_pitch_deg) + " deg out of range; use -" +
+                text(kMaxPitch_deg) + ".." + text(kMaxPitch_deg) + " deg (--mount-pitch; positive tilts forward down)");
+  }
+  const std::vector<double> nominal = nominalElevationsDeg(config);
+  checkElevations(nominal);
+  for (double deg : nominal) {
     const double jitter = config.jitter_deg > 0.0 ? rng.uniform(-config.jitter_deg, config.jitter_deg) : 0.0;
     const double el = (deg + jitter) * kDeg;
     elevation_.push_back(el);

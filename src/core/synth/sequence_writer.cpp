@@ -57,13 +57,18 @@ std::string describeWorld(const World& world, const std::string& sequence) {
   out << "trajectory_start = " << o.trajectory_start << "\n";
   out << "moving_objects = " << boolText(o.moving_objects) << "\n";
   out << "rolling_shutter = " << boolText(s.rolling_shutter) << "\n";
-  out << "beam_layout = " << (s.layout == BeamLayout::TwoBlock ? "two-block" : "uniform") << "\n";
+  out << "sensor = " << s.model << "\n";
+  out << "beam_layout = "
+      << (!s.elevations_deg.empty() ? "table" : s.layout == BeamLayout::TwoBlock ? "two-block" : "uniform") << "\n";
+  out << "beams = " << world.sensor().beams() << "\n";
   out << "beam_jitter_deg = " << num(s.jitter_deg) << "\n";
   out << "azimuth_steps = " << s.azimuth_steps << "\n";
   out << "range_m = " << num(s.min_range_m) << " " << num(s.max_range_m) << "\n";
+  out << "dark_range_m = " << num(s.dark_range_m) << "\n";
   out << "range_noise_m = " << num(s.range_noise_m) << "\n";
   out << "dropout = " << num(s.dropout) << "\n";
   out << "sensor_height_m = " << num(s.height_m) << "\n";
+  out << "mount_pitch_deg = " << num(s.mount_pitch_deg) << "\n";
   out << "period_s = " << num(s.period_s) << "\n";
   out << "path_length_m = " << num(pathLength(world.lidarPoses())) << "\n";
   out << "bodies_static = " << world.scene().bodies().size() - world.scene().movingBodies().size() << "\n";

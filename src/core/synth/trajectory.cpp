@@ -28,7 +28,9 @@ std::vector<SE3> EgoTrajectory::lidarPoses() const {
   return poses;
 }
 
-EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng) {
+EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng,
+                            double mount_pitch_rad) {
+  const Mat3 mount = Eigen::AngleAxisd(mount_pitch_rad, Vec3::UnitY()).toRotationMatrix();
   // Body motion: pitch from the longitudinal acceleration (nose down when braking) and a slow
   // sway of a few hundredths of a degree.
   const double pitch_per_accel = 0.1 * kDeg;  // per m/s^2
@@ -48,9 +50,12 @@ EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double 
     const double pitch = -std::atan(grade_fwd) - pitch_per_accel * accel +
                          sway_pitch * std::sin(2.0 * kPi * f_pitch * time + p_pitch);
     const double roll = std::atan(grade_left) + sway_roll * std::sin(2.0 * kPi * f_roll * time + p_roll);
-    const Mat3 R = (Eigen::AngleAxisd(st.yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
-                    Eigen::AngleAxisd(roll, Vec3::UnitX()))
-                       .toRotationMatrix();
+    Mat3 R = (Eigen::AngleAxisd(st.yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
+              Eigen::AngleAxisd(roll, Vec3::UnitX()))
+                 .toRotationMatrix();
+    // The sensor tilted on its mount (skipped at 0 so that an untilted sensor's poses keep their
+    // bits: a product with the identity can flip the sign of a zero).
+    if (mount_pitch_rad != 0.0) R = R * mount;
     const Vec3 t(st.xy.x(), st.xy.y(), ground.height(st.xy.x(), st.xy.y()) + sensor_height_m);
     world.push_back(makeSE3(R, t));
   }

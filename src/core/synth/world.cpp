@@ -59,7 +59,8 @@ World::World(const WorldOptions& options) : options_(options), preset_(&presetBy
   ground_ = std::make_unique<Ground>(Terrain(streamSeed(options.seed, kTerrainStream)), *raster_, gc);
   // The sensor on the ground, then the scene around the route.
   Rng body_rng(streamSeed(options.seed, kBodyMotionStream));
-  ego_ = std::make_unique<EgoTrajectory>(placeOnGround(*plan_, *ground_, options.sensor.height_m, body_rng));
+  ego_ = std::make_unique<EgoTrajectory>(placeOnGround(*plan_, *ground_, options.sensor.height_m, body_rng,
+                                                       options.sensor.mount_pitch_deg * 3.14159265358979323846 / 180.0));
   scene_ = std::make_unique<Scene>(*plan_, *ground_);
   Rng scene_rng(streamSeed(options.seed, kSceneStream));
   SceneOptions so;

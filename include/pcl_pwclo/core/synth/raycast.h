@@ -1,4 +1,5 @@
-// The ray caster: one scan of the HDL-64E through a synthetic scene (reference notes §6.6).
+// The ray caster: one scan of the sensor (any beam table) through a synthetic scene (reference
+// notes §6.6).
 // Per frame, the bodies within range are bucketed by the azimuth columns their bounding spheres
 // cover (sorted near to far, so a ray stops testing once it has a nearer hit); the ground is
 // traced last, only up to the nearest object hit. Then range noise, drop-outs, range limits of

@@ -1,6 +1,7 @@
 // The ego sensor's 6-DoF trajectory in the world: the planar drive placed on the ground with the
-// sensor 1.73 m above the road, pitch and roll from the road surface plus a little body motion
-// (pitch from braking and accelerating, a slow sway; reference notes §6.5).
+// sensor at its mount height above the road (KITTI: 1.73 m) and tilted by its mount pitch, pitch
+// and roll from the road surface plus a little body motion (pitch from braking and accelerating,
+// a slow sway; reference notes §6.5).
 #pragma once
 
 #include <vector>
@@ -31,7 +32,10 @@ class EgoTrajectory {
   double period_s_;
 };
 
-/// Places the planar drive on the ground, the sensor `sensor_height_m` above it.
-EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng);
+/// Places the planar drive on the ground, the sensor origin `sensor_height_m` above it. The
+/// sensor is tilted about its own y axis by `mount_pitch_rad` (positive: forward beams down), so
+/// each pose is the vehicle's pose times Ry(mount pitch): the poses are the sensor's.
+EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng,
+                            double mount_pitch_rad = 0.0);
 
 }  // namespace pwclo::synth
