@@ -121,7 +121,7 @@ DrivePlan planPresetDrive(const Preset& p, std::size_t frames, double period_s, 
   for (double s : curv.crossings) addCrossing(plan.route, s);
   // The other arms of the crossing at each corner: the incoming street continues straight on,
   // the outgoing street starts behind the corner.
-  if (p.environment == Environment::Urban) {
+  if (p.environment == Environment::Urban || p.environment == Environment::Parking) {
     for (const auto& [s0, s1] : curv.turns) {
       const Vec2 a = plan.route.main.point(s0), b = plan.route.main.point(s1);
       plan.route.side_streets.emplace_back(std::vector<Vec2>{a, a + kSideStreetHalf * plan.route.main.tangent(s0)});

@@ -176,6 +176,23 @@ std::vector<Part> makeCyclist(Rng& rng) {
           Part::box(V(-0.1, -0.1, 1.65), V(0.12, 0.1, 1.9), 0.3f)};      // head
 }
 
+std::vector<Part> makePedestrian(Rng& rng) {
+  const double h = rng.uniform(1.55, 1.95), w = 0.5 * rng.uniform(0.4, 0.5);  // height, half shoulder width
+  const float trousers = reflect(rng, 0.08, 0.4), top = reflect(rng, 0.1, 0.6);
+  const double hip = 0.5 * h, neck = 0.82 * h;
+  std::vector<Part> parts = {
+      Part::box(V(-0.08, -0.7 * w, 0.0), V(0.08, -0.1 * w, hip), trousers),          // legs
+      Part::box(V(-0.08, 0.1 * w, 0.0), V(0.08, 0.7 * w, hip), trousers),
+      Part::box(V(-0.12, -w, hip), V(0.12, w, neck), top),                            // torso and arms
+      Part::ellipsoid(V(0.0, 0.0, 0.5 * (neck + h)), V(0.09, 0.08, 0.5 * (h - neck)), 0.3f)};  // head
+  if (rng.uniform() < 0.3) parts.push_back(Part::box(V(-0.15, w, 0.45 * h), V(0.15, w + 0.12, 0.7 * h), reflect(rng, 0.1, 0.5)));
+  return parts;
+}
+
+std::vector<Part> makePillar(double side, double height, float reflectivity) {
+  return {Part::box(V(-0.5 * side, -0.5 * side, -0.5), V(0.5 * side, 0.5 * side, height), reflectivity)};
+}
+
 std::vector<Part> makeGantry(double half_width, Rng& rng) {
   std::vector<Part> parts;
   const float metal = reflect(rng, 0.35, 0.5);

@@ -68,8 +68,34 @@ Preset corridor() {
   return p;
 }
 
+/// A parking lot or deck: slow driving along 6 m aisles, 90-degree corners into the next aisle,
+/// cross aisles every 25-45 m, stops for pedestrians; everything within a few metres.
+Preset parking() {
+  Preset p;
+  p.name = "parking";
+  p.environment = Environment::Parking;
+  p.cruise_min_mps = 1.5, p.cruise_max_mps = 3.0;
+  p.accel_mps2 = 1.0, p.decel_mps2 = 1.5, p.lateral_accel_mps2 = 1.5;
+  p.straight_min_m = 30.0, p.straight_max_m = 80.0;
+  p.turn_radius_min_m = 5.0, p.turn_radius_max_m = 8.0;
+  p.turn_angle_min_deg = 80.0, p.turn_angle_max_deg = 95.0;
+  p.stop_probability = 0.4;
+  p.stop_min_s = 1.0, p.stop_max_s = 4.0;
+  p.crossing_spacing_min_m = 25.0, p.crossing_spacing_max_m = 45.0;
+  p.lane_width_m = 3.0;
+  p.shoulder_m = 0.0, p.sidewalk_m = 6.0, p.curb_height_m = 0.0;  // the bays are paved, no curb
+  p.parked_occupancy_min = 0.5, p.parked_occupancy_max = 0.95;
+  p.oncoming_per_km = 8.0;
+  p.cyclists_per_km = 0.0;
+  p.lead_car_probability = 0.15;
+  p.crossing_car_probability = 0.3;
+  p.traffic_speed_min_mps = 2.0, p.traffic_speed_max_mps = 4.0;
+  p.pedestrians_per_km = 60.0;
+  return p;
+}
+
 const std::vector<Preset>& allPresets() {
-  static const std::vector<Preset> presets = {urban(), country(), highway(), corridor()};
+  static const std::vector<Preset> presets = {urban(), country(), highway(), corridor(), parking()};
   return presets;
 }
 
@@ -79,7 +105,7 @@ const Preset& presetByName(const std::string& name) {
   for (const auto& p : allPresets()) {
     if (p.name == name) return p;
   }
-  throw Error("unknown preset '" + name + "'; choose one of urban, country, highway, corridor");
+  throw Error("unknown preset '" + name + "'; choose one of urban, country, highway, corridor, parking");
 }
 
 std::vector<std::string> presetNames() {

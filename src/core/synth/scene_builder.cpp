@@ -269,6 +269,71 @@ void placeCorridorSide(Placer& placer, const Preset& p, int side) {
   placer.placeRun(0.0, placer.lane().length(), 10.0, side, d, -0.2, 0.2, 0.0, [] { return makeWall(10.0, 5.0, 0.4, 0.4f); });
 }
 
+// ---- parking ---------------------------------------------------------------------------------
+
+/// A car parked in a perpendicular bay, nose in or out, its near end `gap` beyond the aisle edge.
+void placeBayCar(Placer& placer, const Preset& p, double s, int side, double gap, Rng& rng) {
+  double len = 4.5;
+  const std::vector<Part> car = makeCar(rng, &len);
+  const bool nose_in = rng.uniform() < 0.6;
+  std::vector<Part> turned;
+  for (const Part& part : car) turned.push_back(quarterTurn(part, nose_in));  // its length now along y
+  const double centre = p.roadHalfWidth() + gap + 0.5 * len;
+  placer.place(turned, s, side, centre, 1.0, -0.5 * len, 0.5 * len, p.roadHalfWidth() - 0.1);
+}
+
+/// Rows of perpendicular bays along the aisle, in stretches that are either a parking deck
+/// (square pillars between every third bay at the aisle edge, a wall behind the bays) or an open
+/// lot (behind the bays a second row facing away, a planted island or a building front; light
+/// poles). Pillars, walls and cars stand 0.2-3 m from the aisle edge: a few metres from the sensor.
+void placeParkingSide(Placer& placer, const Preset& p, int side, Rng& rng) {
+  const double L = placer.lane().length();
+  const double aisle = p.roadHalfWidth(), back = aisle + p.bay_depth_m, bay = p.bay_width_m;
+  for (double s = rng.uniform(0.0, 5.0); s < L;) {
+    const double stretch = rng.uniform(20.0, 60.0), end = std::min(L, s + stretch);
+    const bool deck = rng.uniform() < 0.5;
+    const double occupancy = rng.uniform(p.parked_occupancy_min, p.parked_occupancy_max);
+    int k = 0;
+    for (double t = s; t + bay <= end; t += bay, ++k) {
+      if (deck && k % 3 == 0) {
+        placer.place(makePillar(0.4, rng.uniform(2.6, 3.2), static_cast<float>(rng.uniform(0.35, 0.55))), t, side,
+                     aisle + 0.4, 0.2, -0.2, 0.2, aisle - 0.1);
+      }
+      if (rng.uniform() < occupancy) placeBayCar(placer, p, t + 0.5 * bay + rng.uniform(-0.1, 0.1), side, rng.uniform(0.2, 0.8), rng);
+    }
+    if (deck) {
+      const double h = rng.uniform(2.5, 4.0);
+      const float refl = static_cast<float>(rng.uniform(0.3, 0.55));
+      placer.placeRun(s, end, 5.0, side, back + 0.5, -0.15, 0.15, aisle, [&] { return makeWall(5.0, h, 0.3, refl); });
+    } else {
+      const double u = rng.uniform();
+      if (u < 0.4) {  // a second row, back to back
+        for (double t = s; t + bay <= end; t += bay) {
+          if (rng.uniform() < occupancy) {
+            placeBayCar(placer, p, t + 0.5 * bay + rng.uniform(-0.1, 0.1), side, p.bay_depth_m + rng.uniform(0.2, 0.8), rng);
+          }
+        }
+      } else if (u < 0.75) {  // a planted island
+        for (double t = s + rng.uniform(0.0, 4.0); t < end; t += rng.uniform(6.0, 12.0)) {
+          if (rng.uniform() < 0.6) {
+            placer.place(makeTree(rng), t, side, back + 1.0, 0.4, -0.4, 0.4, aisle);
+          } else {
+            placer.place(makeBush(rng), t, side, back + 1.2, 1.0, -1.0, 1.0, aisle);
+          }
+        }
+      } else {  // a shop or campus building front
+        const double len = std::max(5.0, end - s - 1.0), depth = rng.uniform(10.0, 20.0);
+        placer.place(makeBuilding(len, depth, rng.uniform(4.0, 12.0), rng), 0.5 * (s + end), side,
+                     back + rng.uniform(1.0, 3.0), 0.5 * len, -1.5, depth, aisle);
+      }
+      for (double t = s + rng.uniform(0.0, 10.0); t < end; t += rng.uniform(20.0, 30.0)) {
+        placer.place(makePole(PoleKind::Light, rng), t, side, back + 0.4, 0.25, -0.25, 0.25, aisle);
+      }
+    }
+    s = end + rng.uniform(0.0, 3.0);
+  }
+}
+
 // ---- traffic ---------------------------------------------------------------------------------
 
 /// Time at which the ego vehicle passes arc length s on the main road (or a negative value when
@@ -278,6 +343,41 @@ double egoTimeAt(const DrivePlan& plan, double s) {
     if (plan.states[i].route_s >= s) return (static_cast<double>(i) - 1.0) * plan.period_s;
   }
   return -1.0;
+}
+
+/// Pedestrians walking along both edges of the main road, either way, and across it on the side
+/// streets a few seconds before or after the ego vehicle passes (parking).
+void addPedestrians(Scene& scene, const Preset& p, Rng& rng) {
+  const DrivePlan& plan = scene.plan();
+  const double s_begin = plan.states.front().route_s, s_end = plan.states.back().route_s;
+  const double edge = p.roadHalfWidth();
+  for (int side : {-1, 1}) {
+    for (double s = s_begin - 60.0; s < s_end + 60.0; s += rng.uniform(0.2, 1.8) * 1000.0 / p.pedestrians_per_km) {
+      Motion m;
+      m.offset_m = side * (edge - rng.uniform(0.15, 0.25));  // clear of the cars in the lanes and bays
+      m.reverse = rng.uniform() < 0.5;
+      m.s0 = s;
+      m.speed_mps = rng.uniform(0.8, 1.6);
+      m.sway_m = rng.uniform(0.0, 0.5);
+      m.sway_omega = 2.0 * kPi / rng.uniform(5.0, 15.0);
+      m.sway_phase = rng.uniform(0.0, 2.0 * kPi);
+      scene.addMoving(makePedestrian(rng), m);
+    }
+  }
+  for (std::size_t k = 0; k < plan.route.crossing_s.size(); ++k) {
+    if (rng.uniform() >= 0.6) continue;
+    const double t_ego = egoTimeAt(plan, plan.route.crossing_s[k]);
+    if (t_ego < 0.0) continue;
+    const double t_cross = t_ego + (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(2.0, 6.0);
+    const double mid = 0.5 * plan.route.side_streets[k].length(), v = rng.uniform(0.8, 1.6);
+    Motion m;
+    m.lane = static_cast<int>(k);
+    m.reverse = rng.uniform() < 0.5;
+    m.offset_m = rng.uniform(-2.0, 2.0);
+    m.speed_mps = v;
+    m.s0 = m.reverse ? mid + v * t_cross : mid - v * t_cross;
+    scene.addMoving(makePedestrian(rng), m);
+  }
 }
 
 void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
@@ -366,7 +466,9 @@ void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
     if (t_ego < 0.0) continue;
     const double t_cross = t_ego + (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(3.0, 8.0);
     const Lane& street = plan.route.side_streets[k];
-    const double mid = 0.5 * street.length(), v = rng.uniform(6.0, 10.0);
+    const double mid = 0.5 * street.length();
+    const double v = p.environment == Environment::Parking ? rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps)
+                                                           : rng.uniform(6.0, 10.0);
     Motion m;
     m.lane = static_cast<int>(k);
     m.reverse = rng.uniform() < 0.5;
@@ -375,6 +477,7 @@ void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
     m.s0 = m.reverse ? mid + v * t_cross : mid - v * t_cross;
     scene.addMoving(makeCar(rng), m);
   }
+  if (p.pedestrians_per_km > 0.0) addPedestrians(scene, p, rng);
 }
 
 }  // namespace
@@ -392,6 +495,7 @@ void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const
         case Environment::Country: placeCountrySide(placer, preset, side, side_rng); break;
         case Environment::Highway: placeHighwaySide(placer, preset, side, side_rng); break;
         case Environment::Corridor: placeCorridorSide(placer, preset, side); break;
+        case Environment::Parking: placeParkingSide(placer, preset, side, side_rng); break;
       }
     }
   }

@@ -136,6 +136,18 @@ Part Part::ellipsoid(const Eigen::Vector3d& center, const Eigen::Vector3d& radii
   return p;
 }
 
+Part quarterTurn(const Part& part, bool ccw) {
+  Part turned = part;
+  if (ccw) {
+    turned.lo = Eigen::Vector3d(-part.hi.y(), part.lo.x(), part.lo.z());
+    turned.hi = Eigen::Vector3d(-part.lo.y(), part.hi.x(), part.hi.z());
+  } else {
+    turned.lo = Eigen::Vector3d(part.lo.y(), -part.hi.x(), part.lo.z());
+    turned.hi = Eigen::Vector3d(part.hi.y(), -part.lo.x(), part.hi.z());
+  }
+  return turned;
+}
+
 bool intersect(const Part& part, const Eigen::Vector3d& o, const Eigen::Vector3d& d, ShapeHit& hit) {
   switch (part.kind) {
     case ShapeKind::Box: return intersectBox(part.lo, part.hi, o, d, hit);

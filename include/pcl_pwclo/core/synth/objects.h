@@ -32,6 +32,10 @@ std::vector<Part> makeGuardRail(double length);
 std::vector<Part> makeCar(Rng& rng, double* length = nullptr);
 /// A cyclist on a bike facing +x.
 std::vector<Part> makeCyclist(Rng& rng);
+/// A pedestrian facing +x, 1.55-1.95 m tall: legs, torso with arms, head; sometimes a bag.
+std::vector<Part> makePedestrian(Rng& rng);
+/// A square pillar (a parking deck's column), `side` wide, from below the ground to `height`.
+std::vector<Part> makePillar(double side, double height, float reflectivity);
 /// A sign gantry across a road of half width `half_width` (uprights at y = +-half_width).
 std::vector<Part> makeGantry(double half_width, Rng& rng);
 

@@ -13,7 +13,8 @@ enum class Environment {
   Urban,
   Country,
   Highway,
-  Corridor  ///< deliberately degenerate: two smooth walls and the ground (like KITTI 01's hardest parts)
+  Corridor,  ///< deliberately degenerate: two smooth walls and the ground (like KITTI 01's hardest parts)
+  Parking    ///< close range: rows of parked cars, pillars, walls, pedestrians, a few metres away
 };
 
 struct Preset {
@@ -40,6 +41,7 @@ struct Preset {
   double sidewalk_m = 3.0;         ///< beyond the curb
   double curb_height_m = 0.13;     ///< 0: no curb
   double parked_occupancy_min = 0.4, parked_occupancy_max = 0.9;  ///< 0: no parked cars
+  double bay_width_m = 2.6, bay_depth_m = 5.5;  ///< perpendicular parking bays (parking)
 
   // ---- traffic (per km of route) ----
   double oncoming_per_km = 12.0;
@@ -48,6 +50,7 @@ struct Preset {
   double lead_car_probability = 0.6;
   double crossing_car_probability = 0.7;
   double traffic_speed_min_mps = 6.0, traffic_speed_max_mps = 12.0;
+  double pedestrians_per_km = 0.0;     ///< walking along the road's edges, each side
 
   /// Half width of the paved road: median + lanes + shoulder (the curb sits here).
   double roadHalfWidth() const { return median_m + lanes_per_direction * lane_width_m + shoulder_m; }
@@ -56,8 +59,10 @@ struct Preset {
 };
 
 /// "urban" (0.6-1.1 m/frame, 90-degree corners, stops, buildings, parked cars), "country"
-/// (1.1-1.5 m/frame, wide curves, trees, fences, walls), "highway" (2-3 m/frame, barriers) or
-/// "corridor" (1.1-1.5 m/frame between two featureless walls: degenerate along the road).
+/// (1.1-1.5 m/frame, wide curves, trees, fences, walls), "highway" (2-3 m/frame, barriers),
+/// "corridor" (1.1-1.5 m/frame between two featureless walls: degenerate along the road) or
+/// "parking" (0.15-0.3 m/frame along 6 m aisles between rows of perpendicular parked cars,
+/// pillars and walls, tight corners, pedestrians walking: most returns within a few metres).
 /// Throws pwclo::Error naming the value and the choices for any other name.
 const Preset& presetByName(const std::string& name);
 std::vector<std::string> presetNames();

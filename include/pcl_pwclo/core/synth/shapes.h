@@ -37,6 +37,10 @@ struct Part {
                         float reflectivity, float mean_free_path_m = 0.0f, float pass_probability = 0.0f);
 };
 
+/// The part turned a quarter turn about the body's z axis, counter-clockwise seen from above when
+/// `ccw` ((x, y) -> (-y, x)), else clockwise ((x, y) -> (y, -x)); its bounds stay axis-aligned.
+Part quarterTurn(const Part& part, bool ccw);
+
 /// A ray's first hit of a part: distance along the (unit) ray and the surface normal.
 struct ShapeHit {
   double t = 0.0;          ///< entry distance
