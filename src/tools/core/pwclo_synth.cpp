@@ -1,20 +1,44 @@
-// pwclo_synth: synthetic HDL-64E LiDAR sequences with exact ground truth, in the KITTI layout.
+// pwclo_synth: synthetic LiDAR sequences (HDL-64E by default, or another Velodyne or Ouster) with
+// exact ground truth, in the KITTI layout.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "pcl_pwclo/core/error.h"
+#include "pcl_pwclo/core/synth/sensor_catalog.h"
 #include "pcl_pwclo/core/synth/sequence_writer.h"
+
+namespace {
+
+/// One line per --sensor: its beams, vertical field of view, columns and ranges (from the catalogue).
+std::string sensorTable() {
+  namespace synth = pwclo::synth;
+  std::string table;
+  char line[200];
+  for (const std::string& name : synth::sensorNames()) {
+    const synth::SensorSpec& spec = synth::sensorByName(name);
+    const std::vector<double> el = synth::SensorModel::nominalElevationsDeg(spec.config);
+    std::snprintf(line, sizeof line, "  %-8s %-30s %3zu beams %+6.2f..%+6.2f deg, %4d columns, %.1f-%.0f m, noise %.0f cm\n",
+                  name.c_str(), spec.model.c_str(), el.size(), el.front(), el.back(), spec.config.azimuth_steps,
+                  spec.config.min_range_m, spec.config.max_range_m, 100.0 * spec.config.range_noise_m);
+    table += line;
+  }
+  return table;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   namespace synth = pwclo::synth;
   CLI::App app{
       "pwclo_synth - write a synthetic LiDAR sequence in the KITTI odometry layout.\n\n"
-      "Simulates a Velodyne HDL-64E (64 beams in two blocks, ~2083 azimuth steps, 120 m, 2 cm noise,\n"
-      "drop-outs, reflectance in [0, 1]) 1.73 m above the road on a car driving through a procedural\n"
-      "street scene (facades, curbs, poles, signs, trees, bushes, walls, fences, parked cars) with\n"
-      "moving cars and cyclists. Writes\n"
+      "Simulates a spinning LiDAR at 10 Hz (default: the Velodyne HDL-64E, 64 beams in two blocks,\n"
+      "~2083 azimuth steps, 120 m, 2 cm noise, drop-outs, reflectance in [0, 1]) mounted 1.73 m above\n"
+      "the road on a car driving through a procedural scene (facades, curbs, poles, signs, trees,\n"
+      "bushes, walls, fences, parked cars; or a parking lot) with moving cars, cyclists and\n"
+      "pedestrians. Writes\n"
       "  ROOT/sequences/NN/velodyne/NNNNNN.bin  float32 x y z reflectance (sensor frame)\n"
       "  ROOT/sequences/NN/labels/NNNNNN.label  uint32 per point: 0 static, 1 ground, 100+k moving object k\n"
       "  ROOT/sequences/NN/calib.txt, times.txt (KITTI sequence 00's calibration; 0.1 s apart)\n"
@@ -26,39 +50,57 @@ int main(int argc, char** argv) {
       "  country  1.1-1.5 m/frame, wide curves; trees, fences, walls, hedges, houses\n"
       "  highway  2-3 m/frame; median barrier, guard rails, noise barriers, gantries, overtaking cars\n"
       "  corridor 1.1-1.5 m/frame between two smooth walls: deliberately degenerate along the road\n"
+      "  parking  0.15-0.3 m/frame along 6 m aisles: perpendicular parked cars, pillars, walls, islands,\n"
+      "           pedestrians walking and crossing; most returns within a few metres\n"
+      "Sensors (--sensor; figures from the makers' datasheets, docs/synthetic-data.md):\n" +
+          sensorTable() +
+      "--mount-height and --mount-pitch place the sensor (default 1.73 m, 0 deg: the KITTI mount); the\n"
+      "poses are those of the tilted sensor, and its points are in its own frame.\n"
       "With --trajectory the car follows a KITTI pose file's horizontal path and heading (converted\n"
       "to the LiDAR frame with sequence 00's Tr); height, pitch and roll follow the synthetic road so\n"
-      "that the sensor stays 1.73 m above it, and the preset chooses the scenery and traffic.\n\n"
+      "that the sensor stays at its mount height above it, and the preset chooses the scenery and traffic.\n\n"
       "Examples:\n"
       "  pwclo_synth --out data/synth --sequence 00 --frames 500 --preset urban --seed 1\n"
       "  pwclo_synth --out data/synth --sequence 01 --frames 1100 --preset highway --seed 2 --threads 2\n"
       "  pwclo_synth --out data/synth --sequence 05 --trajectory data/kitti_gt_poses/05.txt --seed 5\n"
-      "  pwclo_synth --out /tmp/static --frames 20 --no-moving-objects --overwrite\n"};
+      "  pwclo_synth --out /tmp/static --frames 20 --no-moving-objects --overwrite\n"
+      "  pwclo_synth --out data/synth --sequence 11 --frames 600 --preset parking --sensor vlp16 --mount-height 0.6\n"};
   synth::SequenceOptions opt;
   synth::WorldOptions& w = opt.world;
   std::size_t frames = 0;
-  std::string layout = "two-block";
-  bool no_moving = false, quiet = false;
+  std::string layout = "two-block", sensor = "hdl64";
+  double mount_height = synth::SensorConfig{}.height_m, mount_pitch = 0.0;
+  double jitter = 0.0, range_noise = 0.0, dropout = 0.0, max_range = 0.0, min_range = 0.0;
+  int azimuth_steps = 0;
+  bool no_moving = false, quiet = false, rolling_shutter = false;
   app.add_option("--out", opt.root, "dataset root to write into (created when missing)")->required();
   app.add_option("--sequence", opt.sequence, "sequence folder name, KITTI style 00..21")->capture_default_str();
   auto* frames_opt = app.add_option("--frames", frames, "number of frames (default with --trajectory: all its poses)");
-  app.add_option("--preset", w.preset, "urban, country, highway or corridor")->capture_default_str();
+  app.add_option("--preset", w.preset, "urban, country, highway, corridor or parking")->capture_default_str();
   app.add_option("--seed", w.seed, "random seed: everything (scene, motion, noise) follows from it")->capture_default_str();
   app.add_option("--threads", opt.threads, "worker threads over frames (0: all cores); the files do not depend on it")
       ->capture_default_str();
   app.add_flag("--overwrite", opt.overwrite, "replace an existing sequence folder and pose file");
   app.add_option("--trajectory", w.trajectory_file, "drive along this KITTI camera-frame pose file")->check(CLI::ExistingFile);
   app.add_option("--trajectory-start", w.trajectory_start, "first pose of --trajectory to use")->capture_default_str();
-  app.add_flag("--rolling-shutter", w.sensor.rolling_shutter,
+  app.add_flag("--rolling-shutter", rolling_shutter,
                "fire each column at its own time and compensate the ego motion (moving objects stay smeared)");
   app.add_flag("--no-moving-objects", no_moving, "a static world: no moving cars or cyclists");
-  app.add_option("--beams", layout, "elevation layout: two-block (the real HDL-64E) or uniform")
-      ->check(CLI::IsMember({"two-block", "uniform"}))->capture_default_str();
-  app.add_option("--jitter-deg", w.sensor.jitter_deg, "per-laser elevation jitter, uniform +-")->capture_default_str();
-  app.add_option("--azimuth-steps", w.sensor.azimuth_steps, "firings per laser per revolution")->capture_default_str();
-  app.add_option("--range-noise", w.sensor.range_noise_m, "range noise sigma along the ray, metres")->capture_default_str();
-  app.add_option("--dropout", w.sensor.dropout, "random drop-out probability per ray")->capture_default_str();
-  app.add_option("--max-range", w.sensor.max_range_m, "maximum range for bright targets, metres")->capture_default_str();
+  app.add_option("--sensor", sensor, "the LiDAR: hdl64, hdl32, vlp16, vlp32c, os1-64 or os1-128 (see above)")
+      ->capture_default_str();
+  app.add_option("--mount-height", mount_height, "the sensor origin's height above the road, metres (0.1..10)")
+      ->capture_default_str();
+  app.add_option("--mount-pitch", mount_pitch, "the sensor's tilt about its y axis, degrees, positive forward down (-45..45)")
+      ->capture_default_str();
+  auto* beams_opt = app.add_option("--beams", layout, "hdl64 only: elevation layout two-block (the real HDL-64E) or uniform")
+                        ->check(CLI::IsMember({"two-block", "uniform"}))->capture_default_str();
+  // These replace one figure of the --sensor's (the default: the sensor's own).
+  auto* jitter_opt = app.add_option("--jitter-deg", jitter, "per-laser elevation jitter, uniform +- (default 0.05)");
+  auto* steps_opt = app.add_option("--azimuth-steps", azimuth_steps, "firings per laser per revolution (default: the sensor's)");
+  auto* noise_opt = app.add_option("--range-noise", range_noise, "range noise sigma along the ray, metres (default: the sensor's)");
+  auto* dropout_opt = app.add_option("--dropout", dropout, "random drop-out probability per ray (default 0.07)");
+  auto* max_range_opt = app.add_option("--max-range", max_range, "maximum range for bright targets, metres (default: the sensor's)");
+  auto* min_range_opt = app.add_option("--min-range", min_range, "closer returns are discarded, metres (default: the sensor's)");
   app.add_flag("--quiet", quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -70,7 +112,23 @@ int main(int argc, char** argv) {
     }
     w.frames = frames;
     w.moving_objects = !no_moving;
-    w.sensor.layout = layout == "uniform" ? synth::BeamLayout::Uniform : synth::BeamLayout::TwoBlock;
+    const synth::SensorSpec& spec = synth::sensorByName(sensor);
+    w.sensor = spec.config;
+    if (beams_opt->count() > 0) {
+      if (!spec.config.elevations_deg.empty()) {
+        throw pwclo::Error("--beams " + layout + ": only for --sensor hdl64; " + sensor + " has its maker's elevation table");
+      }
+      w.sensor.layout = layout == "uniform" ? synth::BeamLayout::Uniform : synth::BeamLayout::TwoBlock;
+    }
+    if (jitter_opt->count() > 0) w.sensor.jitter_deg = jitter;
+    if (steps_opt->count() > 0) w.sensor.azimuth_steps = azimuth_steps;
+    if (noise_opt->count() > 0) w.sensor.range_noise_m = range_noise;
+    if (dropout_opt->count() > 0) w.sensor.dropout = dropout;
+    if (max_range_opt->count() > 0) w.sensor.max_range_m = max_range;
+    if (min_range_opt->count() > 0) w.sensor.min_range_m = min_range;
+    w.sensor.height_m = mount_height;
+    w.sensor.mount_pitch_deg = mount_pitch;
+    w.sensor.rolling_shutter = rolling_shutter;
     opt.progress = !quiet;
     const synth::SequenceSummary s = synth::writeSyntheticSequence(opt);
     std::printf("wrote %s/sequences/%s: %zu frames, %.1f m, %.0f points/scan, %zu static + %zu moving objects, "
