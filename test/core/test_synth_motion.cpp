@@ -50,14 +50,16 @@ TEST(SynthMotion, PresetSpeedsTurnsAndStopsAreKittiLike) {
     std::string preset;
     double lo, hi;  // mean metres per frame
   };
-  for (const Case& c : {Case{"urban", 0.45, 1.1}, Case{"country", 1.0, 1.5}, Case{"highway", 2.0, 3.0}}) {
+  for (const Case& c : {Case{"urban", 0.45, 1.1}, Case{"country", 1.0, 1.5}, Case{"highway", 2.0, 3.0},
+                        Case{"parking", 0.1, 0.3}}) {
     const synth::World world(options(c.preset, 1500, 3));
     const MotionStats s = stats(world.lidarPoses());
     EXPECT_GE(s.mean_step, c.lo) << c.preset;
     EXPECT_LE(s.mean_step, c.hi) << c.preset;
     EXPECT_LE(s.max_yaw_deg, 4.5) << c.preset;
-    EXPECT_LE(s.max_step, c.preset == "highway" ? 3.1 : c.preset == "country" ? 1.6 : 1.15) << c.preset;
-    if (c.preset == "urban") {
+    const double max_step = c.preset == "highway" ? 3.1 : c.preset == "country" ? 1.6 : c.preset == "parking" ? 0.35 : 1.15;
+    EXPECT_LE(s.max_step, max_step) << c.preset;
+    if (c.preset == "urban" || c.preset == "parking") {
       EXPECT_GE(s.max_yaw_deg, 1.5);  // corners
       EXPECT_GE(s.standing, 10u);     // a stop of a second or more
     }

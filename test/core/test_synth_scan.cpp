@@ -46,7 +46,7 @@ TEST(SynthScan, UrbanScansHoldKittiLikePointCountsAndEnoughNonGroundPoints) {
 }
 
 TEST(SynthScan, EveryPresetGivesTheNetworkEnoughPoints) {
-  for (const std::string preset : {"country", "highway", "corridor"}) {
+  for (const std::string preset : {"country", "highway", "corridor", "parking"}) {
     synth::WorldOptions o = urban(30, 2);
     o.preset = preset;
     const synth::World world(o);
@@ -92,7 +92,11 @@ TEST(SynthScan, GroundPointsLieOnTheGroundSurface) {
 }
 
 TEST(SynthScan, LabelsMarkExactlyThePointsOnMovingObjects) {
-  const synth::World world(urban(30, 5));
+  for (const std::string preset : {"urban", "parking"}) {  // parking: pedestrians too
+  SCOPED_TRACE(preset);
+  synth::WorldOptions options = urban(30, 5);
+  options.preset = preset;
+  const synth::World world(options);
   std::size_t moving_points = 0;
   for (std::size_t i = 0; i < world.frames(); i += 3) {
     const synth::ScanOutput out = world.scan(i);
@@ -119,6 +123,7 @@ TEST(SynthScan, LabelsMarkExactlyThePointsOnMovingObjects) {
     }
   }
   EXPECT_GT(moving_points, 500u);
+  }
 }
 
 TEST(SynthScan, NoMovingObjectsMeansNoMovingLabels) {

@@ -283,9 +283,10 @@ void placeBayCar(Placer& placer, const Preset& p, double s, int side, double gap
 }
 
 /// Rows of perpendicular bays along the aisle, in stretches that are either a parking deck
-/// (square pillars between every third bay at the aisle edge, a wall behind the bays) or an open
-/// lot (behind the bays a second row facing away, a planted island or a building front; light
-/// poles). Pillars, walls and cars stand 0.2-3 m from the aisle edge: a few metres from the sensor.
+/// (square pillars between every third bay at the aisle edge, a wall behind the bays, 2.6-3.2 m
+/// high; no ceiling) or an open lot (behind the bays a second row facing away, a planted island or a
+/// building front; light poles). Cars and pillars stand 0.2-1 m beyond the aisle edge, walls 6 m:
+/// a few metres from the sensor.
 void placeParkingSide(Placer& placer, const Preset& p, int side, Rng& rng) {
   const double L = placer.lane().length();
   const double aisle = p.roadHalfWidth(), back = aisle + p.bay_depth_m, bay = p.bay_width_m;
@@ -293,18 +294,19 @@ void placeParkingSide(Placer& placer, const Preset& p, int side, Rng& rng) {
     const double stretch = rng.uniform(20.0, 60.0), end = std::min(L, s + stretch);
     const bool deck = rng.uniform() < 0.5;
     const double occupancy = rng.uniform(p.parked_occupancy_min, p.parked_occupancy_max);
+    const double storey = rng.uniform(2.6, 3.2);  // a deck's pillars and walls
     int k = 0;
     for (double t = s; t + bay <= end; t += bay, ++k) {
       if (deck && k % 3 == 0) {
-        placer.place(makePillar(0.4, rng.uniform(2.6, 3.2), static_cast<float>(rng.uniform(0.35, 0.55))), t, side,
+        placer.place(makePillar(0.4, storey, static_cast<float>(rng.uniform(0.35, 0.55))), t, side,
                      aisle + 0.4, 0.2, -0.2, 0.2, aisle - 0.1);
       }
       if (rng.uniform() < occupancy) placeBayCar(placer, p, t + 0.5 * bay + rng.uniform(-0.1, 0.1), side, rng.uniform(0.2, 0.8), rng);
     }
     if (deck) {
-      const double h = rng.uniform(2.5, 4.0);
+      // The wall behind the bays, a storey high (an open deck: no ceiling is modelled).
       const float refl = static_cast<float>(rng.uniform(0.3, 0.55));
-      placer.placeRun(s, end, 5.0, side, back + 0.5, -0.15, 0.15, aisle, [&] { return makeWall(5.0, h, 0.3, refl); });
+      placer.placeRun(s, end, 5.0, side, back + 0.5, -0.15, 0.15, aisle, [&] { return makeWall(5.0, storey, 0.3, refl); });
     } else {
       const double u = rng.uniform();
       if (u < 0.4) {  // a second row, back to back
