@@ -2,14 +2,34 @@
 # shellcheck disable=SC2046  # pwclo_test_sequence_args prints words
 # Writes the synthetic KITTI-layout dataset that the shipped model is trained and tested on
 # (docs/model-card.md): train 00-05, validation 06, held-out test 07-10 (seeds never used in
-# training). Usage: scripts/make-synthetic-dataset.sh ROOT [frame-scale (default 1.0)] [threads]
+# training). Usage: scripts/make-synthetic-dataset.sh ROOT [frame-scale (default 1.0)] [threads] [mixture]
+# With a 4th argument "mixture" (or PWCLO_SYNTH_MIXTURE=1) it also writes the training sequences
+# 11-22: the other sensors (HDL-32E, VLP-16, VLP-32C, OS1-64, OS1-128), the parking preset and
+# mount heights of 0.5-2 m and pitches of a few degrees (docs/synthetic-data.md, "Mixture");
+# PWCLO_MIXTURE_HOLDOUT=SENSOR leaves that sensor's sequences out (to test on it). Sequences 00-10
+# are the same in both modes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/benchmark-common.sh
 source scripts/lib/benchmark-common.sh
-root=${1:?usage: scripts/make-synthetic-dataset.sh ROOT [frame-scale] [threads]}
+root=${1:?usage: scripts/make-synthetic-dataset.sh ROOT [frame-scale] [threads] [mixture]}
 scale=${2:-1.0}
 threads=${3:-1}
+mixture=${4:-}
+[ -z "$mixture" ] && [ "${PWCLO_SYNTH_MIXTURE:-0}" = 1 ] && mixture=mixture
+case $mixture in
+  ""|none) mixture="" ;;
+  mixture) ;;
+  *) pwclo_die "4th argument '$mixture': use 'mixture' (or leave it out)" ;;
+esac
+holdout=${PWCLO_MIXTURE_HOLDOUT:-}
+if [ -n "$holdout" ]; then
+  [ -n "$mixture" ] || pwclo_die "PWCLO_MIXTURE_HOLDOUT=$holdout needs the mixture mode (4th argument 'mixture')"
+  case $holdout in
+    hdl64|hdl32|vlp16|vlp32c|os1-64|os1-128) ;;
+    *) pwclo_die "PWCLO_MIXTURE_HOLDOUT=$holdout: not a sensor; use hdl64, hdl32, vlp16, vlp32c, os1-64 or os1-128" ;;
+  esac
+fi
 synth=${PWCLO_SYNTH:-build/pwclo_synth}
 frames() { python3 -c "print(max(20, int($1 * $scale)))"; }
 gt=data/kitti_gt_poses
@@ -27,4 +47,31 @@ run --sequence 07 $(pwclo_test_sequence_args 07) --frames "$(frames 400)"   # te
 run --sequence 08 $(pwclo_test_sequence_args 08) --frames "$(frames 400)"   # test
 run --sequence 09 $(pwclo_test_sequence_args 09) --frames "$(frames 400)"   # test
 run --sequence 10 $(pwclo_test_sequence_args 10) --frames "$(frames 300)"   # test
-echo "wrote $root (sequences 00-10)"
+if [ -z "$mixture" ]; then
+  echo "wrote $root (sequences 00-10)"
+  exit 0
+fi
+# The mixture: training sequences of other sensors, mounts and the parking preset (seeds 301-312,
+# used nowhere else).
+train="00-05"
+mix() {  # mix SEQUENCE SENSOR ARGS...
+  local seq=$1 sensor=$2
+  shift 2
+  if [ "$sensor" = "$holdout" ]; then echo "left out sequence $seq ($sensor held out)"; return; fi
+  run --sequence "$seq" --sensor "$sensor" "$@"
+  train="$train,$seq"
+}
+#   sequence sensor  preset                mount (m, deg)                       seed       frames
+mix 11 hdl32   --preset urban   --mount-height 1.84                     --seed 301 --frames "$(frames 600)"
+mix 12 hdl32   --preset parking --mount-height 1.2                      --seed 302 --frames "$(frames 600)"
+mix 13 vlp16   --preset urban   --mount-height 1.73                     --seed 303 --frames "$(frames 600)"
+mix 14 vlp16   --preset parking --mount-height 0.6                      --seed 304 --frames "$(frames 600)"
+mix 15 vlp32c  --preset country --mount-height 1.9                      --seed 305 --frames "$(frames 600)"
+mix 16 vlp32c  --preset parking --mount-height 1.0 --mount-pitch 3      --seed 306 --frames "$(frames 600)"
+mix 17 os1-64  --preset urban   --mount-height 1.8                      --seed 307 --frames "$(frames 600)"
+mix 18 os1-64  --preset parking --mount-height 0.8                      --seed 308 --frames "$(frames 600)"
+mix 19 os1-128 --preset highway --mount-height 2.0                      --seed 309 --frames "$(frames 400)"
+mix 20 os1-128 --preset parking --mount-height 1.5 --mount-pitch -2     --seed 310 --frames "$(frames 600)"
+mix 21 hdl64   --preset parking                                         --seed 311 --frames "$(frames 600)"
+mix 22 vlp16   --preset urban   --mount-height 0.5 --mount-pitch 4      --seed 312 --frames "$(frames 600)"
+echo "wrote $root (sequences 00-10 and the mixture); train with: --train $train --val 06"

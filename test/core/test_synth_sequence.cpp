@@ -209,3 +209,37 @@ TEST(SynthTool, HelpIsCompleteAndBadInputExitsNonZeroWithAClearMessage) {
   EXPECT_EQ(runTool(out + " --frames 3 --overwrite", &err), 0) << err;
   EXPECT_EQ(pwclo::KittiSequence(tmp.file("root"), "00").size(), 3u);
 }
+
+TEST(SynthTool, SensorAndMountOptionsReachTheFilesAndBadValuesAreNamed) {
+  pwclo_test::TempDir tmp;
+  std::string err;
+  const std::string help_file = tmp.file("help.txt");
+  ASSERT_EQ(std::system((std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --help > " + help_file).c_str()), 0);
+  const std::string help = pwclo::readFileBytes(help_file);
+  for (const char* word : {"--sensor", "--mount-height", "--mount-pitch", "--min-range", "parking", "hdl32", "vlp16",
+                           "vlp32c", "os1-64", "os1-128"}) {
+    EXPECT_NE(help.find(word), std::string::npos) << word;
+  }
+  const std::string out = " --out " + tmp.file("root") + " --frames 2 --azimuth-steps 300";
+  EXPECT_EQ(runTool(out + " --sensor hdl65", &err), 1);
+  EXPECT_NE(err.find("unknown sensor 'hdl65'; choose one of hdl64"), std::string::npos) << err;
+  EXPECT_EQ(runTool(out + " --mount-height -1", &err), 1);
+  EXPECT_NE(err.find("mount height -1 m"), std::string::npos) << err;
+  EXPECT_EQ(runTool(out + " --mount-pitch 60", &err), 1);
+  EXPECT_NE(err.find("mount pitch 60 deg"), std::string::npos) << err;
+  EXPECT_EQ(runTool(out + " --sensor vlp16 --beams uniform", &err), 1);
+  EXPECT_NE(err.find("--beams uniform: only for --sensor hdl64"), std::string::npos) << err;
+  EXPECT_TRUE(nothingWritten(tmp.file("root")));
+
+  ASSERT_EQ(runTool(out + " --sensor vlp16 --preset parking --mount-height 0.6 --mount-pitch 2", &err), 0) << err;
+  const std::string synth_txt = pwclo::readFileBytes(tmp.file("root") + "/sequences/00/synth.txt");
+  for (const char* line : {"sensor = vlp16\n", "beam_layout = table\n", "beams = 16\n", "preset = parking\n",
+                           "sensor_height_m = 0.6\n", "mount_pitch_deg = 2\n", "azimuth_steps = 300\n"}) {
+    EXPECT_NE(synth_txt.find(line), std::string::npos) << line << synth_txt;
+  }
+  const pwclo::KittiSequence seq(tmp.file("root"), "00");
+  ASSERT_EQ(seq.size(), 2u);
+  const pwclo::Scan scan = seq.scan(0);
+  EXPECT_GT(scan.rows(), 1000);
+  EXPECT_LE(scan.rows(), 16 * 300);
+}
