@@ -30,9 +30,18 @@ struct Fnv1a {
   }
 };
 
-/// The checksum of every frame's .bin bytes (float32 x y z reflectance), its labels and the
-/// camera-frame poses (as doubles) of a world.
-std::uint64_t worldChecksum(const synth::WorldOptions& options, std::size_t* points = nullptr) {
+/// The options of a world: a preset, a seed and a few frames, the default sensor.
+synth::WorldOptions world(const std::string& preset, std::uint64_t seed, std::size_t frames) {
+  synth::WorldOptions o;
+  o.preset = preset;
+  o.seed = seed;
+  o.frames = frames;
+  return o;
+}
+
+/// Expects the checksum of every frame's .bin bytes (float32 x y z reflectance), its labels and
+/// the camera-frame poses (as doubles) of a world.
+void expectChecksum(const synth::WorldOptions& options, std::uint64_t expected) {
   const synth::World world(options);
   Fnv1a f;
   std::size_t n = 0;
@@ -43,47 +52,26 @@ std::uint64_t worldChecksum(const synth::WorldOptions& options, std::size_t* poi
     n += out.labels.size();
   }
   for (const pwclo::SE3& T : world.cameraPoses()) f.add(T.data(), 16 * sizeof(double));
-  if (points) *points = n;
-  return f.h;
+  std::printf("%s: %zu points, checksum 0x%016llx\n", options.preset.c_str(), n, static_cast<unsigned long long>(f.h));
+  EXPECT_EQ(f.h, expected) << options.preset;
 }
 
 }  // namespace
 
-TEST(SynthDefaultBytes, UrbanDefaultSensorIsUnchanged) {
-  synth::WorldOptions o;
-  o.preset = "urban";
-  o.seed = 1;
-  o.frames = 3;
-  std::size_t points = 0;
-  const std::uint64_t h = worldChecksum(o, &points);
-  std::printf("urban: %zu points, checksum 0x%016llx\n", points, static_cast<unsigned long long>(h));
-  EXPECT_EQ(h, 0x9e0cdace7a08c7e8ULL);
-}
+TEST(SynthDefaultBytes, UrbanDefaultSensorIsUnchanged) { expectChecksum(world("urban", 1, 3), 0x9e0cdace7a08c7e8ULL); }
 
 TEST(SynthDefaultBytes, CountryRollingShutterUniformBeamsAreUnchanged) {
-  synth::WorldOptions o;
-  o.preset = "country";
-  o.seed = 7;
-  o.frames = 2;
+  synth::WorldOptions o = world("country", 7, 2);
   o.sensor.rolling_shutter = true;
   o.sensor.layout = synth::BeamLayout::Uniform;
-  std::size_t points = 0;
-  const std::uint64_t h = worldChecksum(o, &points);
-  std::printf("country: %zu points, checksum 0x%016llx\n", points, static_cast<unsigned long long>(h));
-  EXPECT_EQ(h, 0xbbed56cdcac9ed43ULL);
+  expectChecksum(o, 0xbbed56cdcac9ed43ULL);
 }
 
 TEST(SynthDefaultBytes, HighwayAlongAKittiTrajectoryIsUnchanged) {
-  synth::WorldOptions o;
-  o.preset = "highway";
-  o.seed = 3;
-  o.frames = 2;
+  synth::WorldOptions o = world("highway", 3, 2);
   o.trajectory_file = pwclo_test::dataDir() + "/kitti_gt_poses/01.txt";
   o.trajectory_start = 100;
-  std::size_t points = 0;
-  const std::uint64_t h = worldChecksum(o, &points);
-  std::printf("highway: %zu points, checksum 0x%016llx\n", points, static_cast<unsigned long long>(h));
-  EXPECT_EQ(h, 0xa263da7033027be2ULL);
+  expectChecksum(o, 0xa263da7033027be2ULL);
 }
 
 TEST(SynthDefaultBytes, WrittenSequenceFilesAreUnchanged) {

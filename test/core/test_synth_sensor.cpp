@@ -6,6 +6,7 @@
 #include <set>
 
 #include "pcl_pwclo/core/synth/raycast.h"
+#include "synth_flat_world.h"
 #include "test_util.h"
 
 namespace synth = pwclo::synth;
@@ -14,30 +15,7 @@ using pwclo::SE3;
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-/// A flat, empty world: the route is a straight road, nothing stands on it, and the sensor sits
-/// still 1.73 m above the ground at the origin.
-struct FlatWorld {
-  synth::DrivePlan plan;
-  synth::RoadRaster raster;
-  std::unique_ptr<synth::Ground> ground;
-  std::unique_ptr<synth::Scene> scene;
-  std::unique_ptr<synth::EgoTrajectory> ego;
-
-  explicit FlatWorld(double crown = 0.0) {
-    plan.route.main = synth::Lane({{-300.0, 0.0}, {300.0, 0.0}});
-    plan.states.assign(4, synth::PlanarState{});
-    raster.addLane(plan.route.main);
-    synth::GroundConfig gc;
-    gc.crown_slope = crown;
-    gc.curb_height_m = 0.0;
-    ground = std::make_unique<synth::Ground>(synth::Terrain::flat(), raster, gc);
-    scene = std::make_unique<synth::Scene>(plan, *ground);
-    scene->buildIndex();
-    SE3 T = SE3::Identity();
-    T(2, 3) = 1.73;
-    ego = std::make_unique<synth::EgoTrajectory>(std::vector<SE3>(4, T), 0.1);
-  }
-};
+using pwclo_test::FlatWorld;
 
 }  // namespace
 

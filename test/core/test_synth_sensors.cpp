@@ -11,6 +11,7 @@
 
 #include "pcl_pwclo/core/synth/sensor_catalog.h"
 #include "pcl_pwclo/core/synth/world.h"
+#include "synth_flat_world.h"
 #include "test_util.h"
 
 namespace synth = pwclo::synth;
@@ -65,32 +66,15 @@ std::vector<Datasheet> datasheets() {
   };
 }
 
-/// A flat, empty world with a closed room of 12 m high walls 10 m around a still sensor: every
-/// ray returns (from a wall or the ground) when drop-outs are off.
-struct Room {
-  synth::DrivePlan plan;
-  synth::RoadRaster raster;
-  std::unique_ptr<synth::Ground> ground;
-  std::unique_ptr<synth::Scene> scene;
-  std::unique_ptr<synth::EgoTrajectory> ego;
-
-  explicit Room(double height_m) {
-    plan.route.main = synth::Lane({{-300.0, 0.0}, {300.0, 0.0}});
-    plan.states.assign(4, synth::PlanarState{});
-    raster.addLane(plan.route.main);
-    synth::GroundConfig gc;
-    gc.crown_slope = 0.0;
-    gc.curb_height_m = 0.0;
-    ground = std::make_unique<synth::Ground>(synth::Terrain::flat(), raster, gc);
-    scene = std::make_unique<synth::Scene>(plan, *ground);
+/// A flat world with a closed room of 12 m high walls 10 m around the still sensor: every ray
+/// returns (from a wall or the ground) when drop-outs are off.
+struct Room : pwclo_test::FlatWorld {
+  Room() {
     const double a = 9.8, b = 10.2, top = 12.0;
     scene->addStatic({synth::Part::box({a, -b, -0.5}, {b, b, top}, 0.5f), synth::Part::box({-b, -b, -0.5}, {-a, b, top}, 0.5f),
                       synth::Part::box({-b, a, -0.5}, {b, b, top}, 0.5f), synth::Part::box({-b, -b, -0.5}, {b, -a, top}, 0.5f)},
                      {0.0, 0.0}, 0.0, 0.0);
     scene->buildIndex();
-    SE3 T = SE3::Identity();
-    T(2, 3) = height_m;
-    ego = std::make_unique<synth::EgoTrajectory>(std::vector<SE3>(4, T), 0.1);
   }
 };
 
@@ -156,7 +140,7 @@ TEST(SynthSensors, EachSensorsBeamsFieldOfViewAndRaysMatchItsDatasheet) {
     cfg.dropout = 0.0;
     pwclo::Rng srng(1), rng(2);
     const synth::SensorModel sensor(cfg, srng);
-    const Room room(1.73);
+    const Room room;
     const synth::ScanOutput out = synth::RayCaster(*room.scene, sensor).scan(*room.ego, 0, rng);
     // Every ray returns: beams x columns points.
     const std::size_t beams = sheet.elevations_deg.size();

@@ -347,6 +347,44 @@ double egoTimeAt(const DrivePlan& plan, double s) {
   return -1.0;
 }
 
+/// A body travelling along the main road `offset` from its centre line (left positive), against
+/// its direction when `reverse`, from arc length s0 at `speed`, swaying by `sway_m` with a period.
+Motion alongMainRoad(double offset, bool reverse, double s0, double speed, double sway_m, double sway_period_s,
+                     double sway_phase) {
+  Motion m;
+  m.offset_m = offset;
+  m.reverse = reverse;
+  m.s0 = s0;
+  m.speed_mps = speed;
+  m.sway_m = sway_m;
+  m.sway_omega = 2.0 * kPi / sway_period_s;
+  m.sway_phase = sway_phase;
+  return m;
+}
+
+/// A body crossing the main road along side street k (`offset` from its centre line) at
+/// `speed`, reaching the crossing at `t_cross`.
+Motion acrossMainRoad(const Route& route, std::size_t k, double t_cross, double speed, bool reverse, double offset) {
+  const double mid = 0.5 * route.side_streets[k].length();
+  Motion m;
+  m.lane = static_cast<int>(k);
+  m.reverse = reverse;
+  m.offset_m = offset;
+  m.speed_mps = speed;
+  m.s0 = reverse ? mid + speed * t_cross : mid - speed * t_cross;
+  return m;
+}
+
+/// With probability `p`, when the ego vehicle passes crossing k: a time `lo`-`hi` seconds before
+/// or after it, in `t_cross`. Returns false for none.
+bool crossingTime(const DrivePlan& plan, std::size_t k, double p, double lo, double hi, Rng& rng, double& t_cross) {
+  if (rng.uniform() >= p) return false;
+  const double t_ego = egoTimeAt(plan, plan.route.crossing_s[k]);
+  if (t_ego < 0.0) return false;
+  t_cross = t_ego + (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(lo, hi);
+  return true;
+}
+
 /// Pedestrians walking along both edges of the main road, either way, and across it on the side
 /// streets a few seconds before or after the ego vehicle passes (parking).
 void addPedestrians(Scene& scene, const Preset& p, Rng& rng) {
@@ -355,30 +393,21 @@ void addPedestrians(Scene& scene, const Preset& p, Rng& rng) {
   const double edge = p.roadHalfWidth();
   for (int side : {-1, 1}) {
     for (double s = s_begin - 60.0; s < s_end + 60.0; s += rng.uniform(0.2, 1.8) * 1000.0 / p.pedestrians_per_km) {
-      Motion m;
-      m.offset_m = side * (edge - rng.uniform(0.15, 0.25));  // clear of the cars in the lanes and bays
-      m.reverse = rng.uniform() < 0.5;
-      m.s0 = s;
-      m.speed_mps = rng.uniform(0.8, 1.6);
-      m.sway_m = rng.uniform(0.0, 0.5);
-      m.sway_omega = 2.0 * kPi / rng.uniform(5.0, 15.0);
-      m.sway_phase = rng.uniform(0.0, 2.0 * kPi);
-      scene.addMoving(makePedestrian(rng), m);
+      // Clear of the cars in the lanes and in the bays.
+      const double offset = side * (edge - rng.uniform(0.15, 0.25));
+      const bool reverse = rng.uniform() < 0.5;
+      const double v = rng.uniform(0.8, 1.6), sway = rng.uniform(0.0, 0.5), period = rng.uniform(5.0, 15.0),
+                   phase = rng.uniform(0.0, 2.0 * kPi);
+      scene.addMoving(makePedestrian(rng), alongMainRoad(offset, reverse, s, v, sway, period, phase));
     }
   }
   for (std::size_t k = 0; k < plan.route.crossing_s.size(); ++k) {
-    if (rng.uniform() >= 0.6) continue;
-    const double t_ego = egoTimeAt(plan, plan.route.crossing_s[k]);
-    if (t_ego < 0.0) continue;
-    const double t_cross = t_ego + (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(2.0, 6.0);
-    const double mid = 0.5 * plan.route.side_streets[k].length(), v = rng.uniform(0.8, 1.6);
-    Motion m;
-    m.lane = static_cast<int>(k);
-    m.reverse = rng.uniform() < 0.5;
-    m.offset_m = rng.uniform(-2.0, 2.0);
-    m.speed_mps = v;
-    m.s0 = m.reverse ? mid + v * t_cross : mid - v * t_cross;
-    scene.addMoving(makePedestrian(rng), m);
+    double t_cross = 0.0;
+    if (!crossingTime(plan, k, 0.6, 2.0, 6.0, rng, t_cross)) continue;
+    const double v = rng.uniform(0.8, 1.6);
+    const bool reverse = rng.uniform() < 0.5;
+    const double offset = rng.uniform(-2.0, 2.0);
+    scene.addMoving(makePedestrian(rng), acrossMainRoad(plan.route, k, t_cross, v, reverse, offset));
   }
 }
 
@@ -449,35 +478,20 @@ void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
     const double bike = p.median_m + p.lanes_per_direction * p.lane_width_m + 0.5;
     for (int dir : {-1, 1}) {
       for (double s = s_begin - 60.0; s < s_end + 60.0; s += gap(0.5 * p.cyclists_per_km)) {
-        Motion m;
-        m.offset_m = dir * bike;
-        m.reverse = dir > 0;
-        m.s0 = s;
-        m.speed_mps = rng.uniform(4.0, 6.0);
-        m.sway_m = rng.uniform(0.0, 1.0);
-        m.sway_omega = 2.0 * kPi / rng.uniform(8.0, 20.0);
-        m.sway_phase = rng.uniform(0.0, 2.0 * kPi);
-        scene.addMoving(makeCyclist(rng), m);
+        const double v = rng.uniform(4.0, 6.0), sway = rng.uniform(0.0, 1.0), period = rng.uniform(8.0, 20.0),
+                     phase = rng.uniform(0.0, 2.0 * kPi);
+        scene.addMoving(makeCyclist(rng), alongMainRoad(dir * bike, dir > 0, s, v, sway, period, phase));
       }
     }
   }
   // Cars crossing at side streets, a few seconds before or after the ego vehicle passes.
   for (std::size_t k = 0; k < plan.route.crossing_s.size(); ++k) {
-    if (rng.uniform() >= p.crossing_car_probability) continue;
-    const double t_ego = egoTimeAt(plan, plan.route.crossing_s[k]);
-    if (t_ego < 0.0) continue;
-    const double t_cross = t_ego + (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(3.0, 8.0);
-    const Lane& street = plan.route.side_streets[k];
-    const double mid = 0.5 * street.length();
+    double t_cross = 0.0;
+    if (!crossingTime(plan, k, p.crossing_car_probability, 3.0, 8.0, rng, t_cross)) continue;
     const double v = p.environment == Environment::Parking ? rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps)
                                                            : rng.uniform(6.0, 10.0);
-    Motion m;
-    m.lane = static_cast<int>(k);
-    m.reverse = rng.uniform() < 0.5;
-    m.offset_m = m.reverse ? -p.laneOffset(0) : p.laneOffset(0);
-    m.speed_mps = v;
-    m.s0 = m.reverse ? mid + v * t_cross : mid - v * t_cross;
-    scene.addMoving(makeCar(rng), m);
+    const bool reverse = rng.uniform() < 0.5;
+    scene.addMoving(makeCar(rng), acrossMainRoad(plan.route, k, t_cross, v, reverse, reverse ? -p.laneOffset(0) : p.laneOffset(0)));
   }
   if (p.pedestrians_per_km > 0.0) addPedestrians(scene, p, rng);
 }

@@ -1,5 +1,7 @@
 #include "pcl_pwclo/core/synth/sensor_catalog.h"
 
+#include <utility>
+
 #include "pcl_pwclo/core/error.h"
 
 namespace pwclo::synth {
@@ -22,53 +24,49 @@ SensorSpec hdl64() {
   return {"hdl64", "Velodyne HDL-64E S2/S3", SensorConfig{}};
 }
 
+/// A Velodyne: its table, azimuth steps at 10 Hz, bright-target range and noise. None gives a
+/// dark-target range (the HDL-64E's ratio, 1/3, is used) or a minimum range (0.5 m, ours).
+SensorConfig velodyne(const char* model, std::vector<double> elevations_deg, int azimuth_steps, double max_range_m,
+                      double range_noise_m) {
+  SensorConfig c;
+  c.model = model;
+  c.elevations_deg = std::move(elevations_deg);
+  c.azimuth_steps = azimuth_steps;
+  c.max_range_m = max_range_m;
+  c.dark_range_m = max_range_m / 3.0;
+  c.min_range_m = 0.5;
+  c.range_noise_m = range_noise_m;
+  return c;
+}
+
 SensorSpec hdl32() {
   // HDL-32E user manual, firing-order table: 32 lasers +10.67 .. -30.67 deg, 1.33 deg apart;
   // datasheet: ~695,000 points/s (-> 2172 per laser per turn at 10 Hz, 0.166 deg), up to 100 m,
-  // +-2 cm typical. The manual's "valid data range" starts at 5 cm: 0.5 m is ours.
-  SensorConfig c;
-  c.model = "hdl32";
-  c.elevations_deg = {10.67,  9.33,   8.00,   6.67,   5.33,   4.00,   2.67,   1.33,   0.00,   -1.33,  -2.67,
-                      -4.00,  -5.33,  -6.66,  -8.00,  -9.33,  -10.67, -12.00, -13.33, -14.67, -16.00, -17.33,
-                      -18.67, -20.00, -21.33, -22.67, -24.00, -25.33, -26.66, -28.00, -29.33, -30.67};
-  c.azimuth_steps = 2172;
-  c.max_range_m = 100.0;
-  c.dark_range_m = 100.0 / 3.0;  // not given: the HDL-64E's dark/bright ratio
-  c.min_range_m = 0.5;
-  c.range_noise_m = 0.02;
-  return {"hdl32", "Velodyne HDL-32E", c};
+  // +-2 cm typical. (The manual's "valid data range" starts at 5 cm.)
+  return {"hdl32", "Velodyne HDL-32E",
+          velodyne("hdl32",
+                   {10.67,  9.33,   8.00,   6.67,   5.33,   4.00,   2.67,   1.33,   0.00,   -1.33,  -2.67,
+                    -4.00,  -5.33,  -6.66,  -8.00,  -9.33,  -10.67, -12.00, -13.33, -14.67, -16.00, -17.33,
+                    -18.67, -20.00, -21.33, -22.67, -24.00, -25.33, -26.66, -28.00, -29.33, -30.67},
+                   2172, 100.0, 0.02)};
 }
 
 SensorSpec vlp16() {
   // VLP-16 datasheet and user manual: 16 lasers +15 .. -15 deg, 2 deg apart; azimuth resolution
-  // 0.1-0.4 deg at 5-20 Hz (0.2 deg, 1800 steps, at 10 Hz); up to 100 m; +-3 cm typical. No
-  // minimum range given: 0.5 m is ours.
-  SensorConfig c;
-  c.model = "vlp16";
-  c.elevations_deg = evenly(15.0, -15.0, 16);
-  c.azimuth_steps = 1800;
-  c.max_range_m = 100.0;
-  c.dark_range_m = 100.0 / 3.0;
-  c.min_range_m = 0.5;
-  c.range_noise_m = 0.03;
-  return {"vlp16", "Velodyne VLP-16 (Puck)", c};
+  // 0.1-0.4 deg at 5-20 Hz (0.2 deg, 1800 steps, at 10 Hz); up to 100 m; +-3 cm typical.
+  return {"vlp16", "Velodyne VLP-16 (Puck)", velodyne("vlp16", evenly(15.0, -15.0, 16), 1800, 100.0, 0.03)};
 }
 
 SensorSpec vlp32c() {
   // VLP-32C user manual, laser table: 32 lasers +15 .. -25 deg, densest (1/3 deg) around the
   // horizon; azimuth resolution 0.1-0.4 deg at 5-20 Hz (0.2 deg, 1800 steps, at 10 Hz); up to
-  // 200 m; +-3 cm typical. No minimum range given: 0.5 m is ours.
-  SensorConfig c;
-  c.model = "vlp32c";
-  c.elevations_deg = {15.0,   10.333, 7.0,    4.667,  3.333,  2.333,  1.667,  1.333,  1.0,    0.667,  0.333,
-                      0.0,    -0.333, -0.667, -1.0,   -1.333, -1.667, -2.0,   -2.333, -2.667, -3.0,   -3.333,
-                      -3.667, -4.0,   -4.667, -5.333, -6.148, -7.254, -8.843, -11.31, -15.639, -25.0};
-  c.azimuth_steps = 1800;
-  c.max_range_m = 200.0;
-  c.dark_range_m = 200.0 / 3.0;
-  c.min_range_m = 0.5;
-  c.range_noise_m = 0.03;
-  return {"vlp32c", "Velodyne VLP-32C (Ultra Puck)", c};
+  // 200 m; +-3 cm typical.
+  return {"vlp32c", "Velodyne VLP-32C (Ultra Puck)",
+          velodyne("vlp32c",
+                   {15.0,   10.333, 7.0,    4.667,  3.333,  2.333,  1.667,  1.333,  1.0,    0.667,   0.333,
+                    0.0,    -0.333, -0.667, -1.0,   -1.333, -1.667, -2.0,   -2.333, -2.667, -3.0,    -3.333,
+                    -3.667, -4.0,   -4.667, -5.333, -6.148, -7.254, -8.843, -11.31, -15.639, -25.0},
+                   1800, 200.0, 0.03)};
 }
 
 SensorConfig os1(int beams, double half_fov_deg) {
