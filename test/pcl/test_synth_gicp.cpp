@@ -1,11 +1,14 @@
 // A geometry check of the generator with PCL: GICP between consecutive scans of a static
-// synthetic street recovers the ground-truth relative motion (poses <-> scans <-> frames agree).
+// synthetic street recovers the ground-truth relative motion (poses <-> scans <-> frames agree),
+// and on noise-free scans of hilly country it recovers each pair's pitch and roll to a few
+// thousandths of a degree: the scans and poses/NN.txt agree in pitch and roll too (issue 16, item 5).
 #include <gtest/gtest.h>
 
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/gicp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -17,8 +20,8 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace {
 
-/// The scan's points within 50 m, on a 0.25 m voxel grid.
-Cloud::Ptr downsampled(const pwclo::Scan& scan) {
+/// The scan's points within 50 m, on a voxel grid.
+Cloud::Ptr downsampled(const pwclo::Scan& scan, float voxel_m = 0.25f) {
   Cloud::Ptr cloud(new Cloud);
   for (Eigen::Index i = 0; i < scan.rows(); ++i) {
     if (std::hypot(scan(i, 0), scan(i, 1)) < 50.0f) cloud->push_back(pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2)));
@@ -26,7 +29,7 @@ Cloud::Ptr downsampled(const pwclo::Scan& scan) {
   Cloud::Ptr out(new Cloud);
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   grid.setInputCloud(cloud);
-  grid.setLeafSize(0.25f, 0.25f, 0.25f);
+  grid.setLeafSize(voxel_m, voxel_m, voxel_m);
   grid.filter(*out);
   return out;
 }
@@ -59,5 +62,64 @@ TEST(SynthGicp, ConsecutiveStaticScansRegisterToTheGroundTruth) {
                 err.block<3, 1>(0, 3).norm(), pwclo::rotationAngle(err) * 180.0 / 3.14159265358979323846);
     EXPECT_LT((err.block<3, 1>(0, 3).norm()), 0.03) << "frame " << j;
     EXPECT_LT(pwclo::rotationAngle(err) * 180.0 / 3.14159265358979323846, 0.1) << "frame " << j;
+  }
+}
+
+TEST(SynthGicp, NoiseFreeScansGiveBackThePitchAndRollOfTheGroundTruth) {
+  // Country roads roll and pitch with the terrain (up to ~0.2 deg between frames here). No noise,
+  // no drop-outs, no elevation jitter, no moving objects: what is left between the scans and the
+  // written poses is geometry. GICP starts from the true translation and NO rotation, so pitch
+  // and roll are its own findings.
+  synth::WorldOptions o;
+  o.preset = "country";
+  o.frames = 30;
+  o.seed = 501;
+  o.moving_objects = false;
+  o.sensor.jitter_deg = 0.0;
+  o.sensor.range_noise_m = 0.0;
+  o.sensor.dropout = 0.0;
+  const synth::World world(o);
+  const std::vector<pwclo::SE3> poses = world.lidarPoses();
+  const double kDeg = 180.0 / 3.14159265358979323846;
+  auto rotationVectorDeg = [&](const pwclo::SE3& T) {  // sensor frame: x roll, y pitch, z yaw
+    const Eigen::AngleAxisd aa(Eigen::Matrix3d(T.topLeftCorner<3, 3>()));
+    return Eigen::Vector3d(aa.axis() * aa.angle() * kDeg);
+  };
+  // The four pairs that pitch and roll the most.
+  std::vector<std::pair<double, std::size_t>> by_tilt;
+  for (std::size_t j = 1; j < poses.size(); ++j) {
+    const Eigen::Vector3d r = rotationVectorDeg(pwclo::relative(poses[j - 1], poses[j]));
+    by_tilt.emplace_back(std::hypot(r.x(), r.y()), j);
+  }
+  std::sort(by_tilt.rbegin(), by_tilt.rend());
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::size_t j = by_tilt[k].second;
+    const pwclo::SE3 gt = pwclo::relative(poses[j - 1], poses[j]);
+    pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
+    gicp.setInputSource(downsampled(world.scan(j).scan, 0.1f));
+    gicp.setInputTarget(downsampled(world.scan(j - 1).scan, 0.1f));
+    gicp.setMaxCorrespondenceDistance(0.5);
+    gicp.setMaximumIterations(100);
+    gicp.setTransformationEpsilon(1e-10);
+    Eigen::Matrix4f guess = Eigen::Matrix4f::Identity();
+    guess.topRightCorner<3, 1>() = gt.topRightCorner<3, 1>().cast<float>();
+    Cloud aligned;
+    gicp.align(aligned, guess);  // run to convergence
+    ASSERT_TRUE(gicp.hasConverged()) << "pair " << j;
+    const Eigen::Vector3d truth = rotationVectorDeg(gt);
+    const Eigen::Vector3d found = rotationVectorDeg(gicp.getFinalTransformation().cast<double>());
+    const Eigen::Vector3d err = found - truth;
+    std::printf("[ measured ] pair %2zu: true roll %+.4f pitch %+.4f deg, GICP error roll %+.5f pitch %+.5f yaw %+.5f deg\n",
+                j, truth.x(), truth.y(), err.x(), err.y(), err.z());
+    // Measured (2026-12-16): roll and pitch errors 0.0001-0.0075 deg on these four pairs (pitch
+    // 0.19-0.23 deg). Over all 29 pairs (pwclo_odometry --method gicp --voxel 0.1
+    // --max-correspondence 0.5 --max-iterations 100), medians 0.005 / 0.004 deg and a slope of the
+    // error against the truth of -0.04 to -0.05, the same with 0.05 m voxels and with the default
+    // noise: the data agree; the -0.6 once seen came from the registrations, not the ground truth.
+    EXPECT_LT(std::abs(err.x()), 0.03) << "roll, pair " << j;
+    EXPECT_LT(std::abs(err.y()), 0.03) << "pitch, pair " << j;
+    // Most of each tilt is recovered, not a fraction of it.
+    if (std::abs(truth.x()) > 0.08) EXPECT_LT(std::abs(err.x()), 0.25 * std::abs(truth.x())) << "roll, pair " << j;
+    if (std::abs(truth.y()) > 0.08) EXPECT_LT(std::abs(err.y()), 0.25 * std::abs(truth.y())) << "pitch, pair " << j;
   }
 }
