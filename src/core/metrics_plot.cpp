@@ -151,9 +151,11 @@ class PlotWriter {
       files.push_back(data("length_" + tag + "_m" + std::to_string(m) + ".dat", d.str()));
     }
     std::ostringstream s;
-    const std::string title = (pooled ? "All sequences (pooled)" : "Sequence " + tag) +
-                              ": error vs segment length (" + ev_.options.describeLengths() + ")";
-    s << "set multiplot layout 1,2 title " << gpString(title) << "\n"
+    // Two lines: the lengths' description is long and would run off a one-line title.
+    const std::string title = gpString((pooled ? "All sequences (pooled)" : "Sequence " + tag) +
+                                       ": error vs segment length") +
+                              ".\"\\n\"." + gpString("(" + ev_.options.describeLengths() + ")");
+    s << "set multiplot layout 1,2 title " << title << "\n"
       << "set xlabel 'Segment length [m]'\nset yrange [0:*]\nset grid\n"
       // below the axes, never over a curve; the points inside the frame
       << "set key outside bottom center horizontal height 1\nset offsets 0, 0, graph 0.05, 0\n"
@@ -209,7 +211,7 @@ class PlotWriter {
     std::ostringstream s;
     s << "set title " << gpString("Sequence " + seq + ": time per frame pair") << "\n"
       << "set xlabel 'Frame'\nset ylabel 'Time per pair [ms] (log scale)'\nset logscale y\nset grid\n"
-      << "set key outside bottom center horizontal\nplot ";
+      << "set key outside bottom center horizontal height 1\nplot ";
     bool first = true;
     for (std::size_t m = 0; m < ev_.methods.size(); ++m) {
       if (!ev_.methods[m].timing) continue;
