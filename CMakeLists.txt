@@ -167,7 +167,7 @@ foreach(header ${PWCLO_HEADERS})
   install(FILES include/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir})
 endforeach()
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pcl_pwclo/models
-  FILES_MATCHING PATTERN "*.pwclo")
+  FILES_MATCHING PATTERN "*.pwclo" PATTERN "training" EXCLUDE)  # training states stay in the source tree
 install(EXPORT pcl_pwcloTargets NAMESPACE pcl_pwclo:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_pwclo)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/pcl_pwcloConfig.cmake.in
