@@ -34,15 +34,20 @@ Cloud::Ptr downsampled(const pwclo::Scan& scan, float voxel_m = 0.25f) {
   return out;
 }
 
+/// A world without moving objects.
+synth::WorldOptions staticWorld(const std::string& preset, std::size_t frames, std::uint64_t seed) {
+  synth::WorldOptions o;
+  o.preset = preset;
+  o.frames = frames;
+  o.seed = seed;
+  o.moving_objects = false;
+  return o;
+}
+
 }  // namespace
 
 TEST(SynthGicp, ConsecutiveStaticScansRegisterToTheGroundTruth) {
-  synth::WorldOptions o;
-  o.preset = "urban";
-  o.frames = 8;
-  o.seed = 12;
-  o.moving_objects = false;
-  const synth::World world(o);
+  const synth::World world(staticWorld("urban", 8, 12));
   const std::vector<pwclo::SE3> poses = world.lidarPoses();
   for (std::size_t j : {2u, 5u, 7u}) {
     const pwclo::SE3 gt = pwclo::relative(poses[j - 1], poses[j]);  // maps scan j into scan j-1
@@ -70,11 +75,7 @@ TEST(SynthGicp, NoiseFreeScansGiveBackThePitchAndRollOfTheGroundTruth) {
   // no drop-outs, no elevation jitter, no moving objects: what is left between the scans and the
   // written poses is geometry. GICP starts from the true translation and NO rotation, so pitch
   // and roll are its own findings.
-  synth::WorldOptions o;
-  o.preset = "country";
-  o.frames = 30;
-  o.seed = 501;
-  o.moving_objects = false;
+  synth::WorldOptions o = staticWorld("country", 30, 501);
   o.sensor.jitter_deg = 0.0;
   o.sensor.range_noise_m = 0.0;
   o.sensor.dropout = 0.0;
