@@ -77,6 +77,12 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   void setCrop(double crop_x_m, double crop_y_m);
   /// Drop points with z < ground_z_m (default -1.18 m); `enabled = false` keeps the ground.
   void setGroundRemoval(bool enabled, double ground_z_m = -1.18);
+  /// The ground removal for a sensor mounted `height_m` above the road: drop what lies less than
+  /// 0.55 m above the road, as the default does for KITTI's HDL-64E at 1.73 m (z < 0.55 - height_m;
+  /// pwclo_synth --mount-height). Throws pwclo::Error unless 0 < height_m <= 10.
+  void setSensorHeight(double height_m) { setGroundRemoval(true, groundCutForSensorHeight(height_m)); }
+  /// 0.55 - height_m, the cut of setSensorHeight (checked as there).
+  static double groundCutForSensorHeight(double height_m);
   /// Seed of the point sampling (default 1): the same seed gives the same result.
   void setSeed(std::uint64_t seed);
   const RegistrationOptions& getOptions() const { return core_->options(); }

@@ -75,6 +75,21 @@ TEST(Registration, DefaultsAndName) {
   EXPECT_EQ(reg.getDevice(), "cpu");
 }
 
+TEST(Registration, SensorHeightSetsTheGroundCut) {
+  using Reg = PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>;
+  Reg reg;
+  reg.setSensorHeight(1.73);  // KITTI's mount: the default cut
+  EXPECT_NEAR(reg.getOptions().preprocess.ground_z_m, -1.18, 1e-12);
+  reg.setGroundRemoval(false);
+  reg.setSensorHeight(0.6);   // a small robot: 0.55 m above the road is 0.05 m below the sensor
+  EXPECT_TRUE(reg.getOptions().preprocess.remove_ground);
+  EXPECT_NEAR(reg.getOptions().preprocess.ground_z_m, -0.05, 1e-12);
+  EXPECT_PWCLO_ERROR(reg.setSensorHeight(0.0), "sensor height 0.000000 m");
+  EXPECT_PWCLO_ERROR(reg.setSensorHeight(-1.0), "more than 0 and at most 10");
+  EXPECT_PWCLO_ERROR(reg.setSensorHeight(std::nan("")), "sensor height");
+  EXPECT_NEAR(reg.getOptions().preprocess.ground_z_m, -0.05, 1e-12);  // a refused height changes nothing
+}
+
 TEST(Registration, GuessContractAligningWithGuessEqualsPretransformedSource) {
   auto source = streetCloud<pcl::PointXYZ>(1), target = streetCloud<pcl::PointXYZ>(2);
   const Eigen::Matrix4f G = smallMotion().cast<float>();

@@ -11,6 +11,7 @@
 #include "pcl_pwclo/core/file_io.h"
 #include "pcl_pwclo/core/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
+#include "pcl_pwclo/registration.h"
 #include "pcl_pwclo/odometry/odometry_runner.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/odometry/pwclo_method.h"
@@ -31,11 +32,16 @@ int main(int argc, char** argv) {
   pwclo_tools::OdometryArgs args;
   pwclo_tools::setupOdometryCli(app, args);
   auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, quiet, base, net, net_iterations, refine_name,
-          refine] = args;
+          refine, sensor_height_m] = args;
   CLI11_PARSE(app, argc, argv);
 
   try {
     refine.method = pcl_pwclo::parseRefinement(refine_name);
+    if (sensor_height_m > 0.0) {
+      net.preprocess.remove_ground = true;
+      net.preprocess.ground_z_m =
+          pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>::groundCutForSensorHeight(sensor_height_m);
+    }
     if (refine.method != pcl_pwclo::Refinement::kNone && method_name != "pwclo") {
       throw pwclo::Error("--refine " + refine_name + " refines PWCLO-Net's estimate: use it with --method pwclo");
     }

@@ -23,6 +23,7 @@ struct OdometryArgs {
   int net_iterations = 1;
   std::string refine_name = "none";  ///< pwclo: the refinement after the network (parseRefinement)
   pcl_pwclo::RefinementOptions refine;
+  double sensor_height_m = 0.0;  ///< pwclo: > 0 sets the ground removal for this mount height
 };
 
 /// Describes the tool in `app` and binds every option to a field of `a`.
@@ -78,6 +79,10 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   app.add_option("--refine-max-correspondence", a.refine.max_correspondence_m,
                  "pwclo --refine: maximum correspondence distance in metres")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--sensor-height", a.sensor_height_m,
+                 "pwclo: the sensor's height above the road in metres; drops what lies less than 0.55 m above the "
+                 "road (PWCLORegistration::setSensorHeight; 0: the default cut at z < -1.18 m, KITTI's 1.73 m mount)")
+      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", a.quiet, "no progress lines");
 }
 
