@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "test_util.h"
 
@@ -43,6 +44,16 @@ std::string readAll(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// [lo, hi] of "set AXISrange [lo:hi]" in a gnuplot script (a failure, and {0, 0}, when absent).
+std::pair<double, double> plotRange(const std::string& script, const std::string& axis) {
+  const std::string key = "set " + axis + "range [";
+  const auto at = script.find(key);
+  double lo = 0, hi = 0;
+  if (at == std::string::npos || std::sscanf(script.c_str() + at + key.size(), "%lf:%lf", &lo, &hi) != 2)
+    ADD_FAILURE() << "no '" << key << "lo:hi]' in\n" << script;
+  return {lo, hi};
 }
 
 // Two methods on sequences 04 and 07: "perturbed" (the golden 04, exact 07) and "exact".
@@ -139,12 +150,8 @@ TEST_F(PwcloEval, StraightShortRouteGetsASquareWindowAndLegendsOutside) {
                                  "' --lengths 10,20 --out '" + tmp.file("out") + "'");
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string script = readAll(tmp.file("out/plots/traj_00.gp"));
-  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
-  const auto xr = script.find("set xrange ["), yr = script.find("set yrange [");
-  ASSERT_NE(xr, std::string::npos) << script;
-  ASSERT_NE(yr, std::string::npos) << script;
-  ASSERT_EQ(std::sscanf(script.c_str() + xr, "set xrange [%lf:%lf]", &x0, &x1), 2) << script;
-  ASSERT_EQ(std::sscanf(script.c_str() + yr, "set yrange [%lf:%lf]", &y0, &y1), 2) << script;
+  const auto [x0, x1] = plotRange(script, "x");
+  const auto [y0, y1] = plotRange(script, "y");
   EXPECT_NEAR(x1 - x0, 1.1 * 43.0, 1e-6);  // the larger extent + 10 %
   EXPECT_NEAR(y1 - y0, 1.1 * 43.0, 1e-6);
   EXPECT_NEAR(0.5 * (x0 + x1), 0.015, 1e-6);  // centred on the data
@@ -166,8 +173,7 @@ TEST_F(PwcloEval, TinyRouteGetsTheMinimumSpan) {
                                  "' --lengths 1,2 --out '" + tmp.file("out") + "'");
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string script = readAll(tmp.file("out/plots/traj_00.gp"));
-  double x0 = 0, x1 = 0;
-  ASSERT_EQ(std::sscanf(script.c_str() + script.find("set xrange ["), "set xrange [%lf:%lf]", &x0, &x1), 2);
+  const auto [x0, x1] = plotRange(script, "x");
   EXPECT_DOUBLE_EQ(x1 - x0, 10.0);
 }
 

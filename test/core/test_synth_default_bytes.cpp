@@ -15,6 +15,7 @@
 
 #include "pcl_pwclo/core/synth/sequence_writer.h"
 #include "pcl_pwclo/core/synth/world.h"
+#include "synth_world.h"
 #include "test_util.h"
 
 namespace synth = pwclo::synth;
@@ -29,15 +30,6 @@ struct Fnv1a {
     for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ULL;
   }
 };
-
-/// The options of a world: a preset, a seed and a few frames, the default sensor.
-synth::WorldOptions world(const std::string& preset, std::uint64_t seed, std::size_t frames) {
-  synth::WorldOptions o;
-  o.preset = preset;
-  o.seed = seed;
-  o.frames = frames;
-  return o;
-}
 
 /// Expects the checksum of every frame's .bin bytes (float32 x y z reflectance), its labels and
 /// the camera-frame poses (as doubles) of a world.
@@ -58,17 +50,17 @@ void expectChecksum(const synth::WorldOptions& options, std::uint64_t expected) 
 
 }  // namespace
 
-TEST(SynthDefaultBytes, UrbanDefaultSensorIsUnchanged) { expectChecksum(world("urban", 1, 3), 0x9e0cdace7a08c7e8ULL); }
+TEST(SynthDefaultBytes, UrbanDefaultSensorIsUnchanged) { expectChecksum(pwclo_test::worldOptions("urban", 3, 1), 0x9e0cdace7a08c7e8ULL); }
 
 TEST(SynthDefaultBytes, CountryRollingShutterUniformBeamsAreUnchanged) {
-  synth::WorldOptions o = world("country", 7, 2);
+  synth::WorldOptions o = pwclo_test::worldOptions("country", 2, 7);
   o.sensor.rolling_shutter = true;
   o.sensor.layout = synth::BeamLayout::Uniform;
   expectChecksum(o, 0xbbed56cdcac9ed43ULL);
 }
 
 TEST(SynthDefaultBytes, HighwayAlongAKittiTrajectoryIsUnchanged) {
-  synth::WorldOptions o = world("highway", 3, 2);
+  synth::WorldOptions o = pwclo_test::worldOptions("highway", 2, 3);
   o.trajectory_file = pwclo_test::dataDir() + "/kitti_gt_poses/01.txt";
   o.trajectory_start = 100;
   expectChecksum(o, 0xa263da7033027be2ULL);

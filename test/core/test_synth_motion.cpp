@@ -7,6 +7,7 @@
 #include "pcl_pwclo/core/kitti.h"
 #include "pcl_pwclo/core/preprocess.h"
 #include "pcl_pwclo/core/synth/world.h"
+#include "synth_world.h"
 #include "test_util.h"
 
 namespace synth = pwclo::synth;
@@ -35,14 +36,6 @@ MotionStats stats(const std::vector<SE3>& poses) {
   return s;
 }
 
-synth::WorldOptions options(const std::string& preset, std::size_t frames, std::uint64_t seed) {
-  synth::WorldOptions o;
-  o.preset = preset;
-  o.frames = frames;
-  o.seed = seed;
-  return o;
-}
-
 }  // namespace
 
 TEST(SynthMotion, PresetSpeedsTurnsAndStopsAreKittiLike) {
@@ -52,7 +45,7 @@ TEST(SynthMotion, PresetSpeedsTurnsAndStopsAreKittiLike) {
   };
   for (const Case& c : {Case{"urban", 0.45, 1.1}, Case{"country", 1.0, 1.5}, Case{"highway", 2.0, 3.0},
                         Case{"parking", 0.1, 0.3}}) {
-    const synth::World world(options(c.preset, 1500, 3));
+    const synth::World world(pwclo_test::worldOptions(c.preset, 1500, 3));
     const MotionStats s = stats(world.lidarPoses());
     EXPECT_GE(s.mean_step, c.lo) << c.preset;
     EXPECT_LE(s.mean_step, c.hi) << c.preset;
@@ -67,7 +60,7 @@ TEST(SynthMotion, PresetSpeedsTurnsAndStopsAreKittiLike) {
 }
 
 TEST(SynthMotion, TheSensorStays173MetresAboveTheRoad) {
-  const synth::World world(options("urban", 200, 4));
+  const synth::World world(pwclo_test::worldOptions("urban", 200, 4));
   for (std::size_t i = 0; i < world.frames(); ++i) {
     const SE3& T = world.ego().frame(i);
     EXPECT_NEAR(T(2, 3) - world.ground().height(T(0, 3), T(1, 3)), 1.73, 1e-9);
@@ -78,7 +71,7 @@ TEST(SynthMotion, TheSensorStays173MetresAboveTheRoad) {
 
 TEST(SynthMotion, FollowsAKittiTrajectoryHorizontallyAndInHeading) {
   const std::string file = pwclo_test::dataDir() + "/kitti_gt_poses/07.txt";
-  synth::WorldOptions o = options("urban", 300, 1);
+  synth::WorldOptions o = pwclo_test::worldOptions("urban", 300, 1);
   o.trajectory_file = file;
   o.trajectory_start = 100;
   const synth::World world(o);
@@ -101,7 +94,7 @@ TEST(SynthMotion, FollowsAKittiTrajectoryHorizontallyAndInHeading) {
 }
 
 TEST(SynthMotion, AFullLengthKittiTrajectoryWorks) {
-  synth::WorldOptions o = options("urban", 0, 1);
+  synth::WorldOptions o = pwclo_test::worldOptions("urban", 0, 1);
   o.trajectory_file = pwclo_test::dataDir() + "/kitti_gt_poses/00.txt";
   const synth::World world(o);
   ASSERT_EQ(world.frames(), 4541u);

@@ -13,6 +13,7 @@
 #include <cstdio>
 
 #include "pcl_pwclo/core/synth/world.h"
+#include "synth_world.h"
 #include "test_util.h"
 
 namespace synth = pwclo::synth;
@@ -36,10 +37,7 @@ Cloud::Ptr downsampled(const pwclo::Scan& scan, float voxel_m = 0.25f) {
 
 /// A world without moving objects.
 synth::WorldOptions staticWorld(const std::string& preset, std::size_t frames, std::uint64_t seed) {
-  synth::WorldOptions o;
-  o.preset = preset;
-  o.frames = frames;
-  o.seed = seed;
+  synth::WorldOptions o = pwclo_test::worldOptions(preset, frames, seed);
   o.moving_objects = false;
   return o;
 }

@@ -1,0 +1,20 @@
+// The options of a synthetic world for the tests: a preset, a number of frames and a seed, with
+// the default sensor and traffic (tests change the rest on the copy they get).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "pcl_pwclo/core/synth/world.h"
+
+namespace pwclo_test {
+
+inline pwclo::synth::WorldOptions worldOptions(const std::string& preset, std::size_t frames, std::uint64_t seed) {
+  pwclo::synth::WorldOptions o;
+  o.preset = preset;
+  o.frames = frames;
+  o.seed = seed;
+  return o;
+}
+
+}  // namespace pwclo_test
