@@ -21,6 +21,11 @@ struct RegistrationOptions {
   pwclo::PreprocessOptions preprocess;///< crop, ground removal, N (0 = the model's N)
 };
 
+/// The ground-removal cut (PreprocessOptions::ground_z_m) for a sensor mounted `height_m` above
+/// the road: 0.55 - height_m, i.e. drop what lies less than 0.55 m above the road, as the default
+/// -1.18 m does for KITTI's HDL-64E at 1.73 m. Throws pwclo::Error unless 0 < height_m <= 10.
+double groundCutForSensorHeight(double height_m);
+
 class RegistrationCore {
  public:
   RegistrationCore();

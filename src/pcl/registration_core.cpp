@@ -9,6 +9,14 @@
 
 namespace pcl_pwclo {
 
+double groundCutForSensorHeight(double height_m) {
+  constexpr double kClearanceM = 0.55;  // KITTI: the cut at -1.18 m for the sensor 1.73 m up
+  if (!(height_m > 0.0 && height_m <= 10.0))
+    throw pwclo::Error("sensor height " + std::to_string(height_m) +
+                       " m: give the sensor's height above the road in metres, more than 0 and at most 10 (KITTI: 1.73)");
+  return kClearanceM - height_m;
+}
+
 using pwclo::SE3;
 
 struct RegistrationCore::Slot {

@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/registration.h"
 
 namespace pcl_pwclo {
@@ -136,15 +135,6 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::setGroundRemoval(bool 
   core_->options().preprocess.remove_ground = enabled;
   core_->options().preprocess.ground_z_m = ground_z_m;
   core_->invalidate();
-}
-
-template <typename PointSource, typename PointTarget, typename Scalar>
-double PWCLORegistration<PointSource, PointTarget, Scalar>::groundCutForSensorHeight(double height_m) {
-  constexpr double kClearanceM = 0.55;  // KITTI: the cut at -1.18 m for the sensor 1.73 m up
-  if (!(height_m > 0.0 && height_m <= 10.0))
-    throw pwclo::Error("sensor height " + std::to_string(height_m) +
-                       " m: give the sensor's height above the road in metres, more than 0 and at most 10 (KITTI: 1.73)");
-  return kClearanceM - height_m;
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>

@@ -11,7 +11,6 @@
 #include "pcl_pwclo/core/file_io.h"
 #include "pcl_pwclo/core/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
-#include "pcl_pwclo/registration.h"
 #include "pcl_pwclo/odometry/odometry_runner.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/odometry/pwclo_method.h"
@@ -39,8 +38,7 @@ int main(int argc, char** argv) {
     refine.method = pcl_pwclo::parseRefinement(refine_name);
     if (sensor_height_m > 0.0) {
       net.preprocess.remove_ground = true;
-      net.preprocess.ground_z_m =
-          pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>::groundCutForSensorHeight(sensor_height_m);
+      net.preprocess.ground_z_m = pcl_pwclo::groundCutForSensorHeight(sensor_height_m);
     }
     if (refine.method != pcl_pwclo::Refinement::kNone && method_name != "pwclo") {
       throw pwclo::Error("--refine " + refine_name + " refines PWCLO-Net's estimate: use it with --method pwclo");
