@@ -208,6 +208,8 @@ PairLoaderOptions trainingLoaderOptions(const TrainOptions& o) {
 TrainSummary train(const TrainOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   if (o.batch_size == 0) throw Error("--batch-size must be at least 1");
+  if (o.mask_supervision < 0 || !std::isfinite(o.mask_supervision))
+    throw Error("--mask-supervision must be a finite weight >= 0, got " + std::to_string(o.mask_supervision));
   if (o.threads > 0) torch::set_num_threads(o.threads);
   tuneAllocatorForInference();  // keeps glibc from re-mapping every layer's buffers each step (2x)
   const torch::Device device = nn::parseDevice(o.device);
@@ -224,8 +226,6 @@ TrainSummary train(const TrainOptions& o) {
   PreprocessOptions pre = o.preprocess;
   pre.num_points = o.model.num_points;
   PairDataset train_set(o.dataset_root, o.train_sequences, pre, o.augmentation);
-  if (o.mask_supervision < 0 || !std::isfinite(o.mask_supervision))
-    throw Error("--mask-supervision must be a finite weight >= 0, got " + std::to_string(o.mask_supervision));
   train_set.loadMotionLabels(o.mask_supervision > 0);
   std::unique_ptr<PairDataset> val_set;
   if (!o.val_sequences.empty()) {
