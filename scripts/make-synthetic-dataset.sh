@@ -51,8 +51,8 @@ if [ -z "$mixture" ]; then
   echo "wrote $root (sequences 00-10)"
   exit 0
 fi
-# The mixture: training sequences of other sensors, mounts and the parking preset (seeds 301-312,
-# used nowhere else).
+# The mixture: training sequences of other sensors, mounts and the parking preset (seeds 401-412,
+# used nowhere else: 301 and 302 are the main job's and the refinement benchmark's held-out seeds).
 train="00-05"
 mix() {  # mix SEQUENCE SENSOR ARGS...
   local seq=$1 sensor=$2
@@ -62,16 +62,16 @@ mix() {  # mix SEQUENCE SENSOR ARGS...
   train="$train,$seq"
 }
 #   sequence sensor  preset                mount (m, deg)                       seed       frames
-mix 11 hdl32   --preset urban   --mount-height 1.84                     --seed 301 --frames "$(frames 600)"
-mix 12 hdl32   --preset parking --mount-height 1.2                      --seed 302 --frames "$(frames 600)"
-mix 13 vlp16   --preset urban   --mount-height 1.73                     --seed 303 --frames "$(frames 600)"
-mix 14 vlp16   --preset parking --mount-height 0.6                      --seed 304 --frames "$(frames 600)"
-mix 15 vlp32c  --preset country --mount-height 1.9                      --seed 305 --frames "$(frames 600)"
-mix 16 vlp32c  --preset parking --mount-height 1.0 --mount-pitch 3      --seed 306 --frames "$(frames 600)"
-mix 17 os1-64  --preset urban   --mount-height 1.8                      --seed 307 --frames "$(frames 600)"
-mix 18 os1-64  --preset parking --mount-height 0.8                      --seed 308 --frames "$(frames 600)"
-mix 19 os1-128 --preset highway --mount-height 2.0                      --seed 309 --frames "$(frames 400)"
-mix 20 os1-128 --preset parking --mount-height 1.5 --mount-pitch -2     --seed 310 --frames "$(frames 600)"
-mix 21 hdl64   --preset parking                                         --seed 311 --frames "$(frames 600)"
-mix 22 vlp16   --preset urban   --mount-height 0.5 --mount-pitch 4      --seed 312 --frames "$(frames 600)"
+mix 11 hdl32   --preset urban   --mount-height 1.84                     --seed 401 --frames "$(frames 600)"
+mix 12 hdl32   --preset parking --mount-height 1.2                      --seed 402 --frames "$(frames 600)"
+mix 13 vlp16   --preset urban   --mount-height 1.73                     --seed 403 --frames "$(frames 600)"
+mix 14 vlp16   --preset parking --mount-height 0.6                      --seed 404 --frames "$(frames 600)"
+mix 15 vlp32c  --preset country --mount-height 1.9                      --seed 405 --frames "$(frames 600)"
+mix 16 vlp32c  --preset parking --mount-height 1.0 --mount-pitch 3      --seed 406 --frames "$(frames 600)"
+mix 17 os1-64  --preset urban   --mount-height 1.8                      --seed 407 --frames "$(frames 600)"
+mix 18 os1-64  --preset parking --mount-height 0.8                      --seed 408 --frames "$(frames 600)"
+mix 19 os1-128 --preset highway --mount-height 2.0                      --seed 409 --frames "$(frames 400)"
+mix 20 os1-128 --preset parking --mount-height 1.5 --mount-pitch -2     --seed 410 --frames "$(frames 600)"
+mix 21 hdl64   --preset parking                                         --seed 411 --frames "$(frames 600)"
+mix 22 vlp16   --preset urban   --mount-height 0.5 --mount-pitch 4      --seed 412 --frames "$(frames 600)"
 echo "wrote $root (sequences 00-10 and the mixture); train with: --train $train --val 06"

@@ -1,9 +1,36 @@
 #include "pcl_pwclo/core/pair_dataset.h"
 
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
 #include "pcl_pwclo/core/error.h"
 #include "pcl_pwclo/core/synth/labels.h"
 
 namespace pwclo {
+namespace {
+constexpr double kKittiSensorHeightM = 1.73;  // the mount the default ground cut (-1.18 m) is for
+
+// `sensor_height_m` of pwclo_synth's synth.txt (include/pcl_pwclo/core/synth/sequence_writer.h), if
+// the sequence has that file; a value that is not a height is an error naming the file.
+std::optional<double> synthSensorHeight(const std::string& root, const std::string& sequence) {
+  const std::filesystem::path path = std::filesystem::path(root) / "sequences" / sequence / "synth.txt";
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  const std::string key = "sensor_height_m = ";
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(key, 0) != 0) continue;
+    const std::string text = line.substr(key.size());
+    char* end = nullptr;
+    const double h = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0' || !(h > 0.0 && h <= 10.0))
+      throw Error(path.string() + ": sensor_height_m '" + text +
+                  "' is not a mount height in metres (0 < H <= 10); rewrite the sequence with pwclo_synth");
+    return h;
+  }
+  return std::nullopt;
+}
+}  // namespace
 
 PairDataset::PairDataset(const std::string& root, const std::vector<std::string>& sequences,
                          PreprocessOptions preprocess, AugmentationOptions augmentation)
@@ -20,6 +47,9 @@ PairDataset::PairDataset(const std::string& root, const std::vector<std::string>
       index_.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(j));
     }
     sequences_.push_back(std::move(seq));
+    PreprocessOptions pre = preprocess;
+    if (const auto h = synthSensorHeight(root, sequences[s])) pre.ground_z_m += kKittiSensorHeightM - *h;
+    preprocess_of_.push_back(pre);
   }
 }
 
@@ -38,7 +68,7 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   out.sequence = names_[s];
   out.frame = j;
   const Scan scan1 = seq.scan(j);
-  PreprocessResult pre1 = preprocess(scan1, preprocess_, rng, seq.scanPath(j));
+  PreprocessResult pre1 = preprocess(scan1, preprocess_of_[s], rng, seq.scanPath(j));
   out.pc1 = std::move(pre1.points);
   if (motion_labels_) {
     std::vector<std::uint32_t> labels;
@@ -52,7 +82,7 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
     for (std::size_t i = 0; i < pre1.indices.size(); ++i)
       out.moving1[i] = synth::isMovingLabel(labels[pre1.indices[i]]) ? 1.0f : 0.0f;
   }
-  out.pc2 = preprocess(seq.scan(prev), preprocess_, rng, seq.scanPath(prev)).points;
+  out.pc2 = preprocess(seq.scan(prev), preprocess_of_[s], rng, seq.scanPath(prev)).points;
   out.T_gt = seq.relativeLidar(j);
   if (augment) out.T_gt = augmentPair(out.pc1, out.T_gt, sampleAugmentation(augmentation_, rng));
   out.T_gt = orthonormalize(out.T_gt);

@@ -1,6 +1,7 @@
 // Training pairs and the worker-thread loader: ground truth direction, determinism, resume, shards.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <set>
 
 #include "pcl_pwclo/core/metrics_input.h"
@@ -186,4 +187,33 @@ TEST(PairLoaderTest, ShardsAreDisjoint) {
   EXPECT_EQ(seen.size(), 8u);
   o.batch_size = 8;
   EXPECT_PWCLO_ERROR(PairLoader(ds, o), "fewer than one batch");
+}
+
+// The ground removal follows the mount height written in pwclo_synth's synth.txt: the world's
+// points lie at z in [-1, 4] in the scan frame, so the default cut (-1.18 m, KITTI's 1.73 m
+// mount) keeps them all, and a sensor 0.6 m up (cut 0.55 - 0.6 = -0.05 m) loses those below.
+TEST(PairDatasetTest, GroundCutFollowsTheSequencesMountHeight) {
+  pwclo_test::TempDir dir;
+  writeTinyDataset(dir.path(), "00", 3);
+  writeTinyDataset(dir.path(), "01", 3);
+  writeTinyDataset(dir.path(), "02", 3);
+  const auto synthTxt = [&](const std::string& seq, const std::string& height) {
+    std::ofstream(dir.path() + "/sequences/" + seq + "/synth.txt")
+        << "generator = pwclo_synth 1\nsensor = vlp16\nsensor_height_m = " << height << "\nmount_pitch_deg = 0\n";
+  };
+  synthTxt("01", "0.6");
+  synthTxt("02", "1.73");
+  PairDataset ds(dir.path(), {"00", "01", "02"}, small());
+  EXPECT_EQ(ds.preprocessOf(0).ground_z_m, -1.18);        // no synth.txt: as given
+  EXPECT_NEAR(ds.preprocessOf(1).ground_z_m, -0.05, 1e-12);
+  EXPECT_EQ(ds.preprocessOf(2).ground_z_m, -1.18);        // the KITTI mount: exactly the default
+  Rng a(5), b(5);
+  const PairSample low = ds.get(3 + 1, a, false);   // sequence 01, frame 1
+  EXPECT_GT(low.pc1.col(2).minCoeff(), -0.05f);
+  EXPECT_GT(low.pc2.col(2).minCoeff(), -0.05f);
+  EXPECT_LT(ds.get(1, b, false).pc1.col(2).minCoeff(), -0.5f);  // sequence 00 keeps them
+  synthTxt("01", "tall");
+  EXPECT_PWCLO_ERROR(PairDataset(dir.path(), {"01"}, small()), "01/synth.txt: sensor_height_m 'tall'");
+  synthTxt("01", "0");
+  EXPECT_PWCLO_ERROR(PairDataset(dir.path(), {"01"}, small()), "is not a mount height");
 }

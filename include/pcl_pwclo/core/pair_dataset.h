@@ -45,6 +45,13 @@ class PairDataset {
   void loadMotionLabels(bool on) { motion_labels_ = on; }
   bool motionLabels() const { return motion_labels_; }
 
+  /// The preprocessing of sequence `s`. The ground removal follows the sensor's mount: when the
+  /// sequence has pwclo_synth's ROOT/sequences/NN/synth.txt with `sensor_height_m = H`, the cut
+  /// is the given one shifted by (1.73 - H), i.e. the same clearance above the road as the given
+  /// cut has for KITTI's HDL-64E at 1.73 m (the default -1.18 m becomes 0.55 - H, as
+  /// pcl_pwclo::groundCutForSensorHeight gives). Other sequences keep the given options.
+  const PreprocessOptions& preprocessOf(std::size_t s) const { return preprocess_of_[s]; }
+
   /// Pair `index` (0 <= index < size()), sampled with `rng`; augmented when `augment`.
   PairSample get(std::size_t index, Rng& rng, bool augment) const;
   /// (sequence number, frame j) of a pair index.
@@ -56,6 +63,7 @@ class PairDataset {
   std::vector<std::unique_ptr<KittiSequence>> sequences_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> index_;
   PreprocessOptions preprocess_;
+  std::vector<PreprocessOptions> preprocess_of_;  ///< per sequence: preprocess_ with its mount's ground cut
   AugmentationOptions augmentation_;
   bool motion_labels_ = false;
 };
