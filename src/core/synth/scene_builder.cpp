@@ -411,7 +411,10 @@ void addPedestrians(Scene& scene, const Preset& p, Rng& rng) {
   }
 }
 
-void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
+void addTraffic(Scene& scene, const Preset& preset, double scale, Rng& rng) {
+  // The densities x scale (x 1.0 is exact: the default draws are unchanged).
+  Preset p = preset;
+  for (double* per_km : {&p.oncoming_per_km, &p.same_direction_per_km, &p.cyclists_per_km, &p.pedestrians_per_km}) *per_km *= scale;
   const DrivePlan& plan = scene.plan();
   const double T = static_cast<double>(plan.frames()) * plan.period_s;
   const double s_begin = plan.states.front().route_s, s_end = plan.states.back().route_s;
@@ -484,14 +487,22 @@ void addTraffic(Scene& scene, const Preset& p, Rng& rng) {
       }
     }
   }
-  // Cars crossing at side streets, a few seconds before or after the ego vehicle passes.
+  // Cars crossing at side streets, a few seconds before or after the ego vehicle passes: scale
+  // chances per crossing (its whole part, plus one more with the fraction's probability; at 1 the
+  // draws are the preset's).
+  const int whole = static_cast<int>(scale);
+  const double fraction = scale - whole;
   for (std::size_t k = 0; k < plan.route.crossing_s.size(); ++k) {
-    double t_cross = 0.0;
-    if (!crossingTime(plan, k, p.crossing_car_probability, 3.0, 8.0, rng, t_cross)) continue;
-    const double v = p.environment == Environment::Parking ? rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps)
-                                                           : rng.uniform(6.0, 10.0);
-    const bool reverse = rng.uniform() < 0.5;
-    scene.addMoving(makeCar(rng), acrossMainRoad(plan.route, k, t_cross, v, reverse, reverse ? -p.laneOffset(0) : p.laneOffset(0)));
+    int chances = whole;
+    if (fraction > 0.0 && rng.uniform() < fraction) ++chances;
+    for (int c = 0; c < chances; ++c) {
+      double t_cross = 0.0;
+      if (!crossingTime(plan, k, p.crossing_car_probability, 3.0, 8.0, rng, t_cross)) continue;
+      const double v = p.environment == Environment::Parking ? rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps)
+                                                             : rng.uniform(6.0, 10.0);
+      const bool reverse = rng.uniform() < 0.5;
+      scene.addMoving(makeCar(rng), acrossMainRoad(plan.route, k, t_cross, v, reverse, reverse ? -p.laneOffset(0) : p.laneOffset(0)));
+    }
   }
   if (p.pedestrians_per_km > 0.0) addPedestrians(scene, p, rng);
 }
@@ -517,7 +528,7 @@ void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const
   }
   if (options.moving_objects) {
     Rng traffic = rng.split();
-    addTraffic(scene, preset, traffic);
+    addTraffic(scene, preset, options.traffic_scale, traffic);
   }
   scene.buildIndex();
 }

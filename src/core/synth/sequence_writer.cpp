@@ -56,6 +56,7 @@ std::string describeWorld(const World& world, const std::string& sequence) {
   out << "trajectory = " << (o.trajectory_file.empty() ? "(planned from the preset)" : o.trajectory_file) << "\n";
   out << "trajectory_start = " << o.trajectory_start << "\n";
   out << "moving_objects = " << boolText(o.moving_objects) << "\n";
+  out << "traffic_scale = " << num(o.traffic_scale) << "\n";
   out << "rolling_shutter = " << boolText(s.rolling_shutter) << "\n";
   out << "sensor = " << s.model << "\n";
   out << "beam_layout = "

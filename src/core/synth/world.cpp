@@ -36,6 +36,10 @@ World::World(const WorldOptions& options) : options_(options), preset_(&presetBy
   if (options.trajectory_file.empty() && options.frames == 0) {
     throw Error("frames: 0 frames asked; give at least 1 (e.g. --frames 100)");
   }
+  if (!(options.traffic_scale >= 0.0 && options.traffic_scale <= 20.0)) {
+    throw Error("traffic scale " + std::to_string(options.traffic_scale) +
+                ": give a factor in 0..20 (1: the preset's traffic, 3: three times the moving objects per km)");
+  }
   const double period = options.sensor.period_s;
   Rng sensor_rng(streamSeed(options.seed, kSensorStream));
   sensor_ = std::make_unique<SensorModel>(options.sensor, sensor_rng);
@@ -65,6 +69,7 @@ World::World(const WorldOptions& options) : options_(options), preset_(&presetBy
   Rng scene_rng(streamSeed(options.seed, kSceneStream));
   SceneOptions so;
   so.moving_objects = options.moving_objects;
+  so.traffic_scale = options.traffic_scale;
   populateScene(*scene_, *raster_, p, so, scene_rng);
   caster_ = std::make_unique<RayCaster>(*scene_, *sensor_);
 }

@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
       "  pwclo_synth --out data/synth --sequence 01 --frames 1100 --preset highway --seed 2 --threads 2\n"
       "  pwclo_synth --out data/synth --sequence 05 --trajectory data/kitti_gt_poses/05.txt --seed 5\n"
       "  pwclo_synth --out /tmp/static --frames 20 --no-moving-objects --overwrite\n"
+      "  pwclo_synth --out data/crowded --sequence 00 --frames 100 --preset urban --seed 5 --traffic-scale 3\n"
       "  pwclo_synth --out data/synth --sequence 11 --frames 600 --preset parking --sensor vlp16 --mount-height 0.6\n"};
   synth::SequenceOptions opt;
   synth::WorldOptions& w = opt.world;
@@ -86,6 +87,10 @@ int main(int argc, char** argv) {
   app.add_flag("--rolling-shutter", rolling_shutter,
                "fire each column at its own time and compensate the ego motion (moving objects stay smeared)");
   app.add_flag("--no-moving-objects", no_moving, "a static world: no moving cars or cyclists");
+  app.add_option("--traffic-scale", w.traffic_scale,
+                 "multiply the preset's moving cars, cyclists and pedestrians per km of route and its crossing cars "
+                 "(0..20; crowded scenes: 3; the car ahead stays one; 1 gives the same files as without it)")
+      ->capture_default_str();
   app.add_option("--sensor", sensor, "the LiDAR: hdl64, hdl32, vlp16, vlp32c, os1-64 or os1-128 (see above)")
       ->capture_default_str();
   app.add_option("--mount-height", mount_height, "the sensor origin's height above the road, metres (0.1..10)")

@@ -14,6 +14,10 @@ namespace pwclo::synth {
 
 struct SceneOptions {
   bool moving_objects = true;
+  /// Multiplies the preset's traffic densities (oncoming, same-direction, cyclists, pedestrians
+  /// per km) and the chances of a crossing car per side street; the cars ahead of and behind the
+  /// ego vehicle stay as they are: WorldOptions::traffic_scale.
+  double traffic_scale = 1.0;
 };
 
 /// Fills `scene` with the preset's scenery along the route of the scene's plan, and with traffic

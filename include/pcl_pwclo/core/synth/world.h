@@ -23,6 +23,10 @@ struct WorldOptions {
   std::string trajectory_file;
   std::size_t trajectory_start = 0;
   bool moving_objects = true;
+  /// Traffic densities x this (pwclo_synth --traffic-scale: crowded scenes, issue 14 item 3): the
+  /// preset's moving cars, cyclists and pedestrians per km of route multiplied; 1 (the default)
+  /// gives byte-identical files to a generator without the option; 0..20.
+  double traffic_scale = 1.0;
   SensorConfig sensor;
 };
 
