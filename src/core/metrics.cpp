@@ -46,6 +46,7 @@ void MetricOptions::validate() const {
     }
   }
   if (step_frames == 0) throw Error("start-frame step 0: the step must be at least 1 (KITTI: 10)");
+  if (gt_stride == 0) throw Error("ground-truth stride 0: give 1 (every pose) or N (every N-th, for pwclo_odometry --stride N)");
 }
 
 double toPercent(double fraction) { return fraction * 100.0; }

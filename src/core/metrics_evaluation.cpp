@@ -99,6 +99,11 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
                   " (KITTI has ground truth for 00-10 only); choose other --sequences");
     }
     gt.push_back(readPosesForEvaluation(path, read_policy));
+    if (options.gt_stride > 1) {  // every gt_stride-th pose, as pwclo_odometry --stride reads the scans
+      std::vector<SE3> kept;
+      for (std::size_t i = 0; i < gt.back().size(); i += options.gt_stride) kept.push_back(gt.back()[i]);
+      gt.back() = std::move(kept);
+    }
   }
   std::vector<std::vector<std::vector<SE3>>> results(result_dirs.size());
   for (std::size_t m = 0; m < result_dirs.size(); ++m) {

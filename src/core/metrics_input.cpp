@@ -95,7 +95,8 @@ void requireSameFrameCount(const std::vector<SE3>& gt, const std::string& gt_pat
   throw Error(result_path + ": " + std::to_string(result.size()) + " poses, but the ground truth " +
               gt_path + " has " + std::to_string(gt.size()) +
               "; the KITTI metric needs exactly one result pose per ground-truth frame (row i = "
-              "frame i): rerun the odometry over the whole sequence or check the sequence number");
+              "frame i): rerun the odometry over the whole sequence or check the sequence number (results of "
+              "pwclo_odometry --stride N: pwclo_eval --gt-stride N)");
 }
 
 std::string groundTruthPoseDir(const std::string& root) {

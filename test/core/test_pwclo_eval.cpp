@@ -207,6 +207,38 @@ TEST_F(PwcloEval, DifferentRowCountNamesBothCountsAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --gt-stride N: results of pwclo_odometry --stride N (every N-th scan) against every N-th
+// ground-truth pose; without it the row counts differ, and the error says what to pass.
+TEST_F(PwcloEval, GtStrideComparesEveryNthPose) {
+  pwclo_test::TempDir tmp;
+  std::ifstream in(kGt + "/04.txt");
+  fs::create_directories(tmp.file("half"));
+  std::ofstream half(tmp.file("half/04.txt"));
+  std::string line;
+  std::size_t n = 0;
+  for (std::size_t i = 0; std::getline(in, line); ++i)
+    if (i % 2 == 0) half << line << "\n", ++n;
+  half.close();
+  EXPECT_EQ(n, 136u);  // 271 poses: 0, 2, ..., 270
+  const std::string out = tmp.file("out");
+  ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("half") + "' --gt-stride 2 --lengths 100,200 --out '" + out + "' --no-plots");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const std::string csv = readAll(out + "/metrics.csv");
+  const auto at = csv.find("half,04,");
+  ASSERT_NE(at, std::string::npos) << csv;
+  double t_rel = -1, r_rel = -1;
+  ASSERT_EQ(std::sscanf(csv.c_str() + at + 8, "%lf,%lf", &t_rel, &r_rel), 2) << csv;
+  EXPECT_LT(t_rel, 1e-9);  // the exact poses: no error
+  EXPECT_LT(r_rel, 1e-9);
+  r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("half") + "' --out '" + tmp.file("out2") + "'");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.output.find("136 poses, but the ground truth"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("pwclo_eval --gt-stride N"), std::string::npos) << r.output;
+  r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("half") + "' --gt-stride 0 --out '" + tmp.file("out3") + "'");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.output.find("--gt-stride"), std::string::npos) << r.output;
+}
+
 TEST_F(PwcloEval, MissingSequenceAndBadPoseAreClearErrors) {
   pwclo_test::TempDir tmp;
   makeResults(tmp);

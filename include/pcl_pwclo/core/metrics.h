@@ -36,12 +36,15 @@ struct MetricOptions {
   std::vector<double> lengths_m = kittiSegmentLengths();  ///< segment lengths L, metres, > 0
   std::size_t step_frames = 10;                           ///< start frames f = 0, step, 2 step...
   MetricPrecision precision = MetricPrecision::kDouble;
+  /// evaluateFolders: compare against every gt_stride-th ground-truth pose from frame 0 (results of
+  /// pwclo_odometry --stride N: a lower frame rate); the start-frame step counts the poses kept.
+  std::size_t gt_stride = 1;
 
   /// True for the benchmark's setting (100..800 m, step 10): outputs that differ say so.
   bool isKittiStandard() const;
   /// "100..800 m (KITTI)" or, e.g., "10,20,...,80 m (not the KITTI benchmark's 100..800 m)".
   std::string describeLengths() const;
-  /// Throws pwclo::Error for an empty, non-positive or non-finite length, or step 0.
+  /// Throws pwclo::Error for an empty, non-positive or non-finite length, step 0 or gt_stride 0.
   void validate() const;
 };
 

@@ -43,10 +43,11 @@ int main(int argc, char** argv) {
       "  pwclo_eval --gt-dir data/kitti_gt_poses --result-dir runs/pwclo --result-dir runs/icp \\\n"
       "             --sequences 00-10 --out eval_00_10\n"
       "  pwclo_eval --gt-dir synth/ --result-dir runs/synth --lengths 10,20,30,40,50,60,70,80\n"
-      "  pwclo_eval --gt-dir data/kitti_gt_poses --result-dir runs/pwclo --devkit-precision\n"};
+      "  pwclo_eval --gt-dir data/kitti_gt_poses --result-dir runs/pwclo --devkit-precision\n"
+      "  pwclo_eval --gt-dir synth/ --result-dir runs/icp_stride2 --gt-stride 2   # pwclo_odometry --stride 2\n"};
   std::string gt_dir, sequences_text, lengths_text, out_dir = "eval_results";
   std::vector<std::string> result_dirs;
-  std::size_t step = 10;
+  std::size_t step = 10, gt_stride = 1;
   bool devkit = false, no_plots = false;
   app.add_option("--gt-dir", gt_dir, "ground truth: a KITTI root (ROOT/poses/NN.txt) or a folder of NN.txt")
       ->required();
@@ -60,6 +61,10 @@ int main(int argc, char** argv) {
                  "other lengths are flagged in every output)");
   app.add_option("--step", step, "start-frame step in frames (default 10, the benchmark's)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--gt-stride", gt_stride,
+                 "compare against every N-th ground-truth pose from frame 0: for results of pwclo_odometry "
+                 "--stride N (a lower frame rate); --step then counts the poses kept")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--devkit-precision", devkit,
                "compute every record exactly as the official devkit's evaluate_odometry.cpp: the "
                "poses as given (no orthonormalisation), its general 4x4 inverse (Gauss-Jordan, full "
@@ -74,6 +79,7 @@ int main(int argc, char** argv) {
     pwclo::MetricOptions options;
     if (!lengths_text.empty()) options.lengths_m = pwclo::parseLengthList(lengths_text);
     options.step_frames = step;
+    options.gt_stride = gt_stride;
     options.precision = devkit ? pwclo::MetricPrecision::kDevkitFloat32 : pwclo::MetricPrecision::kDouble;
     const std::vector<std::string> sequences =
         sequences_text.empty() ? std::vector<std::string>{} : pwclo::parseSequenceList(sequences_text);
