@@ -23,16 +23,18 @@ std::string guessPolicyName(GuessPolicy policy) {
 }
 
 std::vector<pwclo::Scan> preloadScans(const pwclo::ScanSequence& sequence, std::size_t first,
-                                      std::size_t count, bool progress) {
+                                      std::size_t count, bool progress, std::size_t stride) {
+  if (stride == 0) throw pwclo::Error("stride 0: give 1 (every scan) or more (every stride-th scan)");
   if (first >= sequence.size()) {
     throw pwclo::Error("first frame " + std::to_string(first) + " is beyond the sequence's " +
                        std::to_string(sequence.size()) + " scans");
   }
   const std::size_t end = count == 0 ? sequence.size() : std::min(sequence.size(), first + count);
   std::vector<pwclo::Scan> scans;
-  scans.reserve(end - first);
-  pwclo::Progress bar("loading scans", end - first, "scans", progress);
-  for (std::size_t i = first; i < end; ++i) {
+  const std::size_t n = (end - first + stride - 1) / stride;
+  scans.reserve(n);
+  pwclo::Progress bar("loading scans", n, "scans", progress);
+  for (std::size_t i = first; i < end; i += stride) {
     scans.push_back(sequence.scan(i));
     bar.advance();
   }

@@ -8,6 +8,7 @@
 #include <pcl/registration/ndt.h>
 #include <pcl/search/kdtree.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -88,6 +89,13 @@ class PclOdometry : public OdometryMethod {
   typename Cloud::Ptr previous_;
 };
 
+/// The error for a method name that is not one of baselineNames().
+pwclo::Error unknownMethod(const std::string& name) {
+  std::string list;
+  for (const auto& n : baselineNames()) list += (list.empty() ? "" : ", ") + n;
+  return pwclo::Error("unknown method '" + name + "'; choose one of " + list);
+}
+
 std::string describe(const BaselineOptions& o, const std::string& extra) {
   std::ostringstream s;
   s << "voxel " << o.voxel_m << " m, " << extra << ", PCL " << PCL_VERSION_PRETTY << ", 1 thread";
@@ -159,9 +167,48 @@ std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const Base
       << o.ndt_max_iterations << " iterations, epsilon " << o.ndt_epsilon;
     return std::make_unique<PclOdometry<pcl::PointXYZ, decltype(reg)::element_type>>(name, describe(o, p.str()), reg, xyz);
   }
-  std::string list;
-  for (const auto& n : baselineNames()) list += (list.empty() ? "" : ", ") + n;
-  throw pwclo::Error("unknown method '" + name + "'; choose one of " + list);
+  throw unknownMethod(name);
+}
+
+BaselineParams parseBaselineParams(const std::string& name) {
+  if (name == "shared") return BaselineParams::kShared;
+  if (name == "tuned") return BaselineParams::kTuned;
+  throw pwclo::Error("--baseline-params '" + name + "': choose shared (one set for every method) or tuned (one set per method, tuned on validation data)");
+}
+
+// The tuned sets: scripts/tune-baselines.sh (short grid, a coordinate descent), run 2026-12-17 on
+// the 2-core dev machine, on validation sequences only: pwclo_synth urban seed 701, country 702,
+// highway 703 (30 frames each, moving objects; seeds used nowhere else), identity guess, KITTI
+// metric on 10/20/30 m segments every 5 frames. Rule: a configuration with t_rel > 20 % on any of
+// them has lost the track and is out; then the lowest mean over the sequences of t_rel / best
+// t_rel + r_rel / best r_rel; ties (0.02) to the faster. Every configuration tried:
+// docs/benchmarks/tune.csv; docs/benchmarks.md, "Tuned baselines". What a tuning did not change
+// stays at the shared value (BaselineOptions' defaults).
+BaselineOptions tunedBaselineOptions(const std::string& method) {
+  BaselineOptions o;
+  if (method == "icp") {
+    o.max_correspondence_m = 3.0;
+    o.voxel_m = 0.4;
+  } else if (method == "icp_plane") {
+    o.max_correspondence_m = 1.0;
+    o.voxel_m = 0.4;
+  } else if (method == "gicp") {
+    o.max_correspondence_m = 2.0;
+    o.voxel_m = 0.25;
+  } else if (method == "ndt") {
+    o.ndt_resolution_m = 3.0;
+    o.voxel_m = 0.25;
+    o.ndt_step_m = 0.3;
+  } else {
+    throw unknownMethod(method);
+  }
+  return o;
+}
+
+BaselineOptions baselineOptions(const std::string& method, BaselineParams params) {
+  if (params == BaselineParams::kTuned) return tunedBaselineOptions(method);
+  if (std::find(baselineNames().begin(), baselineNames().end(), method) == baselineNames().end()) throw unknownMethod(method);
+  return BaselineOptions{};
 }
 
 }  // namespace pcl_pwclo

@@ -2,8 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 
 #include "pcl_pwclo/core/file_io.h"
+#include "pcl_pwclo/core/kitti.h"
 #include "pcl_pwclo/core/preprocess.h"
 #include "pcl_pwclo/core/random.h"
 #include "pcl_pwclo/odometry/odometry_runner.h"
@@ -133,4 +137,119 @@ TEST(OdometryRunner, TimingSummarySkipsFrameZero) {
   EXPECT_DOUBLE_EQ(s.max_ms, 100);  // not frame 0's 1000 ms
   EXPECT_DOUBLE_EQ(s.median_ms, 50.5);
   EXPECT_PWCLO_ERROR(parseGuessPolicy("zero"), "identity or constant-velocity");
+}
+
+// --baseline-params shared: exactly the one set every method ran with before the tuned sets
+// (docs/benchmarks.md, "Shared parameters").
+TEST(BaselineParams, SharedIsTheOneSetOfBefore) {
+  for (const std::string& m : baselineNames()) {
+    const BaselineOptions o = baselineOptions(m, BaselineParams::kShared);
+    EXPECT_EQ(o.voxel_m, 0.25) << m;
+    EXPECT_EQ(o.max_correspondence_m, 1.0) << m;
+    EXPECT_EQ(o.max_range_m, 0.0) << m;
+    EXPECT_EQ(o.max_iterations, 50) << m;
+    EXPECT_EQ(o.transformation_epsilon, 1e-6) << m;
+    EXPECT_EQ(o.normal_k, 20) << m;
+    EXPECT_EQ(o.ndt_resolution_m, 1.0) << m;
+    EXPECT_EQ(o.ndt_step_m, 0.1) << m;
+    EXPECT_EQ(o.ndt_max_iterations, 35) << m;
+    EXPECT_EQ(o.ndt_epsilon, 1e-4) << m;
+  }
+  EXPECT_PWCLO_ERROR(baselineOptions("pwclo", BaselineParams::kShared), "choose one of icp, icp_plane, gicp, ndt");
+  EXPECT_PWCLO_ERROR(tunedBaselineOptions("icp_magic"), "unknown method 'icp_magic'");
+}
+
+// The tuned sets are the ones docs/benchmarks.md ("Tuned baselines") lists, selected by
+// scripts/tune-baselines.sh; a change to either must change the other.
+TEST(BaselineParams, TunedSetsAreTheDocumentedOnes) {
+  struct Expected {
+    std::string method;
+    double voxel, max_correspondence, ndt_resolution, ndt_step;
+  };
+  for (const Expected& e : {Expected{"icp", 0.4, 3.0, 1.0, 0.1}, Expected{"icp_plane", 0.4, 1.0, 1.0, 0.1},
+                            Expected{"gicp", 0.25, 2.0, 1.0, 0.1}, Expected{"ndt", 0.25, 1.0, 3.0, 0.3}}) {
+    const BaselineOptions o = tunedBaselineOptions(e.method), via = baselineOptions(e.method, BaselineParams::kTuned);
+    EXPECT_EQ(o.voxel_m, e.voxel) << e.method;
+    EXPECT_EQ(o.max_correspondence_m, e.max_correspondence) << e.method;
+    EXPECT_EQ(o.ndt_resolution_m, e.ndt_resolution) << e.method;
+    EXPECT_EQ(o.ndt_step_m, e.ndt_step) << e.method;
+    // Not in the short grid: the shared values.
+    EXPECT_EQ(o.max_iterations, 50) << e.method;
+    EXPECT_EQ(o.transformation_epsilon, 1e-6) << e.method;
+    EXPECT_EQ(o.ndt_max_iterations, 35) << e.method;
+    EXPECT_EQ(o.ndt_epsilon, 1e-4) << e.method;
+    EXPECT_EQ(o.max_range_m, 0.0) << e.method;
+    EXPECT_EQ(o.normal_k, 20) << e.method;
+    EXPECT_EQ(via.voxel_m, o.voxel_m) << e.method;
+    EXPECT_EQ(via.max_correspondence_m, o.max_correspondence_m) << e.method;
+  }
+}
+
+TEST(BaselineParams, ParsingNamesTheValueAndTheChoices) {
+  EXPECT_EQ(parseBaselineParams("shared"), BaselineParams::kShared);
+  EXPECT_EQ(parseBaselineParams("tuned"), BaselineParams::kTuned);
+  EXPECT_PWCLO_ERROR(parseBaselineParams("best"), "--baseline-params 'best': choose shared (one set for every method) or tuned");
+}
+
+namespace {
+struct ToolRun {
+  int rc = 0;
+  std::string summary, err;  ///< NN_summary.txt (empty when not written), stderr
+  std::size_t poses = 0;     ///< lines of the KITTI pose file written
+};
+
+// Runs pwclo_odometry with `args` over `scans` scans of the street (0.5 m, 0.5 deg apart).
+ToolRun runOdometryTool(const std::string& args, int scans = 3) {
+  pwclo_test::TempDir dir;
+  const Points world = streetWorld(3, 30000);
+  std::filesystem::create_directories(dir.file("scans"));
+  for (int j = 0; j < scans; ++j) {
+    writeVelodyneBin(dir.file("scans/00000" + std::to_string(j) + ".bin"), observe(world, motion(0.5 * j, 0.5 * j)));
+  }
+  const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_odometry " + args + " --scans " + dir.file("scans") +
+                          " --out " + dir.file("out") + " --quiet > " + dir.file("log.txt") + " 2> " + dir.file("err.txt");
+  ToolRun r;
+  r.rc = std::system(cmd.c_str());
+  r.err = pwclo::readFileBytes(dir.file("err.txt"));
+  std::ifstream in(dir.file("out/scans_summary.txt"));
+  r.summary.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::ifstream poses(dir.file("out/scans.txt"));
+  for (std::string line; std::getline(poses, line);) ++r.poses;
+  return r;
+}
+}  // namespace
+
+TEST(BaselineParams, TheToolRefusesABadValueBeforeReadingData) {
+  const ToolRun r = runOdometryTool("--method icp --baseline-params best");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("--baseline-params 'best': choose shared (one set for every method) or tuned"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.summary.empty());
+}
+
+TEST(BaselineParams, TheToolRunsTunedByDefaultAndExplicitOptionsOverride) {
+  const ToolRun t = runOdometryTool("--method gicp"), s = runOdometryTool("--method gicp --baseline-params shared"),
+                o = runOdometryTool("--method gicp --voxel 0.3 --max-correspondence 0.7 --max-iterations 7 --epsilon 1e-5"),
+                n = runOdometryTool("--method ndt --baseline-params shared --ndt-resolution 2 --ndt-step 0.2 --ndt-iterations 9 --ndt-epsilon 1e-3");
+  for (const ToolRun* r : {&t, &s, &o, &n}) ASSERT_EQ(r->rc, 0) << r->err;
+  const std::string &tuned = t.summary, &shared = s.summary, &over = o.summary, &ndt = n.summary;
+  EXPECT_NE(tuned.find("parameters voxel 0.25 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 2 m, max 50 iterations, epsilon 1e-06"),
+            std::string::npos) << tuned;
+  EXPECT_NE(shared.find("parameters voxel 0.25 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 1 m, max 50 iterations, epsilon 1e-06"),
+            std::string::npos) << shared;
+  EXPECT_NE(over.find("parameters voxel 0.3 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 0.7 m, max 7 iterations, epsilon 1e-05"),
+            std::string::npos) << over;
+  EXPECT_NE(ndt.find("NDT resolution 2 m, step 0.2 m, max 9 iterations, epsilon 0.001"), std::string::npos) << ndt;
+}
+
+// --stride N: every N-th scan, one pose each (pwclo_eval --gt-stride N compares them).
+TEST(OdometryTool, StrideUsesEveryNthScan) {
+  const ToolRun all = runOdometryTool("--method icp", 5), every2 = runOdometryTool("--method icp --stride 2", 5),
+                every3 = runOdometryTool("--method icp --stride 3", 5), zero = runOdometryTool("--method icp --stride 0", 5);
+  for (const ToolRun* r : {&all, &every2, &every3}) ASSERT_EQ(r->rc, 0) << r->err;
+  EXPECT_EQ(all.poses, 5u);
+  EXPECT_EQ(every2.poses, 3u);  // scans 0, 2, 4
+  EXPECT_EQ(every3.poses, 2u);  // scans 0, 3
+  EXPECT_NE(every2.summary.find("frames 3\nstride 2\npairs 2\n"), std::string::npos) << every2.summary;
+  EXPECT_NE(zero.rc, 0);
+  EXPECT_NE(zero.err.find("--stride"), std::string::npos) << zero.err;
 }

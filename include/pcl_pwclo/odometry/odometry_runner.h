@@ -26,10 +26,11 @@ struct OdometryResult {
   std::vector<bool> converged;        ///< the method's own verdict per frame
 };
 
-/// Reads scans [first, first + count) of a sequence into memory (count 0: to the end), with a
-/// progress line, so that the timing of the method excludes disk reads.
+/// Reads scans first, first + stride, first + 2 stride, ... below first + count of a sequence into
+/// memory (count 0: to the end; stride > 1 is a lower frame rate), with a progress line, so that
+/// the timing of the method excludes disk reads. Throws pwclo::Error for stride 0.
 std::vector<pwclo::Scan> preloadScans(const pwclo::ScanSequence& sequence, std::size_t first = 0,
-                                      std::size_t count = 0, bool progress = true);
+                                      std::size_t count = 0, bool progress = true, std::size_t stride = 1);
 
 /// Runs `method` over `scans` in order.
 OdometryResult runOdometry(OdometryMethod& method, const std::vector<pwclo::Scan>& scans,

@@ -1,7 +1,9 @@
 // PCL's own registrations as odometry baselines: ICP point-to-point, ICP point-to-plane
-// (IterativeClosestPointWithNormals, normals timed as preprocessing), GICP and NDT, with one set of
-// documented, shared parameters (voxel 0.25 m, maximum correspondence distance 1.0 m: the KITTI
-// setting of fast_gicp's and small_gicp's benchmarks). PCL 1.13's four are single-threaded.
+// (IterativeClosestPointWithNormals, normals timed as preprocessing), GICP and NDT. Two parameter
+// sets: "shared", one documented set for all four (BaselineOptions' defaults: voxel 0.25 m, maximum
+// correspondence distance 1.0 m, the KITTI setting of fast_gicp's and small_gicp's benchmarks), and
+// "tuned", one set per method selected on validation data by scripts/tune-baselines.sh
+// (tunedBaselineOptions; docs/benchmarks.md, "Tuned baselines"). PCL 1.13's four are single-threaded.
 #pragma once
 
 #include <pcl/point_cloud.h>
@@ -51,6 +53,23 @@ pcl::PointCloud<pcl::PointNormal>::Ptr estimateNormals(const pcl::PointCloud<pcl
 
 /// The names accepted by makeBaseline: icp, icp_plane, gicp, ndt.
 const std::vector<std::string>& baselineNames();
+
+/// Which parameter set a baseline runs with (pwclo_odometry --baseline-params).
+enum class BaselineParams {
+  kShared,  ///< BaselineOptions' defaults, the same for every method
+  kTuned    ///< tunedBaselineOptions(method)
+};
+
+/// "shared" or "tuned"; throws pwclo::Error naming the value and the choices for anything else.
+BaselineParams parseBaselineParams(const std::string& name);
+
+/// The parameter set of `method` selected by scripts/tune-baselines.sh on validation sequences only
+/// (docs/benchmarks.md, "Tuned baselines": the grid, the rule and every configuration tried).
+/// Throws pwclo::Error for a name that is not in baselineNames().
+BaselineOptions tunedBaselineOptions(const std::string& method);
+
+/// BaselineOptions{} for kShared, tunedBaselineOptions(method) for kTuned.
+BaselineOptions baselineOptions(const std::string& method, BaselineParams params);
 
 /// Creates one of PCL's registrations as an odometry method; throws pwclo::Error for an unknown name.
 std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const BaselineOptions& options = {});

@@ -30,9 +30,11 @@ int main(int argc, char** argv) {
   CLI::App app;
   pwclo_tools::OdometryArgs args;
   pwclo_tools::setupOdometryCli(app, args);
-  auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, quiet, base, net, net_iterations, refine_name,
-          refine, sensor_height_m] = args;
   CLI11_PARSE(app, argc, argv);
+  const auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, stride, quiet, baseline_params,
+               base_overrides, net_, net_iterations, refine_name, refine_, sensor_height_m] = args;
+  auto net = net_;
+  auto refine = refine_;
 
   try {
     refine.method = pcl_pwclo::parseRefinement(refine_name);
@@ -43,6 +45,9 @@ int main(int argc, char** argv) {
     if (refine.method != pcl_pwclo::Refinement::kNone && method_name != "pwclo") {
       throw pwclo::Error("--refine " + refine_name + " refines PWCLO-Net's estimate: use it with --method pwclo");
     }
+    // The PCL methods' parameter set, checked before any data is read (pwclo ignores it).
+    const pcl_pwclo::BaselineOptions base =
+        method_name == "pwclo" ? pcl_pwclo::BaselineOptions{} : pwclo_tools::baselineOptionsFor(args, method_name);
     if (dataset.empty() == scans_dir.empty()) throw pwclo::Error("give either --dataset ROOT (with --sequence) or --scans FOLDER");
     std::unique_ptr<pwclo::ScanSequence> seq;
     pwclo::SE3 Tr = pwclo::SE3::Identity();
@@ -65,29 +70,30 @@ int main(int argc, char** argv) {
     const auto guess = pcl_pwclo::parseGuessPolicy(guess_name);
     fs::create_directories(out_dir);
 
-    const auto scans = pcl_pwclo::preloadScans(*seq, first, frames, !quiet);
+    const auto scans = pcl_pwclo::preloadScans(*seq, first, frames, !quiet, stride);
     const auto result = pcl_pwclo::runOdometry(*method, scans, guess, !quiet);
 
     std::vector<pwclo::SE3> cam;
     for (const auto& P : result.poses) cam.push_back(pwclo::lidarToCamera(P, Tr));
     const std::string base_path = (fs::path(out_dir) / stem).string();
     pwclo::writePosesKitti(base_path + ".txt", cam);
-    if (times.size() != scans.size() || first != 0) {
-      times.clear();
-      for (std::size_t i = 0; i < scans.size(); ++i) times.push_back(0.1 * double(first + i));
+    std::vector<double> scan_times = times;  // the times of the scans used: times.txt if they are all of it
+    if (times.size() != scans.size() || first != 0 || stride != 1) {
+      scan_times.clear();
+      for (std::size_t i = 0; i < scans.size(); ++i) scan_times.push_back(0.1 * double(first + i * stride));
     }
-    pwclo::writePosesTum(base_path + ".tum", result.poses, times);
+    pwclo::writePosesTum(base_path + ".tum", result.poses, scan_times);
     pcl_pwclo::writeTimingsCsv(base_path + "_timings.csv", result);
     const auto s = pcl_pwclo::summarizeTimings(result.timings);
     std::size_t not_converged = 0;
     for (bool c : result.converged) not_converged += c ? 0 : 1;
     char line[512];
     std::snprintf(line, sizeof line,
-                  "method %s\nparameters %s\nthreads %d\nguess %s\nframes %zu\npairs %zu\n"
+                  "method %s\nparameters %s\nthreads %d\nguess %s\nframes %zu\nstride %zu\npairs %zu\n"
                   "ms_per_pair_median %.2f\nms_per_pair_p90 %.2f\nms_per_pair_p99 %.2f\nms_per_pair_max %.2f\n"
                   "ms_per_pair_mean %.2f\nnot_converged %zu\npeak_rss_mib %.1f\n",
                   method->name().c_str(), method->parameters().c_str(), method->threads(), guess_name.c_str(),
-                  scans.size(), s.pairs, s.median_ms, s.p90_ms, s.p99_ms, s.max_ms, s.mean_ms, not_converged, peakRssMiB());
+                  scans.size(), stride, s.pairs, s.median_ms, s.p90_ms, s.p99_ms, s.max_ms, s.mean_ms, not_converged, peakRssMiB());
     pwclo::writeFileAtomic(base_path + "_summary.txt", [&](std::ostream& o) { o << line; });
     std::printf("%s: %zu frames, %.1f ms per pair (median; p99 %.1f, max %.1f), peak RSS %.0f MiB -> %s.txt\n",
                 method->name().c_str(), scans.size(), s.median_ms, s.p99_ms, s.max_ms, peakRssMiB(), base_path.c_str());

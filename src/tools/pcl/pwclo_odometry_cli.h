@@ -5,7 +5,9 @@
 #include <CLI/CLI.hpp>
 
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/refinement.h"
@@ -16,15 +18,36 @@ namespace pwclo_tools {
 /// What the command line sets.
 struct OdometryArgs {
   std::string method_name, dataset, sequence = "00", scans_dir, out_dir, guess_name = "constant-velocity";
-  std::size_t first = 0, frames = 0;
+  std::size_t first = 0, frames = 0, stride = 1;
   bool quiet = false;
-  pcl_pwclo::BaselineOptions base;
+  std::string baseline_params = "tuned";  ///< PCL methods: the parameter set (parseBaselineParams)
+  /// PCL methods: the options given explicitly (--voxel, ...), applied over the parameter set.
+  std::vector<std::function<void(pcl_pwclo::BaselineOptions&)>> base_overrides;
   pcl_pwclo::RegistrationOptions net;
   int net_iterations = 1;
   std::string refine_name = "none";  ///< pwclo: the refinement after the network (parseRefinement)
   pcl_pwclo::RefinementOptions refine;
   double sensor_height_m = 0.0;  ///< pwclo: > 0 sets the ground removal for this mount height
 };
+
+/// Adds a PCL-method option that, when given, sets `field` of the parameter set (over --baseline-params).
+template <typename T>
+void addBaselineOverride(CLI::App& app, OdometryArgs& a, const std::string& name, T pcl_pwclo::BaselineOptions::*field,
+                         const std::string& help) {
+  const T shared = pcl_pwclo::BaselineOptions{}.*field;
+  app.add_option_function<T>(
+         name, [&a, field](const T& v) { a.base_overrides.push_back([field, v](pcl_pwclo::BaselineOptions& o) { o.*field = v; }); },
+         help + " (default: the --baseline-params set's; shared " + CLI::detail::to_string(shared) + ")")
+      ->check(CLI::NonNegativeNumber);
+}
+
+/// The parameter set of PCL method `method` that the command line asks for: --baseline-params,
+/// then every explicit option over it. Throws pwclo::Error for a bad --baseline-params value.
+inline pcl_pwclo::BaselineOptions baselineOptionsFor(const OdometryArgs& a, const std::string& method) {
+  pcl_pwclo::BaselineOptions o = pcl_pwclo::baselineOptions(method, pcl_pwclo::parseBaselineParams(a.baseline_params));
+  for (const auto& set : a.base_overrides) set(o);
+  return o;
+}
 
 /// Describes the tool in `app` and binds every option to a field of `a`.
 inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
@@ -39,8 +62,11 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "  NN_timings.csv    per frame: preprocess_ms, register_ms, total_ms, converged\n"
       "  NN_summary.txt    method, parameters, time per pair (median, p90, p99, max), peak memory\n\n"
       "Methods: icp (point-to-point), icp_plane (point-to-plane, IterativeClosestPointWithNormals),\n"
-      "gicp, ndt: PCL 1.13's, single-threaded, with shared parameters (voxel 0.25 m, maximum\n"
-      "correspondence distance 1.0 m). pwclo: PWCLO-Net through PWCLORegistration with swap reuse\n"
+      "gicp, ndt: PCL 1.13's, single-threaded, with --baseline-params tuned (default: one parameter set\n"
+      "per method, selected on validation sequences by scripts/tune-baselines.sh, docs/benchmarks.md)\n"
+      "or shared (one set for all four: voxel 0.25 m, maximum correspondence distance 1.0 m, 50\n"
+      "iterations, epsilon 1e-6; NDT resolution 1.0 m, step 0.1 m, 35 iterations, epsilon 1e-4);\n"
+      "--voxel, --max-correspondence, ... override single values of either set. pwclo: PWCLO-Net through PWCLORegistration with swap reuse\n"
       "(each scan encoded once), the shipped model unless --model is given; --refine point-to-plane\n"
       "or gicp adds a few iterations of PCL's point-to-plane ICP or GICP after the network, from its\n"
       "estimate, on voxel-downsampled clouds, each source point weighted by the network's embedding\n"
@@ -48,6 +74,8 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "Examples:\n"
       "  pwclo_odometry --method gicp --dataset /data/kitti --sequence 07 --out results/gicp\n"
       "  pwclo_odometry --method icp --scans my_scans/ --out results/icp --guess constant-velocity\n"
+      "  pwclo_odometry --method ndt --baseline-params shared --ndt-resolution 2 --dataset /data/kitti --sequence 07 --out results/ndt\n"
+      "  pwclo_odometry --method pwclo --stride 2 --dataset /data/kitti --sequence 07 --out results/pwclo_5hz\n"
       "  pwclo_odometry --method pwclo --refine point-to-plane --dataset /data/kitti --sequence 07 --out results/pwclo_p2pl\n");
   app.add_option("--method", a.method_name, "icp | icp_plane | gicp | ndt | pwclo")->required();
   auto* ds = app.add_option("--dataset", a.dataset, "KITTI-layout dataset root (holds sequences/NN and poses/NN.txt)");
@@ -59,11 +87,23 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       ->capture_default_str()->check(CLI::IsMember({"identity", "constant-velocity"}));
   app.add_option("--first", a.first, "first frame")->capture_default_str();
   app.add_option("--frames", a.frames, "number of frames (0: to the end; pwclo_eval needs the whole sequence)")->capture_default_str();
-  app.add_option("--voxel", a.base.voxel_m, "PCL methods: voxel size in metres")->capture_default_str();
-  app.add_option("--max-correspondence", a.base.max_correspondence_m, "ICP / ICP plane / GICP: maximum correspondence distance in metres")->capture_default_str();
-  app.add_option("--max-iterations", a.base.max_iterations, "ICP / ICP plane / GICP: maximum iterations")->capture_default_str();
-  app.add_option("--max-range", a.base.max_range_m, "PCL methods: drop points farther than this (0: keep all)")->capture_default_str();
-  app.add_option("--ndt-resolution", a.base.ndt_resolution_m, "NDT: voxel resolution in metres")->capture_default_str();
+  app.add_option("--stride", a.stride,
+                 "use every N-th scan from --first (a lower frame rate: 2 = 5 Hz for a 10 Hz sensor); the poses "
+                 "written are those of the scans used, so evaluate with pwclo_eval --gt-stride N")
+      ->capture_default_str()->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
+  app.add_option("--baseline-params", a.baseline_params,
+                 "PCL methods: tuned (one parameter set per method, tuned on validation data) | shared (one set for all)")
+      ->capture_default_str();
+  using BO = pcl_pwclo::BaselineOptions;
+  addBaselineOverride(app, a, "--voxel", &BO::voxel_m, "PCL methods: voxel size in metres");
+  addBaselineOverride(app, a, "--max-correspondence", &BO::max_correspondence_m, "ICP / ICP plane / GICP: maximum correspondence distance in metres");
+  addBaselineOverride(app, a, "--max-iterations", &BO::max_iterations, "ICP / ICP plane / GICP: maximum iterations");
+  addBaselineOverride(app, a, "--epsilon", &BO::transformation_epsilon, "ICP / ICP plane / GICP: transformation epsilon (convergence)");
+  addBaselineOverride(app, a, "--max-range", &BO::max_range_m, "PCL methods: drop points farther than this (0: keep all)");
+  addBaselineOverride(app, a, "--ndt-resolution", &BO::ndt_resolution_m, "NDT: voxel resolution in metres");
+  addBaselineOverride(app, a, "--ndt-step", &BO::ndt_step_m, "NDT: line-search step in metres");
+  addBaselineOverride(app, a, "--ndt-iterations", &BO::ndt_max_iterations, "NDT: maximum iterations");
+  addBaselineOverride(app, a, "--ndt-epsilon", &BO::ndt_epsilon, "NDT: transformation epsilon (convergence)");
   app.add_option("--model", a.net.model_path, "pwclo: model file (default: the shipped model)");
   app.add_option("--device", a.net.device, "pwclo: cpu | cuda | cuda:N")->capture_default_str();
   app.add_option("--threads", a.net.threads, "pwclo: libtorch threads (0: all cores)")->capture_default_str();
