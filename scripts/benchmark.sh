@@ -15,8 +15,10 @@ Usage: scripts/benchmark.sh [OPTIONS]
 Runs pwclo_odometry for every method on the same sequences (scans pre-loaded; scan-to-scan),
 then pwclo_eval, and prints one row per method: t_rel [%] / r_rel [deg/100 m] per sequence and
 their mean, ms per frame pair over all pairs (median, p90, p99, max), peak memory, threads and
-initial guess. PWCLO-Net runs once per guess policy and thread count (rows pwclo-id-tN,
-pwclo-cv-tN); PCL 1.13's ICP, ICP point-to-plane, GICP and NDT are single-threaded (threads 1).
+initial guess. PWCLO-Net runs once per guess policy, thread count and refinement (rows
+pwclo-id-tN, pwclo-cv-tN, pwclo-id-tN-gicp ...); PCL 1.13's ICP, ICP point-to-plane, GICP and NDT
+are single-threaded (threads 1), with their tuned parameter sets (rows icp, ...) and/or the shared
+one (rows icp-shared, ...).
 Finished runs are kept and skipped when the command is run again (see --force).
 
 Data (default: the synthetic held-out test sequences 07-10 with moving objects, generated into
@@ -26,13 +28,22 @@ OUT/data):
   --generate           write the synthetic test sequences (07-10 only) into ROOT where missing
   --sequences LIST     comma-separated sequences (default 07,08,09,10)
   --frames N           frames per generated sequence (default 120; existing data is used whole)
+  --stride N           every N-th scan of each sequence (a lower frame rate; the ground truth is
+                       subsampled the same way: pwclo_odometry --stride, pwclo_eval --gt-stride;
+                       default 1)
 
 Methods:
   --methods LIST       any of pwclo,icp,icp_plane,gicp,ndt (default all)
   --model FILE         PWCLO-Net weight file (default models/pwclo_default.pwclo)
   --threads LIST       PWCLO-Net's thread sweep (default 1..all cores: $(seq -s, 1 "$(nproc)"))
   --guesses LIST       PWCLO-Net's initial guess policies (default identity,constant-velocity)
+  --refine LIST        PWCLO-Net's refinements after the network, any of none,point-to-plane,gicp
+                       (default none; rows pwclo-id-t1-gicp ... for the others)
   --pcl-guess POLICY   the guess of PCL's methods (default constant-velocity)
+  --baseline-params LIST
+                       the PCL methods' parameter sets, any of tuned,shared (default tuned: one set
+                       per method from scripts/tune-baselines.sh; shared: one set for all, rows
+                       icp-shared ...; docs/benchmarks.md, "Tuned baselines")
   --ablation NAME=FILE an extra PWCLO-Net row pwclo-NAME with model FILE (Table 3 ablations,
                        e.g. no_mask=runs/ablate_no_mask/best.pwclo); repeatable; runs with the
                        first guess policy and the largest thread count
@@ -59,13 +70,15 @@ Examples:
   scripts/benchmark.sh                                  # synthetic 07-10, 120 frames each
   scripts/benchmark.sh --data /data/kitti/dataset --out runs/kitti --model my.pwclo
   scripts/benchmark.sh --micro --docs docs/benchmarks   # what docs/benchmarks.md shows
+  scripts/benchmark.sh --baseline-params tuned,shared --refine none,gicp --stride 2 --out work/bench_5hz
 EOF
 }
 
 build=${PWCLO_BUILD_DIR:-build}
 data="" out=work/bench model=models/pwclo_default.pwclo frames=120 sequences=07,08,09,10
 methods=pwclo,icp,icp_plane,gicp,ndt threads=$(seq -s, 1 "$(nproc)") guesses=identity,constant-velocity
-pcl_guess=constant-velocity lengths="" step="" generate=0 micro=0 docs="" force=0
+pcl_guess=constant-velocity lengths="" step="" generate=0 micro=0 docs="" force=0 stride=1 refines=none
+baseline_params=tuned
 ablations=()
 
 value() { if [ $# -lt 2 ] || [ -z "$2" ]; then pwclo_die "$1 needs a value (see --help)"; fi; }
@@ -76,7 +89,7 @@ while [ $# -gt 0 ]; do
     --micro) micro=1; shift; continue ;;
     --force) force=1; shift; continue ;;
     --data | --out | --model | --frames | --sequences | --methods | --threads | --guesses | --pcl-guess | \
-      --ablation | --lengths | --step | --docs) value "$@" ;;
+      --ablation | --lengths | --step | --docs | --stride | --refine | --baseline-params) value "$@" ;;
     *) pwclo_die "unknown argument '$1' (see --help)" ;;
   esac
   case $1 in
@@ -93,6 +106,9 @@ while [ $# -gt 0 ]; do
     --lengths) lengths=$2 ;;
     --step) step=$2 ;;
     --docs) docs=$2 ;;
+    --stride) stride=$2 ;;
+    --refine) refines=$2 ;;
+    --baseline-params) baseline_params=$2 ;;
   esac
   shift 2
 done
@@ -101,6 +117,13 @@ done
 list() { tr ',' ' ' <<<"$1"; }
 [[ $frames =~ ^[0-9]+$ && $frames -ge 2 ]] || pwclo_die "--frames '$frames': give a whole number of frames, at least 2"
 [[ -z $step || $step =~ ^[1-9][0-9]*$ ]] || pwclo_die "--step '$step': give a positive whole number of frames"
+[[ $stride =~ ^[1-9][0-9]*$ ]] || pwclo_die "--stride '$stride': give a positive whole number (2: every 2nd scan)"
+for r in $(list "$refines"); do
+  [[ $r == none || $r == point-to-plane || $r == gicp ]] || pwclo_die "--refine: unknown refinement '$r'; choose from none,point-to-plane,gicp"
+done
+for p in $(list "$baseline_params"); do
+  [[ $p == tuned || $p == shared ]] || pwclo_die "--baseline-params: unknown parameter set '$p'; choose from tuned,shared"
+done
 for s in $(list "$sequences"); do
   [[ $s =~ ^[0-9]{2}$ ]] || pwclo_die "--sequences: '$s' is not a sequence name (two digits, e.g. 07,08,09,10)"
 done
@@ -164,16 +187,22 @@ for s in $(list "$sequences"); do
 done
 if [ -z "$lengths" ] && [ "$synthetic" = 1 ]; then lengths=10,20,30,40,50,60,70,80; fi
 
-# ---- the rows of the table: NAME METHOD GUESS THREADS MODEL -------------------------------------
+# ---- the rows of the table: NAME METHOD GUESS THREADS MODEL [OPTIONS] -------------------------
 rows=()
 short() { [ "$1" = identity ] && echo id || echo cv; }
 for m in $(list "$methods"); do
   if [ "$m" = pwclo ]; then
-    for g in $(list "$guesses"); do
-      for t in $(list "$threads"); do rows+=("pwclo-$(short "$g")-t$t pwclo $g $t $model"); done
+    for r in $(list "$refines"); do
+      suffix="" && [ "$r" != none ] && suffix=-$r
+      for g in $(list "$guesses"); do
+        for t in $(list "$threads"); do rows+=("pwclo-$(short "$g")-t$t$suffix pwclo $g $t $model --refine $r"); done
+      done
     done
   else
-    rows+=("$m $m $pcl_guess 1 -")
+    for p in $(list "$baseline_params"); do
+      suffix="" && [ "$p" = shared ] && suffix=-shared
+      rows+=("$m$suffix $m $pcl_guess 1 - --baseline-params $p")
+    done
   fi
 done
 for a in "${ablations[@]}"; do rows+=("pwclo-${a%%=*} pwclo $first_guess $max_threads ${a#*=}"); done
@@ -187,7 +216,7 @@ echo
 total=$((${#rows[@]} * $(list "$sequences" | wc -w)))
 k=0 start=$SECONDS
 for row in "${rows[@]}"; do
-  read -r name method guess nthreads weights <<<"$row"
+  read -r name method guess nthreads weights options <<<"$row"
   for s in $(list "$sequences"); do
     k=$((k + 1))
     dir=$out/results/$name
@@ -195,8 +224,9 @@ for row in "${rows[@]}"; do
       echo "[$k/$total] $name $s: done before, kept ($dir; --force reruns)"
       continue
     fi
-    extra=()
-    [ "$method" = pwclo ] && extra=(--model "$weights" --threads "$nthreads")
+    read -r -a extra <<<"${options:-}"
+    [ "$method" = pwclo ] && extra+=(--model "$weights" --threads "$nthreads")
+    [ "$stride" != 1 ] && extra+=(--stride "$stride")
     echo "[$k/$total] $name $s ($((SECONDS - start)) s so far)"
     load0=$(cut -d' ' -f1 /proc/loadavg) t0=$SECONDS
     "$build/pwclo_odometry" --method "$method" --dataset "$data" --sequence "$s" --out "$dir" --guess "$guess" \
@@ -211,7 +241,7 @@ if [ "${ran:-0}" = 1 ] || [ ! -f "$out/machine.txt" ]; then echo "$machine" >"$o
 # ---- the table and the plots -------------------------------------------------------------------
 dirs=()
 for row in "${rows[@]}"; do dirs+=(--result-dir "$out/results/${row%% *}"); done
-eval_args=(--gt-dir "$data" "${dirs[@]}" --sequences "$sequences" --out "$out/eval")
+eval_args=(--gt-dir "$data" "${dirs[@]}" --sequences "$sequences" --out "$out/eval" --gt-stride "$stride")
 [ -n "$lengths" ] && eval_args+=(--lengths "$lengths")
 [ -n "$step" ] && eval_args+=(--step "$step")
 echo
