@@ -181,9 +181,10 @@ BaselineParams parseBaselineParams(const std::string& name) {
 // highway 703 (30 frames each, moving objects; seeds used nowhere else), identity guess, KITTI
 // metric on 10/20/30 m segments every 5 frames. Rule: a configuration with t_rel > 20 % on any of
 // them has lost the track and is out; then the lowest mean over the sequences of t_rel / best
-// t_rel + r_rel / best r_rel; ties (0.02) to the faster. Every configuration tried:
-// docs/benchmarks/tune.csv; docs/benchmarks.md, "Tuned baselines". What a tuning did not change
-// stays at the shared value (BaselineOptions' defaults).
+// t_rel + r_rel / best r_rel; ties (0.02) to the faster. Every configuration tried (19, over two
+// passes of the script, the second starting from the first's results):
+// docs/benchmarks/tune.csv; docs/benchmarks.md, "Tuned baselines". What the short grid does not
+// cover (iterations, epsilons) stays at the shared value (BaselineOptions' defaults).
 BaselineOptions tunedBaselineOptions(const std::string& method) {
   BaselineOptions o;
   if (method == "icp") {
@@ -197,7 +198,7 @@ BaselineOptions tunedBaselineOptions(const std::string& method) {
     o.voxel_m = 0.25;
   } else if (method == "ndt") {
     o.ndt_resolution_m = 3.0;
-    o.voxel_m = 0.25;
+    o.voxel_m = 0.5;
     o.ndt_step_m = 0.3;
   } else {
     throw unknownMethod(method);

@@ -167,7 +167,7 @@ TEST(BaselineParams, TunedSetsAreTheDocumentedOnes) {
     double voxel, max_correspondence, ndt_resolution, ndt_step;
   };
   for (const Expected& e : {Expected{"icp", 0.4, 3.0, 1.0, 0.1}, Expected{"icp_plane", 0.4, 1.0, 1.0, 0.1},
-                            Expected{"gicp", 0.25, 2.0, 1.0, 0.1}, Expected{"ndt", 0.25, 1.0, 3.0, 0.3}}) {
+                            Expected{"gicp", 0.25, 2.0, 1.0, 0.1}, Expected{"ndt", 0.5, 1.0, 3.0, 0.3}}) {
     const BaselineOptions o = tunedBaselineOptions(e.method), via = baselineOptions(e.method, BaselineParams::kTuned);
     EXPECT_EQ(o.voxel_m, e.voxel) << e.method;
     EXPECT_EQ(o.max_correspondence_m, e.max_correspondence) << e.method;
