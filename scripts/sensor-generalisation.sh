@@ -174,7 +174,9 @@ export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 
 # The PCL parameters: the tuned ones where this build has them.
 pcl_flags=()
-if "$build/pwclo_odometry" --help 2>/dev/null | grep -q -- '--baseline-params'; then
+# (The help text in a variable: `--help | grep -q` fails under pipefail when grep stops early.)
+odometry_help=$("$build/pwclo_odometry" --help 2>/dev/null || true)
+if [[ $odometry_help == *--baseline-params* ]]; then
   pcl_flags=(--baseline-params tuned) pcl_params="tuned (--baseline-params tuned)"
 else
   pcl_params="pwclo_odometry's shared ones (this build has no --baseline-params: NOT tuned)"
