@@ -228,10 +228,8 @@ for row in "${rows[@]}"; do
     [ "$method" = pwclo ] && extra+=(--model "$weights" --threads "$nthreads")
     [ "$stride" != 1 ] && extra+=(--stride "$stride")
     echo "[$k/$total] $name $s ($((SECONDS - start)) s so far)"
-    load0=$(cut -d' ' -f1 /proc/loadavg) t0=$SECONDS
-    "$build/pwclo_odometry" --method "$method" --dataset "$data" --sequence "$s" --out "$dir" --guess "$guess" \
-      --quiet "${extra[@]}"
-    echo "$(date -u +%FT%TZ) $name $s wall_s=$((SECONDS - t0)) load_before=$load0 load_after=$(cut -d' ' -f1 /proc/loadavg)" >>"$out/runs.log"
+    pwclo_timed_run "$out/runs.log" "$name" "$s" "$build/pwclo_odometry" --method "$method" --dataset "$data" \
+      --sequence "$s" --out "$dir" --guess "$guess" --quiet "${extra[@]}"
     ran=1
   done
 done

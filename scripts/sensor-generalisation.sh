@@ -298,9 +298,7 @@ for row in "${rows[@]}"; do
     fi
     echo "[$k/$total] $name $s $scene ($seq) ($((SECONDS - start)) s so far)"
     log_cmd "${cmd[@]}"
-    load0=$(cut -d' ' -f1 /proc/loadavg) t0=$SECONDS
-    "${cmd[@]}"
-    echo "$(date -u +%FT%TZ) $name $seq wall_s=$((SECONDS - t0)) load_before=$load0 load_after=$(cut -d' ' -f1 /proc/loadavg)" >>"$out/runs.log"
+    pwclo_timed_run "$out/runs.log" "$name" "$seq" "${cmd[@]}"
     ran=1
   done
 done

@@ -56,3 +56,13 @@ pwclo_machine_report() {
   echo "commit: $(git rev-parse --short HEAD 2>/dev/null || echo '?')$(git diff --quiet HEAD 2>/dev/null || echo ' (with uncommitted changes)')"
   echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 }
+
+# pwclo_timed_run RUNS_LOG NAME SEQUENCE CMD...: runs CMD and appends a line to RUNS_LOG with its
+# wall time and the load average before and after (the record behind a table's timings).
+pwclo_timed_run() {
+  local log=$1 name=$2 seq=$3 load0 t0
+  shift 3
+  load0=$(cut -d' ' -f1 /proc/loadavg) t0=$SECONDS
+  "$@"
+  echo "$(date -u +%FT%TZ) $name $seq wall_s=$((SECONDS - t0)) load_before=$load0 load_after=$(cut -d' ' -f1 /proc/loadavg)" >>"$log"
+}
