@@ -31,6 +31,8 @@ include(PwcloSanitizers)
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
+find_package(nanoflann REQUIRED)          # the KD-tree behind the network's kNN (src/nn/ops.cpp)
+find_package(nlohmann_json 3 REQUIRED)    # the metric report's metrics.json (src/metrics/report.cpp)
 include(PwcloTorch)  # Torch::Torch-like target `pwclo::torch`, PCH helper pwclo_use_torch_pch()
 
 if(PWCLO_WITH_PCL)
@@ -39,21 +41,29 @@ if(PWCLO_WITH_PCL)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# pwclo_core: geometry, KITTI I/O, preprocessing, ops, network, training, metric, synth (no PCL).
-# Built as two shared libraries so that a program that never touches the network does not load
-# libtorch (1-2 s of start-up per process):
-#   pwclo_base  every .cpp under src/core except src/core/nn and src/core/train (no torch)
-#   pwclo_core  src/core/nn and src/core/train (libtorch PRIVATE), and pwclo_base PUBLIC
-# Executables link with --as-needed, so a tool or test that uses only pwclo_base never loads torch.
+# The libraries, one per dependency set, each a list of folders under src/ (the parts):
+#   pwclo_base  src/{util,dataset,metrics,synth}   (no torch, no PCL)
+#   pwclo_core  src/{nn,train}  (libtorch PRIVATE) and pwclo_base PUBLIC
+#   pcl_pwclo   src/*.cpp (registration, refinement, registration_core), src/{io,odometry}  (PCL)
+# so that a program that never touches the network does not load libtorch (1-2 s of start-up per
+# process): executables link with --as-needed.
+# The layout rule (README, "Layout"): the public header include/pcl_pwclo/P.h is implemented in
+# src/P.cpp; a header of src/ is internal to its library (beside its source, never installed), and
+# the tests and benchmarks reach it through src/ on their include path.
 # A new module is a new file, not a CMake edit.
 # ---------------------------------------------------------------------------------------------
 add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:--as-needed>)
-file(GLOB_RECURSE PWCLO_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
-file(GLOB_RECURSE PWCLO_NET_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/core/nn/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/core/train/*.cpp)
-if(PWCLO_NET_SOURCES)
-  list(REMOVE_ITEM PWCLO_BASE_SOURCES ${PWCLO_NET_SOURCES})
-else()
+function(pwclo_glob_parts out)
+  set(files)
+  foreach(part ${ARGN})
+    file(GLOB part_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${part}/*.cpp)
+    list(APPEND files ${part_files})
+  endforeach()
+  set(${out} ${files} PARENT_SCOPE)
+endfunction()
+pwclo_glob_parts(PWCLO_BASE_SOURCES util dataset metrics synth)
+pwclo_glob_parts(PWCLO_NET_SOURCES nn train)
+if(NOT PWCLO_NET_SOURCES)
   set(PWCLO_NET_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
 endif()
 
@@ -62,7 +72,8 @@ add_library(pcl_pwclo::pwclo_base ALIAS pwclo_base)
 target_include_directories(pwclo_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(pwclo_base PUBLIC Eigen3::Eigen Threads::Threads)
+target_include_directories(pwclo_base PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pwclo_base PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(pwclo_base PRIVATE
   PWCLO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PWCLO_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/pcl_pwclo")
@@ -70,7 +81,8 @@ set_target_properties(pwclo_base PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION
 
 add_library(pwclo_core SHARED ${PWCLO_NET_SOURCES})
 add_library(pcl_pwclo::pwclo_core ALIAS pwclo_core)
-target_link_libraries(pwclo_core PUBLIC pwclo_base PRIVATE pwclo::torch)
+target_link_libraries(pwclo_core PUBLIC pwclo_base PRIVATE pwclo::torch nanoflann::nanoflann)
+target_include_directories(pwclo_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(pwclo_core PRIVATE
   PWCLO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PWCLO_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/pcl_pwclo")
@@ -94,13 +106,16 @@ set_target_properties(pwclo_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION
 # pcl_pwclo: the PCL adapter (registration, PCD/PLY input, baselines)
 # ---------------------------------------------------------------------------------------------
 if(PWCLO_WITH_PCL)
-  file(GLOB_RECURSE PWCLO_PCL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/pcl/*.cpp)
+  file(GLOB PWCLO_PCL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  pwclo_glob_parts(PWCLO_PCL_PART_SOURCES io odometry)
+  list(APPEND PWCLO_PCL_SOURCES ${PWCLO_PCL_PART_SOURCES})
   add_library(pcl_pwclo SHARED ${PWCLO_PCL_SOURCES})
   add_library(pcl_pwclo::pcl_pwclo ALIAS pcl_pwclo)
   target_include_directories(pcl_pwclo PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     ${PCL_INCLUDE_DIRS})
+  target_include_directories(pcl_pwclo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(pcl_pwclo PUBLIC pwclo_core ${PCL_LIBRARIES})
   target_compile_definitions(pcl_pwclo PUBLIC ${PCL_DEFINITIONS})
   set_target_properties(pcl_pwclo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
@@ -116,6 +131,7 @@ function(pwclo_add_tools dir)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ${ARGN} CLI11::CLI11)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # tools/tool_main.h
     set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
     install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endforeach()
@@ -150,17 +166,20 @@ install(TARGETS ${PWCLO_EXPORT_TARGETS} EXPORT pcl_pwcloTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The installed headers: every public header a downstream project can compile with what
-# find_package(pcl_pwclo) gives it (Eigen, and PCL for the adapter). The libtorch modules
-# (include/pcl_pwclo/nn and train headers that include <torch/...>) are internals of pwclo_core:
-# pwclo_core links libtorch PRIVATE, so they are not installed (test/package compiles each
-# installed header alone).
+# The installed headers: everything under include/ (the public API; the libtorch modules are
+# internal to pwclo_core and live in src/nn and src/train). A public header must compile with what
+# find_package(pcl_pwclo) gives a downstream project (Eigen, and PCL for the adapter), so one that
+# includes libtorch is a configuration error (test/package compiles each installed header alone).
 file(GLOB_RECURSE PWCLO_HEADERS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/include/pcl_pwclo/*.h ${CMAKE_CURRENT_SOURCE_DIR}/include/pcl_pwclo/*.hpp)
 foreach(header ${PWCLO_HEADERS})
   file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/${header} torch_includes REGEX "^#include [<\"](torch|ATen|c10)/")
+  if(torch_includes)
+    message(FATAL_ERROR "include/${header} includes libtorch (${torch_includes}): a public header "
+      "must not; move it beside its source under src/ (README, \"Layout\")")
+  endif()
   file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/${header} pcl_includes REGEX "^#include [<\"]pcl/")
-  if(torch_includes OR (pcl_includes AND NOT PWCLO_WITH_PCL))
+  if(pcl_includes AND NOT PWCLO_WITH_PCL)
     continue()
   endif()
   get_filename_component(dir ${header} DIRECTORY)

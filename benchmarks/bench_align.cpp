@@ -16,7 +16,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/registration.h"
@@ -36,7 +36,8 @@ const Pair& pair() {
   static const Pair p = [] {
     std::string root = std::getenv("PWCLO_BENCH_DATA") ? std::getenv("PWCLO_BENCH_DATA") : "/tmp/pwclo_bench_data";
     if (!std::filesystem::exists(pwclo::kittiScanPath(root, "00", 1))) {
-      const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --out " + root + " --frames 2 --seed 7 --quiet --overwrite";
+      const std::string cmd =
+          std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --out " + root + " --frames 2 --seed 7 --quiet --overwrite";
       if (std::system(cmd.c_str()) != 0) std::abort();
     }
     Pair q;
@@ -110,13 +111,21 @@ pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr makeNdt() {
   return r;
 }
 
-void BM_Pwclo(benchmark::State& s) { runAlign<pcl::PointXYZ>(s, makePwclo, pair().source, pair().target); }
-void BM_PclIcp(benchmark::State& s) { runAlign<pcl::PointXYZ>(s, makeIcp, pair().source_ds, pair().target_ds); }
+void BM_Pwclo(benchmark::State& s) {
+  runAlign<pcl::PointXYZ>(s, makePwclo, pair().source, pair().target);
+}
+void BM_PclIcp(benchmark::State& s) {
+  runAlign<pcl::PointXYZ>(s, makeIcp, pair().source_ds, pair().target_ds);
+}
 void BM_PclIcpPlane(benchmark::State& s) {
   runAlign<pcl::PointNormal>(s, makeIcpPlane, pair().source_normals, pair().target_normals);
 }
-void BM_PclGicp(benchmark::State& s) { runAlign<pcl::PointXYZ>(s, makeGicp, pair().source_ds, pair().target_ds); }
-void BM_PclNdt(benchmark::State& s) { runAlign<pcl::PointXYZ>(s, makeNdt, pair().source_ds, pair().target_ds); }
+void BM_PclGicp(benchmark::State& s) {
+  runAlign<pcl::PointXYZ>(s, makeGicp, pair().source_ds, pair().target_ds);
+}
+void BM_PclNdt(benchmark::State& s) {
+  runAlign<pcl::PointXYZ>(s, makeNdt, pair().source_ds, pair().target_ds);
+}
 
 }  // namespace
 

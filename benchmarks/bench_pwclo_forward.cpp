@@ -11,16 +11,15 @@
 #include <cstring>
 #include <string>
 
-#include "pcl_pwclo/core/pose_estimator.h"
-#include "pcl_pwclo/nn/ops.h"
-#include "pcl_pwclo/nn/pwclo_net.h"
+#include "nn/ops.h"
+#include "nn/pwclo_net.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
+#include "pcl_pwclo/util/clock.h"
 
 using namespace pwclo::nn;
+using pwclo::nowMs;
 
 namespace {
-double nowMs() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 torch::Tensor scan(int n, int seed) {
   torch::manual_seed(seed);
   // A LiDAR-like cloud: ranges 2-30 m around the sensor, heights -1.5..3 m.
@@ -35,22 +34,32 @@ int main(int argc, char** argv) {
   bool plain = false, malloc_default = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
-    else if (a == "--mode" && i + 1 < argc) mode = argv[++i];
-    else if (a == "--device" && i + 1 < argc) device = argv[++i];
-    else if (a == "--plain") plain = true;
-    else if (a == "--malloc-default") malloc_default = true;
+    if (a == "--threads" && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else if (a == "--repeats" && i + 1 < argc)
+      repeats = std::atoi(argv[++i]);
+    else if (a == "--mode" && i + 1 < argc)
+      mode = argv[++i];
+    else if (a == "--device" && i + 1 < argc)
+      device = argv[++i];
+    else if (a == "--plain")
+      plain = true;
+    else if (a == "--malloc-default")
+      malloc_default = true;
     else {
-      std::fprintf(stderr, "usage: %s [--threads T] [--repeats R] [--mode paper|release] [--plain] [--malloc-default] [--device cpu|cuda]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--threads T] [--repeats R] [--mode paper|release] [--plain] [--malloc-default] "
+                   "[--device cpu|cuda]\n",
+                   argv[0]);
       return 2;
     }
   }
   if (threads > 0) torch::set_num_threads(threads);
   if (!malloc_default) pwclo::tuneAllocatorForInference();
   const torch::Device dev(device);
-  std::printf("PWCLO-Net forward benchmark: mode %s, N = 8192, batch 1, %d torch threads, device %s, %s\n", mode.c_str(),
-              torch::get_num_threads(), device.c_str(), plain ? "plain layers" : "split first layers + folded BN");
+  std::printf("PWCLO-Net forward benchmark: mode %s, N = 8192, batch 1, %d torch threads, device %s, %s\n",
+              mode.c_str(), torch::get_num_threads(), device.c_str(),
+              plain ? "plain layers" : "split first layers + folded BN");
   std::printf("allocator: %s\n", malloc_default ? "glibc defaults" : "tuneAllocatorForInference()");
   torch::NoGradGuard ng;
 

@@ -17,16 +17,15 @@
 #include <string>
 #include <vector>
 
-#include "pcl_pwclo/core/pair_loader.h"
-#include "pcl_pwclo/core/pose_estimator.h"
-#include "pcl_pwclo/nn/pwclo_net.h"
+#include "nn/pwclo_net.h"
+#include "pcl_pwclo/dataset/pair_loader.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
+#include "pcl_pwclo/util/clock.h"
 
 using namespace pwclo::nn;
+using pwclo::nowMs;
 
 namespace {
-double nowMs() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 torch::Tensor scans(int64_t b, int64_t n, int seed) {
   torch::manual_seed(seed);
   // LiDAR-like: ranges 2-30 m around the sensor, heights -1.1..3 m (above the ground removal).
@@ -104,21 +103,29 @@ int main(int argc, char** argv) {
   std::string points = "2048,8192", batches = "1,4,8", dataset;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else if (a == "--points" && i + 1 < argc) points = argv[++i];
-    else if (a == "--batch" && i + 1 < argc) batches = argv[++i];
-    else if (a == "--steps" && i + 1 < argc) steps = std::atoi(argv[++i]);
-    else if (a == "--dataset" && i + 1 < argc) dataset = argv[++i];
+    if (a == "--threads" && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else if (a == "--points" && i + 1 < argc)
+      points = argv[++i];
+    else if (a == "--batch" && i + 1 < argc)
+      batches = argv[++i];
+    else if (a == "--steps" && i + 1 < argc)
+      steps = std::atoi(argv[++i]);
+    else if (a == "--dataset" && i + 1 < argc)
+      dataset = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT]\n",
+                   argv[0]);
       return 2;
     }
   }
   if (threads > 0) torch::set_num_threads(threads);
   pwclo::tuneAllocatorForInference();  // as pwclo_train
-  std::printf("PWCLO-Net training step: paper mode scaled to N, train mode, Adam, %d torch threads, %d measured steps "
-              "after one warm-up (ms per step, medians would need more steps: run twice and compare)\n",
-              torch::get_num_threads(), steps);
+  std::printf(
+      "PWCLO-Net training step: paper mode scaled to N, train mode, Adam, %d torch threads, %d measured steps "
+      "after one warm-up (ms per step, medians would need more steps: run twice and compare)\n",
+      torch::get_num_threads(), steps);
   for (const int64_t n : parseList(points)) {
     for (const int64_t b : parseList(batches)) {
       const StepTimes t = measure(n, b, steps);

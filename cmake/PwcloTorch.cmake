@@ -42,9 +42,9 @@ if(TARGET torch_cuda OR TARGET c10_cuda OR CUDA_FOUND)
 endif()
 message(STATUS "libtorch with CUDA: ${PWCLO_TORCH_HAS_CUDA}")
 
-# Precompiled header for the torch translation units. Sources of `target` under src/core/nn,
-# src/core/train, test/nn and test/train use it; the rest skip it (they never include torch).
-set(PWCLO_TORCH_PCH_HEADER ${CMAKE_CURRENT_LIST_DIR}/../src/core/nn/torch_pch.h)
+# Precompiled header for the torch translation units. Sources of `target` under src/nn,
+# src/train, test/nn and test/train use it; the rest skip it (they never include torch).
+set(PWCLO_TORCH_PCH_HEADER ${CMAKE_CURRENT_LIST_DIR}/../src/nn/torch_pch.h)
 function(pwclo_use_torch_pch target)
   if(NOT PWCLO_USE_PCH)
     return()

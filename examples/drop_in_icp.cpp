@@ -16,10 +16,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    Cloud::Ptr source = pcl_pwclo::loadCloudXYZ(argv[1]), target = pcl_pwclo::loadCloudXYZ(argv[2]);  // or pcl::io::loadPCDFile
+    Cloud::Ptr source = pcl_pwclo::loadCloudXYZ(argv[1]),
+               target = pcl_pwclo::loadCloudXYZ(argv[2]);  // or pcl::io::loadPCDFile
 
     // pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> reg;     // before
-    pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;     // after: the one changed line
+    pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;  // after: the one changed line
 
     reg.setInputSource(source);
     reg.setInputTarget(target);

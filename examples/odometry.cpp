@@ -3,7 +3,7 @@
 //   odometry SCAN_FOLDER OUT_PREFIX [MODEL]     -> OUT_PREFIX.txt, OUT_PREFIX.tum
 #include <iostream>
 
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/registration.h"
 
@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
     }
     pwclo::writePosesKitti(std::string(argv[2]) + ".txt", poses);
     pwclo::writePosesTum(std::string(argv[2]) + ".tum", poses, times);
-    std::cout << poses.size() << " poses, " << reg.getEncodeCount() << " clouds encoded -> " << argv[2] << ".txt/.tum\n";
+    std::cout << poses.size() << " poses, " << reg.getEncodeCount() << " clouds encoded -> " << argv[2]
+              << ".txt/.tum\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "odometry: " << e.what() << std::endl;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/registration.h"
 
@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
     for (std::size_t j = 0; j < frames; ++j) {
       const Cloud::Ptr cloud = pcl_pwclo::toCloudXYZ(folder->scan(j));
       if (!incremental.registerCloud(cloud)) throw std::runtime_error("scan " + std::to_string(j) + ": not registered");
-      if (!meta.registerCloud(cloud)) throw std::runtime_error("scan " + std::to_string(j) + ": not registered to the map");
+      if (!meta.registerCloud(cloud))
+        throw std::runtime_error("scan " + std::to_string(j) + ": not registered to the map");
       poses_incremental.push_back(incremental.getAbsoluteTransform().cast<double>());
       poses_meta.push_back(meta.getAbsoluteTransform().cast<double>());
     }

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    Cloud::Ptr source = pcl_pwclo::loadCloudXYZ(argv[1]), target = pcl_pwclo::loadCloudXYZ(argv[2]);  // or pcl::io::loadPCDFile
+    Cloud::Ptr source = pcl_pwclo::loadCloudXYZ(argv[1]),
+               target = pcl_pwclo::loadCloudXYZ(argv[2]);  // or pcl::io::loadPCDFile
     // 1. PWCLO-Net: a coarse, robust estimate.
     pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> net;
     if (argc > 3) net.setModelPath(argv[3]);
@@ -37,8 +38,9 @@ int main(int argc, char** argv) {
     gicp.setInputSource(src_ds);
     gicp.setInputTarget(tgt_ds);
     gicp.align(tmp, net.getFinalTransformation());
-    std::cout << "PWCLO-Net:\n" << net.getFinalTransformation() << "\nrefined by GICP (converged " << gicp.hasConverged()
-              << "):\n" << gicp.getFinalTransformation() << std::endl;
+    std::cout << "PWCLO-Net:\n"
+              << net.getFinalTransformation() << "\nrefined by GICP (converged " << gicp.hasConverged() << "):\n"
+              << gicp.getFinalTransformation() << std::endl;
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "refine_with_gicp: " << e.what() << std::endl;

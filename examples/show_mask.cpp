@@ -31,11 +31,14 @@ int main(int argc, char** argv) {
       std::ofstream dat(prefix + ".dat");
       for (const auto& p : *mask) dat << p.x << ' ' << p.y << ' ' << p.intensity * double(mask->size()) << '\n';
     }
-    const std::string gp = "set terminal pngcairo size 900,900; set output '" + prefix + ".png'; set size ratio -1; "
+    const std::string gp = "set terminal pngcairo size 900,900; set output '" + prefix +
+                           ".png'; set size ratio -1; "
                            "set xlabel 'x (m, forward)'; set ylabel 'y (m, left)'; set cblabel 'mask weight x N'; "
-                           "set palette rgbformulae 33,13,10; plot '" + prefix + ".dat' using 1:2:3 with points pt 7 ps 0.5 palette notitle";
+                           "set palette rgbformulae 33,13,10; plot '" +
+                           prefix + ".dat' using 1:2:3 with points pt 7 ps 0.5 palette notitle";
     const bool png = std::system(("gnuplot -e \"" + gp + "\" 2>/dev/null").c_str()) == 0;
-    std::cout << mask->size() << " points with mask weights -> " << prefix << ".pcd" << (png ? ", " + prefix + ".png" : " (no gnuplot: no PNG)") << std::endl;
+    std::cout << mask->size() << " points with mask weights -> " << prefix << ".pcd"
+              << (png ? ", " + prefix + ".png" : " (no gnuplot: no PNG)") << std::endl;
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "show_mask: " << e.what() << std::endl;

@@ -29,15 +29,15 @@ endif()
 set(SAN -fsanitize=${SAN_LIST} -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 add_library(pwclo_parsers STATIC
-  ${ROOT}/src/core/file_io.cpp ${ROOT}/src/core/geometry.cpp ${ROOT}/src/core/kitti.cpp
-  ${ROOT}/src/core/logging.cpp ${ROOT}/src/core/random.cpp
-  ${ROOT}/src/core/nn/config.cpp ${ROOT}/src/core/nn/weights_format.cpp)  # the weight header: no torch
-target_include_directories(pwclo_parsers PUBLIC ${ROOT}/include)
+  ${ROOT}/src/util/file_io.cpp ${ROOT}/src/util/geometry.cpp ${ROOT}/src/dataset/kitti.cpp
+  ${ROOT}/src/util/logging.cpp ${ROOT}/src/util/random.cpp
+  ${ROOT}/src/nn/config.cpp ${ROOT}/src/nn/weights_format.cpp)  # the weight header: no torch
+target_include_directories(pwclo_parsers PUBLIC ${ROOT}/include ${ROOT}/src)
 target_link_libraries(pwclo_parsers PUBLIC Eigen3::Eigen)
 target_compile_options(pwclo_parsers PUBLIC -fsanitize=${SAN_NO_LINK} -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 # readScanFile (PCD / PLY through PCL's readers, our checks around them).
-add_library(pwclo_scan_io STATIC ${ROOT}/src/pcl/scan_io.cpp ${ROOT}/src/core/scan_folder.cpp)
+add_library(pwclo_scan_io STATIC ${ROOT}/src/io/scan_io.cpp ${ROOT}/src/dataset/scan_folder.cpp)
 target_include_directories(pwclo_scan_io PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pwclo_scan_io PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(pwclo_scan_io PUBLIC pwclo_parsers pcl_io pcl_common)

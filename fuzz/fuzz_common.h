@@ -5,17 +5,17 @@
 #include <cstdint>
 #include <string>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/logging.h"
+#include "pcl_pwclo/util/error.h"
+#include "pcl_pwclo/util/logging.h"
 
-#define PWCLO_FUZZ_TARGET(body)                                                       \
-  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
+#define PWCLO_FUZZ_TARGET(body)                                                         \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {   \
     static const bool quiet = (pwclo::setWarningSink([](const std::string&) {}), true); \
-    (void)quiet;                                                                      \
-    const std::string input(reinterpret_cast<const char*>(data), size);               \
-    try {                                                                             \
-      body;                                                                           \
-    } catch (const pwclo::Error&) {                                                   \
-    }                                                                                 \
-    return 0;                                                                         \
+    (void)quiet;                                                                        \
+    const std::string input(reinterpret_cast<const char*>(data), size);                 \
+    try {                                                                               \
+      body;                                                                             \
+    } catch (const pwclo::Error&) {                                                     \
+    }                                                                                   \
+    return 0;                                                                           \
   }

@@ -2,7 +2,7 @@
 #include <cstdlib>
 
 #include "fuzz_common.h"
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 
 PWCLO_FUZZ_TARGET({
   const auto poses = pwclo::parsePosesKitti(input, "fuzz.txt");

@@ -20,7 +20,8 @@ void readAsScan(const std::string& input) {
   static const std::string base = "/tmp/pwclo_fuzz_scan_" + std::to_string(::getpid());
   static const std::string paths[3] = {base + ".pcd", base + ".ply", base + ".bin"};
   const std::string& path = paths[static_cast<unsigned char>(input[0]) % 3];
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(input.data() + 1, static_cast<std::streamsize>(input.size() - 1));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(input.data() + 1, static_cast<std::streamsize>(input.size() - 1));
   const pwclo::Scan scan = pcl_pwclo::readScanFile(path);
   if (scan.cols() != 4) std::abort();
   // A point costs at least one byte of the file (PCD binary_compressed: LZF, at most ~100x).

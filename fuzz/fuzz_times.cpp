@@ -1,5 +1,5 @@
 // times.txt.
 #include "fuzz_common.h"
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 
 PWCLO_FUZZ_TARGET({ pwclo::parseTimes(input, "times.txt"); })

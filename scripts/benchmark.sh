@@ -33,7 +33,7 @@ OUT/data):
                        default 1)
 
 Methods:
-  --methods LIST       any of pwclo,icp,icp_plane,gicp,ndt (default all)
+  --methods LIST       any of pwclo_odometry --list-methods: pwclo,icp,icp_plane,gicp,ndt (default all)
   --model FILE         PWCLO-Net weight file (default models/pwclo_default.pwclo)
   --threads LIST       PWCLO-Net's thread sweep (default 1..all cores: $(seq -s, 1 "$(nproc)"))
   --guesses LIST       PWCLO-Net's initial guess policies (default identity,constant-velocity)
@@ -76,7 +76,7 @@ EOF
 
 build=${PWCLO_BUILD_DIR:-build}
 data="" out=work/bench model=models/pwclo_default.pwclo frames=120 sequences=07,08,09,10
-methods=pwclo,icp,icp_plane,gicp,ndt threads=$(seq -s, 1 "$(nproc)") guesses=identity,constant-velocity
+methods="" threads=$(seq -s, 1 "$(nproc)") guesses=identity,constant-velocity
 pcl_guess=constant-velocity lengths="" step="" generate=0 micro=0 docs="" force=0 stride=1 refines=none
 baseline_params=tuned
 ablations=()
@@ -127,14 +127,6 @@ done
 for s in $(list "$sequences"); do
   [[ $s =~ ^[0-9]{2}$ ]] || pwclo_die "--sequences: '$s' is not a sequence name (two digits, e.g. 07,08,09,10)"
 done
-run_pwclo=0
-for m in $(list "$methods"); do
-  case $m in
-    pwclo) run_pwclo=1 ;;
-    icp | icp_plane | gicp | ndt) ;;
-    *) pwclo_die "--methods: unknown method '$m'; choose from pwclo,icp,icp_plane,gicp,ndt" ;;
-  esac
-done
 max_threads=0
 for t in $(list "$threads"); do
   [[ $t =~ ^[1-9][0-9]*$ ]] || pwclo_die "--threads: '$t' is not a positive thread count (e.g. 1,2)"
@@ -146,9 +138,6 @@ for g in $(list "$guesses") $pcl_guess; do
 done
 first_guess=$(list "$guesses" | awk '{print $1}')
 [ -n "$first_guess" ] || pwclo_die "--guesses: give at least one policy"
-if [ "$run_pwclo" = 1 ] && [ ! -f "$model" ]; then
-  pwclo_die "--model $model: no such file. Give a PWCLO-Net weight file (.pwclo; pwclo_train writes best.pwclo and final.pwclo), or leave pwclo out of --methods"
-fi
 for a in "${ablations[@]}"; do
   name=${a%%=*} file=${a#*=}
   [[ $a == *=* && $name =~ ^[A-Za-z0-9_]+$ ]] || pwclo_die "--ablation '$a': give NAME=FILE, NAME of letters, digits and _ (e.g. no_mask=runs/no_mask/best.pwclo)"
@@ -164,6 +153,16 @@ tools=(pwclo_odometry pwclo_eval)
 [ "$generate" = 1 ] && tools+=(pwclo_synth)
 [ "$micro" = 1 ] && tools+=(benchmarks/bench_align benchmarks/bench_pwclo_forward)
 pwclo_require_tools "$build" "${tools[@]}"
+known=$(pwclo_method_names "$build")
+[ -n "$methods" ] || methods=$known
+run_pwclo=0
+for m in $(list "$methods"); do
+  [[ ",$known," == *",$m,"* ]] || pwclo_die "--methods: unknown method '$m'; choose from $known"
+  [ "$m" = pwclo ] && run_pwclo=1
+done
+if [ "$run_pwclo" = 1 ] && [ ! -f "$model" ]; then
+  pwclo_die "--model $model: no such file. Give a PWCLO-Net weight file (.pwclo; pwclo_train writes best.pwclo and final.pwclo), or leave pwclo out of --methods"
+fi
 
 # ---- data --------------------------------------------------------------------------------------
 synthetic=1

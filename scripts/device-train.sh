@@ -18,12 +18,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 if [ "${1:-}" = "--prepare" ]; then
-  for f in /usr/include/eigen3 /usr/share/eigen3/cmake /usr/include/CLI /usr/share/cmake/CLI11; do
-    [ -e "$f" ] || { echo "$0: $f is missing: install libeigen3-dev and libcli11-dev (scripts/install-deps.sh)" >&2; exit 2; }
+  for f in /usr/include/eigen3 /usr/share/eigen3/cmake /usr/include/CLI /usr/share/cmake/CLI11 \
+    /usr/include/nanoflann.hpp /usr/share/nanoflann/cmake /usr/include/nlohmann /usr/share/cmake/nlohmann_json; do
+    [ -e "$f" ] || { echo "$0: $f is missing: install libeigen3-dev, libcli11-dev, libnanoflann-dev and nlohmann-json3-dev (scripts/install-deps.sh)" >&2; exit 2; }
   done
-  rm -rf .eigen && mkdir -p .eigen/include .eigen/share/eigen3 .eigen/share/cmake
+  rm -rf .eigen && mkdir -p .eigen/include .eigen/share/eigen3 .eigen/share/cmake .eigen/share/nanoflann
   cp -r /usr/include/eigen3 .eigen/include/ && cp -r /usr/share/eigen3/cmake .eigen/share/eigen3/
   cp -r /usr/include/CLI .eigen/include/ && cp -r /usr/share/cmake/CLI11 .eigen/share/cmake/
+  cp /usr/include/nanoflann.hpp .eigen/include/ && cp -r /usr/share/nanoflann/cmake .eigen/share/nanoflann/
+  cp -r /usr/include/nlohmann .eigen/include/ && cp -r /usr/share/cmake/nlohmann_json .eigen/share/cmake/
   du -sh .eigen
   exit 0
 fi

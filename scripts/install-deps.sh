@@ -15,6 +15,8 @@ packages=(
   libopenblas0-openmp    # fast BLAS for libtorch (else the reference BLAS, 3-4x slower)
   libgloo-dev            # c10d ProcessGroupGloo for distributed training on CPU
   libcli11-dev           # command lines of every tool
+  libnanoflann-dev       # the KD-tree of the network's kNN
+  nlohmann-json3-dev     # metrics.json of the metric report
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and micro-benchmarks
   gnuplot-nox            # plots of pwclo_eval and the benchmarks
   python3                # the independent metric reference used to make golden test values

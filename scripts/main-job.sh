@@ -29,7 +29,7 @@ echo; echo "== 1. a synthetic urban sequence with moving objects ($frames frames
 "$build/pwclo_synth" --out "$work/data" --sequence 00 --frames "$frames" --preset urban --seed 301 \
   --trajectory data/kitti_gt_poses/07.txt --trajectory-start 230 --overwrite
 
-methods=icp,icp_plane,gicp,ndt
+methods=$(pwclo_method_names "$build" pcl)  # icp,icp_plane,gicp,ndt
 model=models/pwclo_default.pwclo
 if [ -f "$model" ]; then
   methods=pwclo,$methods

@@ -2,7 +2,7 @@
 # Tunes the parameters of PCL's ICP point-to-point, ICP point-to-plane, GICP and NDT on validation
 # sequences only (issue 14, item 1): a coordinate descent over a documented grid, one set per
 # method for all presets, selected by the rule below. pcl_pwclo::tunedBaselineOptions holds the
-# result (src/pcl/pcl_baselines.cpp); docs/benchmarks.md, "Tuned baselines", shows the table.
+# result (src/odometry/pcl_baselines.cpp); docs/benchmarks.md, "Tuned baselines", shows the table.
 # Run with --help for the options.
 set -euo pipefail
 cd "$(dirname "$0")/.."

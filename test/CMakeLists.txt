@@ -7,12 +7,13 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_library(pwclo_test_common INTERFACE)
-target_include_directories(pwclo_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+# the internal headers beside their sources (src/): the tests reach into the parts
+target_include_directories(pwclo_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(pwclo_test_common INTERFACE
   PWCLO_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PWCLO_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   PWCLO_TOOLS_DIR="${PROJECT_BINARY_DIR}")
-target_link_libraries(pwclo_test_common INTERFACE GTest::gtest GTest::gtest_main)
+target_link_libraries(pwclo_test_common INTERFACE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 
 function(pwclo_add_tests dir)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)

@@ -81,8 +81,8 @@ class MaskWeightedRefinement {
   struct Result {
     Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();  ///< maps the raw source into the target
     int iterations = 0;
-    bool valid = false;             ///< finite, and enough correspondences every iteration
-    std::size_t correspondences = 0;///< pairs used in the last iteration
+    bool valid = false;               ///< finite, and enough correspondences every iteration
+    std::size_t correspondences = 0;  ///< pairs used in the last iteration
   };
   /// Refines `initial` (source -> target) with options().method (kNone returns `initial`), the
   /// source points weighted by `mask` (points in the source's frame, weights in intensity; an

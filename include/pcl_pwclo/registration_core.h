@@ -6,19 +6,19 @@
 #include <memory>
 #include <string>
 
-#include "pcl_pwclo/core/pose_estimator.h"
-#include "pcl_pwclo/core/preprocess.h"
-#include "pcl_pwclo/core/scan.h"
+#include "pcl_pwclo/dataset/preprocess.h"
+#include "pcl_pwclo/dataset/scan.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
 
 namespace pcl_pwclo {
 
 /// Options of the registration, with the paper's defaults.
 struct RegistrationOptions {
-  std::string model_path;             ///< empty: the shipped default model (pwclo::defaultModelPath)
-  std::string device = "cpu";         ///< "cpu", "cuda", "cuda:N"
-  int threads = 0;                    ///< > 0: libtorch intra-op threads (process-wide); 0: leave as is
-  std::uint64_t seed = 1;             ///< sampling seed: the same seed gives the same result
-  pwclo::PreprocessOptions preprocess;///< crop, ground removal, N (0 = the model's N)
+  std::string model_path;               ///< empty: the shipped default model (pwclo::defaultModelPath)
+  std::string device = "cpu";           ///< "cpu", "cuda", "cuda:N"
+  int threads = 0;                      ///< > 0: libtorch intra-op threads (process-wide); 0: leave as is
+  std::uint64_t seed = 1;               ///< sampling seed: the same seed gives the same result
+  pwclo::PreprocessOptions preprocess;  ///< crop, ground removal, N (0 = the model's N)
 };
 
 /// The ground-removal cut (PreprocessOptions::ground_z_m) for a sensor mounted `height_m` above
@@ -50,12 +50,12 @@ class RegistrationCore {
   void swap();
 
   struct Result {
-    pwclo::SE3 final_transform;     ///< R_k ... R_1 G: maps the raw source into the target
-    pwclo::SE3 last_increment;      ///< R_k
+    pwclo::SE3 final_transform;  ///< R_k ... R_1 G: maps the raw source into the target
+    pwclo::SE3 last_increment;   ///< R_k
     int iterations = 0;
-    bool valid = false;             ///< finite, proper rotation
-    pwclo::PoseEstimate estimate;   ///< the last network output
-    pwclo::SE3 last_prewarp;        ///< the transform applied to the source before the last run
+    bool valid = false;            ///< finite, proper rotation
+    pwclo::PoseEstimate estimate;  ///< the last network output
+    pwclo::SE3 last_prewarp;       ///< the transform applied to the source before the last run
   };
   /// Runs the network `iterations` times, each on the source re-warped by the current estimate,
   /// starting from `guess` (docs/design.md, "Frames and conventions": the guess pre-warps the

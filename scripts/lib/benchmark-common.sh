@@ -36,6 +36,16 @@ pwclo_require_tools() {
 }
 
 # The machine and the versions behind a set of timings, as "key: value" lines.
+# The odometry methods, comma-separated, as pwclo_odometry --list-methods names them (the one
+# place they are listed: pcl_pwclo::baselineNames() and "pwclo"). Usage: pwclo_method_names BUILD [pcl]
+# ("pcl": PCL's methods only).
+pwclo_method_names() {
+  local names
+  names=$("$1/pwclo_odometry" --list-methods) || pwclo_die "$1/pwclo_odometry --list-methods failed: rebuild the tools"
+  [ "${2:-}" = pcl ] && names=$(grep -vx pwclo <<<"$names")
+  paste -sd, <<<"$names"
+}
+
 pwclo_machine_report() {
   local build=$1 cache="$1/CMakeCache.txt" type="?" flags=""
   if [ -f "$cache" ]; then

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "pcl_pwclo/core/synth/world.h"
+#include "synth/world.h"
 
 namespace pwclo_test {
 

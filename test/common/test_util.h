@@ -9,13 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/logging.h"
+#include "pcl_pwclo/util/error.h"
+#include "pcl_pwclo/util/logging.h"
 
 namespace pwclo_test {
 
 /// The repository's data/ folder (real KITTI ground truth and the like).
-inline std::string dataDir() { return PWCLO_DATA_DIR; }
+inline std::string dataDir() {
+  return PWCLO_DATA_DIR;
+}
 
 /// A fresh folder under the test binary dir, removed when the object dies.
 class TempDir {
@@ -72,18 +74,19 @@ inline double peakMemoryMiB() {
   return kb / 1024.0;
 }
 /// Linux: writing "5" to clear_refs resets VmHWM to the current RSS.
-inline void resetPeakMemory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+inline void resetPeakMemory() {
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
 
 }  // namespace pwclo_test
 
 /// Expects `statement` to throw pwclo::Error whose message contains `substring`.
-#define EXPECT_PWCLO_ERROR(statement, substring)                                      \
-  do {                                                                                \
-    try {                                                                             \
-      statement;                                                                      \
-      ADD_FAILURE() << "expected pwclo::Error containing '" << (substring) << "'";   \
-    } catch (const pwclo::Error& e) {                                                 \
-      EXPECT_NE(std::string(e.what()).find(substring), std::string::npos)             \
-          << "message: " << e.what();                                                 \
-    }                                                                                 \
+#define EXPECT_PWCLO_ERROR(statement, substring)                                                      \
+  do {                                                                                                \
+    try {                                                                                             \
+      statement;                                                                                      \
+      ADD_FAILURE() << "expected pwclo::Error containing '" << (substring) << "'";                    \
+    } catch (const pwclo::Error& e) {                                                                 \
+      EXPECT_NE(std::string(e.what()).find(substring), std::string::npos) << "message: " << e.what(); \
+    }                                                                                                 \
   } while (0)

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/preprocess.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/dataset/preprocess.h"
 
 namespace pwclo_test {
 

@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "pcl_pwclo/core/synth/raycast.h"
+#include "synth/raycast.h"
 
 namespace pwclo_test {
 

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "pcl_pwclo/core/geometry.h"
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/random.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/util/geometry.h"
+#include "pcl_pwclo/util/random.h"
 #include "test_util.h"
 
 using namespace pwclo;
@@ -26,10 +26,10 @@ SE3 randomPose(Rng& rng) {
 
 TEST(Quaternion, HamiltonProductOfUnitAxes) {
   const Quat i(0, 1, 0, 0), j(0, 0, 1, 0), k(0, 0, 0, 1);
-  expectQuatNear(quatMultiply(i, j), k);          // ij = k
-  expectQuatNear(quatMultiply(j, i), -k);         // ji = -k
-  expectQuatNear(quatMultiply(j, k), i);          // jk = i
-  expectQuatNear(quatMultiply(k, i), j);          // ki = j
+  expectQuatNear(quatMultiply(i, j), k);   // ij = k
+  expectQuatNear(quatMultiply(j, i), -k);  // ji = -k
+  expectQuatNear(quatMultiply(j, k), i);   // jk = i
+  expectQuatNear(quatMultiply(k, i), j);   // ki = j
   expectQuatNear(quatMultiply(i, i), Quat(-1, 0, 0, 0));
   expectQuatNear(quatMultiply(Quat(1, 2, 3, 4), Quat(5, 6, 7, 8)), Quat(-60, 12, 30, 24));
 }

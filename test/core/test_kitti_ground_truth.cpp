@@ -3,7 +3,7 @@
 
 #include <cstdio>
 
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 #include "test_util.h"
 
 using namespace pwclo;

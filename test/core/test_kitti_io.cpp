@@ -3,10 +3,10 @@
 
 #include <filesystem>
 
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/random.h"
-#include "pcl_pwclo/core/scan_folder.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/dataset/scan_folder.h"
+#include "pcl_pwclo/util/file_io.h"
+#include "pcl_pwclo/util/random.h"
 #include "test_util.h"
 
 using namespace pwclo;
@@ -28,7 +28,8 @@ Scan randomScan(Eigen::Index n, std::uint64_t seed) {
   Rng rng(seed);
   Scan s(n, 4);
   for (Eigen::Index i = 0; i < n; ++i)
-    s.row(i) << float(rng.uniform(-80, 80)), float(rng.uniform(-80, 80)), float(rng.uniform(-3, 3)), float(rng.uniform());
+    s.row(i) << float(rng.uniform(-80, 80)), float(rng.uniform(-80, 80)), float(rng.uniform(-3, 3)),
+        float(rng.uniform());
   return s;
 }
 
@@ -140,7 +141,8 @@ TEST(Poses, TumWriteThenRead) {
     EXPECT_DOUBLE_EQ(rt[i], times[i]);
   }
   // Field order: timestamp tx ty tz qx qy qz qw.
-  writePosesTum(dir.file("one.tum"), {makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 3.14159265358979323846 / 2), Vec3(1, 2, 3))}, {5.0});
+  writePosesTum(dir.file("one.tum"),
+                {makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 3.14159265358979323846 / 2), Vec3(1, 2, 3))}, {5.0});
   std::vector<double> v;
   ASSERT_TRUE(parseNumbers(pwclo::readFileBytes(dir.file("one.tum")), v));
   ASSERT_EQ(v.size(), 8u);

@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/util/file_io.h"
 #include "test_util.h"
 
 namespace {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "pcl_pwclo/core/metrics.h"
-#include "pcl_pwclo/core/metrics_trajectory.h"
+#include "pcl_pwclo/metrics/kitti_metric.h"
+#include "pcl_pwclo/metrics/trajectory.h"
 #include "test_util.h"
 
 using namespace pwclo;
@@ -247,7 +247,8 @@ TEST(MetricsTrajectory, FrameErrorsCarryTheSignedRotationErrorAboutEachAxis) {
   std::vector<SE3> gt{SE3::Identity()};
   const Mat3 turn = Eigen::AngleAxisd(0.03, Vec3::UnitY()).toRotationMatrix();
   for (int i = 1; i < 15; ++i) gt.push_back(gt.back() * makeSE3(turn, Vec3(0, 0, 1.0)));
-  const Mat3 err = (Eigen::AngleAxisd(0.01, Vec3::UnitY()) * Eigen::AngleAxisd(-0.002, Vec3::UnitZ())).toRotationMatrix();
+  const Mat3 err =
+      (Eigen::AngleAxisd(0.01, Vec3::UnitY()) * Eigen::AngleAxisd(-0.002, Vec3::UnitZ())).toRotationMatrix();
   const SE3 offset = makeSE3(err, Vec3::Zero());
   std::vector<SE3> result{SE3::Identity()};
   for (std::size_t i = 1; i < gt.size(); ++i) result.push_back(result.back() * relative(gt[i - 1], gt[i]) * offset);

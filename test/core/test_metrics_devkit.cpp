@@ -9,18 +9,20 @@
 #include <fstream>
 #include <sstream>
 
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/metrics.h"
-#include "pcl_pwclo/core/metrics_devkit.h"
-#include "pcl_pwclo/core/metrics_evaluation.h"
-#include "pcl_pwclo/core/metrics_input.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/metrics/devkit.h"
+#include "pcl_pwclo/metrics/evaluation.h"
+#include "pcl_pwclo/metrics/input.h"
+#include "pcl_pwclo/metrics/kitti_metric.h"
 #include "test_util.h"
 
 using namespace pwclo;
 
 namespace {
 
-std::string metricsData(const std::string& name) { return pwclo_test::dataDir() + "/../test/data/metrics/" + name; }
+std::string metricsData(const std::string& name) {
+  return pwclo_test::dataDir() + "/../test/data/metrics/" + name;
+}
 
 // One setting of a .devkit.txt golden: the records, the per-length means and saveStats' means.
 struct GoldenRecord {
@@ -41,7 +43,9 @@ struct GoldenSetting {
 };
 
 // "%.9g" names one float exactly; strtof gives it back.
-float parseFloat(const std::string& s) { return std::strtof(s.c_str(), nullptr); }
+float parseFloat(const std::string& s) {
+  return std::strtof(s.c_str(), nullptr);
+}
 
 std::vector<GoldenSetting> readGolden(const std::string& path) {
   std::ifstream in(path);
@@ -58,8 +62,8 @@ std::vector<GoldenSetting> readGolden(const std::string& path) {
       settings.back().lengths = parseLengthList(a);
     } else if (kind == "record") {
       s >> a >> b >> c >> d >> e >> f;
-      settings.back().records.push_back({std::stoul(a), std::stoul(b), parseFloat(c), parseFloat(d),
-                                         parseFloat(e), parseFloat(f)});
+      settings.back().records.push_back(
+          {std::stoul(a), std::stoul(b), parseFloat(c), parseFloat(d), parseFloat(e), parseFloat(f)});
     } else if (kind == "length") {
       s >> a >> b >> c >> d;
       settings.back().per_length.push_back({parseFloat(a), std::stoul(b), parseFloat(c), parseFloat(d)});
@@ -73,8 +77,12 @@ std::vector<GoldenSetting> readGolden(const std::string& path) {
 
 // ErrorMean holds % and deg/100 m; the devkit's means are float fractions and rad/m. Converted back
 // in double, the float value is recovered exactly (the conversion errs by ~1e-16 relative).
-float fractionOf(const ErrorMean& m) { return static_cast<float>(m.t_rel_pct / 100.0); }
-float radPerMOf(const ErrorMean& m) { return static_cast<float>(m.r_rel_deg_per_100m / 100.0 / (180.0 / M_PI)); }
+float fractionOf(const ErrorMean& m) {
+  return static_cast<float>(m.t_rel_pct / 100.0);
+}
+float radPerMOf(const ErrorMean& m) {
+  return static_cast<float>(m.r_rel_deg_per_100m / 100.0 / (180.0 / M_PI));
+}
 
 std::vector<SE3> groundTruth(const std::string& seq) {
   return readPosesKitti(pwclo_test::dataDir() + "/kitti_gt_poses/" + seq + ".txt");
@@ -187,9 +195,13 @@ TEST(MetricsDevkitMatrix, ProductSumsOverKInOrder) {
 
 // ---- digit for digit against the independent devkit re-implementation ------------------------
 
-TEST(MetricsDevkitGolden, Sequence04FloatWalkRecordByRecord) { expectEqualsGolden("04", "04_float_walk_seed42"); }
+TEST(MetricsDevkitGolden, Sequence04FloatWalkRecordByRecord) {
+  expectEqualsGolden("04", "04_float_walk_seed42");
+}
 
-TEST(MetricsDevkitGolden, Sequence03FloatWalkRecordByRecord) { expectEqualsGolden("03", "03_float_walk_seed7"); }
+TEST(MetricsDevkitGolden, Sequence03FloatWalkRecordByRecord) {
+  expectEqualsGolden("03", "03_float_walk_seed7");
+}
 
 TEST(MetricsDevkitGolden, TheTestTrajectoriesAreNotOrthonormal) {
   // What the goldens are for: rotations that composed estimates leave off orthonormal, by more

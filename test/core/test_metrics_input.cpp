@@ -1,16 +1,17 @@
 // Bad input to the evaluation: clear errors naming the file, the value and the fix; folder layouts;
 // sequence and length lists; the reports written from an evaluation.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/metrics_evaluation.h"
-#include "pcl_pwclo/core/metrics_input.h"
-#include "pcl_pwclo/core/metrics_report.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/metrics/evaluation.h"
+#include "pcl_pwclo/metrics/input.h"
+#include "pcl_pwclo/metrics/report.h"
+#include "pcl_pwclo/util/file_io.h"
 #include "test_util.h"
 
 using namespace pwclo;
@@ -38,7 +39,9 @@ std::string straightText(std::size_t frames, double spacing_m) {
   return text;
 }
 
-std::string gtDir(const pwclo_test::TempDir& tmp) { return tmp.file("kitti/poses"); }
+std::string gtDir(const pwclo_test::TempDir& tmp) {
+  return tmp.file("kitti/poses");
+}
 
 }  // namespace
 
@@ -60,8 +63,7 @@ TEST(MetricsInput, MissingSequenceFileNamesThePathAndTheMethod) {
                      "mine/08.txt: missing: method 'mine' has no result for sequence 08");
   EXPECT_PWCLO_ERROR(evaluateFolders(tmp.file("kitti"), {tmp.file("mine")}, {"09"}, {}),
                      "no ground truth for sequence 09");
-  EXPECT_PWCLO_ERROR(evaluateFolders(tmp.file("kitti"), {tmp.file("nothere")}, {"07"}, {}),
-                     "no such result folder");
+  EXPECT_PWCLO_ERROR(evaluateFolders(tmp.file("kitti"), {tmp.file("nothere")}, {"07"}, {}), "no such result folder");
 }
 
 TEST(MetricsInput, NonNumericLineNamesPathAndLine) {
@@ -127,8 +129,7 @@ TEST(MetricsInput, GroundTruthFolderLayouts) {
   fs::create_directories(tmp.file("empty"));
   EXPECT_PWCLO_ERROR(groundTruthPoseDir(tmp.file("empty")), "neither poses/NN.txt nor NN.txt");
   EXPECT_PWCLO_ERROR(groundTruthPoseDir(tmp.file("absent")), "no such folder");
-  EXPECT_EQ(groundTruthPoseDir(pwclo_test::dataDir() + "/kitti_gt_poses"),
-            pwclo_test::dataDir() + "/kitti_gt_poses");
+  EXPECT_EQ(groundTruthPoseDir(pwclo_test::dataDir() + "/kitti_gt_poses"), pwclo_test::dataDir() + "/kitti_gt_poses");
 }
 
 TEST(MetricsInput, SequenceAndLengthLists) {
@@ -180,8 +181,8 @@ TEST(MetricsReport, TwoMethodsAllThreeAveragesLabelled) {
   EXPECT_EQ(ev.methods[1].pooled.t_rel_pct, 0.0);
 
   const std::string table = formatTable(ev);
-  for (const char* s : {"t_rel", "r_rel", "deg/100 m", "%", "Mean of seqs", "Pooled", "perturbed",
-                        "exact", "ATE [m]", "100..800 m", "double"}) {
+  for (const char* s : {"t_rel", "r_rel", "deg/100 m", "%", "Mean of seqs", "Pooled", "perturbed", "exact", "ATE [m]",
+                        "100..800 m", "double"}) {
     EXPECT_NE(table.find(s), std::string::npos) << s << "\n" << table;
   }
   const std::string csv = formatCsv(ev);
@@ -227,7 +228,7 @@ TEST(MetricsReport, OtherLengthsAndNoRecordSequencesAreSaidSo) {
   EXPECT_NE(formatCsv(ev).find("m,02,,,0,"), std::string::npos) << formatCsv(ev);
   const std::string json = formatJson(ev);
   EXPECT_NE(json.find("\"kitti_standard_segments\": false"), std::string::npos);
-  EXPECT_NE(json.find("\"segment_lengths_m\": [50, 100]"), std::string::npos) << json;
+  EXPECT_EQ(nlohmann::json::parse(json)["segment_lengths_m"], nlohmann::json({50, 100})) << json;
   EXPECT_NE(json.find("\"t_rel_pct\": null"), std::string::npos);
 }
 

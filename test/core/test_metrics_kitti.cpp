@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <map>
 
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/metrics.h"
-#include "pcl_pwclo/core/metrics_input.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/metrics/input.h"
+#include "pcl_pwclo/metrics/kitti_metric.h"
 #include "test_util.h"
 
 using namespace pwclo;
@@ -32,7 +32,9 @@ std::map<double, std::size_t> countsPerLength(const std::vector<SegmentRecord>& 
 // the file recreates both and says why each step is there.
 const char* kGolden04 = "/metrics/04_perturbed_seed42.txt";
 
-std::string goldenPath() { return pwclo_test::dataDir() + "/../test/data" + kGolden04; }
+std::string goldenPath() {
+  return pwclo_test::dataDir() + "/../test/data" + kGolden04;
+}
 
 }  // namespace
 
@@ -46,8 +48,7 @@ TEST(MetricsKitti, RecordsPerLengthOnSequence04) {
 TEST(MetricsKitti, RecordsPerLengthOnSequence07) {
   const auto gt = groundTruth("07");  // 694.7 m: up to 600 m
   const auto counts = countsPerLength(segmentErrors(gt, gt));
-  const std::map<double, std::size_t> expected{{100, 89}, {200, 79}, {300, 58},
-                                               {400, 44}, {500, 30}, {600, 17}};
+  const std::map<double, std::size_t> expected{{100, 89}, {200, 79}, {300, 58}, {400, 44}, {500, 30}, {600, 17}};
   EXPECT_EQ(counts, expected);
 }
 

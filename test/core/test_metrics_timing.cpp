@@ -8,12 +8,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/latency.h"
-#include "pcl_pwclo/core/metrics_evaluation.h"
-#include "pcl_pwclo/core/metrics_plot.h"
-#include "pcl_pwclo/core/metrics_report.h"
-#include "pcl_pwclo/core/metrics_timing.h"
+#include "pcl_pwclo/metrics/evaluation.h"
+#include "pcl_pwclo/metrics/latency.h"
+#include "pcl_pwclo/metrics/plot.h"
+#include "pcl_pwclo/metrics/report.h"
+#include "pcl_pwclo/metrics/timing.h"
+#include "pcl_pwclo/util/error.h"
 #include "test_util.h"
 
 using namespace pwclo;
@@ -25,16 +25,15 @@ namespace {
 std::string timingsCsv(const std::vector<double>& pair_ms) {
   std::string text = "frame,preprocess_ms,register_ms,total_ms,converged\n0,5.000,0.000,5.000,1\n";
   for (std::size_t j = 0; j < pair_ms.size(); ++j) {
-    text += std::to_string(j + 1) + ",1.000," + std::to_string(pair_ms[j] - 1.0) + "," +
-            std::to_string(pair_ms[j]) + ",1\n";
+    text += std::to_string(j + 1) + ",1.000," + std::to_string(pair_ms[j] - 1.0) + "," + std::to_string(pair_ms[j]) +
+            ",1\n";
   }
   return text;
 }
 
 std::string summaryText(int threads, const std::string& guess, double peak) {
-  return "method icp\nparameters voxel 0.25 m, PCL 1.13.0, 1 thread\nthreads " + std::to_string(threads) +
-         "\nguess " + guess + "\nframes 4\npairs 3\nms_per_pair_median 2.00\npeak_rss_mib " + std::to_string(peak) +
-         "\n";
+  return "method icp\nparameters voxel 0.25 m, PCL 1.13.0, 1 thread\nthreads " + std::to_string(threads) + "\nguess " +
+         guess + "\nframes 4\npairs 3\nms_per_pair_median 2.00\npeak_rss_mib " + std::to_string(peak) + "\n";
 }
 
 std::string straight(std::size_t frames) {
@@ -72,11 +71,11 @@ TEST(MetricsTiming, PooledOverSequencesFrameZeroSkipped) {
   ASSERT_EQ(t->sequences.size(), 2u);
   EXPECT_EQ(t->sequences[0].pair_ms, (std::vector<double>{1, 2, 3}));
   EXPECT_DOUBLE_EQ(t->sequences[0].summary.median_ms, 2);
-  EXPECT_EQ(t->pooled.pairs, 5u);             // the frame-0 rows (5 ms) are not pairs
-  EXPECT_DOUBLE_EQ(t->pooled.median_ms, 3);   // of {1, 2, 3, 10, 20}
+  EXPECT_EQ(t->pooled.pairs, 5u);            // the frame-0 rows (5 ms) are not pairs
+  EXPECT_DOUBLE_EQ(t->pooled.median_ms, 3);  // of {1, 2, 3, 10, 20}
   EXPECT_DOUBLE_EQ(t->pooled.max_ms, 20);
-  EXPECT_DOUBLE_EQ(t->peak_rss_mib, 410.0);   // the largest run
-  EXPECT_EQ(t->threads, -1);                  // 1 and 2: differ
+  EXPECT_DOUBLE_EQ(t->peak_rss_mib, 410.0);  // the largest run
+  EXPECT_EQ(t->threads, -1);                 // 1 and 2: differ
   EXPECT_EQ(t->guess, "identity");
 }
 
@@ -98,7 +97,8 @@ TEST(MetricsTiming, NoneMissingSomeAndMalformed) {
   EXPECT_TRUE(std::isnan(t->peak_rss_mib));
   EXPECT_EQ(t->threads, 0);
 
-  pwclo_test::writeText(tmp.file("bad/07_timings.csv"), "frame,preprocess_ms,register_ms,total_ms,converged\n0,1,0,1,1\n1,1,2,x,1\n");
+  pwclo_test::writeText(tmp.file("bad/07_timings.csv"),
+                        "frame,preprocess_ms,register_ms,total_ms,converged\n0,1,0,1,1\n1,1,2,x,1\n");
   EXPECT_PWCLO_ERROR(readMethodTiming(tmp.file("bad"), {"07"}), "07_timings.csv:3");
   pwclo_test::writeText(tmp.file("nohead/07_timings.csv"), "frame,ms\n0,1\n");
   EXPECT_PWCLO_ERROR(readMethodTiming(tmp.file("nohead"), {"07"}), "no total_ms column");
@@ -124,15 +124,18 @@ TEST(MetricsTiming, ReportsCarryTheTimeOfMethodsThatHaveIt) {
   EXPECT_FALSE(ev.methods[1].timing);
 
   const std::string table = formatTable(ev);
-  for (const char* s : {"Time per frame pair [ms]", "median", "p99", "peak MiB", "  40.0", " 900.0", "123",
-                        "constant-velocity"}) {
+  for (const char* s :
+       {"Time per frame pair [ms]", "median", "p99", "peak MiB", "  40.0", " 900.0", "123", "constant-velocity"}) {
     EXPECT_NE(table.find(s), std::string::npos) << s << "\n" << table;
   }
   const std::string md = formatMarkdownTable(ev);
   EXPECT_NE(md.find("| Method | 00 | Mean | ms median | p90 | p99 | max | peak MiB | threads | guess |"),
-            std::string::npos) << md;
-  EXPECT_NE(md.find("| timed | 0.00 / 0.00 | 0.00 / 0.00 | 40.0 | 40.0 | 900.0 | 900.0 | 123 | 1 | constant-velocity |"),
-            std::string::npos) << md;
+            std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("| timed | 0.00 / 0.00 | 0.00 / 0.00 | 40.0 | 40.0 | 900.0 | 900.0 | 123 | 1 | constant-velocity |"),
+      std::string::npos)
+      << md;
   EXPECT_NE(md.find("| untimed | 0.00 / 0.00 | 0.00 / 0.00 | - | - |"), std::string::npos) << md;
   const std::string csv = formatTimingsCsv(ev);
   EXPECT_NE(csv.find("timed,00,29,40,40,900,900,"), std::string::npos) << csv;

@@ -6,7 +6,7 @@
 #include <clocale>
 #include <cmath>
 
-#include "pcl_pwclo/core/file_io.h"
+#include "pcl_pwclo/util/file_io.h"
 
 using pwclo::parseNumbers;
 
@@ -19,7 +19,7 @@ TEST(NumberParsing, TokensThatParse) {
   EXPECT_TRUE(std::isnan(v[0]));
   EXPECT_EQ(v[1], INFINITY);
   EXPECT_EQ(v[2], -INFINITY);
-  EXPECT_GT(v[3], 0.0);  // a subnormal, kept
+  EXPECT_GT(v[3], 0.0);                                 // a subnormal, kept
   ASSERT_TRUE(parseNumbers("1e400 -1e400 1e-400", v));  // out of range: +-Inf and 0, as strtod
   EXPECT_EQ(v, (std::vector<double>{INFINITY, -INFINITY, 0.0}));
   ASSERT_TRUE(parseNumbers("", v));
@@ -28,8 +28,8 @@ TEST(NumberParsing, TokensThatParse) {
 
 TEST(NumberParsing, TokensThatDoNot) {
   std::vector<double> v;
-  const std::vector<std::string> bad_lines = {"1,5", "1.5x", "+-1", "+", "-", "0x10", "1 2 three", "--1", "1e",
-                                             std::string("1 2\0 3", 6)};
+  const std::vector<std::string> bad_lines = {"1,5",  "1.5x",      "+-1", "+",  "-",
+                                              "0x10", "1 2 three", "--1", "1e", std::string("1 2\0 3", 6)};
   for (const std::string& bad : bad_lines) {
     EXPECT_FALSE(parseNumbers(bad, v)) << "'" << bad << "'";
   }

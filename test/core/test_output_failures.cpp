@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/util/file_io.h"
 #include "test_util.h"
 
 namespace fs = std::filesystem;
@@ -64,10 +64,10 @@ TEST(OutputFailures, PathsWithSpacesAndUnicodeRoundTrip) {
 TEST(OutputFailures, UnwritableOutputFolder) {
   pwclo_test::TempDir dir;
   pwclo_test::writeText(dir.file("a file"), "x");
-  EXPECT_PWCLO_ERROR(pwclo::writePosesKitti(dir.file("a file/poses.txt"), somePoses(3)),
-                     "cannot create the folder");
+  EXPECT_PWCLO_ERROR(pwclo::writePosesKitti(dir.file("a file/poses.txt"), somePoses(3)), "cannot create the folder");
   EXPECT_PWCLO_ERROR(pwclo::writePosesKitti("/proc/pwclo-test/poses.txt", somePoses(3)), "/proc/pwclo-test/poses.txt");
-  EXPECT_PWCLO_ERROR(pwclo::writePosesKitti("/proc/self/poses.txt", somePoses(3)), "/proc/self/poses.txt: cannot write");
+  EXPECT_PWCLO_ERROR(pwclo::writePosesKitti("/proc/self/poses.txt", somePoses(3)),
+                     "/proc/self/poses.txt: cannot write");
   EXPECT_EQ(namesIn(dir.path()), std::vector<std::string>{"a file"});
   if (::geteuid() != 0) {
     const std::string ro = dir.file("read-only");
@@ -118,15 +118,17 @@ TEST(OutputFailures, FailingWriterAndFolderTarget) {
   pwclo_test::TempDir dir;
   const std::string path = dir.file("out.txt");
   pwclo_test::writeText(path, "old");
-  EXPECT_THROW(pwclo::writeFileAtomic(path, [](std::ostream& o) {
-                 o << std::string(100000, 'x');
-                 throw std::runtime_error("stop");
-               }),
+  EXPECT_THROW(pwclo::writeFileAtomic(path,
+                                      [](std::ostream& o) {
+                                        o << std::string(100000, 'x');
+                                        throw std::runtime_error("stop");
+                                      }),
                std::runtime_error);
   EXPECT_EQ(readAll(path), "old");
   EXPECT_EQ(namesIn(dir.path()), std::vector<std::string>{"out.txt"});
   fs::create_directories(dir.file("folder"));
-  EXPECT_PWCLO_ERROR(pwclo::writePosesKitti(dir.file("folder"), somePoses(2)), "cannot move the finished file into place");
+  EXPECT_PWCLO_ERROR(pwclo::writePosesKitti(dir.file("folder"), somePoses(2)),
+                     "cannot move the finished file into place");
   EXPECT_EQ(namesIn(dir.path()), (std::vector<std::string>{"folder", "out.txt"}));
   EXPECT_TRUE(namesIn(dir.file("folder")).empty());
 }

@@ -4,9 +4,9 @@
 #include <fstream>
 #include <set>
 
-#include "pcl_pwclo/core/metrics_input.h"
-#include "pcl_pwclo/core/pair_loader.h"
-#include "pcl_pwclo/core/synth/labels.h"
+#include "pcl_pwclo/dataset/pair_loader.h"
+#include "pcl_pwclo/metrics/input.h"
+#include "pcl_pwclo/synth/labels.h"
 #include "test_util.h"
 #include "world_dataset.h"
 
@@ -118,7 +118,7 @@ TEST(PairDatasetTest, MotionLabelsFollowTheSampledPoints) {
     EXPECT_EQ(p.moving1[std::size_t(i)], p.pc1(i, 0) > 10.0f ? 1.0f : 0.0f) << i;
     moving += p.moving1[std::size_t(i)] > 0.5f;
   }
-  EXPECT_GT(moving, 50u);   // the world spans x in [-25, 40]: both classes are well represented
+  EXPECT_GT(moving, 50u);  // the world spans x in [-25, 40]: both classes are well represented
   EXPECT_LT(moving, 206u);
   // The labels change nothing else: the same draws give the same points.
   Rng c(3);
@@ -182,7 +182,8 @@ TEST(PairLoaderTest, ShardsAreDisjoint) {
     PairLoader loader(ds, o);
     ASSERT_EQ(loader.batchesPerEpoch(), 2u);
     for (int i = 0; i < 2; ++i)
-      for (const auto& s : loader.next()) EXPECT_TRUE(seen.insert(s.frame).second) << "frame " << s.frame << " on two ranks";
+      for (const auto& s : loader.next())
+        EXPECT_TRUE(seen.insert(s.frame).second) << "frame " << s.frame << " on two ranks";
   }
   EXPECT_EQ(seen.size(), 8u);
   o.batch_size = 8;
@@ -204,11 +205,11 @@ TEST(PairDatasetTest, GroundCutFollowsTheSequencesMountHeight) {
   synthTxt("01", "0.6");
   synthTxt("02", "1.73");
   PairDataset ds(dir.path(), {"00", "01", "02"}, small());
-  EXPECT_EQ(ds.preprocessOf(0).ground_z_m, -1.18);        // no synth.txt: as given
+  EXPECT_EQ(ds.preprocessOf(0).ground_z_m, -1.18);  // no synth.txt: as given
   EXPECT_NEAR(ds.preprocessOf(1).ground_z_m, -0.05, 1e-12);
-  EXPECT_EQ(ds.preprocessOf(2).ground_z_m, -1.18);        // the KITTI mount: exactly the default
+  EXPECT_EQ(ds.preprocessOf(2).ground_z_m, -1.18);  // the KITTI mount: exactly the default
   Rng a(5), b(5);
-  const PairSample low = ds.get(3 + 1, a, false);   // sequence 01, frame 1
+  const PairSample low = ds.get(3 + 1, a, false);  // sequence 01, frame 1
   EXPECT_GT(low.pc1.col(2).minCoeff(), -0.05f);
   EXPECT_GT(low.pc2.col(2).minCoeff(), -0.05f);
   EXPECT_LT(ds.get(1, b, false).pc1.col(2).minCoeff(), -0.5f);  // sequence 00 keeps them

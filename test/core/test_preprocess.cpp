@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "pcl_pwclo/core/preprocess.h"
+#include "pcl_pwclo/dataset/preprocess.h"
 #include "test_util.h"
 
 using namespace pwclo;
@@ -16,7 +16,8 @@ Scan mixedScan(Eigen::Index n, std::uint64_t seed) {
   Rng rng(seed);
   Scan s(n, 4);
   for (Eigen::Index i = 0; i < n; ++i) {
-    s.row(i) << float(rng.uniform(-60, 60)), float(rng.uniform(-60, 60)), float(rng.uniform(-2.5, 3)), float(rng.uniform());
+    s.row(i) << float(rng.uniform(-60, 60)), float(rng.uniform(-60, 60)), float(rng.uniform(-2.5, 3)),
+        float(rng.uniform());
     if (i % 50 == 0) s(i, 1) = NAN;
     if (i % 77 == 0) s(i, 2) = INFINITY;
   }
@@ -136,7 +137,8 @@ TEST(Augmentation, StaysWithinTheClipsInSensorAxes) {
 TEST(Augmentation, NewGroundTruthMapsAugmentedPC1OntoPC2) {
   Rng rng(9);
   Points pc1(200, 3);
-  for (Eigen::Index i = 0; i < pc1.rows(); ++i) pc1.row(i) << float(rng.uniform(-20, 20)), float(rng.uniform(-20, 20)), float(rng.uniform(-1, 2));
+  for (Eigen::Index i = 0; i < pc1.rows(); ++i)
+    pc1.row(i) << float(rng.uniform(-20, 20)), float(rng.uniform(-20, 20)), float(rng.uniform(-1, 2));
   const SE3 T_gt = makeSE3(quatFromAxisAngle(Vec3(0.1, 0.2, 1.0), 0.05), Vec3(1.0, 0.1, 0.02));
   Points pc2 = pc1;
   transformPoints(pc2, T_gt);  // pc2 = T_gt pc1: PC1 warped into PC2's frame

@@ -1,5 +1,6 @@
 // pwclo_eval as a user runs it: help, tables and plots, without gnuplot, bad input leaving nothing.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -79,9 +80,8 @@ TEST_F(PwcloEval, HelpIsComplete) {
   pwclo_test::TempDir tmp;
   const ToolRun r = runTool(tmp, "--help");
   EXPECT_EQ(r.rc, 0);
-  for (const char* s : {"--gt-dir", "--result-dir", "--sequences", "--lengths", "--step",
-                        "--devkit-precision", "--out", "poses/NN.txt", "data/kitti_gt_poses",
-                        "Examples", "deg/100 m", "gnuplot"}) {
+  for (const char* s : {"--gt-dir", "--result-dir", "--sequences", "--lengths", "--step", "--devkit-precision", "--out",
+                        "poses/NN.txt", "data/kitti_gt_poses", "Examples", "deg/100 m", "gnuplot"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   }
 }
@@ -90,8 +90,8 @@ TEST_F(PwcloEval, TablesCsvJsonAndPlots) {
   pwclo_test::TempDir tmp;
   makeResults(tmp);
   const std::string out = tmp.file("out");
-  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("perturbed") +
-                                 "' --result-dir '" + tmp.file("exact") + "' --sequences 4,7 --out '" + out + "'");
+  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("perturbed") + "' --result-dir '" +
+                                     tmp.file("exact") + "' --sequences 4,7 --out '" + out + "'");
   ASSERT_EQ(r.rc, 0) << r.output;
   for (const char* s : {"perturbed", "exact", "Mean of seqs", "Pooled", "t_rel", "deg/100 m", " 04 ", " 07 "}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
@@ -118,8 +118,11 @@ TEST_F(PwcloEval, RelativeOutWritesThePlots) {
   if (std::system("gnuplot --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
   pwclo_test::TempDir tmp;
   makeResults(tmp);
-  const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir perturbed --result-dir exact --sequences 04 "
-                                 "--out work/eval", "cd '" + tmp.path() + "' &&");
+  const ToolRun r = runTool(tmp,
+                            "--gt-dir '" + kGt +
+                                "' --result-dir perturbed --result-dir exact --sequences 04 "
+                                "--out work/eval",
+                            "cd '" + tmp.path() + "' &&");
   ASSERT_EQ(r.rc, 0) << r.output;
   EXPECT_EQ(r.output.find("gnuplot failed"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("and 4 plot(s) in work/eval/plots"), std::string::npos) << r.output;
@@ -147,7 +150,7 @@ TEST_F(PwcloEval, StraightShortRouteGetsASquareWindowAndLegendsOutside) {
   pwclo_test::writeText(tmp.file("gt/00.txt"), gt);
   pwclo_test::writeText(tmp.file("m/00.txt"), res);
   const ToolRun r = runTool(tmp, "--gt-dir '" + tmp.file("gt") + "' --result-dir '" + tmp.file("m") +
-                                 "' --lengths 10,20 --out '" + tmp.file("out") + "'");
+                                     "' --lengths 10,20 --out '" + tmp.file("out") + "'");
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string script = readAll(tmp.file("out/plots/traj_00.gp"));
   const auto [x0, x1] = plotRange(script, "x");
@@ -170,7 +173,7 @@ TEST_F(PwcloEval, TinyRouteGetsTheMinimumSpan) {
   pwclo_test::writeText(tmp.file("gt/00.txt"), gt);
   pwclo_test::writeText(tmp.file("m/00.txt"), gt);
   const ToolRun r = runTool(tmp, "--gt-dir '" + tmp.file("gt") + "' --result-dir '" + tmp.file("m") +
-                                 "' --lengths 1,2 --out '" + tmp.file("out") + "'");
+                                     "' --lengths 1,2 --out '" + tmp.file("out") + "'");
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string script = readAll(tmp.file("out/plots/traj_00.gp"));
   const auto [x0, x1] = plotRange(script, "x");
@@ -182,7 +185,7 @@ TEST_F(PwcloEval, WithoutGnuplotWarnsAndStillWritesTheTables) {
   makeResults(tmp);
   const std::string out = tmp.file("out");
   const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("exact") + "' --out '" + out + "'",
-                        "env PATH=/nonexistent");
+                            "env PATH=/nonexistent");
   ASSERT_EQ(r.rc, 0) << r.output;
   EXPECT_NE(r.output.find("gnuplot not found"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out + "/metrics.csv"));
@@ -221,7 +224,8 @@ TEST_F(PwcloEval, GtStrideComparesEveryNthPose) {
   half.close();
   EXPECT_EQ(n, 136u);  // 271 poses: 0, 2, ..., 270
   const std::string out = tmp.file("out");
-  ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("half") + "' --gt-stride 2 --lengths 100,200 --out '" + out + "' --no-plots");
+  ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("half") +
+                               "' --gt-stride 2 --lengths 100,200 --out '" + out + "' --no-plots");
   ASSERT_EQ(r.rc, 0) << r.output;
   const std::string csv = readAll(out + "/metrics.csv");
   const auto at = csv.find("half,04,");
@@ -234,7 +238,8 @@ TEST_F(PwcloEval, GtStrideComparesEveryNthPose) {
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.output.find("136 poses, but the ground truth"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("pwclo_eval --gt-stride N"), std::string::npos) << r.output;
-  r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("half") + "' --gt-stride 0 --out '" + tmp.file("out3") + "'");
+  r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("half") + "' --gt-stride 0 --out '" +
+                       tmp.file("out3") + "'");
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.output.find("--gt-stride"), std::string::npos) << r.output;
 }
@@ -243,7 +248,7 @@ TEST_F(PwcloEval, MissingSequenceAndBadPoseAreClearErrors) {
   pwclo_test::TempDir tmp;
   makeResults(tmp);
   ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("exact") + "' --sequences 07,08 --out '" +
-                           tmp.file("out") + "'");
+                               tmp.file("out") + "'");
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.output.find("08.txt: missing"), std::string::npos) << r.output;
   pwclo_test::writeText(tmp.file("bad/04.txt"), "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 x 0 1 0 0 0 0 1 0\n");
@@ -258,13 +263,13 @@ TEST_F(PwcloEval, OtherLengthsAndDevkitPrecisionAreSaidSo) {
   makeResults(tmp);
   const std::string out = tmp.file("out");
   const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("perturbed") +
-                                 "' --lengths 10,20,30 --step 5 --devkit-precision --no-plots --out '" + out + "'");
+                                     "' --lengths 10,20,30 --step 5 --devkit-precision --no-plots --out '" + out + "'");
   ASSERT_EQ(r.rc, 0) << r.output;
   EXPECT_NE(r.output.find("NOT the KITTI benchmark's"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("devkit-float32"), std::string::npos) << r.output;
   const std::string json = readAll(out + "/metrics.json");
   EXPECT_NE(json.find("\"precision\": \"devkit-float32\""), std::string::npos);
-  EXPECT_NE(json.find("\"segment_lengths_m\": [10, 20, 30]"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(json)["segment_lengths_m"], nlohmann::json({10, 20, 30})) << json;
   EXPECT_NE(json.find("\"step_frames\": 5"), std::string::npos);
   EXPECT_FALSE(fs::exists(out + "/plots"));
 }
@@ -277,7 +282,7 @@ TEST_F(PwcloEval, DevkitPrecisionGivesTheDevkitsNumbersForPosesOffOrthonormal) {
   fs::copy_file(kMetricsData + "04_float_walk_seed42.txt", tmp.file("walk/04.txt"));
   const std::string out = tmp.file("out");
   const ToolRun r = runTool(tmp, "--gt-dir '" + kGt + "' --result-dir '" + tmp.file("walk") +
-                                 "' --devkit-precision --no-plots --out '" + out + "'");
+                                     "' --devkit-precision --no-plots --out '" + out + "'");
   ASSERT_EQ(r.rc, 0) << r.output;
   EXPECT_NE(r.output.find("173 of 271 rotations were not orthonormal"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("used as given, as the devkit does"), std::string::npos) << r.output;

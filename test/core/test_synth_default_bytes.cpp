@@ -13,8 +13,8 @@
 #include <iterator>
 #include <string>
 
-#include "pcl_pwclo/core/synth/sequence_writer.h"
-#include "pcl_pwclo/core/synth/world.h"
+#include "pcl_pwclo/synth/sequence_writer.h"
+#include "synth/world.h"
 #include "synth_world.h"
 #include "test_util.h"
 
@@ -50,7 +50,9 @@ void expectChecksum(const synth::WorldOptions& options, std::uint64_t expected) 
 
 }  // namespace
 
-TEST(SynthDefaultBytes, UrbanDefaultSensorIsUnchanged) { expectChecksum(pwclo_test::worldOptions("urban", 3, 1), 0x9e0cdace7a08c7e8ULL); }
+TEST(SynthDefaultBytes, UrbanDefaultSensorIsUnchanged) {
+  expectChecksum(pwclo_test::worldOptions("urban", 3, 1), 0x9e0cdace7a08c7e8ULL);
+}
 
 TEST(SynthDefaultBytes, CountryRollingShutterUniformBeamsAreUnchanged) {
   synth::WorldOptions o = pwclo_test::worldOptions("country", 2, 7);

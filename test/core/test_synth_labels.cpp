@@ -1,7 +1,7 @@
 // pwclo_synth's per-point labels: round trip and bad files.
 #include <gtest/gtest.h>
 
-#include "pcl_pwclo/core/synth/labels.h"
+#include "pcl_pwclo/synth/labels.h"
 #include "test_util.h"
 
 using pwclo::synth::readLabels;

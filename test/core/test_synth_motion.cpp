@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/preprocess.h"
-#include "pcl_pwclo/core/synth/world.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/dataset/preprocess.h"
+#include "synth/world.h"
 #include "synth_world.h"
 #include "test_util.h"
 
@@ -16,7 +16,9 @@ using pwclo::SE3;
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-double yawOf(const SE3& T) { return std::atan2(T(1, 0), T(0, 0)); }
+double yawOf(const SE3& T) {
+  return std::atan2(T(1, 0), T(0, 0));
+}
 
 struct MotionStats {
   double mean_step = 0.0, max_step = 0.0, max_yaw_deg = 0.0;
@@ -43,14 +45,17 @@ TEST(SynthMotion, PresetSpeedsTurnsAndStopsAreKittiLike) {
     std::string preset;
     double lo, hi;  // mean metres per frame
   };
-  for (const Case& c : {Case{"urban", 0.45, 1.1}, Case{"country", 1.0, 1.5}, Case{"highway", 2.0, 3.0},
-                        Case{"parking", 0.1, 0.3}}) {
+  for (const Case& c :
+       {Case{"urban", 0.45, 1.1}, Case{"country", 1.0, 1.5}, Case{"highway", 2.0, 3.0}, Case{"parking", 0.1, 0.3}}) {
     const synth::World world(pwclo_test::worldOptions(c.preset, 1500, 3));
     const MotionStats s = stats(world.lidarPoses());
     EXPECT_GE(s.mean_step, c.lo) << c.preset;
     EXPECT_LE(s.mean_step, c.hi) << c.preset;
     EXPECT_LE(s.max_yaw_deg, 4.5) << c.preset;
-    const double max_step = c.preset == "highway" ? 3.1 : c.preset == "country" ? 1.6 : c.preset == "parking" ? 0.35 : 1.15;
+    const double max_step = c.preset == "highway"   ? 3.1
+                            : c.preset == "country" ? 1.6
+                            : c.preset == "parking" ? 0.35
+                                                    : 1.15;
     EXPECT_LE(s.max_step, max_step) << c.preset;
     if (c.preset == "urban" || c.preset == "parking") {
       EXPECT_GE(s.max_yaw_deg, 1.5);  // corners
@@ -81,7 +86,8 @@ TEST(SynthMotion, FollowsAKittiTrajectoryHorizontallyAndInHeading) {
   // The given poses, converted with Tr, relative to the first kept one.
   const auto cam = pwclo::readPosesKitti(file);
   const SE3 Tr = pwclo::kittiSequence00Calibration().Tr;
-  EXPECT_TRUE(expected[7].isApprox(pwclo::relative(pwclo::cameraToLidar(cam[100], Tr), pwclo::cameraToLidar(cam[107], Tr)), 1e-6));
+  EXPECT_TRUE(expected[7].isApprox(
+      pwclo::relative(pwclo::cameraToLidar(cam[100], Tr), pwclo::cameraToLidar(cam[107], Tr)), 1e-6));
   ASSERT_EQ(got.size(), expected.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
     // The world's horizontal plane is the first kept LiDAR frame's x-y plane; heights, pitch and

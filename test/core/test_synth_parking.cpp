@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <utility>
 
-#include "pcl_pwclo/core/synth/sensor_catalog.h"
-#include "pcl_pwclo/core/synth/world.h"
+#include "pcl_pwclo/synth/sensor_catalog.h"
+#include "synth/world.h"
 #include "test_util.h"
 
 namespace synth = pwclo::synth;
@@ -82,7 +82,8 @@ TEST(SynthParking, RowsOfPerpendicularCarsPillarsAndWalkingPedestrians) {
     if (body.motion < 0) {
       // A car turned into a bay: 4.2-5.6 m long across the aisle (body y), 1.7-2.1 m wide.
       if (e.y() > 4.1 && e.y() < 5.7 && e.x() > 1.6 && e.x() < 2.2) ++perpendicular_cars;
-      if (std::abs(e.x() - 0.4) < 1e-9 && std::abs(e.y() - 0.4) < 1e-9 && e.z() > 3.0) ++pillars;  // 0.5 m below ground + 2.6-3.2 m
+      if (std::abs(e.x() - 0.4) < 1e-9 && std::abs(e.y() - 0.4) < 1e-9 && e.z() > 3.0)
+        ++pillars;  // 0.5 m below ground + 2.6-3.2 m
     } else if (e.z() < 2.0 && e.x() < 0.4) {
       ++pedestrians;  // 1.55-1.95 m tall, 0.16-0.3 m deep
       const synth::Motion& m = scene.motions()[static_cast<std::size_t>(body.motion)];

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "pcl_pwclo/core/preprocess.h"
-#include "pcl_pwclo/core/synth/world.h"
+#include "pcl_pwclo/dataset/preprocess.h"
+#include "synth/world.h"
 #include "test_util.h"
 
 namespace synth = pwclo::synth;
@@ -26,7 +26,9 @@ synth::WorldOptions urban(std::size_t frames, std::uint64_t seed = 1) {
 }
 
 /// Sensor-frame point i of a scan.
-Vec3 point(const pwclo::Scan& s, Eigen::Index i) { return {s(i, 0), s(i, 1), s(i, 2)}; }
+Vec3 point(const pwclo::Scan& s, Eigen::Index i) {
+  return {s(i, 0), s(i, 1), s(i, 2)};
+}
 
 }  // namespace
 
@@ -93,36 +95,36 @@ TEST(SynthScan, GroundPointsLieOnTheGroundSurface) {
 
 TEST(SynthScan, LabelsMarkExactlyThePointsOnMovingObjects) {
   for (const std::string preset : {"urban", "parking"}) {  // parking: pedestrians too
-  SCOPED_TRACE(preset);
-  synth::WorldOptions options = urban(30, 5);
-  options.preset = preset;
-  const synth::World world(options);
-  std::size_t moving_points = 0;
-  for (std::size_t i = 0; i < world.frames(); i += 3) {
-    const synth::ScanOutput out = world.scan(i);
-    const SE3 T = world.ego().frame(i);
-    const Vec3 o = T.block<3, 1>(0, 3);
-    const double time = static_cast<double>(i) * world.ego().period();
-    for (Eigen::Index k = 0; k < out.scan.rows(); ++k) {
-      const Vec3 p = point(out.scan, k);
-      const double range = p.norm();
-      const Vec3 d = T.block<3, 3>(0, 0) * (p / range);
-      double t = 0.0;
-      std::uint32_t label = 0;
-      const bool hit = world.caster().castMovingOnly(o, d, time, t, label);
-      const std::uint32_t got = out.labels[static_cast<std::size_t>(k)];
-      if (got >= synth::kLabelMovingFirst) {
-        ++moving_points;
-        ASSERT_TRUE(hit) << "frame " << i << " point " << k;
-        EXPECT_EQ(label, got);
-        EXPECT_NEAR(t, range, 0.12);  // 6 sigma of the range noise
-      } else if (hit) {
-        // A moving object on this ray must lie behind the point.
-        EXPECT_GT(t, range - 0.12) << "frame " << i << " point " << k << " label " << got;
+    SCOPED_TRACE(preset);
+    synth::WorldOptions options = urban(30, 5);
+    options.preset = preset;
+    const synth::World world(options);
+    std::size_t moving_points = 0;
+    for (std::size_t i = 0; i < world.frames(); i += 3) {
+      const synth::ScanOutput out = world.scan(i);
+      const SE3 T = world.ego().frame(i);
+      const Vec3 o = T.block<3, 1>(0, 3);
+      const double time = static_cast<double>(i) * world.ego().period();
+      for (Eigen::Index k = 0; k < out.scan.rows(); ++k) {
+        const Vec3 p = point(out.scan, k);
+        const double range = p.norm();
+        const Vec3 d = T.block<3, 3>(0, 0) * (p / range);
+        double t = 0.0;
+        std::uint32_t label = 0;
+        const bool hit = world.caster().castMovingOnly(o, d, time, t, label);
+        const std::uint32_t got = out.labels[static_cast<std::size_t>(k)];
+        if (got >= synth::kLabelMovingFirst) {
+          ++moving_points;
+          ASSERT_TRUE(hit) << "frame " << i << " point " << k;
+          EXPECT_EQ(label, got);
+          EXPECT_NEAR(t, range, 0.12);  // 6 sigma of the range noise
+        } else if (hit) {
+          // A moving object on this ray must lie behind the point.
+          EXPECT_GT(t, range - 0.12) << "frame " << i << " point " << k << " label " << got;
+        }
       }
     }
-  }
-  EXPECT_GT(moving_points, 500u);
+    EXPECT_GT(moving_points, 500u);
   }
 }
 
@@ -196,7 +198,8 @@ TEST(SynthScan, RollingShutterLeavesMovingObjectsSmeared) {
       const double range = (w - o_frame).norm();
       double t = 0.0;
       std::uint32_t label = 0;
-      if (!world.caster().castMovingOnly(o_frame, (w - o_frame) / range, time, t, label) || std::abs(t - range) > 0.1) ++off;
+      if (!world.caster().castMovingOnly(o_frame, (w - o_frame) / range, time, t, label) || std::abs(t - range) > 0.1)
+        ++off;
     }
   }
   ASSERT_GT(moving, 300u);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "pcl_pwclo/core/synth/raycast.h"
+#include "synth/raycast.h"
 #include "synth_flat_world.h"
 #include "test_util.h"
 
@@ -134,8 +134,8 @@ TEST(SynthSensor, ElevationAnglesOfThePointsAreTheConfiguredBeams) {
 
 TEST(SynthSensor, ReflectanceLiesInZeroOne) {
   FlatWorld world;
-  world.scene->addStatic({synth::Part::box({-5.0, -0.2, 0.0}, {5.0, 0.2, 3.0}, 0.9f, synth::Surface::Retro)}, {8.0, 0.0},
-                         1.5707963267948966, 0.0);
+  world.scene->addStatic({synth::Part::box({-5.0, -0.2, 0.0}, {5.0, 0.2, 3.0}, 0.9f, synth::Surface::Retro)},
+                         {8.0, 0.0}, 1.5707963267948966, 0.0);
   world.scene->buildIndex();
   synth::SensorConfig cfg;
   pwclo::Rng srng(1), rng(2);

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <set>
 
-#include "pcl_pwclo/core/synth/sensor_catalog.h"
-#include "pcl_pwclo/core/synth/world.h"
+#include "pcl_pwclo/synth/sensor_catalog.h"
+#include "synth/world.h"
 #include "synth_flat_world.h"
 #include "test_util.h"
 
@@ -47,10 +47,11 @@ std::vector<Datasheet> datasheets() {
       {"hdl64", hdl64, 26.8, 2083},
       // HDL-32E user manual, firing order table (DSR 0..31); ~695,000 points/s / 32 / 10 Hz = 2172.
       {"hdl32",
-       {-30.67, -9.33, -29.33, -8.00, -28.00, -6.66, -26.66, -5.33, -25.33, -4.00, -24.00,
-        -2.67,  -22.67, -1.33, -21.33, 0.00,  -20.00, 1.33,  -18.67, 2.67,  -17.33, 4.00,
-        -16.00, 5.33,   -14.67, 6.67, -13.33, 8.00,  -12.00, 9.33,   -10.67, 10.67},
-       41.34, 2172},
+       {-30.67, -9.33,  -29.33, -8.00,  -28.00, -6.66,  -26.66, -5.33,  -25.33, -4.00,  -24.00,
+        -2.67,  -22.67, -1.33,  -21.33, 0.00,   -20.00, 1.33,   -18.67, 2.67,   -17.33, 4.00,
+        -16.00, 5.33,   -14.67, 6.67,   -13.33, 8.00,   -12.00, 9.33,   -10.67, 10.67},
+       41.34,
+       2172},
       // VLP-16 user manual, laser IDs 0..15; 0.2 deg at 10 Hz.
       {"vlp16", {-15, 1, -13, 3, -11, 5, -9, 7, -7, 9, -5, 11, -3, 13, -1, 15}, 30.0, 1800},
       // VLP-32C user manual, laser IDs 0..31; 0.2 deg at 10 Hz.
@@ -58,7 +59,8 @@ std::vector<Datasheet> datasheets() {
        {-25.0,  -1.0,   -1.667, -15.639, -11.31, 0.0,    -0.667, -8.843, -7.254, 0.333,  -0.333,
         -6.148, -5.333, 1.333,  0.667,   -4.0,   -4.667, 1.667,  1.0,    -3.667, -3.333, 3.333,
         2.333,  -2.667, -3.0,   7.0,     4.667,  -2.333, -2.0,   15.0,   10.333, -1.333},
-       40.0, 1800},
+       40.0,
+       1800},
       // OS1 (Gen 1) datasheet: +-16.6 deg (64) and +-22.5 deg (128), 2048 columns; 1,310,720 and
       // 2,621,440 points/s at 10 Hz. Only the field of view is given: even spacing.
       {"os1-64", evenly(16.6, -16.6, 64), 33.2, 2048},
@@ -71,9 +73,10 @@ std::vector<Datasheet> datasheets() {
 struct Room : pwclo_test::FlatWorld {
   Room() {
     const double a = 9.8, b = 10.2, top = 12.0;
-    scene->addStatic({synth::Part::box({a, -b, -0.5}, {b, b, top}, 0.5f), synth::Part::box({-b, -b, -0.5}, {-a, b, top}, 0.5f),
-                      synth::Part::box({-b, a, -0.5}, {b, b, top}, 0.5f), synth::Part::box({-b, -b, -0.5}, {b, -a, top}, 0.5f)},
-                     {0.0, 0.0}, 0.0, 0.0);
+    scene->addStatic(
+        {synth::Part::box({a, -b, -0.5}, {b, b, top}, 0.5f), synth::Part::box({-b, -b, -0.5}, {-a, b, top}, 0.5f),
+         synth::Part::box({-b, a, -0.5}, {b, b, top}, 0.5f), synth::Part::box({-b, -b, -0.5}, {b, -a, top}, 0.5f)},
+        {0.0, 0.0}, 0.0, 0.0);
     scene->buildIndex();
   }
 };
@@ -102,7 +105,8 @@ Eigen::Vector3d groundPlane(const synth::ScanOutput& out, double r0, double r1, 
 }
 
 std::string scanBytes(const synth::ScanOutput& out) {
-  std::string bytes(reinterpret_cast<const char*>(out.scan.data()), static_cast<std::size_t>(out.scan.size()) * sizeof(float));
+  std::string bytes(reinterpret_cast<const char*>(out.scan.data()),
+                    static_cast<std::size_t>(out.scan.size()) * sizeof(float));
   bytes.append(reinterpret_cast<const char*>(out.labels.data()), out.labels.size() * sizeof(std::uint32_t));
   return bytes;
 }
@@ -195,9 +199,9 @@ TEST(SynthSensors, MountHeightShiftsTheGroundInTheSensorFrame) {
     const Eigen::Vector3d ph = groundPlane(wh.scan(i), 4.0, 10.0, &nh), pl = groundPlane(wl.scan(i), 4.0, 10.0, &nl);
     ASSERT_GT(nh, 1000u);
     ASSERT_GT(nl, 1000u);
-    EXPECT_NEAR(pl.z() - ph.z(), 1.13, 0.01) << "frame " << i;     // the plane's height under the sensor
-    EXPECT_NEAR(ph.z(), -1.73, 0.05) << "frame " << i;              // up to the lot's slope and crown
-    EXPECT_NEAR(pl.x(), ph.x(), 0.002) << "frame " << i;            // the same slope
+    EXPECT_NEAR(pl.z() - ph.z(), 1.13, 0.01) << "frame " << i;  // the plane's height under the sensor
+    EXPECT_NEAR(ph.z(), -1.73, 0.05) << "frame " << i;          // up to the lot's slope and crown
+    EXPECT_NEAR(pl.x(), ph.x(), 0.002) << "frame " << i;        // the same slope
     EXPECT_NEAR(pl.y(), ph.y(), 0.002) << "frame " << i;
   }
 }

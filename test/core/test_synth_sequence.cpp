@@ -5,13 +5,14 @@
 #include <unistd.h>
 
 #include <cstdlib>
-#include <map>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/synth/sequence_writer.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/synth/sequence_writer.h"
+#include "pcl_pwclo/util/file_io.h"
+#include "synth/world.h"
 #include "test_util.h"
 
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "pcl_pwclo/core/synth/world.h"
+#include "synth/world.h"
 #include "synth_world.h"
 #include "test_util.h"
 

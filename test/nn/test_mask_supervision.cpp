@@ -1,12 +1,12 @@
-// Mask supervision with known moving points (include/pcl_pwclo/nn/mask_supervision.h): the loss
+// Mask supervision with known moving points (src/nn/mask_supervision.h): the loss
 // against hand-computed values, its gradient's direction, and the labels' path through the pyramid.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <cmath>
 
-#include "pcl_pwclo/nn/mask_supervision.h"
-#include "pcl_pwclo/nn/pwclo_net.h"
+#include "nn/mask_supervision.h"
+#include "nn/pwclo_net.h"
 
 using namespace pwclo::nn;
 
@@ -57,8 +57,10 @@ TEST(MaskSupervision, GradientLowersMovingLogitsAndRaisesStaticOnes) {
   for (int i = 0; i < 8; ++i)
     for (int c = 0; c < 3; ++c) {
       // Gradient descent moves along -g: moving logits down (g > 0), static ones up (g < 0).
-      if (moving[0][i].item<float>() > 0.5f) EXPECT_GT(g[0][i][c].item<float>(), 0.0f) << i;
-      else EXPECT_LT(g[0][i][c].item<float>(), 0.0f) << i;
+      if (moving[0][i].item<float>() > 0.5f)
+        EXPECT_GT(g[0][i][c].item<float>(), 0.0f) << i;
+      else
+        EXPECT_LT(g[0][i][c].item<float>(), 0.0f) << i;
     }
 }
 

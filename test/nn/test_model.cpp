@@ -1,13 +1,15 @@
 // PWCLO-Net modules and the whole network: parameter counts (docs/spec/network-spec.md,
-// appendix), shapes, quaternions, warping (Eq. 9), gradients, the exact speed-ups, determinism.
+// appendix), shapes, gradients, the exact speed-ups, determinism. Each part of the paper has its own
+// suite beside this one: test_pyramid, test_cost_volume, test_embedding_mask, test_warp_refinement,
+// test_quaternion, test_loss.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <map>
 
-#include "pcl_pwclo/core/geometry.h"
-#include "pcl_pwclo/nn/ops.h"
-#include "pcl_pwclo/nn/pwclo_net.h"
+#include "nn/ops.h"
+#include "nn/pwclo_net.h"
+#include "pcl_pwclo/util/geometry.h"
 #include "test_util.h"
 
 using namespace pwclo::nn;
@@ -64,9 +66,9 @@ TEST(Model, PaperParameterCount) {
   PwcloNet net(ModelConfig{});
   EXPECT_EQ(net->numParameters(), 822310);
   auto m = counts(net);
-  EXPECT_EQ(m["set_conv_l0"], 312);           // offset alone (3 channels)
+  EXPECT_EQ(m["set_conv_l0"], 312);              // offset alone (3 channels)
   EXPECT_EQ(m["set_conv_embedding_l3"], 29824);  // [offset, e_k, e_i^c] = 131 channels
-  EXPECT_EQ(m["refine_l0.mask"], 27200);      // mask refined at the output level too
+  EXPECT_EQ(m["refine_l0.mask"], 27200);         // mask refined at the output level too
 }
 
 TEST(Model, AblationsBuildAndRun) {
@@ -103,27 +105,6 @@ TEST(Model, OutputShapesAndUnitQuaternions) {
   }
 }
 
-TEST(Model, WarpEqualsEigenTransform) {
-  const pwclo::Quat q = pwclo::quatNormalize(pwclo::Quat(0.9, 0.1, -0.3, 0.2));
-  const pwclo::Vec3 t(1.5, -2.0, 0.25);
-  const auto pts = cloud(1, 20, 5);
-  const auto qt = torch::tensor({q[0], q[1], q[2], q[3]}, torch::kFloat).view({1, 4});
-  const auto tt = torch::tensor({t[0], t[1], t[2]}, torch::kFloat).view({1, 3});
-  const auto warped = warpPoints(pts, qt, tt);
-  const pwclo::SE3 T = pwclo::makeSE3(q, t);
-  for (int i = 0; i < 20; ++i) {
-    const Eigen::Vector4d p(pts[0][i][0].item<float>(), pts[0][i][1].item<float>(), pts[0][i][2].item<float>(), 1.0);
-    const Eigen::Vector4d e = T * p;
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(warped[0][i][a].item<float>(), e[a], 1e-4);
-  }
-  // Hamilton product agrees with Eigen's composition too.
-  const pwclo::Quat r = pwclo::quatNormalize(pwclo::Quat(0.7, -0.2, 0.5, 0.1));
-  const auto rt = torch::tensor({r[0], r[1], r[2], r[3]}, torch::kFloat).view({1, 4});
-  const auto prod = quatMultiply(qt, rt);
-  const pwclo::Quat ref = pwclo::quatMultiply(q, r);
-  for (int a = 0; a < 4; ++a) EXPECT_NEAR(prod[0][a].item<float>(), ref[a], 1e-6);
-}
-
 TEST(Model, PaperBackwardReachesEveryParameter) {
   auto c = ModelConfig::reduced(256);
   PwcloNet net(c);
@@ -144,7 +125,8 @@ TEST(Model, ReleaseInitialCostVolumeGetsNoGradient) {
   // A translation target far from every output (10 m): the L1 terms of both pairs pull the same way,
   // so no bias gradient can cancel to exactly 0 across the batch (with t_gt = 0 the two pairs'
   // signs cancelled now and then, failing the test for a random initialisation).
-  net->loss->forward(out, torch::tensor({1.f, 0.f, 0.f, 0.f}).repeat({2, 1}), torch::full({2, 3}, 10.f)).total.backward();
+  net->loss->forward(out, torch::tensor({1.f, 0.f, 0.f, 0.f}).repeat({2, 1}), torch::full({2, 3}, 10.f))
+      .total.backward();
   for (const auto& p : net->named_parameters()) {
     const bool dead = p.key().rfind("cost_volume_initial.", 0) == 0;
     const bool has = p.value().grad().defined() && p.value().grad().abs().sum().item<double>() > 0.0;
@@ -191,20 +173,6 @@ TEST(Model, EvalIsDeterministic) {
   const auto o2 = net->forward(a, b);
   EXPECT_TRUE(torch::equal(o1.q(), o2.q()));
   EXPECT_TRUE(torch::equal(o1.t(), o2.t()));
-}
-
-TEST(Model, LossMatchesTheFormula) {
-  PwcloLoss loss;
-  PwcloOutput out;
-  for (int l = 0; l < 4; ++l) {
-    out.levels[l].q = torch::tensor({1.f, 0.f, 0.f, 0.f}).view({1, 4});
-    out.levels[l].t = torch::tensor({1.f, 0.f, 0.f}).view({1, 3});
-  }
-  const auto terms = loss->forward(out, torch::tensor({1.f, 0.f, 0.f, 0.f}).view({1, 4}), torch::zeros({1, 3}));
-  // L_t = (1 + 2 * 1e-5) / 3; L_q = 1e-5; l = L_t + 0 + L_q e^2.5 - 2.5; total = 3 l.
-  const double lt = (std::sqrt(1.0 + 1e-10) + 2 * 1e-5) / 3.0, lq = 1e-5;
-  const double l = lt + lq * std::exp(2.5) - 2.5;
-  EXPECT_NEAR(terms.total.item<double>(), 3.0 * l, 1e-5);
 }
 
 TEST(Model, BatchNormMomentumAndDropoutSwitches) {

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "pcl_pwclo/nn/ops.h"
+#include "nn/ops.h"
 #include "test_util.h"
 
 using namespace pwclo::nn;

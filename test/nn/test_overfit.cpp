@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include "pcl_pwclo/core/geometry.h"
-#include "pcl_pwclo/nn/pwclo_net.h"
+#include "nn/pwclo_net.h"
+#include "pcl_pwclo/util/geometry.h"
 #include "test_util.h"
 
 using namespace pwclo::nn;

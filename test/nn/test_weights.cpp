@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "pcl_pwclo/core/pose_estimator.h"
-#include "pcl_pwclo/nn/weights_io.h"
+#include "nn/weights_io.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
 #include "test_util.h"
 
 using namespace pwclo::nn;

@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "pcl_pwclo/nn/weights_io.h"
+#include "nn/weights_io.h"
 #include "test_util.h"
 
 using namespace pwclo::nn;
@@ -23,7 +23,6 @@ std::string readAll(const std::string& p) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
-
 /// The reduced model with every width / 8: the same ~100 tensors (hence the same sections) in
 /// 1/64 of the bytes, so that the ~1,400 truncated copies stay cheap (3.4 MB each otherwise:
 /// 8 minutes under ASan on the 2-core machine). A uniform scale keeps every width relation.
@@ -33,7 +32,8 @@ ModelConfig narrowConfig() {
     for (int& w : widths) w = std::max(1, w / 8);
   };
   for (auto& level : c.levels) shrink(level.mlp);
-  for (auto* v : {&c.embedding_mlp, &c.cost_mlp1, &c.cost_mlp2, &c.predict_mlp, &c.upconv_mlp1, &c.upconv_mlp2}) shrink(*v);
+  for (auto* v : {&c.embedding_mlp, &c.cost_mlp1, &c.cost_mlp2, &c.predict_mlp, &c.upconv_mlp1, &c.upconv_mlp2})
+    shrink(*v);
   c.pose_hidden = c.pose_hidden / 8;
   return c;
 }

@@ -1,10 +1,10 @@
 // A downstream user's program through the installed package: PWCLORegistration with the installed
 // model recovers the known motion between two scans of a generated sequence (test_registration_model's
 // tolerances: 0.10 m, 0.5 deg). Usage: downstream MODEL_FILE DATASET_ROOT (a pwclo_synth sequence 00)
-#include <pcl_pwclo/core/geometry.h>
-#include <pcl_pwclo/core/kitti.h>
+#include <pcl_pwclo/dataset/kitti.h>
 #include <pcl_pwclo/io/scan_io.h>
 #include <pcl_pwclo/registration.h>
+#include <pcl_pwclo/util/geometry.h>
 
 #include <algorithm>
 #include <cmath>

@@ -6,12 +6,12 @@
 #include <fstream>
 #include <iterator>
 
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/preprocess.h"
-#include "pcl_pwclo/core/random.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/dataset/preprocess.h"
 #include "pcl_pwclo/odometry/odometry_runner.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
+#include "pcl_pwclo/util/file_io.h"
+#include "pcl_pwclo/util/random.h"
 #include "test_util.h"
 
 using namespace pwclo;
@@ -188,7 +188,8 @@ TEST(BaselineParams, TunedSetsAreTheDocumentedOnes) {
 TEST(BaselineParams, ParsingNamesTheValueAndTheChoices) {
   EXPECT_EQ(parseBaselineParams("shared"), BaselineParams::kShared);
   EXPECT_EQ(parseBaselineParams("tuned"), BaselineParams::kTuned);
-  EXPECT_PWCLO_ERROR(parseBaselineParams("best"), "--baseline-params 'best': choose shared (one set for every method) or tuned");
+  EXPECT_PWCLO_ERROR(parseBaselineParams("best"),
+                     "--baseline-params 'best': choose shared (one set for every method) or tuned");
 }
 
 namespace {
@@ -207,7 +208,8 @@ ToolRun runOdometryTool(const std::string& args, int scans = 3) {
     writeVelodyneBin(dir.file("scans/00000" + std::to_string(j) + ".bin"), observe(world, motion(0.5 * j, 0.5 * j)));
   }
   const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_odometry " + args + " --scans " + dir.file("scans") +
-                          " --out " + dir.file("out") + " --quiet > " + dir.file("log.txt") + " 2> " + dir.file("err.txt");
+                          " --out " + dir.file("out") + " --quiet > " + dir.file("log.txt") + " 2> " +
+                          dir.file("err.txt");
   ToolRun r;
   r.rc = std::system(cmd.c_str());
   r.err = pwclo::readFileBytes(dir.file("err.txt"));
@@ -222,29 +224,41 @@ ToolRun runOdometryTool(const std::string& args, int scans = 3) {
 TEST(BaselineParams, TheToolRefusesABadValueBeforeReadingData) {
   const ToolRun r = runOdometryTool("--method icp --baseline-params best");
   EXPECT_NE(r.rc, 0);
-  EXPECT_NE(r.err.find("--baseline-params 'best': choose shared (one set for every method) or tuned"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--baseline-params 'best': choose shared (one set for every method) or tuned"),
+            std::string::npos)
+      << r.err;
   EXPECT_TRUE(r.summary.empty());
 }
 
 TEST(BaselineParams, TheToolRunsTunedByDefaultAndExplicitOptionsOverride) {
   const ToolRun t = runOdometryTool("--method gicp"), s = runOdometryTool("--method gicp --baseline-params shared"),
-                o = runOdometryTool("--method gicp --voxel 0.3 --max-correspondence 0.7 --max-iterations 7 --epsilon 1e-5"),
-                n = runOdometryTool("--method ndt --baseline-params shared --ndt-resolution 2 --ndt-step 0.2 --ndt-iterations 9 --ndt-epsilon 1e-3");
+                o = runOdometryTool(
+                    "--method gicp --voxel 0.3 --max-correspondence 0.7 --max-iterations 7 --epsilon 1e-5"),
+                n = runOdometryTool(
+                    "--method ndt --baseline-params shared --ndt-resolution 2 --ndt-step 0.2 --ndt-iterations 9 "
+                    "--ndt-epsilon 1e-3");
   for (const ToolRun* r : {&t, &s, &o, &n}) ASSERT_EQ(r->rc, 0) << r->err;
   const std::string &tuned = t.summary, &shared = s.summary, &over = o.summary, &ndt = n.summary;
-  EXPECT_NE(tuned.find("parameters voxel 0.25 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 2 m, max 50 iterations, epsilon 1e-06"),
-            std::string::npos) << tuned;
-  EXPECT_NE(shared.find("parameters voxel 0.25 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 1 m, max 50 iterations, epsilon 1e-06"),
-            std::string::npos) << shared;
-  EXPECT_NE(over.find("parameters voxel 0.3 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 0.7 m, max 7 iterations, epsilon 1e-05"),
-            std::string::npos) << over;
+  EXPECT_NE(tuned.find("parameters voxel 0.25 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 2 m, "
+                       "max 50 iterations, epsilon 1e-06"),
+            std::string::npos)
+      << tuned;
+  EXPECT_NE(shared.find("parameters voxel 0.25 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 1 m, "
+                        "max 50 iterations, epsilon 1e-06"),
+            std::string::npos)
+      << shared;
+  EXPECT_NE(over.find("parameters voxel 0.3 m, GICP (covariances from 20 neighbours, BFGS), max correspondence 0.7 m, "
+                      "max 7 iterations, epsilon 1e-05"),
+            std::string::npos)
+      << over;
   EXPECT_NE(ndt.find("NDT resolution 2 m, step 0.2 m, max 9 iterations, epsilon 0.001"), std::string::npos) << ndt;
 }
 
 // --stride N: every N-th scan, one pose each (pwclo_eval --gt-stride N compares them).
 TEST(OdometryTool, StrideUsesEveryNthScan) {
   const ToolRun all = runOdometryTool("--method icp", 5), every2 = runOdometryTool("--method icp --stride 2", 5),
-                every3 = runOdometryTool("--method icp --stride 3", 5), zero = runOdometryTool("--method icp --stride 0", 5);
+                every3 = runOdometryTool("--method icp --stride 3", 5),
+                zero = runOdometryTool("--method icp --stride 0", 5);
   for (const ToolRun* r : {&all, &every2, &every3}) ASSERT_EQ(r->rc, 0) << r->err;
   EXPECT_EQ(all.poses, 5u);
   EXPECT_EQ(every2.poses, 3u);  // scans 0, 2, 4

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/pose_estimator.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
 #include "test_util.h"
 
 namespace fs = std::filesystem;
@@ -28,7 +28,9 @@ class Examples : public ::testing::Test {
     delete dir_;
   }
   static std::string scan(int i) { return pwclo::kittiScanPath(dir_->file("synth"), "00", std::size_t(i)); }
-  static int run(const std::string& args) { return std::system((kTools + "/examples/" + args + " > /dev/null").c_str()); }
+  static int run(const std::string& args) {
+    return std::system((kTools + "/examples/" + args + " > /dev/null").c_str());
+  }
 
   static pwclo_test::TempDir* dir_;
   static std::string model_;
@@ -37,7 +39,9 @@ pwclo_test::TempDir* Examples::dir_ = nullptr;
 std::string Examples::model_;
 }  // namespace
 
-TEST_F(Examples, DropInIcpUsesTheDefaultModel) { EXPECT_EQ(run("drop_in_icp " + scan(1) + " " + scan(0)), 0); }
+TEST_F(Examples, DropInIcpUsesTheDefaultModel) {
+  EXPECT_EQ(run("drop_in_icp " + scan(1) + " " + scan(0)), 0);
+}
 
 TEST_F(Examples, OdometryWritesKittiAndTumPoses) {
   ASSERT_EQ(run("odometry " + dir_->file("synth/sequences/00/velodyne") + " " + dir_->file("odo")), 0);
@@ -45,7 +49,9 @@ TEST_F(Examples, OdometryWritesKittiAndTumPoses) {
   EXPECT_EQ(pwclo::readPosesTum(dir_->file("odo.tum")).size(), 4u);
 }
 
-TEST_F(Examples, RefineWithGicp) { EXPECT_EQ(run("refine_with_gicp " + scan(1) + " " + scan(0) + " " + model_), 0); }
+TEST_F(Examples, RefineWithGicp) {
+  EXPECT_EQ(run("refine_with_gicp " + scan(1) + " " + scan(0) + " " + model_), 0);
+}
 
 TEST_F(Examples, ShowMaskWritesAPcdWithWeights) {
   ASSERT_EQ(run("show_mask " + scan(1) + " " + scan(0) + " " + dir_->file("mask") + " " + model_), 0);

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "pcl_pwclo/core/pose_estimator.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
 #include "test_util.h"
 
 namespace fs = std::filesystem;

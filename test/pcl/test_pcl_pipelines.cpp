@@ -9,10 +9,10 @@
 
 #include <cstdlib>
 
-#include "pcl_pwclo/core/geometry.h"
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/util/geometry.h"
 #include "test_util.h"
 
 using Point = pcl::PointXYZ;

@@ -17,12 +17,12 @@
 #include <iterator>
 #include <utility>
 
-#include "pcl_pwclo/core/geometry.h"
-#include "pcl_pwclo/core/pose_estimator.h"
-#include "pcl_pwclo/core/random.h"
-#include "pcl_pwclo/core/synth/world.h"
 #include "pcl_pwclo/io/scan_io.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
 #include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/util/geometry.h"
+#include "pcl_pwclo/util/random.h"
+#include "synth/world.h"
 #include "test_util.h"
 
 using namespace pcl_pwclo;
@@ -79,7 +79,9 @@ const synth::World& urbanWorld() {
   return world;
 }
 
-Cloud::Ptr urbanScan(std::size_t j) { return toCloudXYZ(urbanWorld().scan(j).scan); }
+Cloud::Ptr urbanScan(std::size_t j) {
+  return toCloudXYZ(urbanWorld().scan(j).scan);
+}
 
 // A small model file (random weights: deterministic, not accurate) for the contract tests.
 constexpr int kN = 256;
@@ -129,7 +131,8 @@ TEST(Refinement, TheToolRefusesARefinementWithoutTheNetwork) {
   EXPECT_NE(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(dir.file("err.txt"));
   const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(err.find("--refine gicp refines PWCLO-Net's estimate: use it with --method pwclo"), std::string::npos) << err;
+  EXPECT_NE(err.find("--refine gicp refines PWCLO-Net's estimate: use it with --method pwclo"), std::string::npos)
+      << err;
 }
 
 // The rule of refinement.h: a source point takes M * w of its nearest mask point, capped at 1;
@@ -138,7 +141,8 @@ TEST(Refinement, MaskWeightsFollowTheNearestMaskPoint) {
   Cloud::Ptr source(new Cloud);
   for (float x : {0.0f, 10.0f, 20.0f, 40.0f}) source->push_back(pcl::PointXYZ(x, 0, 0));
   Mask mask;  // M = 4 points: M * w = 0.4, 2.0 (capped to 1), 0.0, 1.6
-  for (auto [x, w] : {std::pair{0.3f, 0.1f}, {10.2f, 0.5f}, {19.6f, 0.0f}, {25.0f, 0.4f}}) mask.push_back(pcl::PointXYZI(x, 0, 0, w));
+  for (auto [x, w] : {std::pair{0.3f, 0.1f}, {10.2f, 0.5f}, {19.6f, 0.0f}, {25.0f, 0.4f}})
+    mask.push_back(pcl::PointXYZI(x, 0, 0, w));
   MaskWeightedRefinement refine;
   RefinementOptions o;
   o.voxel_m = 0.1;  // the four points stay as they are
@@ -177,7 +181,8 @@ TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
       EXPECT_LT(e.r_deg, consecutiveTolerance(method).r_deg) << name << " pair " << j;
     }
     // The same scan moved by T^-1: the same points, so the refinement lands on T itself.
-    const SE3 T = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 2.0 / kRadToDeg), pwclo::Vec3(1.1, 0.1, 0.02));
+    const SE3 T =
+        pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 2.0 / kRadToDeg), pwclo::Vec3(1.1, 0.1, 0.02));
     const Cloud::Ptr target = urbanScan(0);
     Cloud::Ptr source(new Cloud);
     pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
@@ -212,7 +217,7 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
   plane(world, V(-30, -12, -1.7f), V(60, 0, 0), V(0, 24, 0), 12000);  // road
   plane(world, V(-30, 9, -1.7f), V(60, 0, 0), V(0, 0, 8), 6000);      // facades
   plane(world, V(-30, -9, -1.7f), V(60, 0, 0), V(0, 0, 8), 6000);
-  plane(world, V(12, 9, -1.7f), V(0, -1.5f, 0), V(0, 0, 4), 600);     // doorways: x is seen
+  plane(world, V(12, 9, -1.7f), V(0, -1.5f, 0), V(0, 0, 4), 600);  // doorways: x is seen
   plane(world, V(-15, -9, -1.7f), V(0, 1.5f, 0), V(0, 0, 4), 600);
   // The truck, a 10 x 2.4 x 3.5 m box 3 m to the left of the car: front, back, side and roof.
   for (float x : {-5.f, 5.f}) plane(truck, V(x, 3, -1.2f), V(0, 2.4f, 0), V(0, 0, 3.5f), 2500);
@@ -305,10 +310,13 @@ TEST(Refinement, OffIsBitIdenticalToTheNetworkAlone) {
   // Refined: another final transform, the network's levels untouched.
   EXPECT_FALSE(refined.getFinalTransformation() == reference);
   EXPECT_GT(refined.getRefinementIterations(), 0);
-  for (int l = 0; l < 4; ++l) EXPECT_TRUE(refined.getLevelTransformations()[l] == plain.getLevelTransformations()[l]) << l;
+  for (int l = 0; l < 4; ++l)
+    EXPECT_TRUE(refined.getLevelTransformations()[l] == plain.getLevelTransformations()[l]) << l;
   EXPECT_TRUE(refined.getLevelTransformations()[0] == reference);
   // final = last increment * the network's estimate
-  EXPECT_LT((refined.getLastIncrementalTransformation() * reference - refined.getFinalTransformation()).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT(
+      (refined.getLastIncrementalTransformation() * reference - refined.getFinalTransformation()).cwiseAbs().maxCoeff(),
+      1e-5);
 }
 
 // The registration refines with its own embedding mask: the same as the refinement run by hand on
@@ -379,4 +387,3 @@ TEST(Refinement, TheShippedModelPlusRefinementOnConsecutiveScans) {
     }
   }
 }
-

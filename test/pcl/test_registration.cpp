@@ -8,10 +8,10 @@
 #include <cmath>
 #include <fstream>
 
-#include "pcl_pwclo/core/device.h"
-#include "pcl_pwclo/core/pose_estimator.h"
-#include "pcl_pwclo/core/random.h"
+#include "pcl_pwclo/nn/device.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
 #include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/util/random.h"
 #include "test_util.h"
 
 // PIMPL: this translation unit must not see a single torch header.
@@ -63,7 +63,9 @@ SE3 smallMotion() {
   return pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 0.03), pwclo::Vec3(0.8, 0.1, 0.02));
 }
 
-double maxDiff(const Eigen::Matrix4f& a, const Eigen::Matrix4f& b) { return (a - b).cwiseAbs().maxCoeff(); }
+double maxDiff(const Eigen::Matrix4f& a, const Eigen::Matrix4f& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
 }  // namespace
 
 TEST(Registration, DefaultsAndName) {
@@ -81,7 +83,7 @@ TEST(Registration, SensorHeightSetsTheGroundCut) {
   reg.setSensorHeight(1.73);  // KITTI's mount: the default cut
   EXPECT_NEAR(reg.getOptions().preprocess.ground_z_m, -1.18, 1e-12);
   reg.setGroundRemoval(false);
-  reg.setSensorHeight(0.6);   // a small robot: 0.55 m above the road is 0.05 m below the sensor
+  reg.setSensorHeight(0.6);  // a small robot: 0.55 m above the road is 0.05 m below the sensor
   EXPECT_TRUE(reg.getOptions().preprocess.remove_ground);
   EXPECT_NEAR(reg.getOptions().preprocess.ground_z_m, -0.05, 1e-12);
   EXPECT_PWCLO_ERROR(reg.setSensorHeight(0.0), "sensor height 0.000000 m");

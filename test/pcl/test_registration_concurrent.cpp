@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <thread>
 
-#include "pcl_pwclo/core/pose_estimator.h"
-#include "pcl_pwclo/core/random.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
 #include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/util/random.h"
 #include "test_util.h"
 
 using namespace pcl_pwclo;

@@ -10,10 +10,10 @@
 #include <functional>
 #include <limits>
 
-#include "pcl_pwclo/core/pose_estimator.h"
-#include "pcl_pwclo/core/preprocess.h"
-#include "pcl_pwclo/core/random.h"
+#include "pcl_pwclo/dataset/preprocess.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
 #include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/util/random.h"
 #include "test_util.h"
 
 using namespace pcl_pwclo;
@@ -184,7 +184,8 @@ TEST(RegistrationHostile, NanAndInfPointsAreDropped) {
   p.remove_ground = false;
   p.num_points = kN;
   pwclo::Scan scan(static_cast<Eigen::Index>(source->size()), 4);
-  for (std::size_t i = 0; i < source->size(); ++i) scan.row(Eigen::Index(i)) << (*source)[i].x, (*source)[i].y, (*source)[i].z, 0.f;
+  for (std::size_t i = 0; i < source->size(); ++i)
+    scan.row(Eigen::Index(i)) << (*source)[i].x, (*source)[i].y, (*source)[i].z, 0.f;
   EXPECT_EQ(pwclo::validPointIndices(scan, p).size(), source->size() - 750);
 }
 
@@ -199,7 +200,8 @@ TEST(RegistrationHostile, HugeCoordinates) {
   const auto far = cloudOf(500, [](std::size_t i) { return pcl::PointXYZ(1e30f, float(i) * 1e28f, -1e30f); });
   const Outcome cropped = alignToStreet(far, kGuess);
   ASSERT_TRUE(cropped.threw);
-  EXPECT_NE(cropped.error.find("PWCLORegistration source: no usable point (500 points"), std::string::npos) << cropped.error;
+  EXPECT_NE(cropped.error.find("PWCLORegistration source: no usable point (500 points"), std::string::npos)
+      << cropped.error;
   for (int run = 0; run < 3; ++run) {
     const Outcome open = alignToStreet(far, kGuess, 1e31);
     ASSERT_FALSE(open.threw) << open.error;

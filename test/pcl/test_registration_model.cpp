@@ -13,11 +13,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "pcl_pwclo/core/geometry.h"
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/model_path.h"
+#include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/util/geometry.h"
+#include "pcl_pwclo/util/model_path.h"
 #include "test_util.h"
 
 using namespace pcl_pwclo;
@@ -53,7 +53,9 @@ class RegistrationModel : public ::testing::Test {
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
   static void TearDownTestSuite() { delete dir_; }
-  static Cloud::Ptr scan(int i) { return loadCloudXYZ(pwclo::kittiScanPath(dir_->file("synth"), "00", std::size_t(i))); }
+  static Cloud::Ptr scan(int i) {
+    return loadCloudXYZ(pwclo::kittiScanPath(dir_->file("synth"), "00", std::size_t(i)));
+  }
   static SE3 align(const Cloud::Ptr& source, const Cloud::Ptr& target) {
     PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;  // the shipped model, the paper's defaults
     reg.setNumThreads(2);
@@ -69,7 +71,9 @@ class RegistrationModel : public ::testing::Test {
 pwclo_test::TempDir* RegistrationModel::dir_ = nullptr;
 }  // namespace
 
-TEST_F(RegistrationModel, TheShippedModelIsFound) { EXPECT_FALSE(pwclo::defaultModelPath().empty()); }
+TEST_F(RegistrationModel, TheShippedModelIsFound) {
+  EXPECT_FALSE(pwclo::defaultModelPath().empty());
+}
 
 // A scan and the same scan moved by T^-1: the network must find T (inside the training range of
 // the paper's augmentation: forward motion up to ~2 m, yaw up to 4.5 degrees).

@@ -4,7 +4,7 @@
 #include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
 
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "test_util.h"
 
@@ -72,10 +72,12 @@ TEST(ScanIO, BadInput) {
   TempDir dir;
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("none.pcd")), "file not found");
   pwclo_test::writeText(dir.file("junk.pcd"), "this is not a point cloud\n");
-  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("junk.pcd")), "junk.pcd: line 1 of the PCD header starts with 'this', not a PCD keyword");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("junk.pcd")),
+                     "junk.pcd: line 1 of the PCD header starts with 'this', not a PCD keyword");
   pwclo_test::writeText(dir.file("junk.ply"), "this is not a point cloud\n");
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("junk.ply")), "junk.ply: cannot parse");
-  pwclo_test::writeText(dir.file("half.pcd"), "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+  pwclo_test::writeText(dir.file("half.pcd"),
+                        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
                         "COUNT 1 1 1\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA binary\nabc");
   // Refused before PCL reads it: 10 binary points of 12 bytes do not fit (test_scan_io_hostile.cpp).
   EXPECT_PWCLO_ERROR(pcl_pwclo::readScanFile(dir.file("half.pcd")), "half.pcd: the PCD header declares 10 x 1 points");

@@ -12,7 +12,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "pcl_pwclo/core/synth/world.h"
+#include "synth/world.h"
 #include "synth_world.h"
 #include "test_util.h"
 
@@ -108,8 +108,9 @@ TEST(SynthGicp, NoiseFreeScansGiveBackThePitchAndRollOfTheGroundTruth) {
     const Eigen::Vector3d truth = rotationVectorDeg(gt);
     const Eigen::Vector3d found = rotationVectorDeg(gicp.getFinalTransformation().cast<double>());
     const Eigen::Vector3d err = found - truth;
-    std::printf("[ measured ] pair %2zu: true roll %+.4f pitch %+.4f deg, GICP error roll %+.5f pitch %+.5f yaw %+.5f deg\n",
-                j, truth.x(), truth.y(), err.x(), err.y(), err.z());
+    std::printf(
+        "[ measured ] pair %2zu: true roll %+.4f pitch %+.4f deg, GICP error roll %+.5f pitch %+.5f yaw %+.5f deg\n", j,
+        truth.x(), truth.y(), err.x(), err.y(), err.z());
     // Measured (2026-12-16): roll and pitch errors 0.0001-0.0075 deg on these four pairs (pitch
     // 0.19-0.23 deg). Over all 29 pairs (pwclo_odometry --method gicp --voxel 0.1
     // --max-correspondence 0.5 --max-iterations 100), medians 0.005 / 0.004 deg and a slope of the

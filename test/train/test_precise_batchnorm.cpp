@@ -6,9 +6,9 @@
 
 #include <vector>
 
-#include "pcl_pwclo/nn/pwclo_net.h"
-#include "pcl_pwclo/train/precise_batchnorm.h"
+#include "nn/pwclo_net.h"
 #include "test_util.h"
+#include "train/precise_batchnorm.h"
 
 using namespace pwclo;
 using pwclo::nn::ModelConfig;
@@ -34,7 +34,8 @@ std::vector<torch::Tensor> runningMeans(PwcloNet& net) {
 
 std::vector<torch::Tensor> recalibrated(PwcloNet& net, const std::vector<BatchTensors>& batches) {
   std::size_t k = 0;
-  recalibrateBatchNorm(net, [&] { return batches[k++]; }, batches.size(), false);
+  recalibrateBatchNorm(
+      net, [&] { return batches[k++]; }, batches.size(), false);
   return runningMeans(net);
 }
 }  // namespace
@@ -81,7 +82,13 @@ TEST(PreciseBatchNorm, ChangesNoWeightDrawsNoRandomNumberAndTheOldStatisticsCome
   torch::manual_seed(99);
   SavedBatchNormStats saved(*net);
   std::size_t calls = 0;
-  recalibrateBatchNorm(net, [&] { ++calls; return a; }, 3, false);
+  recalibrateBatchNorm(
+      net,
+      [&] {
+        ++calls;
+        return a;
+      },
+      3, false);
   EXPECT_EQ(calls, 3u);
   EXPECT_TRUE(torch::equal(torch::rand({4}), expected_draw)) << "Dropout must be off: no random number drawn";
   EXPECT_TRUE(net->is_training());
@@ -95,5 +102,7 @@ TEST(PreciseBatchNorm, ChangesNoWeightDrawsNoRandomNumberAndTheOldStatisticsCome
   saved.restore();
   const auto restored = runningMeans(net);
   for (std::size_t i = 0; i < restored.size(); ++i) EXPECT_TRUE(torch::equal(restored[i], before[i])) << "layer " << i;
-  EXPECT_PWCLO_ERROR(recalibrateBatchNorm(net, [&] { return a; }, 0, false), "at least one batch");
+  EXPECT_PWCLO_ERROR(recalibrateBatchNorm(
+                         net, [&] { return a; }, 0, false),
+                     "at least one batch");
 }

@@ -11,14 +11,14 @@
 #include <sstream>
 #include <thread>
 
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/preprocess.h"
-#include "pcl_pwclo/core/synth/labels.h"
-#include "pcl_pwclo/core/trainer.h"
-#include "pcl_pwclo/nn/weights_io.h"
-#include "pcl_pwclo/train/distributed.h"
+#include "nn/weights_io.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/dataset/preprocess.h"
+#include "pcl_pwclo/synth/labels.h"
+#include "pcl_pwclo/train/trainer.h"
+#include "pcl_pwclo/util/file_io.h"
 #include "test_util.h"
+#include "train/distributed.h"
 #include "world_dataset.h"
 
 using namespace pwclo;
@@ -36,7 +36,8 @@ void writeDataset(const std::string& root, const std::string& seq, std::size_t f
   }
   std::vector<SE3> lidar{SE3::Identity()};
   for (std::size_t j = 1; j < frames; ++j)
-    lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 0.01 * rng.normal()), Vec3(0.8 + 0.2 * rng.uniform(), 0, 0)));
+    lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 0.01 * rng.normal()),
+                                           Vec3(0.8 + 0.2 * rng.uniform(), 0, 0)));
   pwclo_test::writeWorldDataset(root, seq, world, lidar);
 }
 
@@ -166,7 +167,8 @@ TEST(Trainer, PreciseBatchNormChangesTheSavedModelsNotTheRun) {
     SCOPED_TRACE(name);
     const nn::PwcloNet a = nn::loadWeights(dir.file("plain") + "/" + name);
     const nn::PwcloNet b = nn::loadWeights(dir.file("precise") + "/" + name);
-    for (const auto& p : a->named_parameters(true)) EXPECT_TRUE(torch::equal(p.value(), b->named_parameters(true)[p.key()])) << p.key();
+    for (const auto& p : a->named_parameters(true))
+      EXPECT_TRUE(torch::equal(p.value(), b->named_parameters(true)[p.key()])) << p.key();
     bool stats_differ = false;
     for (const auto& buf : a->named_buffers(true))
       stats_differ = stats_differ || !torch::equal(buf.value(), b->named_buffers(true)[buf.key()]);
@@ -256,6 +258,12 @@ TEST(Trainer, BadInput) {
   o.out_dir = dir.file("out2");
   o.batch_size = 64;
   EXPECT_PWCLO_ERROR(train(o), "fewer than one batch");
+  o.batch_size = 2;
+  o.log_every = 0;  // a step count: 0 would divide by zero
+  EXPECT_PWCLO_ERROR(train(o), "--log-every and --checkpoint-every must be at least 1 step, got 0 and");
+  o.log_every = 1;
+  o.checkpoint_every = 0;
+  EXPECT_PWCLO_ERROR(train(o), "must be at least 1 step, got 1 and 0");
 }
 
 TEST(DistributedTest, AllReduceAveragesGradientsLikeOneProcessOnTheCombinedBatch) {

@@ -9,12 +9,12 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/trainer.h"
-#include "pcl_pwclo/nn/pwclo_net.h"
-#include "pcl_pwclo/nn/weights_io.h"
-#include "pcl_pwclo/train/weight_averaging.h"
+#include "nn/pwclo_net.h"
+#include "nn/weights_io.h"
+#include "pcl_pwclo/train/trainer.h"
+#include "pcl_pwclo/util/file_io.h"
 #include "test_util.h"
+#include "train/weight_averaging.h"
 
 using namespace pwclo;
 using pwclo::nn::ModelConfig;
@@ -47,7 +47,8 @@ TEST(WeightAveraging, EveryParameterAndStatisticIsTheMeanOfTheModels) {
   std::size_t checked = 0;
   for (const auto& p : mean->named_parameters(true)) {
     const auto expected = (models[0]->named_parameters(true)[p.key()] + models[1]->named_parameters(true)[p.key()] +
-                           models[2]->named_parameters(true)[p.key()]) / 3;
+                           models[2]->named_parameters(true)[p.key()]) /
+                          3;
     EXPECT_TRUE(torch::allclose(p.value(), expected, 1e-6, 1e-7)) << p.key();
     EXPECT_FALSE(torch::equal(p.value(), models[0]->named_parameters(true)[p.key()])) << p.key() << " unchanged";
     ++checked;
@@ -56,7 +57,8 @@ TEST(WeightAveraging, EveryParameterAndStatisticIsTheMeanOfTheModels) {
   for (const auto& b : mean->named_buffers(true)) {
     if (!b.value().is_floating_point()) continue;
     const auto expected = (models[0]->named_buffers(true)[b.key()] + models[1]->named_buffers(true)[b.key()] +
-                           models[2]->named_buffers(true)[b.key()]) / 3;
+                           models[2]->named_buffers(true)[b.key()]) /
+                          3;
     EXPECT_TRUE(torch::allclose(b.value(), expected, 1e-6, 1e-7)) << b.key();
   }
   // One model averages to itself.
@@ -103,7 +105,8 @@ TEST(WeightAveraging, PwcloSwaWritesTheMeanAndNamesWhatIsMissing) {
   const auto no_data = run("--model '" + a + "' --out '" + dir.file("x.pwclo") + "'");
   EXPECT_EQ(no_data.first, 1);
   EXPECT_NE(no_data.second.find("pwclo_swa: error: --dataset is needed"), std::string::npos) << no_data.second;
-  const auto missing_split = run("--model '" + a + "' --dataset '" + dir.file("nowhere") + "' --out '" + dir.file("x.pwclo") + "'");
+  const auto missing_split =
+      run("--model '" + a + "' --dataset '" + dir.file("nowhere") + "' --out '" + dir.file("x.pwclo") + "'");
   EXPECT_EQ(missing_split.first, 1);
   EXPECT_NE(missing_split.second.find("nowhere"), std::string::npos) << missing_split.second;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.pwclo")));

@@ -3,7 +3,7 @@
 
   kitti_ref.py perturb GT OUT SEED      write GT with a random-walk drift (camera frame)
   kitti_ref.py eval GT RESULT           print: records t_pooled(fraction) r_pooled(rad/m)
-Pure standard library, double precision. Written apart from pcl_pwclo's metric (src/core/metrics.cpp)
+Pure standard library, double precision. Written apart from pcl_pwclo's metric (src/metrics/kitti_metric.cpp)
 so that the golden values the tests store come from a second implementation; never called by the
 project's own code. See tools/reference/README.md.
 """

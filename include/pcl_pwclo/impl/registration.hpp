@@ -152,19 +152,23 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::setRefinement(Refineme
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
-void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(PointCloudSource& output, const Matrix4& guess) {
+void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(PointCloudSource& output,
+                                                                                const Matrix4& guess) {
   // Output aliasing an input would be overwritten while it is read (fast_gicp #133).
   if ((input_ && output.points.data() == input_->points.data() && !input_->empty()) ||
       (target_ && static_cast<const void*>(output.points.data()) == static_cast<const void*>(target_->points.data()) &&
        !target_->empty())) {
-    throw std::invalid_argument("PWCLORegistration::align: output must not share its buffer with the source or the target cloud");
+    throw std::invalid_argument(
+        "PWCLORegistration::align: output must not share its buffer with the source or the target cloud");
   }
   const RegistrationCore::Result r = core_->align(guess.template cast<double>(), max_iterations_);
   nr_iterations_ = r.iterations;
   converged_ = r.valid;
   if (!r.valid) {
-    PCL_ERROR("[pcl_pwclo::%s::computeTransformation] the network gave a non-finite or improper transform; "
-              "returning the guess\n", reg_name_.c_str());
+    PCL_ERROR(
+        "[pcl_pwclo::%s::computeTransformation] the network gave a non-finite or improper transform; "
+        "returning the guess\n",
+        reg_name_.c_str());
     final_transformation_ = guess;
     transformation_ = Matrix4::Identity();
   } else {
@@ -172,8 +176,9 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
     transformation_ = r.last_increment.template cast<Scalar>();
   }
   for (int l = 0; l < 4; ++l) {
-    level_transforms_[l] = r.estimate.has_level[l] ? Matrix4((r.estimate.level_transforms[l] * r.last_prewarp).template cast<Scalar>())
-                                                   : Matrix4(Matrix4::Identity());
+    level_transforms_[l] = r.estimate.has_level[l]
+                               ? Matrix4((r.estimate.level_transforms[l] * r.last_prewarp).template cast<Scalar>())
+                               : Matrix4(Matrix4::Identity());
   }
   // The mask points were the pre-warped source: bring them back to the source cloud's frame.
   pwclo::Points pts = r.estimate.mask_points;
@@ -192,7 +197,8 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
   if (r.valid && refinement_.options().method != Refinement::kNone) {
     if (!refinement_.hasSource()) refinement_.setSource(detail::toXYZ<PointSource>(input_));
     if (!refinement_.hasTarget()) refinement_.setTarget(detail::toXYZ<PointTarget>(target_));
-    const MaskWeightedRefinement::Result refined = refinement_.refine(final_transformation_.template cast<float>(), *mask_);
+    const MaskWeightedRefinement::Result refined =
+        refinement_.refine(final_transformation_.template cast<float>(), *mask_);
     if (refined.valid) {
       // The last increment is the refinement's correction: final = correction * network's.
       const Matrix4 network = final_transformation_;
@@ -200,9 +206,10 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
       transformation_ = final_transformation_ * network.inverse();
       refinement_iterations_ = refined.iterations;
     } else {
-      PCL_WARN("[pcl_pwclo::%s::computeTransformation] the %s refinement found too few correspondences (%zu); "
-               "returning the network's estimate\n",
-               reg_name_.c_str(), refinementName(refinement_.options().method).c_str(), refined.correspondences);
+      PCL_WARN(
+          "[pcl_pwclo::%s::computeTransformation] the %s refinement found too few correspondences (%zu); "
+          "returning the network's estimate\n",
+          reg_name_.c_str(), refinementName(refinement_.options().method).c_str(), refined.correspondences);
     }
   }
   // output = final * source, every other field kept.

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "pcl_pwclo/core/scan_folder.h"
+#include "pcl_pwclo/dataset/scan_folder.h"
 
 namespace pcl_pwclo {
 

@@ -1,7 +1,7 @@
 // The configuration of PWCLO-Net (Wang et al., CVPR 2021): points per level, neighbour counts,
 // MLP widths, the mode (paper / paper-no-centre / release, see docs/spec/network-spec.md, preface)
 // and the ablation switches of the paper's Table 3. Plain types only (no torch), so the non-torch
-// inference API (core/pose_estimator.h) and the tools can use it.
+// inference API (nn/pose_estimator.h) and the tools can use it.
 #pragma once
 
 #include <array>
@@ -38,9 +38,9 @@ TranslationComposition parseComposition(const std::string& name);
 
 /// One level of the siamese feature pyramid (Sec. 3.2, Eq. 1; docs/spec/network-spec.md §1.2).
 struct PyramidLevel {
-  int npoint;             ///< points after farthest point sampling
-  int k;                  ///< kNN group size
-  std::vector<int> mlp;   ///< shared MLP widths
+  int npoint;            ///< points after farthest point sampling
+  int k;                 ///< kNN group size
+  std::vector<int> mlp;  ///< shared MLP widths
 };
 
 /// Bounds that validate() enforces (the paper's network is far inside them: N = 8192, widths
@@ -57,32 +57,30 @@ struct ModelConfig {
   Mode mode = Mode::Paper;
   int num_points = 8192;  ///< N, points of each input scan
   /// l0..l3 = 2048 / 1024 / 256 / 64 points (docs/spec/network-spec.md §1.2).
-  std::array<PyramidLevel, 4> levels{{{2048, 32, {8, 8, 16}},
-                                      {1024, 32, {16, 16, 32}},
-                                      {256, 16, {32, 32, 64}},
-                                      {64, 16, {64, 64, 128}}}};
-  int embedding_k = 16;                    ///< K of the set conv l2 -> l3 for E^3 (layer3_flow)
+  std::array<PyramidLevel, 4> levels{
+      {{2048, 32, {8, 8, 16}}, {1024, 32, {16, 16, 32}}, {256, 16, {32, 32, 64}}, {64, 16, {64, 64, 128}}}};
+  int embedding_k = 16;  ///< K of the set conv l2 -> l3 for E^3 (layer3_flow)
   std::vector<int> embedding_mlp{128, 64, 64};
-  int initial_kq = 32;                     ///< initial cost volume: neighbours in PC2 (Sec. 3.3)
-  int refine_kq = 6;                       ///< refinement cost volumes: neighbours in PC2
-  int cost_k = 4;                          ///< cost volume: neighbours within PC1 (patch-to-patch)
-  std::vector<int> cost_mlp1{128, 64, 64}; ///< matching feature MLP (Eq. 2)
-  std::vector<int> cost_mlp2{128, 64};     ///< attention MLPs (Eqs. 3, 5); last width = embedding width
-  std::vector<int> predict_mlp{128, 64};   ///< embedding / mask MLPs (Eqs. 6, 10, 11)
-  int upconv_k = 8;                        ///< set up-conv neighbours
+  int initial_kq = 32;                      ///< initial cost volume: neighbours in PC2 (Sec. 3.3)
+  int refine_kq = 6;                        ///< refinement cost volumes: neighbours in PC2
+  int cost_k = 4;                           ///< cost volume: neighbours within PC1 (patch-to-patch)
+  std::vector<int> cost_mlp1{128, 64, 64};  ///< matching feature MLP (Eq. 2)
+  std::vector<int> cost_mlp2{128, 64};      ///< attention MLPs (Eqs. 3, 5); last width = embedding width
+  std::vector<int> predict_mlp{128, 64};    ///< embedding / mask MLPs (Eqs. 6, 10, 11)
+  int upconv_k = 8;                         ///< set up-conv neighbours
   std::vector<int> upconv_mlp1{128, 64};
   std::vector<int> upconv_mlp2{64};
-  int pose_hidden = 256;                   ///< FC before the q / t heads (Eqs. 7-8)
-  double dropout = 0.5;                    ///< in the pose heads, train mode only
+  int pose_hidden = 256;  ///< FC before the q / t heads (Eqs. 7-8)
+  double dropout = 0.5;   ///< in the pose heads, train mode only
   double bn_eps = 1e-3;
-  double bn_momentum = 0.5;                ///< torch momentum = 1 - TF decay; scheduled in training
+  double bn_momentum = 0.5;  ///< torch momentum = 1 - TF decay; scheduled in training
 
   TranslationComposition composition = TranslationComposition::ModeDefault;
   // Table 3 ablations (all false = the full network).
-  bool ablate_no_mask = false;              ///< pose from a plain mean of the embedding
-  bool ablate_independent_masks = false;    ///< each level's mask from [E^l, F1^l] only
-  bool ablate_no_pose_warping = false;      ///< refinement cost volumes on un-warped PC1
-  bool ablate_no_warp_refinement = false;   ///< only the coarse l3 pose (one output level)
+  bool ablate_no_mask = false;                     ///< pose from a plain mean of the embedding
+  bool ablate_independent_masks = false;           ///< each level's mask from [E^l, F1^l] only
+  bool ablate_no_pose_warping = false;             ///< refinement cost volumes on un-warped PC1
+  bool ablate_no_warp_refinement = false;          ///< only the coarse l3 pose (one output level)
   bool ablate_first_embedding_last_level = false;  ///< initial cost volume at l3 (64 points)
 
   /// True when the composition in effect is Residual.

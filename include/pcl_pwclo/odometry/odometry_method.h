@@ -7,8 +7,8 @@
 #include <memory>
 #include <string>
 
-#include "pcl_pwclo/core/geometry.h"
-#include "pcl_pwclo/core/scan.h"
+#include "pcl_pwclo/dataset/scan.h"
+#include "pcl_pwclo/util/geometry.h"
 
 namespace pcl_pwclo {
 
@@ -32,8 +32,7 @@ class OdometryMethod {
   virtual void reset() = 0;
   /// Takes scan j. Returns T mapping scan j into scan j-1 (identity for the first scan), starting
   /// from `guess` (the predicted T). `converged` reports the method's own verdict.
-  virtual pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3& guess, FrameTiming& timing,
-                          bool& converged) = 0;
+  virtual pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3& guess, FrameTiming& timing, bool& converged) = 0;
 };
 
 }  // namespace pcl_pwclo

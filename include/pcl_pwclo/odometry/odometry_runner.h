@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/latency.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/metrics/latency.h"
 #include "pcl_pwclo/odometry/odometry_method.h"
 
 namespace pcl_pwclo {
@@ -29,12 +29,12 @@ struct OdometryResult {
 /// Reads scans first, first + stride, first + 2 stride, ... below first + count of a sequence into
 /// memory (count 0: to the end; stride > 1 is a lower frame rate), with a progress line, so that
 /// the timing of the method excludes disk reads. Throws pwclo::Error for stride 0.
-std::vector<pwclo::Scan> preloadScans(const pwclo::ScanSequence& sequence, std::size_t first = 0,
-                                      std::size_t count = 0, bool progress = true, std::size_t stride = 1);
+std::vector<pwclo::Scan> preloadScans(const pwclo::ScanSequence& sequence, std::size_t first = 0, std::size_t count = 0,
+                                      bool progress = true, std::size_t stride = 1);
 
 /// Runs `method` over `scans` in order.
-OdometryResult runOdometry(OdometryMethod& method, const std::vector<pwclo::Scan>& scans,
-                           GuessPolicy guess, bool progress = true);
+OdometryResult runOdometry(OdometryMethod& method, const std::vector<pwclo::Scan>& scans, GuessPolicy guess,
+                           bool progress = true);
 
 /// Writes per-frame timings as CSV: frame,preprocess_ms,register_ms,total_ms,converged.
 void writeTimingsCsv(const std::string& path, const OdometryResult& result);

@@ -18,16 +18,16 @@
 namespace pcl_pwclo {
 
 struct BaselineOptions {
-  double voxel_m = 0.25;             ///< voxel-grid downsampling of every scan
-  double max_correspondence_m = 1.0; ///< ICP, ICP point-to-plane and GICP
-  double max_range_m = 0.0;          ///< drop points farther than this (0: keep all)
-  int max_iterations = 50;           ///< ICP, ICP point-to-plane, GICP
+  double voxel_m = 0.25;              ///< voxel-grid downsampling of every scan
+  double max_correspondence_m = 1.0;  ///< ICP, ICP point-to-plane and GICP
+  double max_range_m = 0.0;           ///< drop points farther than this (0: keep all)
+  int max_iterations = 50;            ///< ICP, ICP point-to-plane, GICP
   double transformation_epsilon = 1e-6;
-  int normal_k = 20;                 ///< neighbours for point-to-plane normals
-  double ndt_resolution_m = 1.0;     ///< NDT voxel size
-  double ndt_step_m = 0.1;           ///< NDT line-search step
+  int normal_k = 20;              ///< neighbours for point-to-plane normals
+  double ndt_resolution_m = 1.0;  ///< NDT voxel size
+  double ndt_step_m = 0.1;        ///< NDT line-search step
   int ndt_max_iterations = 35;
-  double ndt_epsilon = 1e-4;         ///< PCL's tutorial value 0.01 stops 1.13's NDT after one step
+  double ndt_epsilon = 1e-4;  ///< PCL's tutorial value 0.01 stops 1.13's NDT after one step
 };
 
 /// The shared settings of ICP, ICP point-to-plane and GICP: correspondence distance, iterations, epsilon.

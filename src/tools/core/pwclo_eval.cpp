@@ -1,5 +1,5 @@
 // pwclo_eval: the KITTI odometry metric of result trajectories against the ground truth; the
-// table of PWCLO-Net's Table 1, CSV, JSON and plots. The metric is in pcl_pwclo/core/metrics.h.
+// table of PWCLO-Net's Table 1, CSV, JSON and plots. The metric is in pcl_pwclo/metrics/kitti_metric.h.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -7,10 +7,11 @@
 #include <filesystem>
 #include <iostream>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/metrics_evaluation.h"
-#include "pcl_pwclo/core/metrics_plot.h"
-#include "pcl_pwclo/core/metrics_report.h"
+#include "pcl_pwclo/metrics/evaluation.h"
+#include "pcl_pwclo/metrics/plot.h"
+#include "pcl_pwclo/metrics/report.h"
+#include "pcl_pwclo/util/error.h"
+#include "tools/tool_main.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -64,7 +65,8 @@ int main(int argc, char** argv) {
   app.add_option("--gt-stride", gt_stride,
                  "compare against every N-th ground-truth pose from frame 0: for results of pwclo_odometry "
                  "--stride N (a lower frame rate); --step then counts the poses kept")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_flag("--devkit-precision", devkit,
                "compute every record exactly as the official devkit's evaluate_odometry.cpp: the "
                "poses as given (no orthonormalisation), its general 4x4 inverse (Gauss-Jordan, full "
@@ -74,7 +76,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "write the tables only");
   CLI11_PARSE(app, argc, argv);
 
-  try {
+  return pwclo_tools::runTool("pwclo_eval", [&]() -> int {
     const auto start = std::chrono::steady_clock::now();
     pwclo::MetricOptions options;
     if (!lengths_text.empty()) options.lengths_m = pwclo::parseLengthList(lengths_text);
@@ -99,9 +101,6 @@ int main(int argc, char** argv) {
                 ev.methods.size(), ev.sequences.size(), frames, eval_s);
     std::printf("wrote %s/{table.txt,table.md,metrics.csv,metrics.json,records.csv,pairs.csv}%s\n", out_dir.c_str(),
                 no_plots ? "" : (" and " + std::to_string(pngs) + " plot(s) in " + out_dir + "/plots").c_str());
-  } catch (const pwclo::Error& e) {
-    std::cerr << "pwclo_eval: error: " << e.what() << std::endl;
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

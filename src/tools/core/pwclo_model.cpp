@@ -5,8 +5,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/pose_estimator.h"
+#include "pcl_pwclo/nn/pose_estimator.h"
+#include "pcl_pwclo/util/error.h"
+#include "tools/tool_main.h"
 
 namespace {
 void describe(const pwclo::PoseEstimator& est, const std::string& title) {
@@ -14,7 +15,8 @@ void describe(const pwclo::PoseEstimator& est, const std::string& title) {
   std::printf("mode %s, N = %d points, device %s\n\n", pwclo::nn::modeName(est.config().mode).c_str(), est.numPoints(),
               est.device().c_str());
   std::printf("%-32s %12s\n", "module", "parameters");
-  for (const auto& [name, n] : est.parameterCounts()) std::printf("%-32s %12lld\n", name.c_str(), static_cast<long long>(n));
+  for (const auto& [name, n] : est.parameterCounts())
+    std::printf("%-32s %12lld\n", name.c_str(), static_cast<long long>(n));
   std::printf("%-32s %12lld\n\nconfig:\n%s", "total", static_cast<long long>(est.numParameters()),
               est.config().serialize().c_str());
 }
@@ -42,7 +44,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(64, 1 << 20));
   app.add_option("--threads", threads, "torch threads (default: libtorch's)");
   CLI11_PARSE(app, argc, argv);
-  try {
+  return pwclo_tools::runTool("pwclo_model", [&]() -> int {
     pwclo::EstimatorOptions opts;
     opts.threads = threads;
     opts.seed = seed;
@@ -60,9 +62,6 @@ int main(int argc, char** argv) {
       est.save(out);
       std::printf("\nwrote %s\n", out.c_str());
     }
-  } catch (const pwclo::Error& e) {
-    std::fprintf(stderr, "pwclo_model: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -4,8 +4,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/util/error.h"
+#include "tools/tool_main.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -28,9 +29,10 @@ int main(int argc, char** argv) {
   app.add_flag("--to-lidar", to_lidar, "convert camera-frame poses to the LiDAR frame");
   app.add_flag("--to-camera", to_camera, "convert LiDAR-frame poses to the camera frame");
   CLI11_PARSE(app, argc, argv);
-  try {
+  return pwclo_tools::runTool("pwclo_poses", [&]() -> int {
     if (to_lidar && to_camera) throw pwclo::Error("--to-lidar and --to-camera exclude each other; choose one");
-    if (!out.empty() && inputs.size() != 1) throw pwclo::Error("--out converts one trajectory; give exactly one input file");
+    if (!out.empty() && inputs.size() != 1)
+      throw pwclo::Error("--out converts one trajectory; give exactly one input file");
     double total = 0.0;
     std::size_t frames = 0;
     for (const auto& path : inputs) {
@@ -43,8 +45,8 @@ int main(int argc, char** argv) {
     if (inputs.size() > 1) std::printf("%-40s %7zu frames  %10.1f m\n", "total", frames, total);
     if (!out.empty()) {
       auto poses = pwclo::readPosesKitti(inputs[0]);
-      const pwclo::SE3 Tr = calib_path.empty() ? pwclo::kittiSequence00Calibration().Tr
-                                               : pwclo::readCalibration(calib_path).Tr;
+      const pwclo::SE3 Tr =
+          calib_path.empty() ? pwclo::kittiSequence00Calibration().Tr : pwclo::readCalibration(calib_path).Tr;
       for (auto& P : poses) {
         if (to_lidar) P = pwclo::cameraToLidar(P, Tr);
         if (to_camera) P = pwclo::lidarToCamera(P, Tr);
@@ -66,9 +68,6 @@ int main(int argc, char** argv) {
       }
       std::printf("wrote %s (%s, %zu poses)\n", out.c_str(), format.c_str(), poses.size());
     }
-  } catch (const pwclo::Error& e) {
-    std::cerr << "pwclo_poses: error: " << e.what() << std::endl;
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

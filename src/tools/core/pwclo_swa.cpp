@@ -1,13 +1,14 @@
 // pwclo_swa: Stochastic Weight Averaging of models saved along one pwclo_train run, with precise
-// BatchNorm statistics (include/pcl_pwclo/train/weight_averaging.h, precise_batchnorm.h).
+// BatchNorm statistics (src/train/weight_averaging.h, precise_batchnorm.h).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/metrics_input.h"
-#include "pcl_pwclo/core/trainer.h"
+#include "pcl_pwclo/metrics/input.h"
+#include "pcl_pwclo/train/trainer.h"
+#include "pcl_pwclo/util/error.h"
+#include "tools/tool_main.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -30,13 +31,17 @@ int main(int argc, char** argv) {
   pwclo::TrainOptions o;
   bool quiet = false, no_augment = false;
   app.add_option("--model", models, "weight files of one run (repeat, or several after one --model)")
-      ->required()->check(CLI::ExistingFile);
-  app.add_option("--dataset", o.dataset_root, "dataset root in KITTI layout (the training data; needed unless --bn-batches 0)");
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--dataset", o.dataset_root,
+                 "dataset root in KITTI layout (the training data; needed unless --bn-batches 0)");
   app.add_option("--train", train, "training sequences, e.g. 00-06 or 00,02,05")->capture_default_str();
   app.add_option("--out", out, "where to write the averaged model")->required();
   app.add_option("--bn-batches", bn_batches, "training batches for the BatchNorm statistics (0: average the models')")
       ->capture_default_str();
-  app.add_option("--batch-size", o.batch_size, "pairs per batch (as in training)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--batch-size", o.batch_size, "pairs per batch (as in training)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--workers", o.workers, "data-pipeline threads")->capture_default_str();
   app.add_option("--seed", o.seed, "seed of the batch order, sampling and augmentation")->capture_default_str();
   app.add_flag("--no-augment", no_augment, "BatchNorm batches without augmentation (the distribution of inference)");
@@ -44,7 +49,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "libtorch threads (0: libtorch's default)")->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
-  try {
+  return pwclo_tools::runTool("pwclo_swa", [&]() -> int {
     if (bn_batches > 0 && o.dataset_root.empty()) {
       throw pwclo::Error("--dataset is needed for the BatchNorm statistics (or --bn-batches 0 to average the models')");
     }
@@ -54,12 +59,10 @@ int main(int argc, char** argv) {
     pwclo::averageModels(models, out, o, bn_batches);
     std::printf("averaged %zu model(s); BatchNorm statistics %s; wrote %s\n", models.size(),
                 bn_batches > 0 ? ("over " + std::to_string(bn_batches) + " batches of " + std::to_string(o.batch_size) +
-                                  " pairs of " + o.dataset_root + " " + train).c_str()
+                                  " pairs of " + o.dataset_root + " " + train)
+                                     .c_str()
                                : "averaged from the models",
                 out.c_str());
-  } catch (const pwclo::Error& e) {
-    std::cerr << "pwclo_swa: error: " << e.what() << std::endl;
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

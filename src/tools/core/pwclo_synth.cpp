@@ -6,9 +6,10 @@
 #include <iostream>
 #include <string>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/synth/sensor_catalog.h"
-#include "pcl_pwclo/core/synth/sequence_writer.h"
+#include "pcl_pwclo/synth/sensor_catalog.h"
+#include "pcl_pwclo/synth/sequence_writer.h"
+#include "pcl_pwclo/util/error.h"
+#include "tools/tool_main.h"
 
 namespace {
 
@@ -19,9 +20,10 @@ std::string sensorTable() {
   char line[200];
   for (const std::string& name : synth::sensorNames()) {
     const synth::SensorSpec& spec = synth::sensorByName(name);
-    const std::vector<double> el = synth::SensorModel::nominalElevationsDeg(spec.config);
-    std::snprintf(line, sizeof line, "  %-8s %-30s %3zu beams %+6.2f..%+6.2f deg, %4d columns, %.1f-%.0f m, noise %.0f cm\n",
-                  name.c_str(), spec.model.c_str(), el.size(), el.front(), el.back(), spec.config.azimuth_steps,
+    const std::vector<double> el = synth::nominalElevationsDeg(spec.config);
+    std::snprintf(line, sizeof line,
+                  "  %-8s %-30s %3zu beams %+6.2f..%+6.2f deg, %4d columns, %.1f-%.0f m, noise %.0f cm\n", name.c_str(),
+                  spec.model.c_str(), el.size(), el.front(), el.back(), spec.config.azimuth_steps,
                   spec.config.min_range_m, spec.config.max_range_m, 100.0 * spec.config.range_noise_m);
     table += line;
   }
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
       "  parking  0.15-0.3 m/frame along 6 m aisles: perpendicular parked cars, pillars, walls, islands,\n"
       "           pedestrians walking and crossing; most returns within a few metres\n"
       "Sensors (--sensor; figures from the makers' datasheets, docs/synthetic-data.md):\n" +
-          sensorTable() +
+      sensorTable() +
       "--mount-height and --mount-pitch place the sensor (default 1.73 m, 0 deg: the KITTI mount); the\n"
       "poses are those of the tilted sensor, and its points are in its own frame.\n"
       "With --trajectory the car follows a KITTI pose file's horizontal path and heading (converted\n"
@@ -78,11 +80,13 @@ int main(int argc, char** argv) {
   app.add_option("--sequence", opt.sequence, "sequence folder name, KITTI style 00..21")->capture_default_str();
   auto* frames_opt = app.add_option("--frames", frames, "number of frames (default with --trajectory: all its poses)");
   app.add_option("--preset", w.preset, "urban, country, highway, corridor or parking")->capture_default_str();
-  app.add_option("--seed", w.seed, "random seed: everything (scene, motion, noise) follows from it")->capture_default_str();
+  app.add_option("--seed", w.seed, "random seed: everything (scene, motion, noise) follows from it")
+      ->capture_default_str();
   app.add_option("--threads", opt.threads, "worker threads over frames (0: all cores); the files do not depend on it")
       ->capture_default_str();
   app.add_flag("--overwrite", opt.overwrite, "replace an existing sequence folder and pose file");
-  app.add_option("--trajectory", w.trajectory_file, "drive along this KITTI camera-frame pose file")->check(CLI::ExistingFile);
+  app.add_option("--trajectory", w.trajectory_file, "drive along this KITTI camera-frame pose file")
+      ->check(CLI::ExistingFile);
   app.add_option("--trajectory-start", w.trajectory_start, "first pose of --trajectory to use")->capture_default_str();
   app.add_flag("--rolling-shutter", rolling_shutter,
                "fire each column at its own time and compensate the ego motion (moving objects stay smeared)");
@@ -95,20 +99,27 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--mount-height", mount_height, "the sensor origin's height above the road, metres (0.1..10)")
       ->capture_default_str();
-  app.add_option("--mount-pitch", mount_pitch, "the sensor's tilt about its y axis, degrees, positive forward down (-45..45)")
+  app.add_option("--mount-pitch", mount_pitch,
+                 "the sensor's tilt about its y axis, degrees, positive forward down (-45..45)")
       ->capture_default_str();
-  auto* beams_opt = app.add_option("--beams", layout, "hdl64 only: elevation layout two-block (the real HDL-64E) or uniform")
-                        ->check(CLI::IsMember({"two-block", "uniform"}))->capture_default_str();
+  auto* beams_opt =
+      app.add_option("--beams", layout, "hdl64 only: elevation layout two-block (the real HDL-64E) or uniform")
+          ->check(CLI::IsMember({"two-block", "uniform"}))
+          ->capture_default_str();
   // These replace one figure of the --sensor's (the default: the sensor's own).
   auto* jitter_opt = app.add_option("--jitter-deg", jitter, "per-laser elevation jitter, uniform +- (default 0.05)");
-  auto* steps_opt = app.add_option("--azimuth-steps", azimuth_steps, "firings per laser per revolution (default: the sensor's)");
-  auto* noise_opt = app.add_option("--range-noise", range_noise, "range noise sigma along the ray, metres (default: the sensor's)");
+  auto* steps_opt =
+      app.add_option("--azimuth-steps", azimuth_steps, "firings per laser per revolution (default: the sensor's)");
+  auto* noise_opt =
+      app.add_option("--range-noise", range_noise, "range noise sigma along the ray, metres (default: the sensor's)");
   auto* dropout_opt = app.add_option("--dropout", dropout, "random drop-out probability per ray (default 0.07)");
-  auto* max_range_opt = app.add_option("--max-range", max_range, "maximum range for bright targets, metres (default: the sensor's)");
-  auto* min_range_opt = app.add_option("--min-range", min_range, "closer returns are discarded, metres (default: the sensor's)");
+  auto* max_range_opt =
+      app.add_option("--max-range", max_range, "maximum range for bright targets, metres (default: the sensor's)");
+  auto* min_range_opt =
+      app.add_option("--min-range", min_range, "closer returns are discarded, metres (default: the sensor's)");
   app.add_flag("--quiet", quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
-  try {
+  return pwclo_tools::runTool("pwclo_synth", [&]() -> int {
     if (frames_opt->count() > 0 && frames == 0) {
       throw pwclo::Error("--frames 0: nothing to generate; give at least 1 frame");
     }
@@ -121,7 +132,8 @@ int main(int argc, char** argv) {
     w.sensor = spec.config;
     if (beams_opt->count() > 0) {
       if (!spec.config.elevations_deg.empty()) {
-        throw pwclo::Error("--beams " + layout + ": only for --sensor hdl64; " + sensor + " has its maker's elevation table");
+        throw pwclo::Error("--beams " + layout + ": only for --sensor hdl64; " + sensor +
+                           " has its maker's elevation table");
       }
       w.sensor.layout = layout == "uniform" ? synth::BeamLayout::Uniform : synth::BeamLayout::TwoBlock;
     }
@@ -136,14 +148,12 @@ int main(int argc, char** argv) {
     w.sensor.rolling_shutter = rolling_shutter;
     opt.progress = !quiet;
     const synth::SequenceSummary s = synth::writeSyntheticSequence(opt);
-    std::printf("wrote %s/sequences/%s: %zu frames, %.1f m, %.0f points/scan, %zu static + %zu moving objects, "
-                "%.1f s (%.0f ms/frame)\n",
-                opt.root.c_str(), opt.sequence.c_str(), s.frames, s.path_length_m,
-                static_cast<double>(s.points) / static_cast<double>(s.frames), s.static_bodies, s.moving_bodies,
-                s.seconds, 1000.0 * s.seconds / static_cast<double>(s.frames));
-  } catch (const pwclo::Error& e) {
-    std::cerr << "pwclo_synth: error: " << e.what() << std::endl;
-    return 1;
-  }
-  return 0;
+    std::printf(
+        "wrote %s/sequences/%s: %zu frames, %.1f m, %.0f points/scan, %zu static + %zu moving objects, "
+        "%.1f s (%.0f ms/frame)\n",
+        opt.root.c_str(), opt.sequence.c_str(), s.frames, s.path_length_m,
+        static_cast<double>(s.points) / static_cast<double>(s.frames), s.static_bodies, s.moving_bodies, s.seconds,
+        1000.0 * s.seconds / static_cast<double>(s.frames));
+    return 0;
+  });
 }

@@ -1,7 +1,7 @@
 // pwclo_train: train PWCLO-Net on sequences in KITTI layout (real KITTI or pwclo_synth output).
-#include <CLI/CLI.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <csignal>
@@ -11,9 +11,10 @@
 #include <iostream>
 #include <thread>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/metrics_input.h"
-#include "pcl_pwclo/core/trainer.h"
+#include "pcl_pwclo/metrics/input.h"
+#include "pcl_pwclo/train/trainer.h"
+#include "pcl_pwclo/util/error.h"
+#include "tools/tool_main.h"
 
 namespace {
 
@@ -26,7 +27,8 @@ extern "C" void onStopSignal(int sig) {
     std::raise(sig);
     return;
   }
-  const char msg[] = "\npwclo_train: stopping after this step (validation, checkpoint, final model); again to quit at once\n";
+  const char msg[] =
+      "\npwclo_train: stopping after this step (validation, checkpoint, final model); again to quit at once\n";
   (void)!write(2, msg, sizeof msg - 1);
 }
 void installStopHandlers() {
@@ -97,14 +99,17 @@ int main(int argc, char** argv) {
   app.add_option("--val", val, "validation sequences for model selection (never the test split)");
   app.add_option("--out", o.out_dir, "output folder")->capture_default_str();
   app.add_option("--mode", mode, "paper | paper-no-centre | release")->capture_default_str();
-  app.add_option("--num-points", num_points, "N points per scan; below 8192 every level is scaled (a reduced model)")->capture_default_str();
+  app.add_option("--num-points", num_points, "N points per scan; below 8192 every level is scaled (a reduced model)")
+      ->capture_default_str();
   app.add_option("--batch-size", o.batch_size, "pairs per step and rank")->capture_default_str();
   app.add_option("--epochs", o.max_epochs, "epochs (when --steps is 0)")->capture_default_str();
   app.add_option("--steps", o.max_steps, "optimiser steps to train to (0: from --epochs)")->capture_default_str();
   app.add_option("--lr", o.learning_rate, "initial learning rate")->capture_default_str();
-  app.add_option("--lr-decay-samples", o.lr_decay_samples, "samples between x0.7 learning-rate decays")->capture_default_str();
+  app.add_option("--lr-decay-samples", o.lr_decay_samples, "samples between x0.7 learning-rate decays")
+      ->capture_default_str();
   app.add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints")->capture_default_str();
-  app.add_option("--validate-every", o.validate_every, "steps between validations (0: at the end)")->capture_default_str();
+  app.add_option("--validate-every", o.validate_every, "steps between validations (0: at the end)")
+      ->capture_default_str();
   app.add_flag("--keep-validated", o.keep_validated,
                "also keep the model of every validation in --out/validated/step_NNNNNNN.pwclo");
   app.add_option("--precise-bn", o.precise_bn_batches,
@@ -113,9 +118,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--mask-supervision", o.mask_supervision,
                  "weight of the embedding-mask supervision with pwclo_synth's moving-object labels "
-                 "(include/pcl_pwclo/nn/mask_supervision.h; not in the paper): the mask's weight on moving points "
+                 "(src/nn/mask_supervision.h; not in the paper): the mask's weight on moving points "
                  "is pushed to 0; needs ROOT/sequences/NN/labels; 0: the paper's loss alone")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--log-every", o.log_every, "steps between log rows")->capture_default_str();
   app.add_option("--workers", o.workers, "data-pipeline threads")->capture_default_str();
   app.add_option("--threads", o.threads, "libtorch threads per process (0: all cores / nproc)")->capture_default_str();
@@ -127,7 +133,8 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit_min,
                  "minutes of wall time, then stop after the current step as at the end (validation, checkpoint, "
                  "final model; SIGINT / SIGTERM do the same); 0: none")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   std::vector<std::string> ablations;
   app.add_option("--ablate", ablations,
                  "train an ablation of the paper's Table 3 (repeatable): no-mask, independent-masks, "
@@ -138,41 +145,46 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::vector<pid_t> children;
-  try {
-    o.train_sequences = pwclo::parseSequenceList(train);
-    if (!val.empty()) o.val_sequences = pwclo::parseSequenceList(val);
-    const pwclo::nn::Mode m = pwclo::nn::parseMode(mode);
-    o.model = num_points == 8192 ? pwclo::nn::ModelConfig{} : pwclo::nn::ModelConfig::reduced(num_points, m);
-    o.model.mode = m;
-    for (const std::string& a : ablations) pwclo::nn::applyAblation(o.model, a);
-    o.augment = !no_augment;
-    o.progress = !quiet;
-    if (nproc > 1 && !std::getenv("PWCLO_TRAIN_CHILD")) {
-      std::filesystem::create_directories(o.out_dir);
-      const std::string rendezvous = (std::filesystem::path(o.out_dir) / ".rendezvous").string();
-      std::filesystem::remove(rendezvous);
-      children = spawnRanks(nproc, rendezvous, argv);
-    }
-    o.rank = envInt("RANK", 0);
-    o.world_size = envInt("WORLD_SIZE", 1);
-    if (o.threads == 0) o.threads = std::max(1, int(std::thread::hardware_concurrency()) / std::max(1, o.world_size));
-    if (o.rank != 0) o.progress = false;
-    o.time_limit_s = time_limit_min * 60.0;
-    o.stop_requested = &g_stop;
-    installStopHandlers();
-    const pwclo::TrainSummary s = pwclo::train(o);
-    if (o.rank == 0) {
-      std::printf("trained %lld steps (%lld samples) in %.0f s; final loss %.4f; peak RSS %.0f MiB\n", (long long)s.steps,
-                  (long long)s.samples, s.wall_s, s.final_loss, s.peak_rss_mib);
-      if (s.stopped_early) std::printf("stopped early (time limit or signal); continue with --resume\n");
-      std::printf("final model: %s\n", s.final_model.c_str());
-      if (!s.best_model.empty()) std::printf("best model: %s (validation t_rel %.3f %%)\n", s.best_model.c_str(), s.best_val_t_rel_pct);
-    }
-  } catch (const pwclo::Error& e) {
-    std::cerr << "pwclo_train: error: " << e.what() << std::endl;
-    for (pid_t c : children) kill(c, SIGTERM);
-    return 1;
-  }
+  const int rc = pwclo_tools::runTool(
+      "pwclo_train",
+      [&]() -> int {
+        o.train_sequences = pwclo::parseSequenceList(train);
+        if (!val.empty()) o.val_sequences = pwclo::parseSequenceList(val);
+        const pwclo::nn::Mode m = pwclo::nn::parseMode(mode);
+        o.model = num_points == 8192 ? pwclo::nn::ModelConfig{} : pwclo::nn::ModelConfig::reduced(num_points, m);
+        o.model.mode = m;
+        for (const std::string& a : ablations) pwclo::nn::applyAblation(o.model, a);
+        o.augment = !no_augment;
+        o.progress = !quiet;
+        if (nproc > 1 && !std::getenv("PWCLO_TRAIN_CHILD")) {
+          std::filesystem::create_directories(o.out_dir);
+          const std::string rendezvous = (std::filesystem::path(o.out_dir) / ".rendezvous").string();
+          std::filesystem::remove(rendezvous);
+          children = spawnRanks(nproc, rendezvous, argv);
+        }
+        o.rank = envInt("RANK", 0);
+        o.world_size = envInt("WORLD_SIZE", 1);
+        if (o.threads == 0)
+          o.threads = std::max(1, int(std::thread::hardware_concurrency()) / std::max(1, o.world_size));
+        if (o.rank != 0) o.progress = false;
+        o.time_limit_s = time_limit_min * 60.0;
+        o.stop_requested = &g_stop;
+        installStopHandlers();
+        const pwclo::TrainSummary s = pwclo::train(o);
+        if (o.rank == 0) {
+          std::printf("trained %lld steps (%lld samples) in %.0f s; final loss %.4f; peak RSS %.0f MiB\n",
+                      (long long)s.steps, (long long)s.samples, s.wall_s, s.final_loss, s.peak_rss_mib);
+          if (s.stopped_early) std::printf("stopped early (time limit or signal); continue with --resume\n");
+          std::printf("final model: %s\n", s.final_model.c_str());
+          if (!s.best_model.empty())
+            std::printf("best model: %s (validation t_rel %.3f %%)\n", s.best_model.c_str(), s.best_val_t_rel_pct);
+        }
+        return 0;
+      },
+      [&] {
+        for (pid_t c : children) kill(c, SIGTERM);
+      });
+  if (rc != 0) return rc;
   int status = 0;
   for (pid_t c : children) {
     int st = 0;

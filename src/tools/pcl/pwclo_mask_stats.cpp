@@ -11,13 +11,14 @@
 #include <thread>
 #include <unordered_map>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
-#include "pcl_pwclo/core/metrics_input.h"
-#include "pcl_pwclo/core/progress.h"
-#include "pcl_pwclo/core/synth/labels.h"
+#include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/metrics/input.h"
 #include "pcl_pwclo/registration_core.h"
+#include "pcl_pwclo/synth/labels.h"
+#include "pcl_pwclo/util/error.h"
+#include "pcl_pwclo/util/file_io.h"
+#include "pcl_pwclo/util/progress.h"
+#include "tools/tool_main.h"
 
 namespace {
 
@@ -65,7 +66,8 @@ SequenceStats measureSequence(const std::string& root, const std::string& sequen
                               const pcl_pwclo::RegistrationOptions& options, bool progress) {
   const pwclo::KittiSequence seq(root, sequence);
   const std::size_t n = frames ? std::min(frames, seq.size()) : seq.size();
-  if (n < 2) throw pwclo::Error("sequence " + sequence + " of " + root + ": needs at least 2 frames, has " + std::to_string(n));
+  if (n < 2)
+    throw pwclo::Error("sequence " + sequence + " of " + root + ": needs at least 2 frames, has " + std::to_string(n));
   pcl_pwclo::RegistrationCore core;
   core.options() = options;
   SequenceStats stats;
@@ -82,7 +84,8 @@ SequenceStats measureSequence(const std::string& root, const std::string& sequen
     const auto result = core.align(pwclo::SE3::Identity(), 1);
     std::unordered_map<PointKey, std::uint32_t, PointKeyHash> label_of;
     label_of.reserve(std::size_t(scan.rows()));
-    for (Eigen::Index i = 0; i < scan.rows(); ++i) label_of[keyOf(scan(i, 0), scan(i, 1), scan(i, 2))] = labels[std::size_t(i)];
+    for (Eigen::Index i = 0; i < scan.rows(); ++i)
+      label_of[keyOf(scan(i, 0), scan(i, 1), scan(i, 2))] = labels[std::size_t(i)];
     const auto& pts = result.estimate.mask_points;
     const auto& w = result.estimate.mask_weights;
     const double scale = double(pts.rows());  // uniform weight -> 1
@@ -92,7 +95,7 @@ SequenceStats measureSequence(const std::string& root, const std::string& sequen
         ++stats.unmatched;
         continue;
       }
-      ClassSum& cls = pwclo::synth::isMovingLabel(it->second)            ? stats.moving
+      ClassSum& cls = pwclo::synth::isMovingLabel(it->second)    ? stats.moving
                       : it->second == pwclo::synth::kLabelGround ? stats.ground
                                                                  : stats.fixed;
       cls.weight += double(w[i]) * scale;
@@ -125,7 +128,8 @@ int main(int argc, char** argv) {
       "(1 = uniform) and its point's label is read from ROOT/sequences/NN/labels/NNNNNN.label\n"
       "(pwclo_synth: 0 static, 1 ground, 100+k moving object k). Prints per sequence and over all:\n"
       "the sampled points on moving objects, static scenery and the ground the ground removal kept,\n"
-      "their mean normalised weight and the ratio moving / static (below 1: the mask trusts moving objects less, as the paper's Fig. 7).\n\n"
+      "their mean normalised weight and the ratio moving / static (below 1: the mask trusts moving objects less, as "
+      "the paper's Fig. 7).\n\n"
       "Example:\n"
       "  pwclo_mask_stats --dataset data/synth --sequences 07-10 --frames 120 --out mask.csv\n"};
   std::string dataset, sequences = "07-10", out_csv;
@@ -142,7 +146,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_csv, "also write the table as CSV to this file");
   app.add_flag("--quiet", quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
-  try {
+  return pwclo_tools::runTool("pwclo_mask_stats", [&]() -> int {
     if (net.threads == 0) net.threads = static_cast<int>(std::thread::hardware_concurrency());
     net.preprocess.num_points = 0;  // the model's N
     std::vector<SequenceStats> all;
@@ -166,9 +170,6 @@ int main(int argc, char** argv) {
             << s.moving.mean() / s.fixed.mean() << ',' << s.unmatched << '\n';
       });
     }
-  } catch (const pwclo::Error& e) {
-    std::cerr << "pwclo_mask_stats: error: " << e.what() << std::endl;
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -1,42 +1,36 @@
 // pwclo_odometry: scan-to-scan odometry over a sequence with PWCLO-Net or one of PCL's registrations.
-#include <CLI/CLI.hpp>
 #include <sys/resource.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <thread>
 
-#include "pcl_pwclo/core/error.h"
-#include "pcl_pwclo/core/file_io.h"
-#include "pcl_pwclo/core/kitti.h"
+#include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/odometry/odometry_runner.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/odometry/pwclo_method.h"
+#include "pcl_pwclo/util/error.h"
+#include "pcl_pwclo/util/file_io.h"
+#include "pcl_pwclo/util/memory.h"
 #include "pwclo_odometry_cli.h"
+#include "tools/tool_main.h"
 
 namespace fs = std::filesystem;
-
-namespace {
-double peakRssMiB() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return double(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app;
   pwclo_tools::OdometryArgs args;
   pwclo_tools::setupOdometryCli(app, args);
   CLI11_PARSE(app, argc, argv);
-  const auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, stride, quiet, baseline_params,
-               base_overrides, net_, net_iterations, refine_name, refine_, sensor_height_m] = args;
+  const auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, stride, quiet,
+               baseline_params, base_overrides, net_, net_iterations, refine_name, refine_, sensor_height_m] = args;
   auto net = net_;
   auto refine = refine_;
 
-  try {
+  return pwclo_tools::runTool("pwclo_odometry", [&]() -> int {
     refine.method = pcl_pwclo::parseRefinement(refine_name);
     if (sensor_height_m > 0.0) {
       net.preprocess.remove_ground = true;
@@ -48,7 +42,8 @@ int main(int argc, char** argv) {
     // The PCL methods' parameter set, checked before any data is read (pwclo ignores it).
     const pcl_pwclo::BaselineOptions base =
         method_name == "pwclo" ? pcl_pwclo::BaselineOptions{} : pwclo_tools::baselineOptionsFor(args, method_name);
-    if (dataset.empty() == scans_dir.empty()) throw pwclo::Error("give either --dataset ROOT (with --sequence) or --scans FOLDER");
+    if (dataset.empty() == scans_dir.empty())
+      throw pwclo::Error("give either --dataset ROOT (with --sequence) or --scans FOLDER");
     std::unique_ptr<pwclo::ScanSequence> seq;
     pwclo::SE3 Tr = pwclo::SE3::Identity();
     std::vector<double> times;
@@ -93,13 +88,11 @@ int main(int argc, char** argv) {
                   "ms_per_pair_median %.2f\nms_per_pair_p90 %.2f\nms_per_pair_p99 %.2f\nms_per_pair_max %.2f\n"
                   "ms_per_pair_mean %.2f\nnot_converged %zu\npeak_rss_mib %.1f\n",
                   method->name().c_str(), method->parameters().c_str(), method->threads(), guess_name.c_str(),
-                  scans.size(), stride, s.pairs, s.median_ms, s.p90_ms, s.p99_ms, s.max_ms, s.mean_ms, not_converged, peakRssMiB());
+                  scans.size(), stride, s.pairs, s.median_ms, s.p90_ms, s.p99_ms, s.max_ms, s.mean_ms, not_converged,
+                  pwclo::peakRssMiB());
     pwclo::writeFileAtomic(base_path + "_summary.txt", [&](std::ostream& o) { o << line; });
     std::printf("%s: %zu frames, %.1f ms per pair (median; p99 %.1f, max %.1f), peak RSS %.0f MiB -> %s.txt\n",
-                method->name().c_str(), scans.size(), s.median_ms, s.p99_ms, s.max_ms, peakRssMiB(), base_path.c_str());
-  } catch (const pwclo::Error& e) {
-    std::cerr << "pwclo_odometry: error: " << e.what() << std::endl;
-    return 1;
-  }
-  return 0;
+                method->name().c_str(), scans.size(), s.median_ms, s.p99_ms, s.max_ms, pwclo::peakRssMiB(), base_path.c_str());
+    return 0;
+  });
 }

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstddef>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,7 +37,10 @@ void addBaselineOverride(CLI::App& app, OdometryArgs& a, const std::string& name
                          const std::string& help) {
   const T shared = pcl_pwclo::BaselineOptions{}.*field;
   app.add_option_function<T>(
-         name, [&a, field](const T& v) { a.base_overrides.push_back([field, v](pcl_pwclo::BaselineOptions& o) { o.*field = v; }); },
+         name,
+         [&a, field](const T& v) {
+           a.base_overrides.push_back([field, v](pcl_pwclo::BaselineOptions& o) { o.*field = v; });
+         },
          help + " (default: the --baseline-params set's; shared " + CLI::detail::to_string(shared) + ")")
       ->check(CLI::NonNegativeNumber);
 }
@@ -50,6 +54,13 @@ inline pcl_pwclo::BaselineOptions baselineOptionsFor(const OdometryArgs& a, cons
 }
 
 /// Describes the tool in `app` and binds every option to a field of `a`.
+/// Every --method: "pwclo" (PWCLO-Net), then PCL's baselines (pcl_pwclo::baselineNames()).
+inline std::vector<std::string> methodNames() {
+  std::vector<std::string> names{"pwclo"};
+  for (const std::string& n : pcl_pwclo::baselineNames()) names.push_back(n);
+  return names;
+}
+
 inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   app.description(
       "pwclo_odometry - scan-to-scan LiDAR odometry over a sequence.\n\n"
@@ -66,7 +77,8 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "per method, selected on validation sequences by scripts/tune-baselines.sh, docs/benchmarks.md)\n"
       "or shared (one set for all four: voxel 0.25 m, maximum correspondence distance 1.0 m, 50\n"
       "iterations, epsilon 1e-6; NDT resolution 1.0 m, step 0.1 m, 35 iterations, epsilon 1e-4);\n"
-      "--voxel, --max-correspondence, ... override single values of either set. pwclo: PWCLO-Net through PWCLORegistration with swap reuse\n"
+      "--voxel, --max-correspondence, ... override single values of either set. pwclo: PWCLO-Net through "
+      "PWCLORegistration with swap reuse\n"
       "(each scan encoded once), the shipped model unless --model is given; --refine point-to-plane\n"
       "or gicp adds a few iterations of PCL's point-to-plane ICP or GICP after the network, from its\n"
       "estimate, on voxel-downsampled clouds, each source point weighted by the network's embedding\n"
@@ -74,32 +86,53 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "Examples:\n"
       "  pwclo_odometry --method gicp --dataset /data/kitti --sequence 07 --out results/gicp\n"
       "  pwclo_odometry --method icp --scans my_scans/ --out results/icp --guess constant-velocity\n"
-      "  pwclo_odometry --method ndt --baseline-params shared --ndt-resolution 2 --dataset /data/kitti --sequence 07 --out results/ndt\n"
+      "  pwclo_odometry --method ndt --baseline-params shared --ndt-resolution 2 --dataset /data/kitti --sequence 07 "
+      "--out results/ndt\n"
       "  pwclo_odometry --method pwclo --stride 2 --dataset /data/kitti --sequence 07 --out results/pwclo_5hz\n"
-      "  pwclo_odometry --method pwclo --refine point-to-plane --dataset /data/kitti --sequence 07 --out results/pwclo_p2pl\n");
-  app.add_option("--method", a.method_name, "icp | icp_plane | gicp | ndt | pwclo")->required();
+      "  pwclo_odometry --method pwclo --refine point-to-plane --dataset /data/kitti --sequence 07 --out "
+      "results/pwclo_p2pl\n");
+  // The method names come from one place (pcl_pwclo::baselineNames() and "pwclo"); the scripts ask
+  // `pwclo_odometry --list-methods` for them.
+  std::string names;
+  for (const std::string& n : methodNames()) names += (names.empty() ? "" : " | ") + n;
+  app.add_flag_callback(
+      "--list-methods",
+      [] {
+        for (const std::string& n : methodNames()) std::printf("%s\n", n.c_str());
+        throw CLI::Success();
+      },
+      "print the method names, one per line (pwclo first, then PCL's), and exit");
+  app.add_option("--method", a.method_name, names)->required();
   auto* ds = app.add_option("--dataset", a.dataset, "KITTI-layout dataset root (holds sequences/NN and poses/NN.txt)");
   app.add_option("--sequence", a.sequence, "sequence folder name under ROOT/sequences")->capture_default_str();
-  auto* sc = app.add_option("--scans", a.scans_dir, "a folder of .bin / .pcd / .ply scans, sorted by name (no ground truth)");
+  auto* sc =
+      app.add_option("--scans", a.scans_dir, "a folder of .bin / .pcd / .ply scans, sorted by name (no ground truth)");
   ds->excludes(sc);
   app.add_option("--out", a.out_dir, "output folder")->required();
   app.add_option("--guess", a.guess_name, "initial guess of each pair: identity | constant-velocity")
-      ->capture_default_str()->check(CLI::IsMember({"identity", "constant-velocity"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"identity", "constant-velocity"}));
   app.add_option("--first", a.first, "first frame")->capture_default_str();
-  app.add_option("--frames", a.frames, "number of frames (0: to the end; pwclo_eval needs the whole sequence)")->capture_default_str();
+  app.add_option("--frames", a.frames, "number of frames (0: to the end; pwclo_eval needs the whole sequence)")
+      ->capture_default_str();
   app.add_option("--stride", a.stride,
                  "use every N-th scan from --first (a lower frame rate: 2 = 5 Hz for a 10 Hz sensor); the poses "
                  "written are those of the scans used, so evaluate with pwclo_eval --gt-stride N")
-      ->capture_default_str()->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
-  app.add_option("--baseline-params", a.baseline_params,
-                 "PCL methods: tuned (one parameter set per method, tuned on validation data) | shared (one set for all)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
+  app.add_option(
+         "--baseline-params", a.baseline_params,
+         "PCL methods: tuned (one parameter set per method, tuned on validation data) | shared (one set for all)")
       ->capture_default_str();
   using BO = pcl_pwclo::BaselineOptions;
   addBaselineOverride(app, a, "--voxel", &BO::voxel_m, "PCL methods: voxel size in metres");
-  addBaselineOverride(app, a, "--max-correspondence", &BO::max_correspondence_m, "ICP / ICP plane / GICP: maximum correspondence distance in metres");
+  addBaselineOverride(app, a, "--max-correspondence", &BO::max_correspondence_m,
+                      "ICP / ICP plane / GICP: maximum correspondence distance in metres");
   addBaselineOverride(app, a, "--max-iterations", &BO::max_iterations, "ICP / ICP plane / GICP: maximum iterations");
-  addBaselineOverride(app, a, "--epsilon", &BO::transformation_epsilon, "ICP / ICP plane / GICP: transformation epsilon (convergence)");
-  addBaselineOverride(app, a, "--max-range", &BO::max_range_m, "PCL methods: drop points farther than this (0: keep all)");
+  addBaselineOverride(app, a, "--epsilon", &BO::transformation_epsilon,
+                      "ICP / ICP plane / GICP: transformation epsilon (convergence)");
+  addBaselineOverride(app, a, "--max-range", &BO::max_range_m,
+                      "PCL methods: drop points farther than this (0: keep all)");
   addBaselineOverride(app, a, "--ndt-resolution", &BO::ndt_resolution_m, "NDT: voxel resolution in metres");
   addBaselineOverride(app, a, "--ndt-step", &BO::ndt_step_m, "NDT: line-search step in metres");
   addBaselineOverride(app, a, "--ndt-iterations", &BO::ndt_max_iterations, "NDT: maximum iterations");
@@ -107,22 +140,28 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   app.add_option("--model", a.net.model_path, "pwclo: model file (default: the shipped model)");
   app.add_option("--device", a.net.device, "pwclo: cpu | cuda | cuda:N")->capture_default_str();
   app.add_option("--threads", a.net.threads, "pwclo: libtorch threads (0: all cores)")->capture_default_str();
-  app.add_option("--iterations", a.net_iterations, "pwclo: network runs per pair on the re-warped source")->capture_default_str();
+  app.add_option("--iterations", a.net_iterations, "pwclo: network runs per pair on the re-warped source")
+      ->capture_default_str();
   app.add_option("--seed", a.net.seed, "pwclo: point-sampling seed")->capture_default_str();
   app.add_option("--refine", a.refine_name,
                  "pwclo: geometric refinement after the network: none (the network alone) | point-to-plane | gicp")
-      ->capture_default_str()->check(CLI::IsMember({"none", "point-to-plane", "gicp"}));
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "point-to-plane", "gicp"}));
   app.add_option("--refine-iterations", a.refine.max_iterations, "pwclo --refine: ICP / GICP iterations at most")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--refine-voxel", a.refine.voxel_m, "pwclo --refine: voxel size of both clouds in metres")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--refine-max-correspondence", a.refine.max_correspondence_m,
                  "pwclo --refine: maximum correspondence distance in metres")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--sensor-height", a.sensor_height_m,
                  "pwclo: the sensor's height above the road in metres; drops what lies less than 0.55 m above the "
                  "road (PWCLORegistration::setSensorHeight; 0: the default cut at z < -1.18 m, KITTI's 1.73 m mount)")
-      ->capture_default_str()->check(CLI::Range(0.0, 10.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", a.quiet, "no progress lines");
 }
 

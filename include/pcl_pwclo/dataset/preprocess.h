@@ -1,0 +1,67 @@
+// Scan preprocessing and training augmentation of PWCLO-Net (paper, "Data Preprocessing" and
+// "Data Augmentation"; docs/spec/network-spec.md §3.3-§3.4), in the sensor frame
+// (x forward, y left, z up).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pcl_pwclo/dataset/scan.h"
+#include "pcl_pwclo/util/geometry.h"
+#include "pcl_pwclo/util/random.h"
+
+namespace pwclo {
+
+struct PreprocessOptions {
+  double crop_x_m = 30.0;     ///< keep |x| < crop_x_m
+  double crop_y_m = 30.0;     ///< keep |y| < crop_y_m
+  bool remove_ground = true;  ///< drop points below ground_z_m
+  double ground_z_m = -1.18;  ///< 0.55 m above the road for a sensor 1.73 m high (HDL-64E in KITTI)
+  int num_points = 8192;      ///< N, the points fed to the network
+};
+
+struct PreprocessResult {
+  Points points;                       ///< exactly num_points rows (x y z)
+  std::vector<std::uint32_t> indices;  ///< the scan row of each sampled point (labels follow it)
+  std::size_t valid_count = 0;         ///< points that passed the finite / crop / ground filters
+  bool with_replacement = false;       ///< true when valid_count < num_points (a warning was issued)
+};
+
+/// Filters (finite, crop, ground) and samples exactly `num_points` points: without replacement
+/// when there are enough valid points, else all of them plus a with-replacement top-up (and a
+/// warning naming `source`). Deterministic for a given rng state. Throws pwclo::Error when no
+/// point survives the filters (an empty or all-NaN scan), naming `source`.
+PreprocessResult preprocess(const Scan& scan, const PreprocessOptions& options, Rng& rng,
+                            const std::string& source = "scan");
+
+/// The indices of the points that pass the finite / crop / ground filters, in scan order.
+std::vector<std::uint32_t> validPointIndices(const Scan& scan, const PreprocessOptions& options);
+
+/// Augmentation parameters (docs/spec/network-spec.md §3.4), in the paper's camera-frame terms:
+/// each angle is clip(sigma * randn, +-clip) * pi / 4 (sigma and clip given before the pi/4
+/// factor), R = Rx Ry Rz; each translation clip(sigma * randn, +-clip) metres.
+struct AugmentationOptions {
+  double pitch_sigma = 0.01, pitch_clip = 0.02;  ///< about camera x (lateral)
+  double yaw_sigma = 0.05, yaw_clip = 0.1;       ///< about camera y (vertical)
+  double roll_sigma = 0.01, roll_clip = 0.02;    ///< about camera z (forward)
+  double tx_sigma_m = 0.1, tx_clip_m = 0.2;      ///< camera x (lateral)
+  double ty_sigma_m = 0.05, ty_clip_m = 0.15;    ///< camera y (vertical)
+  double tz_sigma_m = 0.5, tz_clip_m = 1.0;      ///< camera z (forward)
+};
+
+/// Draws T_aug and returns it in the sensor frame (the camera axes mapped to the sensor's:
+/// camera x = -lidar y, camera y = -lidar z, camera z = lidar x).
+SE3 sampleAugmentation(const AugmentationOptions& options, Rng& rng);
+
+/// The fixed axis permutation from sensor-frame to camera-frame axes (no offset; not Tr).
+SE3 sensorToCameraAxes();
+
+/// Applies the augmentation to PC1 in place (p <- T_aug p) and returns the new ground truth
+/// T * T_aug^-1 (docs/spec/network-spec.md §3.4: PC1 <- T_aug PC1, T_gt = T_diff T_aug^-1).
+SE3 augmentPair(Points& pc1, const SE3& T_gt, const SE3& T_aug);
+
+/// Applies a rigid transform to points in place, in double precision.
+void transformPoints(Points& points, const SE3& T);
+
+}  // namespace pwclo

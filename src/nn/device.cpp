@@ -1,0 +1,12 @@
+// Whether libtorch sees a CUDA device (include/pcl_pwclo/nn/device.h).
+#include "pcl_pwclo/nn/device.h"
+
+#include <torch/cuda.h>
+
+namespace pwclo {
+
+bool cudaAvailable() {
+  return torch::cuda::is_available();
+}
+
+}  // namespace pwclo

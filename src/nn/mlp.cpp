@@ -1,0 +1,218 @@
+// Shared MLPs (docs/spec/network-spec.md §1.1) with the exact split first layer and BatchNorm
+// folding.
+#include "nn/mlp.h"
+
+#include <ATen/Parallel.h>
+
+#include <algorithm>
+#include <atomic>
+
+#include "nn/ops.h"
+#include "pcl_pwclo/util/error.h"
+
+namespace pwclo::nn {
+namespace {
+std::atomic<int64_t> g_flops{0};
+// x [..., in] W^T + b; with `fuse_relu` (inference) the bias and ReLU go in one in-place pass
+// over the GEMM's output.
+torch::Tensor countedLinear(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b,
+                            bool fuse_relu = false) {
+  const int64_t rows = x.numel() / x.size(-1);
+  g_flops += 2 * rows * w.size(0) * w.size(1);
+  auto shape = x.sizes().vec();
+  shape.back() = w.size(0);
+  auto y = torch::mm(x.reshape({rows, x.size(-1)}), w.t());
+  if (!fuse_relu || torch::GradMode::is_enabled() || !y.device().is_cpu() || y.scalar_type() != torch::kFloat)
+    return fuse_relu ? torch::relu(y + b).view(shape) : (y + b).view(shape);
+  const auto bc = b.contiguous();
+  const int64_t C = w.size(0);
+  float* d = y.data_ptr<float>();
+  const float* bb = bc.data_ptr<float>();
+  at::parallel_for(0, rows, 256, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r)
+      for (int64_t j = 0; j < C; ++j) d[r * C + j] = std::max(0.f, d[r * C + j] + bb[j]);
+  });
+  return y.view(shape);
+}
+torch::Tensor countedMatmul(const torch::Tensor& x, const torch::Tensor& wt) {
+  g_flops += 2 * (x.numel() / x.size(-1)) * wt.size(0) * wt.size(1);
+  return torch::matmul(x, wt);
+}
+}  // namespace
+
+int64_t flopCount() {
+  return g_flops.load();
+}
+void resetFlopCount() {
+  g_flops = 0;
+}
+void addFlops(int64_t f) {
+  g_flops += f;
+}
+
+SharedMlpImpl::SharedMlpImpl(const SharedMlpOptions& o) : options(o) {
+  int64_t in = o.in_channels();
+  for (size_t i = 0; i < o.widths().size(); ++i) {
+    const int64_t out = o.widths()[i];
+    fc.push_back(register_module("fc" + std::to_string(i), torch::nn::Linear(in, out)));
+    bn.push_back(register_module(
+        "bn" + std::to_string(i),
+        torch::nn::BatchNorm1d(torch::nn::BatchNormOptions(out).eps(o.bn_eps()).momentum(o.bn_momentum()))));
+    in = out;
+  }
+  initXavier(*this);
+}
+
+void SharedMlpImpl::layerWeights(size_t i, torch::Tensor& w, torch::Tensor& b) const {
+  w = fc[i]->weight;
+  b = fc[i]->bias;
+  if (fold_batchnorm && !is_training()) {
+    auto s = bn[i]->weight / torch::sqrt(bn[i]->running_var + bn[i]->options.eps());
+    w = w * s.unsqueeze(1);
+    b = (b - bn[i]->running_mean) * s + bn[i]->bias;
+  }
+}
+
+torch::Tensor SharedMlpImpl::finish(size_t i, torch::Tensor y) {
+  if (!(fold_batchnorm && !is_training())) {
+    const auto shape = y.sizes().vec();
+    y = bn[i]->forward(y.reshape({-1, shape.back()})).view(shape);
+  }
+  return torch::relu(y);
+}
+
+torch::Tensor SharedMlpImpl::rest(torch::Tensor h) {
+  const bool folded = fold_batchnorm && !is_training();
+  for (size_t i = 1; i < fc.size(); ++i) {
+    torch::Tensor w, b;
+    layerWeights(i, w, b);
+    h = folded ? countedLinear(h, w, b, true) : finish(i, countedLinear(h, w, b));
+  }
+  return h;
+}
+
+torch::Tensor SharedMlpImpl::forward(const torch::Tensor& x) {
+  torch::Tensor w, b;
+  layerWeights(0, w, b);
+  const bool folded = fold_batchnorm && !is_training();
+  return rest(folded ? countedLinear(x, w, b, true) : finish(0, countedLinear(x, w, b)));
+}
+
+torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const torch::Tensor& idx) {
+  int64_t total = 0;
+  for (const auto& p : parts) total += p.channels();
+  if (total != options.in_channels())
+    throw Error("SharedMlp: input parts have " + std::to_string(total) + " channels, the layer expects " +
+                std::to_string(options.in_channels()));
+  torch::Tensor w, b;
+  layerWeights(0, w, b);
+  const int64_t B = idx.size(0), M = idx.size(1), K = idx.size(2);
+  torch::Tensor y;
+  if (!split_first_layer) {
+    std::vector<torch::Tensor> cat;
+    for (const auto& p : parts) {
+      switch (p.kind) {
+        case PairPart::Kind::Pair:
+          cat.push_back(p.a);
+          break;
+        case PairPart::Kind::Centre:
+          cat.push_back(p.a.unsqueeze(2).expand({B, M, K, p.channels()}));
+          break;
+        case PairPart::Kind::Source:
+          cat.push_back(groupPoints(p.a, idx));
+          break;
+        case PairPart::Kind::Offset:
+          cat.push_back(groupPoints(p.a, idx) - p.b.unsqueeze(2));
+          break;
+      }
+    }
+    y = countedLinear(torch::cat(cat, -1), w, b);
+  } else {
+    // W x = sum over parts of W_part x_part; per-point parts once per point (Sec. "split").
+    torch::Tensor centre = b.view({1, 1, -1}), source, pair;
+    auto acc = [](torch::Tensor& s, const torch::Tensor& v) { s = s.defined() ? s + v : v; };
+    int64_t col = 0;
+    for (const auto& p : parts) {
+      const auto wp = w.narrow(1, col, p.channels());
+      col += p.channels();
+      switch (p.kind) {
+        case PairPart::Kind::Pair:
+          acc(pair, countedMatmul(p.a, wp.t()));
+          break;
+        case PairPart::Kind::Centre:
+          centre = centre + countedMatmul(p.a, wp.t());
+          break;
+        case PairPart::Kind::Source:
+          acc(source, countedMatmul(p.a, wp.t()));
+          break;
+        case PairPart::Kind::Offset:
+          acc(source, countedMatmul(p.a, wp.t()));
+          centre = centre - countedMatmul(p.b, wp.t());
+          break;
+      }
+    }
+    const bool fused = fold_batchnorm && !is_training() && !torch::GradMode::is_enabled() && centre.is_cpu() &&
+                       centre.scalar_type() == torch::kFloat;
+    if (fused && source.defined()) return rest(gatherAddRelu(source, idx, centre, pair));  // gather + add + ReLU
+    if (fused && pair.defined() && pair.is_contiguous()) {
+      // relu(pair + centre) in place on the fresh per-pair product: one pass.
+      const auto c = centre.contiguous();
+      const int64_t C = w.size(0), rows = B * M;
+      const bool shared = c.size(0) == 1 && c.size(1) == 1;
+      float* d = pair.data_ptr<float>();
+      const float* cc = c.data_ptr<float>();
+      at::parallel_for(0, rows, 16, [&](int64_t r0, int64_t r1) {
+        for (int64_t r = r0; r < r1; ++r) {
+          const float* cr = shared ? cc : cc + r * C;
+          for (int64_t k = 0; k < K; ++k) {
+            float* dr = d + (r * K + k) * C;
+            for (int64_t j = 0; j < C; ++j) dr[j] = std::max(0.f, dr[j] + cr[j]);
+          }
+        }
+      });
+      return rest(pair);
+    }
+    y = centre.unsqueeze(2);  // [B, M, 1, out] (or [1, 1, 1, out])
+    if (source.defined()) y = y + groupPoints(source, idx);
+    if (pair.defined()) y = y + pair;
+    y = y.expand({B, M, K, w.size(0)});
+    if (!source.defined() && !pair.defined()) y = y.contiguous();
+  }
+  return rest(finish(0, y));
+}
+
+namespace {
+// Visits `m` and every module below it (children() needs no shared_from_this, so this also works
+// inside constructors).
+void visit(torch::nn::Module& m, const std::function<void(torch::nn::Module&)>& f) {
+  f(m);
+  for (auto& c : m.children()) visit(*c, f);
+}
+}  // namespace
+
+void initXavier(torch::nn::Module& module) {
+  torch::NoGradGuard guard;
+  visit(module, [](torch::nn::Module& m) {
+    if (auto* lin = dynamic_cast<torch::nn::LinearImpl*>(&m)) {
+      torch::nn::init::xavier_uniform_(lin->weight);
+      torch::nn::init::zeros_(lin->bias);
+    }
+  });
+}
+
+void setFastPaths(torch::nn::Module& module, bool split, bool fold) {
+  visit(module, [&](torch::nn::Module& m) {
+    if (auto* mlp = dynamic_cast<SharedMlpImpl*>(&m)) {
+      mlp->split_first_layer = split;
+      mlp->fold_batchnorm = fold;
+    }
+  });
+}
+
+void setBatchNormMomentum(torch::nn::Module& module, double momentum) {
+  visit(module, [&](torch::nn::Module& m) {
+    if (auto* bn = dynamic_cast<torch::nn::BatchNorm1dImpl*>(&m)) bn->options.momentum(momentum);
+  });
+}
+
+}  // namespace pwclo::nn

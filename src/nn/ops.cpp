@@ -1,0 +1,340 @@
+// Point operations (Sec. 3.2 of the paper; docs/spec/network-spec.md §1.6): FPS as in the
+// PointNet++ kernel (start at index 0), kNN with a KD-tree per cloud (nanoflann; exact, ties by lower index,
+// O(N K) memory), gather/group.
+#include "nn/ops.h"
+
+#include <ATen/Parallel.h>
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "pcl_pwclo/util/error.h"
+
+namespace pwclo::nn {
+namespace {
+
+torch::Tensor hostFloat(const torch::Tensor& t, const char* what) {
+  if (t.dim() != 3 || t.size(2) != 3) throw Error(std::string(what) + " must be [B, N, 3], got " + c10::str(t.sizes()));
+  return t.detach().to(torch::kCPU, torch::kFloat).contiguous();
+}
+
+inline float dist2(const float* a, const float* b) {
+  const float dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// One cloud for nanoflann's KD-tree (float xyz, row-major [N, 3]).
+struct CloudAdaptor {
+  const float* pts;
+  std::size_t n;
+  std::size_t kdtree_get_point_count() const { return n; }
+  float kdtree_get_pt(std::size_t i, std::size_t axis) const { return pts[3 * i + axis]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+
+// The k best (distance, index) pairs in the exact order of the brute-force reference: ascending
+// distance, ties to the lower index. nanoflann's own result set keeps the first of equal
+// distances it meets and admits only points strictly closer than its worst, so it can lose a tie
+// by index; this one keeps the order and reports a slightly larger worst distance (one part in
+// 1e5), so that nanoflann visits every leaf that may hold an equal distance despite rounding in
+// its incremental box bounds.
+class OrderedKnnResult {
+ public:
+  OrderedKnnResult(std::vector<std::pair<float, std::uint32_t>>& best, std::size_t k) : best_(best), k_(k) {
+    best_.clear();
+  }
+  bool full() const { return best_.size() == k_; }
+  float worstDist() const {
+    return full() ? best_.back().first * 1.00001f + std::numeric_limits<float>::denorm_min()
+                  : std::numeric_limits<float>::infinity();
+  }
+  bool addPoint(float d, std::uint32_t i) {
+    const std::pair<float, std::uint32_t> c{d, i};
+    if (!full()) {
+      best_.insert(std::upper_bound(best_.begin(), best_.end(), c), c);
+    } else if (c < best_.back()) {
+      best_.pop_back();
+      best_.insert(std::upper_bound(best_.begin(), best_.end(), c), c);
+    }
+    return true;  // never stop early: a later leaf may still win a tie
+  }
+
+ private:
+  std::vector<std::pair<float, std::uint32_t>>& best_;
+  std::size_t k_;
+};
+
+// A KD-tree over one cloud (nanoflann; leaves of up to 16 points). Its squared distance is
+// dx*dx + dy*dy + dz*dz in float, in that order (nanoflann::L2_Simple_Adaptor), as the reference.
+class KdTree {
+ public:
+  KdTree(const float* pts, int n)
+      : cloud_{pts, std::size_t(n)}, index_(3, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {}  // builds
+
+  // The k best (distance, index) pairs, sorted ascending, written to out_idx / out_d.
+  void query(const float* q, int k, int64_t* out_idx, float* out_d) const {
+    thread_local std::vector<std::pair<float, std::uint32_t>> best;
+    OrderedKnnResult result(best, std::size_t(k));
+    index_.findNeighbors(result, q, nanoflann::SearchParams());
+    for (int j = 0; j < k; ++j) {
+      out_idx[j] = best[j].second;
+      out_d[j] = best[j].first;
+    }
+  }
+
+ private:
+  using Index =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor, float, std::uint32_t>,
+                                          CloudAdaptor, 3, std::uint32_t>;
+  CloudAdaptor cloud_;
+  Index index_;
+};
+
+}  // namespace
+
+torch::Tensor farthestPointSample(const torch::Tensor& xyz_in, int64_t npoint) {
+  const auto xyz = hostFloat(xyz_in, "farthestPointSample: xyz");
+  const int64_t B = xyz.size(0), N = xyz.size(1);
+  if (npoint < 1 || npoint > N)
+    throw Error("farthestPointSample: npoint = " + std::to_string(npoint) + " must be in [1, " + std::to_string(N) +
+                "]");
+  auto out = torch::empty({B, npoint}, torch::kLong);
+  const float* p = xyz.data_ptr<float>();
+  int64_t* o = out.data_ptr<int64_t>();
+  at::parallel_for(0, B, 1, [&](int64_t b0, int64_t b1) {
+    // Structure of arrays, padded to a multiple of 8 lanes (padding never wins: distance -1).
+    const int64_t Np = (N + 7) / 8 * 8;
+    std::vector<float> X(Np), Y(Np), Z(Np), mind(Np);
+    for (int64_t b = b0; b < b1; ++b) {
+      const float* pb = p + b * N * 3;
+      for (int64_t i = 0; i < N; ++i) X[i] = pb[3 * i], Y[i] = pb[3 * i + 1], Z[i] = pb[3 * i + 2];
+      std::fill(mind.begin(), mind.begin() + N, 1e10f);
+      std::fill(mind.begin() + N, mind.end(), -1.f);
+      int64_t last = 0;
+      o[b * npoint] = 0;
+      for (int64_t m = 1; m < npoint; ++m) {
+        const float cx = X[last], cy = Y[last], cz = Z[last];
+        float* md = mind.data();
+        for (int64_t i = 0; i < N; ++i) {  // vectorisable: the same arithmetic as dist2
+          const float dx = X[i] - cx, dy = Y[i] - cy, dz = Z[i] - cz;
+          md[i] = std::min(md[i], dx * dx + dy * dy + dz * dz);
+        }
+        // argmax, first index on ties: per-lane first maxima, then the lowest index among equals.
+        float lv[8];
+        int32_t li[8];
+        for (int l = 0; l < 8; ++l) lv[l] = -2.f, li[l] = 0;
+        for (int64_t i = 0; i < Np; i += 8)
+          for (int l = 0; l < 8; ++l) {
+            const float d = md[i + l];
+            const bool better = d > lv[l];
+            lv[l] = better ? d : lv[l];
+            li[l] = better ? static_cast<int32_t>(i + l) : li[l];
+          }
+        int best = 0;
+        for (int l = 1; l < 8; ++l)
+          if (lv[l] > lv[best] || (lv[l] == lv[best] && li[l] < li[best])) best = l;
+        last = li[best];
+        o[b * npoint + m] = last;
+      }
+    }
+  });
+  return out.to(xyz_in.device());
+}
+
+torch::Tensor knn(const torch::Tensor& query_in, const torch::Tensor& reference_in, int64_t k,
+                  torch::Tensor* dist2_out) {
+  const auto query = hostFloat(query_in, "knn: query");
+  const auto ref = hostFloat(reference_in, "knn: reference");
+  const int64_t B = query.size(0), M = query.size(1), N = ref.size(1);
+  if (ref.size(0) != B) throw Error("knn: query and reference batch sizes differ");
+  if (k < 1 || k > N)
+    throw Error("knn: k = " + std::to_string(k) + " must be in [1, " + std::to_string(N) + "] (the reference points)");
+  auto idx = torch::empty({B, M, k}, torch::kLong);
+  auto dd = torch::empty({B, M, k}, torch::kFloat);
+  const float* q = query.data_ptr<float>();
+  const float* r = ref.data_ptr<float>();
+  std::vector<std::unique_ptr<KdTree>> trees(B);
+  at::parallel_for(0, B, 1, [&](int64_t b0, int64_t b1) {
+    for (int64_t b = b0; b < b1; ++b) trees[b] = std::make_unique<KdTree>(r + b * N * 3, static_cast<int>(N));
+  });
+  int64_t* oi = idx.data_ptr<int64_t>();
+  float* od = dd.data_ptr<float>();
+  at::parallel_for(0, B * M, 64, [&](int64_t i0, int64_t i1) {
+    for (int64_t i = i0; i < i1; ++i) trees[i / M]->query(q + 3 * i, static_cast<int>(k), oi + i * k, od + i * k);
+  });
+  if (dist2_out) *dist2_out = dd.to(query_in.device());
+  return idx.to(query_in.device());
+}
+
+torch::Tensor gatherPoints(const torch::Tensor& points, const torch::Tensor& idx) {
+  const int64_t B = points.size(0), N = points.size(1), C = points.size(2), M = idx.size(1);
+  auto offset = (torch::arange(B, idx.options()) * N).view({B, 1});
+  auto flat = (idx + offset).reshape({-1});
+  return points.reshape({B * N, C}).index_select(0, flat).view({B, M, C});
+}
+
+torch::Tensor groupPoints(const torch::Tensor& points, const torch::Tensor& idx) {
+  const int64_t B = points.size(0), N = points.size(1), C = points.size(2), M = idx.size(1), K = idx.size(2);
+  auto offset = (torch::arange(B, idx.options()) * N).view({B, 1, 1});
+  auto flat = (idx + offset).reshape({-1});
+  return points.reshape({B * N, C}).index_select(0, flat).view({B, M, K, C});
+}
+
+namespace {
+bool fusable(std::initializer_list<const torch::Tensor*> ts) {
+  if (torch::GradMode::is_enabled()) return false;
+  for (const auto* t : ts)
+    if (t->defined() && (!t->device().is_cpu() || t->scalar_type() != torch::kFloat)) return false;
+  return true;
+}
+}  // namespace
+
+torch::Tensor gatherAddRelu(const torch::Tensor& source_in, const torch::Tensor& idx_in, const torch::Tensor& centre_in,
+                            const torch::Tensor& pair_in) {
+  if (!fusable({&source_in, &centre_in, &pair_in}) || !idx_in.device().is_cpu()) {
+    auto y = centre_in.unsqueeze(2) + groupPoints(source_in, idx_in);
+    if (pair_in.defined()) y = y + pair_in;
+    return torch::relu(y);
+  }
+  const auto source = source_in.contiguous(), idx = idx_in.contiguous(), centre = centre_in.contiguous();
+  const auto pair = pair_in.defined() ? pair_in.contiguous() : pair_in;
+  const int64_t B = idx.size(0), M = idx.size(1), K = idx.size(2), N = source.size(1), C = source.size(2);
+  const bool shared_centre = centre.size(0) == 1 && centre.size(1) == 1 && M * B > 1;
+  auto out = torch::empty({B, M, K, C}, source.options());
+  const float* src = source.data_ptr<float>();
+  const float* ctr = centre.data_ptr<float>();
+  const float* pr = pair.defined() ? pair.data_ptr<float>() : nullptr;
+  const int64_t* ix = idx.data_ptr<int64_t>();
+  float* o = out.data_ptr<float>();
+  at::parallel_for(0, B * M, 16, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      const int64_t b = r / M;
+      const float* c = shared_centre ? ctr : ctr + r * C;
+      for (int64_t k = 0; k < K; ++k) {
+        const int64_t pk = r * K + k;
+        const float* s = src + (b * N + ix[pk]) * C;
+        float* d = o + pk * C;
+        if (pr) {
+          const float* p = pr + pk * C;
+          for (int64_t j = 0; j < C; ++j) d[j] = std::max(0.f, s[j] + c[j] + p[j]);
+        } else {
+          for (int64_t j = 0; j < C; ++j) d[j] = std::max(0.f, c[j] + s[j]);
+        }
+      }
+    }
+  });
+  return out;
+}
+
+torch::Tensor maxOverNeighbours(const torch::Tensor& x_in) {
+  if (!fusable({&x_in})) return std::get<0>(x_in.max(2));
+  const auto x = x_in.contiguous();
+  const int64_t B = x.size(0), M = x.size(1), K = x.size(2), C = x.size(3);
+  auto out = torch::empty({B, M, C}, x.options());
+  const float* p = x.data_ptr<float>();
+  float* o = out.data_ptr<float>();
+  at::parallel_for(0, B * M, 16, [&](int64_t r0, int64_t r1) {
+    for (int64_t r = r0; r < r1; ++r) {
+      float* d = o + r * C;
+      const float* s = p + r * K * C;
+      for (int64_t j = 0; j < C; ++j) d[j] = s[j];
+      for (int64_t k = 1; k < K; ++k)
+        for (int64_t j = 0; j < C; ++j) d[j] = std::max(d[j], s[k * C + j]);
+    }
+  });
+  return out;
+}
+
+torch::Tensor attentionPool(const torch::Tensor& logits_in, const torch::Tensor& values_in,
+                            const torch::Tensor& idx_in) {
+  if (!fusable({&logits_in, &values_in}) || (idx_in.defined() && !idx_in.device().is_cpu())) {
+    const auto v = idx_in.defined() ? groupPoints(values_in, idx_in) : values_in;
+    return (torch::softmax(logits_in, 2) * v).sum(2);
+  }
+  const auto logits = logits_in.contiguous(), values = values_in.contiguous();
+  const auto idx = idx_in.defined() ? idx_in.contiguous() : idx_in;
+  const int64_t B = logits.size(0), M = logits.size(1), K = logits.size(2), C = logits.size(3);
+  const int64_t N = idx.defined() ? values.size(1) : 0;
+  auto out = torch::empty({B, M, C}, logits.options());
+  const float* lg = logits.data_ptr<float>();
+  const float* vv = values.data_ptr<float>();
+  const int64_t* ix = idx.defined() ? idx.data_ptr<int64_t>() : nullptr;
+  float* o = out.data_ptr<float>();
+  at::parallel_for(0, B * M, 16, [&](int64_t r0, int64_t r1) {
+    std::vector<float> mx(C), den(C), num(C);
+    for (int64_t r = r0; r < r1; ++r) {
+      const int64_t b = r / M;
+      const float* l = lg + r * K * C;
+      for (int64_t j = 0; j < C; ++j) mx[j] = l[j];
+      for (int64_t k = 1; k < K; ++k)
+        for (int64_t j = 0; j < C; ++j) mx[j] = std::max(mx[j], l[k * C + j]);
+      std::fill(den.begin(), den.end(), 0.f);
+      std::fill(num.begin(), num.end(), 0.f);
+      for (int64_t k = 0; k < K; ++k) {
+        const float* v = ix ? vv + (b * N + ix[r * K + k]) * C : vv + (r * K + k) * C;
+        for (int64_t j = 0; j < C; ++j) {
+          const float e = std::exp(l[k * C + j] - mx[j]);
+          den[j] += e;
+          num[j] += e * v[j];
+        }
+      }
+      for (int64_t j = 0; j < C; ++j) o[r * C + j] = num[j] / den[j];
+    }
+  });
+  return out;
+}
+
+torch::Tensor farthestPointSampleBruteForce(const torch::Tensor& xyz_in, int64_t npoint) {
+  const auto xyz = hostFloat(xyz_in, "xyz");
+  const int64_t B = xyz.size(0), N = xyz.size(1);
+  auto out = torch::empty({B, npoint}, torch::kLong);
+  for (int64_t b = 0; b < B; ++b) {
+    const float* pb = xyz.data_ptr<float>() + b * N * 3;
+    std::vector<float> D(N * N);  // the full matrix: the naive reference
+    for (int64_t i = 0; i < N; ++i)
+      for (int64_t j = 0; j < N; ++j) D[i * N + j] = dist2(pb + 3 * i, pb + 3 * j);
+    std::vector<int64_t> picked{0};
+    while (static_cast<int64_t>(picked.size()) < npoint) {
+      float bestd = -1.f;
+      int64_t besti = 0;
+      for (int64_t j = 0; j < N; ++j) {
+        float d = 1e10f;
+        for (int64_t s : picked) d = std::min(d, D[s * N + j]);
+        if (d > bestd) bestd = d, besti = j;
+      }
+      picked.push_back(besti);
+    }
+    for (int64_t m = 0; m < npoint; ++m) out[b][m] = picked[m];
+  }
+  return out;
+}
+
+torch::Tensor knnBruteForce(const torch::Tensor& query_in, const torch::Tensor& reference_in, int64_t k,
+                            torch::Tensor* dist2_out) {
+  const auto query = hostFloat(query_in, "query");
+  const auto ref = hostFloat(reference_in, "reference");
+  const int64_t B = query.size(0), M = query.size(1), N = ref.size(1);
+  auto idx = torch::empty({B, M, k}, torch::kLong);
+  auto dd = torch::empty({B, M, k}, torch::kFloat);
+  for (int64_t b = 0; b < B; ++b)
+    for (int64_t m = 0; m < M; ++m) {
+      const float* q = query.data_ptr<float>() + (b * M + m) * 3;
+      std::vector<std::pair<float, int64_t>> all(N);
+      for (int64_t j = 0; j < N; ++j) all[j] = {dist2(q, ref.data_ptr<float>() + (b * N + j) * 3), j};
+      std::sort(all.begin(), all.end());
+      for (int64_t j = 0; j < k; ++j) {
+        idx[b][m][j] = all[j].second;
+        dd[b][m][j] = all[j].first;
+      }
+    }
+  if (dist2_out) *dist2_out = dd;
+  return idx;
+}
+
+}  // namespace pwclo::nn

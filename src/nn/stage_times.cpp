@@ -1,0 +1,14 @@
+#include "nn/stage_times.h"
+
+namespace pwclo::nn {
+
+void StageTimes::add(const std::string& name, double t) {
+  for (auto& [n, v] : ms)
+    if (n == name) {
+      v += t;
+      return;
+    }
+  ms.emplace_back(name, t);
+}
+
+}  // namespace pwclo::nn

@@ -1,0 +1,27 @@
+// PWCLO-Net weight files (layout: weights_format.h): magic "PWCLONET", format version, the
+// ModelConfig (text), then every named parameter and buffer (BatchNorm running statistics
+// included), and an end marker.
+// Loading checks magic, version, end marker (truncation), the config and every name and shape, and
+// throws pwclo::Error naming the path and what is wrong.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+
+#include "nn/pwclo_net.h"
+#include "pcl_pwclo/nn/config.h"
+#include "pcl_pwclo/nn/weights_format.h"
+
+namespace pwclo::nn {
+
+/// Writes `net` (its config, parameters and buffers) to `path` atomically.
+void saveWeights(const PwcloNet& net, const std::string& path);
+/// The config stored in a weight file (validates the header only).
+ModelConfig readWeightsConfig(const std::string& path);
+/// Builds the network of the stored config and loads its tensors (on the CPU).
+PwcloNet loadWeights(const std::string& path);
+/// Loads into an existing network; the file's config must equal net->config.
+void loadWeightsInto(PwcloNet& net, const std::string& path);
+
+}  // namespace pwclo::nn

@@ -1,0 +1,85 @@
+#include "pcl_pwclo/odometry/pwclo_method.h"
+
+#include <chrono>
+#include <sstream>
+
+#include "pcl_pwclo/io/scan_io.h"
+#include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/util/model_path.h"
+
+namespace pcl_pwclo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+class PwcloOdometry : public OdometryMethod {
+ public:
+  PwcloOdometry(const RegistrationOptions& o, int iterations, const RefinementOptions& refinement)
+      : options_(o), iterations_(iterations) {
+    reg_.setModelPath(o.model_path.empty() ? pwclo::defaultModelPath() : o.model_path);
+    reg_.setDevice(o.device);
+    reg_.setNumThreads(o.threads);
+    reg_.setSeed(o.seed);
+    reg_.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
+    reg_.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
+    reg_.setNumPoints(o.preprocess.num_points);
+    reg_.setMaximumIterations(iterations);
+    reg_.setRefinementOptions(refinement);
+    reg_.setModelPath(reg_.getModelPath());  // load now (with the device and threads above)
+  }
+
+  std::string name() const override { return "pwclo"; }
+  std::string parameters() const override {
+    std::ostringstream s;
+    const auto& o = reg_.getOptions();
+    s << "PWCLO-Net, model " << o.model_path << ", device " << o.device << ", N = model's, crop |x|,|y| < "
+      << o.preprocess.crop_x_m << " m, ground z < " << o.preprocess.ground_z_m << " m removed, " << iterations_
+      << " run(s) per pair, seed " << o.seed;
+    const RefinementOptions& r = reg_.getRefinementOptions();
+    if (r.method != Refinement::kNone) {
+      s << ", refinement " << refinementName(r.method) << " (mask-weighted, at most " << r.max_iterations
+        << " iterations, voxel " << r.voxel_m << " m, max correspondence " << r.max_correspondence_m << " m)";
+    }
+    return s.str();
+  }
+  int threads() const override { return options_.threads; }
+  void reset() override { has_previous_ = false; }
+
+  pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3& guess, FrameTiming& timing, bool& converged) override {
+    auto t0 = Clock::now();
+    Cloud::Ptr cloud = toCloudXYZ(scan);
+    timing.preprocess_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    timing.register_ms = 0.0;
+    converged = true;
+    if (!has_previous_) {
+      reg_.setInputTarget(cloud);
+      has_previous_ = true;
+      return pwclo::SE3::Identity();
+    }
+    t0 = Clock::now();
+    reg_.setInputSource(cloud);
+    Cloud aligned;
+    reg_.align(aligned, guess.cast<float>());
+    converged = reg_.hasConverged();
+    const pwclo::SE3 T = reg_.getFinalTransformation().cast<double>();
+    reg_.swapSourceAndTarget();  // this scan, already encoded, is the next target
+    timing.register_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return T;
+  }
+
+ private:
+  RegistrationOptions options_;
+  int iterations_;
+  PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg_;
+  bool has_previous_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<OdometryMethod> makePwcloMethod(const RegistrationOptions& options, int iterations,
+                                                const RefinementOptions& refinement) {
+  return std::make_unique<PwcloOdometry>(options, iterations, refinement);
+}
+
+}  // namespace pcl_pwclo

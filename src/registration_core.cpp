@@ -1,0 +1,164 @@
+#include "pcl_pwclo/registration_core.h"
+
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "pcl_pwclo/util/error.h"
+#include "pcl_pwclo/util/model_path.h"
+
+namespace pcl_pwclo {
+
+double groundCutForSensorHeight(double height_m) {
+  constexpr double kClearanceM = 0.55;  // KITTI: the cut at -1.18 m for the sensor 1.73 m up
+  if (!(height_m > 0.0 && height_m <= 10.0))
+    throw pwclo::Error(
+        "sensor height " + std::to_string(height_m) +
+        " m: give the sensor's height above the road in metres, more than 0 and at most 10 (KITTI: 1.73)");
+  return kClearanceM - height_m;
+}
+
+using pwclo::SE3;
+
+struct RegistrationCore::Slot {
+  pwclo::Scan raw;
+  bool sampled = false;
+  pwclo::Points samples;        // preprocessed, in the cloud's own frame
+  pwclo::EncodedCloud encoded;  // pyramid of `samples` (unwarped), when computed
+};
+
+namespace {
+
+/// Models are loaded once per (file, device) and shared read-only between registration objects.
+std::shared_ptr<const pwclo::PoseEstimator> sharedModel(const std::string& path, const pwclo::EstimatorOptions& o) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, std::string>, std::weak_ptr<const pwclo::PoseEstimator>> cache;
+  std::error_code ec;
+  const std::string key_path = std::filesystem::weakly_canonical(path, ec).string();
+  const auto key = std::make_pair(ec ? path : key_path, o.device);
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto alive = cache[key].lock()) return alive;
+  auto model = std::make_shared<const pwclo::PoseEstimator>(path, o);
+  cache[key] = model;
+  return model;
+}
+
+bool isIdentity(const SE3& T) {
+  return T == SE3::Identity();
+}
+
+}  // namespace
+
+RegistrationCore::RegistrationCore() : source_(std::make_unique<Slot>()), target_(std::make_unique<Slot>()) {}
+RegistrationCore::~RegistrationCore() = default;
+
+void RegistrationCore::loadModel() {
+  if (model_) return;
+  // Before the cache: a cached model would skip the estimator's own setting (setNumThreads(n)
+  // then held only for the first object of a model).
+  if (options_.threads > 0) pwclo::setInferenceThreads(options_.threads);
+  const std::string path = options_.model_path.empty() ? pwclo::defaultModelPath() : options_.model_path;
+  pwclo::EstimatorOptions o;
+  o.device = options_.device;
+  o.threads = options_.threads;
+  model_ = sharedModel(path, o);
+}
+
+void RegistrationCore::invalidate() {
+  model_.reset();
+  for (Slot* s : {source_.get(), target_.get()}) {
+    s->sampled = false;
+    s->encoded = pwclo::EncodedCloud();
+  }
+}
+
+void RegistrationCore::setSource(pwclo::Scan scan) {
+  *source_ = Slot{std::move(scan)};
+}
+void RegistrationCore::setTarget(pwclo::Scan scan) {
+  *target_ = Slot{std::move(scan)};
+}
+void RegistrationCore::clearSource() {
+  *source_ = Slot{};
+}
+void RegistrationCore::clearTarget() {
+  *target_ = Slot{};
+}
+void RegistrationCore::swap() {
+  std::swap(source_, target_);
+}
+
+int RegistrationCore::modelNumPoints() {
+  loadModel();
+  return model_->numPoints();
+}
+
+void RegistrationCore::sample(Slot& slot, const char* which) {
+  if (slot.sampled) return;
+  pwclo::PreprocessOptions p = options_.preprocess;
+  const int n = modelNumPoints();
+  if (p.num_points == 0) p.num_points = n;
+  if (p.num_points != n) {
+    throw pwclo::Error("PWCLORegistration: " + std::to_string(p.num_points) + " points requested, but the model " +
+                       "takes N = " + std::to_string(n) +
+                       "; use setNumPoints(0) (the model's N) or a model trained for it");
+  }
+  // The same seed for every cloud: a cloud's sample does not depend on what was registered before.
+  pwclo::Rng rng(options_.seed);
+  slot.samples = pwclo::preprocess(slot.raw, p, rng, std::string("PWCLORegistration ") + which).points;
+  slot.sampled = true;
+}
+
+const pwclo::EncodedCloud& RegistrationCore::encodedUnwarped(Slot& slot, const char* which) {
+  sample(slot, which);
+  if (slot.encoded.empty()) {
+    slot.encoded = model_->encode(slot.samples);
+    ++encode_count_;
+  }
+  return slot.encoded;
+}
+
+const pwclo::Points& RegistrationCore::sourceSamples() {
+  sample(*source_, "source");
+  return source_->samples;
+}
+
+const pwclo::Points& RegistrationCore::targetSamples() {
+  sample(*target_, "target");
+  return target_->samples;
+}
+
+RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iterations) {
+  loadModel();
+  if (iterations < 1)
+    throw pwclo::Error("PWCLORegistration: the number of iterations must be at least 1, got " +
+                       std::to_string(iterations));
+  const pwclo::EncodedCloud& target = encodedUnwarped(*target_, "target");
+  sample(*source_, "source");
+  Result r;
+  SE3 current = guess;
+  for (int it = 0; it < iterations; ++it) {
+    pwclo::EncodedCloud source;
+    if (isIdentity(current)) {
+      source = encodedUnwarped(*source_, "source");
+    } else {
+      // Pre-warp the sampled source by the current estimate and encode it (not cached: it
+      // depends on the guess).
+      pwclo::Points warped = source_->samples;
+      pwclo::transformPoints(warped, current);
+      source = model_->encode(warped);
+      ++encode_count_;
+    }
+    r.last_prewarp = current;
+    r.estimate = model_->estimate(source, target);
+    r.last_increment = r.estimate.transform;
+    current = r.estimate.transform * current;
+    r.iterations = it + 1;
+  }
+  r.final_transform = current;
+  const auto R = r.final_transform.topLeftCorner<3, 3>();
+  r.valid = r.final_transform.allFinite() && pwclo::orthonormalityError(R) < 1e-6;
+  return r;
+}
+
+}  // namespace pcl_pwclo

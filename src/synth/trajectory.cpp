@@ -1,0 +1,65 @@
+#include "synth/trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pwclo::synth {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+}  // namespace
+
+SE3 EgoTrajectory::at(double time_s) const {
+  const double f = std::clamp(time_s / period_s_ + 1.0, 0.0, static_cast<double>(world_.size() - 1));
+  const auto i = std::min(static_cast<std::size_t>(f), world_.size() - 2);
+  const double w = f - static_cast<double>(i);
+  const SE3& A = world_[i];
+  const SE3& B = world_[i + 1];
+  const Eigen::Quaterniond qa(Mat3(A.block<3, 3>(0, 0))), qb(Mat3(B.block<3, 3>(0, 0)));
+  const Vec3 t = (1.0 - w) * A.block<3, 1>(0, 3) + w * B.block<3, 1>(0, 3);
+  return makeSE3(qa.slerp(w, qb).toRotationMatrix(), t);
+}
+
+std::vector<SE3> EgoTrajectory::lidarPoses() const {
+  std::vector<SE3> poses;
+  const SE3 inv0 = inverse(frame(0));
+  poses.push_back(SE3::Identity());
+  for (std::size_t i = 1; i < frames(); ++i) poses.push_back(orthonormalize(compose(inv0, frame(i))));
+  return poses;
+}
+
+EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng,
+                            double mount_pitch_rad) {
+  const Mat3 mount = Eigen::AngleAxisd(mount_pitch_rad, Vec3::UnitY()).toRotationMatrix();
+  // Body motion: pitch from the longitudinal acceleration (nose down when braking) and a slow
+  // sway of a few hundredths of a degree.
+  const double pitch_per_accel = 0.1 * kDeg;  // per m/s^2
+  const double sway_pitch = rng.uniform(0.02, 0.06) * kDeg, sway_roll = rng.uniform(0.02, 0.06) * kDeg;
+  const double f_pitch = rng.uniform(1.0, 2.0), f_roll = rng.uniform(0.7, 1.5);
+  const double p_pitch = rng.uniform(0.0, 2.0 * kPi), p_roll = rng.uniform(0.0, 2.0 * kPi);
+  const double h = 0.8;  // half baseline for the surface slope under the vehicle
+  std::vector<SE3> world;
+  for (std::size_t i = 0; i < plan.states.size(); ++i) {
+    const PlanarState& st = plan.states[i];
+    const double time = (static_cast<double>(i) - 1.0) * plan.period_s;
+    const Vec2 fwd(std::cos(st.yaw), std::sin(st.yaw)), left(-fwd.y(), fwd.x());
+    const Vec2 pf = st.xy + h * fwd, pb = st.xy - h * fwd, pl = st.xy + h * left, pr = st.xy - h * left;
+    const double grade_fwd = (ground.height(pf.x(), pf.y()) - ground.height(pb.x(), pb.y())) / (2.0 * h);
+    const double grade_left = (ground.height(pl.x(), pl.y()) - ground.height(pr.x(), pr.y())) / (2.0 * h);
+    const double accel = std::clamp(st.accel, -6.0, 6.0);
+    const double pitch =
+        -std::atan(grade_fwd) - pitch_per_accel * accel + sway_pitch * std::sin(2.0 * kPi * f_pitch * time + p_pitch);
+    const double roll = std::atan(grade_left) + sway_roll * std::sin(2.0 * kPi * f_roll * time + p_roll);
+    Mat3 R = (Eigen::AngleAxisd(st.yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
+              Eigen::AngleAxisd(roll, Vec3::UnitX()))
+                 .toRotationMatrix();
+    // The sensor tilted on its mount (skipped at 0 so that an untilted sensor's poses keep their
+    // bits: a product with the identity can flip the sign of a zero).
+    if (mount_pitch_rad != 0.0) R = R * mount;
+    const Vec3 t(st.xy.x(), st.xy.y(), ground.height(st.xy.x(), st.xy.y()) + sensor_height_m);
+    world.push_back(makeSE3(R, t));
+  }
+  return EgoTrajectory(std::move(world), plan.period_s);
+}
+
+}  // namespace pwclo::synth

@@ -1,0 +1,11 @@
+#include "pcl_pwclo/util/clock.h"
+
+#include <chrono>
+
+namespace pwclo {
+
+double nowMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace pwclo

@@ -1,0 +1,13 @@
+#include "pcl_pwclo/util/memory.h"
+
+#include <sys/resource.h>
+
+namespace pwclo {
+
+double peakRssMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;  // KiB on Linux
+}
+
+}  // namespace pwclo
