@@ -70,7 +70,11 @@ class OrderedKnnResult {
   std::size_t k_;
 };
 
-// A KD-tree over one cloud (nanoflann; leaves of up to 16 points). Its squared distance is
+// A KD-tree over one cloud (nanoflann; leaves of up to 16 points). Against the hand-written tree
+// it replaced (9fa3b7c), side by side in one run at 1 thread on the 2-core development machine,
+// medians of 7, identical indices: 2048 queries in 8192 points k 32 9.09 / 8.35 ms; 512 in 2048 k 32
+// 1.66 / 1.77; 2048 in 2048 k 6 1.54 / 1.79, k 4 1.22 / 1.47; 8192 in 2048 k 8 8.36 / 7.64 (0.83-1.09x,
+// 1.04x in sum), so the library stays. Its squared distance is
 // dx*dx + dy*dy + dz*dz in float, in that order (nanoflann::L2_Simple_Adaptor), as the reference.
 class KdTree {
  public:

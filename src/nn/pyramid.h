@@ -1,7 +1,7 @@
 // The siamese point feature pyramid (PWCLO-Net Sec. 3.2, Fig. 2; docs/spec/network-spec.md §1.2):
 // four set-conv levels l0..l3, each farthest-point-samples its level's points from the level
 // below and pools the features of their k nearest neighbours. PC1 and PC2 go through the same
-// weights one cloud at a time (separate BatchNorm statistics per pass, network-spec §1.1).
+// weights one cloud at a time (separate BatchNorm statistics per pass, docs/spec/network-spec.md §1.1).
 #pragma once
 
 #include <torch/torch.h>

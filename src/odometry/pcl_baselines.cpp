@@ -129,11 +129,6 @@ pcl::PointCloud<pcl::PointNormal>::Ptr estimateNormals(const pcl::PointCloud<pcl
   return out;
 }
 
-const std::vector<std::string>& baselineNames() {
-  static const std::vector<std::string> names{"icp", "icp_plane", "gicp", "ndt"};
-  return names;
-}
-
 std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const BaselineOptions& o) {
   auto xyz = [o](const pwclo::Scan& s) { return downsample(s, o); };
   std::ostringstream common;

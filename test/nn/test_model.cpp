@@ -9,20 +9,18 @@
 
 #include "nn/ops.h"
 #include "nn/pwclo_net.h"
+#include "nn_test_util.h"
 #include "pcl_pwclo/util/geometry.h"
 #include "test_util.h"
 
 using namespace pwclo::nn;
+using pwclo_test::cloud;
 
 namespace {
 std::map<std::string, int64_t> counts(const PwcloNet& net) {
   std::map<std::string, int64_t> m;
   for (const auto& [k, v] : net->parameterCounts()) m[k] = v;
   return m;
-}
-torch::Tensor cloud(int64_t B, int64_t N, int seed) {
-  torch::manual_seed(seed);
-  return torch::randn({B, N, 3}) * torch::tensor({10.f, 10.f, 1.f});
 }
 }  // namespace
 

@@ -7,15 +7,10 @@
 #include "nn/ops.h"
 #include "nn/pwclo_net.h"
 #include "nn/pyramid.h"
+#include "nn_test_util.h"
 
 using namespace pwclo::nn;
-
-namespace {
-torch::Tensor cloud(int64_t B, int64_t N, int seed) {
-  torch::manual_seed(seed);
-  return torch::randn({B, N, 3}) * torch::tensor({10.f, 10.f, 1.f});
-}
-}  // namespace
+using pwclo_test::cloud;
 
 TEST(Pyramid, LevelsAreFarthestPointSamplesOfTheLevelBelow) {
   const auto c = ModelConfig::reduced(256);

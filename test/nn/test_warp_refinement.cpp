@@ -5,16 +5,11 @@
 
 #include "nn/quaternion.h"
 #include "nn/warp_refinement.h"
+#include "nn_test_util.h"
 #include "pcl_pwclo/util/geometry.h"
 
 using namespace pwclo::nn;
-
-namespace {
-torch::Tensor cloud(int64_t B, int64_t N, int seed) {
-  torch::manual_seed(seed);
-  return torch::randn({B, N, 3}) * torch::tensor({10.f, 10.f, 1.f});
-}
-}  // namespace
+using pwclo_test::cloud;
 
 TEST(WarpRefinement, WarpEqualsEigenTransform) {
   const pwclo::Quat q = pwclo::quatNormalize(pwclo::Quat(0.9, 0.1, -0.3, 0.2));

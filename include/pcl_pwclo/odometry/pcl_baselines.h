@@ -51,8 +51,12 @@ void applyNdtOptions(Ndt& reg, const BaselineOptions& o) {
 /// points whose neighbourhood gives no plane are dropped.
 pcl::PointCloud<pcl::PointNormal>::Ptr estimateNormals(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, int k);
 
-/// The names accepted by makeBaseline: icp, icp_plane, gicp, ndt.
-const std::vector<std::string>& baselineNames();
+/// The names accepted by makeBaseline: icp, icp_plane, gicp, ndt (the one list of them: the tools'
+/// --method, pwclo_odometry --list-methods and through it the scripts).
+inline const std::vector<std::string>& baselineNames() {
+  static const std::vector<std::string> names{"icp", "icp_plane", "gicp", "ndt"};
+  return names;
+}
 
 /// Which parameter set a baseline runs with (pwclo_odometry --baseline-params).
 enum class BaselineParams {
