@@ -4,6 +4,8 @@
 
 namespace pwclo::synth {
 
-std::vector<double> nominalElevationsDeg(const SensorConfig& config) { return SensorModel::nominalElevationsDeg(config); }
+std::vector<double> nominalElevationsDeg(const SensorConfig& config) {
+  return SensorModel::nominalElevationsDeg(config);
+}
 
 }  // namespace pwclo::synth

@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
                   pwclo::peakRssMiB());
     pwclo::writeFileAtomic(base_path + "_summary.txt", [&](std::ostream& o) { o << line; });
     std::printf("%s: %zu frames, %.1f ms per pair (median; p99 %.1f, max %.1f), peak RSS %.0f MiB -> %s.txt\n",
-                method->name().c_str(), scans.size(), s.median_ms, s.p99_ms, s.max_ms, pwclo::peakRssMiB(), base_path.c_str());
+                method->name().c_str(), scans.size(), s.median_ms, s.p99_ms, s.max_ms, pwclo::peakRssMiB(),
+                base_path.c_str());
     return 0;
   });
 }
