@@ -142,15 +142,6 @@ done
   pwclo_die "--frames '$frames': give a whole number of frames, at least 12 (the metric starts a segment every --step frames)"
 [[ -z $step || $step =~ ^[1-9][0-9]*$ ]] || pwclo_die "--step '$step': give a positive whole number of frames"
 [[ $max_ratio =~ ^[0-9]+([.][0-9]+)?$ ]] || pwclo_die "--max-ratio '$max_ratio': give a positive number, e.g. 1.5"
-pcl=()
-if [ "$pcl_methods" != none ]; then
-  for m in $(list "$pcl_methods"); do
-    case $m in
-      icp | icp_plane | gicp | ndt) [[ " ${pcl[*]} " != *" $m "* ]] && pcl+=("$m") ;;
-      *) pwclo_die "--pcl-methods: unknown method '$m'; choose from icp,icp_plane,gicp,ndt (or none)" ;;
-    esac
-  done
-fi
 for scene in $scenes; do
   l=${lengths_of[$scene]}
   [ -z "$l" ] || [[ $l =~ ^[0-9]+([.][0-9]+)?(,[0-9]+([.][0-9]+)?)*$ ]] ||
@@ -170,6 +161,14 @@ for ((i = 2; i < ${#positional[@]}; i++)); do
   model_names+=("$name") model_files+=("$file")
 done
 pwclo_require_tools "$build" pwclo_synth pwclo_odometry pwclo_eval
+known=$(pwclo_method_names "$build" pcl)  # PCL's methods, as pwclo_odometry --list-methods names them
+pcl=()
+if [ "$pcl_methods" != none ]; then
+  for m in $(list "$pcl_methods"); do
+    [[ ",$known," == *",$m,"* ]] || pwclo_die "--pcl-methods: unknown method '$m'; choose from $known (or none)"
+    [[ " ${pcl[*]} " != *" $m "* ]] && pcl+=("$m")
+  done
+fi
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 
 # The PCL parameters: the tuned ones where this build has them.

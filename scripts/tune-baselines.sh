@@ -46,7 +46,7 @@ Options:
                     tune.csv (every configuration tried), selected.txt, log.txt
   --frames N        frames per validation sequence (default 30)
   --with-06         also sequence 06 (urban seed 107, the training run's validation sequence)
-  --methods LIST    any of icp,icp_plane,gicp,ndt (default all)
+  --methods LIST    any of PCL's methods (pwclo_odometry --list-methods: icp,icp_plane,gicp,ndt; default all)
   --guess POLICY    identity (default: what the tables of issue 14 use) or constant-velocity
   --lengths LIST    segment lengths of the metric (default 10,20,30: the sequences are short)
   --step N          start-frame step of the metric (default 5)
@@ -64,7 +64,7 @@ EOF
 }
 
 build=${PWCLO_BUILD_DIR:-build}
-work=work/tune frames=30 with06=0 gridname=short methods=icp,icp_plane,gicp,ndt guess=identity lengths=10,20,30 step=5 lost=20 jobs=1
+work=work/tune frames=30 with06=0 gridname=short methods="" guess=identity lengths=10,20,30 step=5 lost=20 jobs=1
 value() { if [ $# -lt 2 ] || [ -z "$2" ]; then pwclo_die "$1 needs a value (see --help)"; fi; }
 while [ $# -gt 0 ]; do
   case $1 in
@@ -85,10 +85,12 @@ done
 [[ $lost =~ ^[0-9]+([.][0-9]+)?$ ]] || pwclo_die "--lost '$lost': give a percentage, e.g. 20"
 [[ $gridname == short || $gridname == full ]] || pwclo_die "--grid '$gridname': choose short or full"
 [[ $guess == identity || $guess == constant-velocity ]] || pwclo_die "--guess '$guess': choose identity or constant-velocity"
-for m in ${methods//,/ }; do
-  case $m in icp | icp_plane | gicp | ndt) ;; *) pwclo_die "--methods: unknown method '$m'; choose from icp,icp_plane,gicp,ndt" ;; esac
-done
 pwclo_require_tools "$build" pwclo_synth pwclo_odometry pwclo_eval
+known=$(pwclo_method_names "$build" pcl)  # PCL's methods, as pwclo_odometry --list-methods names them
+[ -n "$methods" ] || methods=$known
+for m in ${methods//,/ }; do
+  [[ ",$known," == *",$m,"* ]] || pwclo_die "--methods: unknown method '$m'; choose from $known"
+done
 
 # ---- validation data (seeds 701-703: used by no other sequence of the project) ----------------
 specs=("00 --preset urban --seed 701" "01 --preset country --seed 702" "02 --preset highway --seed 703")
