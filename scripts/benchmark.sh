@@ -155,11 +155,9 @@ tools=(pwclo_odometry pwclo_eval)
 pwclo_require_tools "$build" "${tools[@]}"
 known=$(pwclo_method_names "$build")
 [ -n "$methods" ] || methods=$known
+pwclo_check_methods --methods "$methods" "$known"
 run_pwclo=0
-for m in $(list "$methods"); do
-  [[ ",$known," == *",$m,"* ]] || pwclo_die "--methods: unknown method '$m'; choose from $known"
-  [ "$m" = pwclo ] && run_pwclo=1
-done
+[[ ",$methods," == *",pwclo,"* ]] && run_pwclo=1
 if [ "$run_pwclo" = 1 ] && [ ! -f "$model" ]; then
   pwclo_die "--model $model: no such file. Give a PWCLO-Net weight file (.pwclo; pwclo_train writes best.pwclo and final.pwclo), or leave pwclo out of --methods"
 fi

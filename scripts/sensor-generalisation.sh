@@ -164,10 +164,8 @@ pwclo_require_tools "$build" pwclo_synth pwclo_odometry pwclo_eval
 known=$(pwclo_method_names "$build" pcl)  # PCL's methods, as pwclo_odometry --list-methods names them
 pcl=()
 if [ "$pcl_methods" != none ]; then
-  for m in $(list "$pcl_methods"); do
-    [[ ",$known," == *",$m,"* ]] || pwclo_die "--pcl-methods: unknown method '$m'; choose from $known (or none)"
-    [[ " ${pcl[*]} " != *" $m "* ]] && pcl+=("$m")
-  done
+  pwclo_check_methods --pcl-methods "$pcl_methods" "$known" "(or none)"
+  for m in $(list "$pcl_methods"); do [[ " ${pcl[*]} " != *" $m "* ]] && pcl+=("$m"); done
 fi
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 

@@ -88,9 +88,7 @@ done
 pwclo_require_tools "$build" pwclo_synth pwclo_odometry pwclo_eval
 known=$(pwclo_method_names "$build" pcl)  # PCL's methods, as pwclo_odometry --list-methods names them
 [ -n "$methods" ] || methods=$known
-for m in ${methods//,/ }; do
-  [[ ",$known," == *",$m,"* ]] || pwclo_die "--methods: unknown method '$m'; choose from $known"
-done
+pwclo_check_methods --methods "$methods" "$known"
 
 # ---- validation data (seeds 701-703: used by no other sequence of the project) ----------------
 specs=("00 --preset urban --seed 701" "01 --preset country --seed 702" "02 --preset highway --seed 703")

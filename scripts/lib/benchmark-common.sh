@@ -46,6 +46,15 @@ pwclo_method_names() {
   paste -sd, <<<"$names"
 }
 
+# Dies unless every name of the comma-separated LIST is one of KNOWN (comma-separated, from
+# pwclo_method_names). Usage: pwclo_check_methods OPTION LIST KNOWN [HINT]  (HINT ends the message)
+pwclo_check_methods() {
+  local m
+  for m in ${2//,/ }; do
+    [[ ",$3," == *",$m,"* ]] || pwclo_die "$1: unknown method '$m'; choose from $3${4:+ $4}"
+  done
+}
+
 pwclo_machine_report() {
   local build=$1 cache="$1/CMakeCache.txt" type="?" flags=""
   if [ -f "$cache" ]; then

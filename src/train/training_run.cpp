@@ -259,20 +259,20 @@ void TrainingRun::resumeOrBroadcast() {
 }
 
 void TrainingRun::openLoader() {
-  lo_ = trainingLoaderOptions(o_);
+  const PairLoaderOptions lo = trainingLoaderOptions(o_);
   // Batches per epoch of this rank, to place the resumed step.
-  const std::size_t per_epoch = PairLoader::countBatches(train_set_->size(), lo_);
+  const std::size_t per_epoch = PairLoader::countBatches(train_set_->size(), lo);
   if (per_epoch == 0) {
     throw Error("the training split has " + std::to_string(train_set_->size()) + " pairs, fewer than one batch of " +
                 std::to_string(o_.batch_size) + " per rank; use a smaller --batch-size or more data");
   }
-  loader_ = std::make_unique<PairLoader>(*train_set_, lo_, std::size_t(start_step_) / per_epoch,
+  loader_ = std::make_unique<PairLoader>(*train_set_, lo, std::size_t(start_step_) / per_epoch,
                                          std::size_t(start_step_) % per_epoch);
   global_batch_ = std::int64_t(o_.batch_size) * o_.world_size;
   max_steps_ = o_.max_steps > 0 ? o_.max_steps : o_.max_epochs * std::int64_t(per_epoch);
   // Models that leave the run (validated, best, final) carry precise BatchNorm statistics when
   // asked; the training state (and so the checkpoint) keeps its own.
-  bn_lo_ = lo_;
+  bn_lo_ = lo;
   bn_lo_.seed = o_.seed + 0x9e3779b9ULL;  // its own batches, the same at every call
   bn_lo_.rank = 0;
   bn_lo_.world_size = 1;

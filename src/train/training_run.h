@@ -84,7 +84,7 @@ class TrainingRun {
   std::unique_ptr<Distributed> dist_;
   std::int64_t start_step_ = 0;  ///< the step of the checkpoint resumed from (0 for a fresh run)
   double best_val_ = -1;         ///< the best validation t_rel (%) so far; -1 before the first
-  PairLoaderOptions lo_, bn_lo_;
+  PairLoaderOptions bn_lo_;      ///< the batches of precise BatchNorm (its own seed, one rank)
   std::unique_ptr<PairLoader> loader_;
   std::int64_t global_batch_ = 0, max_steps_ = 0, step_ = 0;
   std::unique_ptr<Progress> bar_;
