@@ -26,6 +26,12 @@ so far becomes the centre of the next; coordinates in this order, the one that m
 most first):
   icp, icp_plane, gicp: max correspondence 1,2,3 m; then voxel 0.25,0.4 m
   ndt:                  resolution 1,2,3 m; then voxel 0.25,0.5 m; then step 0.1,0.3 m
+With --refinement also PWCLO-Net's geometric refinement (pwclo_odometry --method pwclo --refine,
+the shipped model, 1 thread; row name pwclo-refine), from its former defaults (gicp, 5 iterations,
+0.5 m, one pass, voxel 0.25 m):
+  pwclo-refine:         iterations 5,20,50; then coarse-to-fine first pass 0 (off),1,2 m; then max
+                        correspondence 0.5,1 m; then kind gicp,point-to-plane; then voxel 0.25,0.4 m;
+                        then neighbours of the covariances / normals 10,20
 The iterations and epsilons stay at the shared set's (50, 1e-6; NDT 35, 1e-4), and a maximum
 correspondence of 0.5 m (tried for icp: it loses the track on all three sequences from the
 identity, 76-107 % t_rel) is not in the grid: 4-5 configurations per method are what this shared
@@ -46,6 +52,7 @@ Options:
                     tune.csv (every configuration tried), selected.txt, log.txt
   --frames N        frames per validation sequence (default 30)
   --with-06         also sequence 06 (urban seed 107, the training run's validation sequence)
+  --refinement      also tune PWCLO-Net's refinement (pwclo-refine above); with --methods '' only it
   --methods LIST    any of PCL's methods (pwclo_odometry --list-methods: icp,icp_plane,gicp,ndt; default all)
   --guess POLICY    identity (default: what the tables of issue 14 use) or constant-velocity
   --lengths LIST    segment lengths of the metric (default 10,20,30: the sequences are short)
@@ -64,17 +71,19 @@ EOF
 }
 
 build=${PWCLO_BUILD_DIR:-build}
-work=work/tune frames=30 with06=0 gridname=short methods="" guess=identity lengths=10,20,30 step=5 lost=20 jobs=1
+work=work/tune frames=30 with06=0 refinement=0 gridname=short methods="" methods_given=0 guess=identity lengths=10,20,30 step=5 lost=20 jobs=1
 value() { if [ $# -lt 2 ] || [ -z "$2" ]; then pwclo_die "$1 needs a value (see --help)"; fi; }
 while [ $# -gt 0 ]; do
   case $1 in
     -h | --help) usage; exit 0 ;;
     --with-06) with06=1; shift; continue ;;
-    --work | --frames | --methods | --guess | --lengths | --step | --lost | --jobs | --grid) value "$@" ;;
+    --refinement) refinement=1; shift; continue ;;
+    --methods) [ $# -ge 2 ] || pwclo_die "--methods needs a value (see --help)" ;;
+    --work | --frames | --guess | --lengths | --step | --lost | --jobs | --grid) value "$@" ;;
     *) pwclo_die "unknown argument '$1' (see --help)" ;;
   esac
   case $1 in
-    --work) work=$2 ;; --frames) frames=$2 ;; --methods) methods=$2 ;; --guess) guess=$2 ;;
+    --work) work=$2 ;; --frames) frames=$2 ;; --methods) methods=$2 methods_given=1 ;; --guess) guess=$2 ;;
     --lengths) lengths=$2 ;; --step) step=$2 ;; --lost) lost=$2 ;; --jobs) jobs=$2 ;; --grid) gridname=$2 ;;
   esac
   shift 2
@@ -87,8 +96,11 @@ done
 [[ $guess == identity || $guess == constant-velocity ]] || pwclo_die "--guess '$guess': choose identity or constant-velocity"
 pwclo_require_tools "$build" pwclo_synth pwclo_odometry pwclo_eval
 known=$(pwclo_method_names "$build" pcl)  # PCL's methods, as pwclo_odometry --list-methods names them
-[ -n "$methods" ] || methods=$known
-pwclo_check_methods --methods "$methods" "$known"
+[ -n "$methods" ] || [ "$methods_given" = 1 ] || methods=$known
+[ -z "$methods" ] || pwclo_check_methods --methods "$methods" "$known"
+[ -n "$methods" ] || [ "$refinement" = 1 ] || pwclo_die "--methods '': nothing to tune (add --refinement, or name methods)"
+families=$methods
+[ "$refinement" = 1 ] && families+=${families:+,}pwclo-refine
 
 # ---- validation data (seeds 701-703: used by no other sequence of the project) ----------------
 specs=("00 --preset urban --seed 701" "01 --preset country --seed 702" "02 --preset highway --seed 703")
@@ -109,10 +121,25 @@ pwclo_machine_report "$build" >"$work/machine.txt"
 
 # ---- one configuration: run, evaluate, append a CSV row ----------------------------------------
 # A configuration is "METHOD key=value ..." with keys v (voxel), c (max correspondence), i
-# (iterations), e (epsilon), r (NDT resolution), s (NDT step), ni, ne (NDT iterations, epsilon).
+# (iterations), e (epsilon), r (NDT resolution), s (NDT step), ni, ne (NDT iterations, epsilon);
+# pwclo-refine's k (gicp | point-to-plane), cc (coarse first pass, m) and n (neighbours) go to the
+# last three columns.
 config_name() { tr ' =' '_' <<<"$*"; }
 config_args() {
   local kv out=()
+  if [ "$1" = pwclo-refine ]; then  # keys k (kind), c, cc (coarse first pass), i, v of --refine
+    out=(--method pwclo --threads 1)
+    for kv in "${@:2}"; do
+      case ${kv%%=*} in
+        k) out+=(--refine) ;; c) out+=(--refine-max-correspondence) ;; cc) out+=(--refine-coarse-correspondence) ;;
+        i) out+=(--refine-iterations) ;; v) out+=(--refine-voxel) ;; n) out+=(--refine-neighbours) ;;
+      esac
+      out+=("${kv#*=}")
+    done
+    echo "${out[@]}"
+    return
+  fi
+  out=(--method "$1" --baseline-params shared)
   for kv in "${@:2}"; do
     case ${kv%%=*} in
       v) out+=(--voxel) ;; c) out+=(--max-correspondence) ;; i) out+=(--max-iterations) ;; e) out+=(--epsilon) ;;
@@ -124,7 +151,7 @@ config_args() {
 }
 header="method,config,voxel_m,max_correspondence_m,iterations,epsilon,ndt_resolution_m,ndt_step_m,ndt_iterations,ndt_epsilon"
 for s in ${sequences//,/ }; do header+=",t_rel_$s,r_rel_$s"; done
-header+=",ms_median"
+header+=",ms_median,refine_kind,refine_coarse_m,refine_neighbours"
 [ -f "$csv" ] && [ "$(head -1 "$csv")" = "$header" ] || echo "$header" >"$csv"
 
 evaluate() {
@@ -138,7 +165,7 @@ evaluate() {
   for s in ${sequences//,/ }; do
     if [ ! -f "$dir/$s.txt" ]; then
       # shellcheck disable=SC2086
-      nice -n 10 "$build/pwclo_odometry" --method "$1" --baseline-params shared $args --dataset "$work/data" \
+      nice -n 10 "$build/pwclo_odometry" $args --dataset "$work/data" \
         --sequence "$s" --out "$dir" --guess "$guess" --quiet >>"$work/log.txt" 2>&1 &
       n=$((n + 1))
       [ $((n % jobs)) = 0 ] && wait
@@ -147,9 +174,10 @@ evaluate() {
   wait
   "$build/pwclo_eval" --gt-dir "$work/data" --result-dir "$dir" --sequences "$sequences" --lengths "$lengths" \
     --step "$step" --out "$work/eval/$name" --no-plots >>"$work/log.txt"
-  local kv row vals=(- - - - - - - -)
+  local kv row vals=(- - - - - - - -) extra=(- - -)
   for kv in "${@:2}"; do
     case ${kv%%=*} in
+      k) extra[0]=${kv#*=} ;; cc) extra[1]=${kv#*=} ;; n) extra[2]=${kv#*=} ;;
       v) vals[0]=${kv#*=} ;; c) vals[1]=${kv#*=} ;; i) vals[2]=${kv#*=} ;; e) vals[3]=${kv#*=} ;;
       r) vals[4]=${kv#*=} ;; s) vals[5]=${kv#*=} ;; ni) vals[6]=${kv#*=} ;; ne) vals[7]=${kv#*=} ;;
     esac
@@ -158,7 +186,7 @@ evaluate() {
   for s in ${sequences//,/ }; do
     row+=,$(awk -F, -v s="$s" '$2 == s {printf "%.4f,%.4f", $3, $4}' "$work/eval/$name/metrics.csv")
   done
-  row+=,$(awk -F, '$2 == "all" {printf "%.1f", $4}' "$work/eval/$name/timings.csv")
+  row+=,$(awk -F, '$2 == "all" {printf "%.1f", $4}' "$work/eval/$name/timings.csv"),${extra[0]},${extra[1]},${extra[2]}
   echo "$row" >>"$csv"
   echo "  $row"
 }
@@ -207,8 +235,12 @@ else
   grid[v]="0.25 0.4" grid[c]="1 2 3" ndt_grid_v="0.25 0.5" grid[r]="1 2 3" grid[s]="0.1 0.3"
   icp_keys="c v" ndt_keys="r v s"
 fi
-for m in ${methods//,/ }; do
-  if [ "$m" = ndt ]; then
+declare -A refine_grid=([i]="5 20 50" [cc]="0 1 2" [c]="0.5 1" [k]="gicp point-to-plane" [v]="0.25 0.4" [n]="10 20")
+for m in ${families//,/ }; do
+  if [ "$m" = pwclo-refine ]; then
+    keys="i cc c k v n" all="k c cc i v n"
+    declare -A cur=([k]=gicp [c]=0.5 [cc]=0 [i]=5 [v]=0.25 [n]=20)
+  elif [ "$m" = ndt ]; then
     keys=$ndt_keys all="r v s ni ne"
     declare -A cur=([v]=0.25 [r]=1 [s]=0.1 [ni]=35 [ne]=1e-4)
   else
@@ -216,8 +248,9 @@ for m in ${methods//,/ }; do
     declare -A cur=([v]=0.25 [c]=1 [i]=50 [e]=1e-6)
   fi
   for key in $keys; do
-    values=${grid[$key]}
+    values=${grid[$key]:-}
     [ "$m" = ndt ] && [ "$key" = v ] && values=$ndt_grid_v
+    [ "$m" = pwclo-refine ] && values=${refine_grid[$key]}
     for x in $values; do
       cfg=("$m")
       for k in $all; do
@@ -236,17 +269,17 @@ done
 # ---- report ------------------------------------------------------------------------------------
 {
   echo "# scripts/tune-baselines.sh: guess $guess, sequences $sequences ($frames frames), lengths $lengths, step $step, lost above $lost % t_rel"
-  for m in ${methods//,/ }; do echo "$m $(best "$m")"; done
+  for m in ${families//,/ }; do echo "$m $(best "$m")"; done
 } >"$work/selected.txt"
 echo
 echo "== every configuration tried (t_rel % / r_rel deg/100 m per validation sequence; score by the rule; * selected)"
-for m in ${methods//,/ }; do
+for m in ${families//,/ }; do
   sel=$(best "$m")
   echo
   score "$m" | while read -r name sc _ _ lostflag; do
     row=$(grep "^$m,$name," "$csv")
     printf "%s %-44s score %7.3f %s %s\n" "$([ "$name" = "$sel" ] && echo '*' || echo ' ')" "$name" "$sc" \
-      "$(echo "$row" | cut -d, -f11- | awk -F, '{for (k = 1; k < NF; k += 2) printf "%7.2f / %5.2f  ", $k, $(k + 1); printf "%7.1f ms", $NF}')" \
+      "$(echo "$row" | cut -d, -f11- | awk -F, '{for (k = 1; k < NF - 3; k += 2) printf "%7.2f / %5.2f  ", $k, $(k + 1); printf "%7.1f ms", $(NF - 3)}')" \
       "$(if [ "$lostflag" = 1 ]; then echo '(lost the track)'; fi)"
   done
 done

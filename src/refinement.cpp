@@ -74,6 +74,9 @@ void validate(const RefinementOptions& o) {
   if (o.neighbours < 3)
     fail("the neighbours of a normal / covariance must be at least 3, got " + std::to_string(o.neighbours));
   if (!(o.epsilon_translation_m >= 0) || !(o.epsilon_rotation_rad >= 0)) fail("the epsilons must be >= 0");
+  if (!(o.coarse_max_correspondence_m >= 0) || !std::isfinite(o.coarse_max_correspondence_m))
+    fail("the coarse maximum correspondence distance must be >= 0 m (0: off), got " +
+         std::to_string(o.coarse_max_correspondence_m));
   if (!(o.mask_radius_m >= 0)) fail("the mask radius must be >= 0 m, got " + std::to_string(o.mask_radius_m));
 }
 
@@ -174,8 +177,27 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   Prepared& src = prepared(source_, "source");
   Prepared& tgt = prepared(target_, "target");
   const std::vector<float> w = maskWeights(mask);
-  Result r = options_.method == Refinement::kGICP ? gicp(initial, src, tgt, w) : pointToPlane(initial, src, tgt, w);
-  if (!r.transform.allFinite()) r.valid = false;
+  if (options_.coarse_max_correspondence_m <= options_.max_correspondence_m)
+    return pass(initial, options_.max_correspondence_m, src, tgt, w);
+  // Coarse to fine: the wide pass pulls a far-off estimate into the precise pass's basin.
+  Result coarse = pass(initial, options_.coarse_max_correspondence_m, src, tgt, w);
+  Result fine = pass(coarse.valid ? coarse.transform : initial, options_.max_correspondence_m, src, tgt, w);
+  if (!fine.valid && coarse.valid) {
+    coarse.iterations += fine.iterations;
+    return coarse;
+  }
+  fine.iterations += coarse.iterations;
+  return fine;
+}
+
+MaskWeightedRefinement::Result MaskWeightedRefinement::pass(const Eigen::Matrix4f& initial, double max_correspondence_m,
+                                                            Prepared& src, Prepared& tgt, const std::vector<float>& w) {
+  Result r = options_.method == Refinement::kGICP ? gicp(initial, max_correspondence_m, src, tgt, w)
+                                                  : pointToPlane(initial, max_correspondence_m, src, tgt, w);
+  if (!r.transform.allFinite()) {
+    r.valid = false;
+    r.transform = initial;
+  }
   return r;
 }
 
@@ -183,7 +205,8 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
 // distance (pcl::registration::CorrespondenceEstimation, the target's cached tree), then PCL's
 // weighted linear least squares. That estimator scales each pair's normal, and so its residual,
 // by the weight, so the pair's squared residual counts sqrt(w)^2 = w.
-MaskWeightedRefinement::Result MaskWeightedRefinement::pointToPlane(const Eigen::Matrix4f& initial, Prepared& src,
+MaskWeightedRefinement::Result MaskWeightedRefinement::pointToPlane(const Eigen::Matrix4f& initial,
+                                                                    double max_correspondence_m, Prepared& src,
                                                                     Prepared& tgt, const std::vector<float>& w) {
   if (!tgt.planar) {
     tgt.planar = estimateNormals(tgt.points, options_.neighbours);
@@ -204,7 +227,7 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::pointToPlane(const Eigen:
   for (r.iterations = 1; r.iterations <= options_.max_iterations; ++r.iterations) {
     pcl::transformPointCloud(source, *moved, r.transform);
     estimation.setInputSource(moved);
-    estimation.determineCorrespondences(pairs, options_.max_correspondence_m);
+    estimation.determineCorrespondences(pairs, max_correspondence_m);
     r.correspondences = pairs.size();
     if (pairs.size() < kMinCorrespondences) return r;  // not valid
     for (auto& c : pairs) c.weight = std::sqrt(w[std::size_t(c.index_query)]);
@@ -222,8 +245,8 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::pointToPlane(const Eigen:
 
 // GICP (Segal et al.): PCL's own, with each cloud's tree and covariances handed in (computed once
 // per cloud), the source covariances divided by the mask weights.
-MaskWeightedRefinement::Result MaskWeightedRefinement::gicp(const Eigen::Matrix4f& initial, Prepared& src,
-                                                            Prepared& tgt, const std::vector<float>& w) {
+MaskWeightedRefinement::Result MaskWeightedRefinement::gicp(const Eigen::Matrix4f& initial, double max_correspondence_m,
+                                                            Prepared& src, Prepared& tgt, const std::vector<float>& w) {
   CovarianceGicp reg;
   reg.setCorrespondenceRandomness(options_.neighbours);
   Result r;
@@ -244,7 +267,7 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::gicp(const Eigen::Matrix4
   reg.setInputTarget(tgt.points);
   reg.setTargetCovariances(tgt.covariances);
   reg.setSearchMethodTarget(tgt.tree, true);
-  reg.setMaxCorrespondenceDistance(options_.max_correspondence_m);
+  reg.setMaxCorrespondenceDistance(max_correspondence_m);
   reg.setMaximumIterations(options_.max_iterations);
   reg.setTransformationEpsilon(options_.epsilon_translation_m);
   reg.setRotationEpsilon(options_.epsilon_rotation_rad);

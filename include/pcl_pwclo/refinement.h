@@ -44,10 +44,18 @@ Refinement parseRefinement(const std::string& name);
 
 struct RefinementOptions {
   Refinement method = Refinement::kNone;
-  int max_iterations = 5;               ///< ICP / GICP iterations at most (>= 1)
-  double voxel_m = 0.25;                ///< voxel grid of both clouds (the baselines' setting)
-  double max_correspondence_m = 0.5;    ///< pairs farther apart are not used
-  int neighbours = 20;                  ///< k of the normals / covariances (PCL GICP's default)
+  // The defaults are the set tuned on validation data (scripts/tune-baselines.sh --refinement;
+  // docs/benchmarks.md, "Tuning the refinement"): GICP's numbers; 50 iterations a pass, a coarse
+  // pass with 1 m pairs, then 0.5 m; 0.25 m voxels; covariances of 10 neighbours.
+  int max_iterations = 50;            ///< ICP / GICP iterations at most, per pass (>= 1)
+  double voxel_m = 0.25;              ///< voxel grid of both clouds (the baselines' setting)
+  double max_correspondence_m = 0.5;  ///< pairs farther apart are not used
+  /// Coarse to fine (0 or <= max_correspondence_m: one pass): when larger, a first pass of at most
+  /// max_iterations with pairs up to this distance (a wide basin for a network estimate that is far off), then
+  /// the pass with max_correspondence_m from its result (the precise one). The first pass's
+  /// answer stands when the second is not valid; the network's when neither is.
+  double coarse_max_correspondence_m = 1.0;
+  int neighbours = 10;                  ///< k of the normals / covariances (PCL GICP's default: 20)
   double epsilon_translation_m = 1e-4;  ///< stop when an iteration moves less than this ...
   double epsilon_rotation_rad = 1e-5;   ///< ... and turns less than this
   double mask_radius_m = 1.0;           ///< see the header comment: farther from every mask point, weight 1
@@ -98,8 +106,13 @@ class MaskWeightedRefinement {
  private:
   struct Prepared;
   Prepared& prepared(std::unique_ptr<Prepared>& slot, const char* which);
-  Result pointToPlane(const Eigen::Matrix4f& initial, Prepared& src, Prepared& tgt, const std::vector<float>& w);
-  Result gicp(const Eigen::Matrix4f& initial, Prepared& src, Prepared& tgt, const std::vector<float>& w);
+  /// One pass of options().method with pairs up to max_correspondence_m.
+  Result pass(const Eigen::Matrix4f& initial, double max_correspondence_m, Prepared& src, Prepared& tgt,
+              const std::vector<float>& w);
+  Result pointToPlane(const Eigen::Matrix4f& initial, double max_correspondence_m, Prepared& src, Prepared& tgt,
+                      const std::vector<float>& w);
+  Result gicp(const Eigen::Matrix4f& initial, double max_correspondence_m, Prepared& src, Prepared& tgt,
+              const std::vector<float>& w);
 
   RefinementOptions options_;
   std::unique_ptr<Prepared> source_, target_;

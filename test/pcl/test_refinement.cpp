@@ -54,9 +54,11 @@ SE3 perturbed(const SE3& truth) {
   return truth * d;
 }
 
-/// The error allowed after refining consecutive scans of the generated sequence: twice the largest
-/// measured over this file's pairs (from the perturbed truth and after the shipped model, 5
-/// iterations; point-to-plane <= 0.0233 m, <= 0.0717 deg, GICP <= 0.0070 m, <= 0.0253 deg).
+/// The error allowed after refining consecutive scans of the generated sequence: about twice the
+/// largest measured over this file's pairs (from the perturbed truth and after the shipped model,
+/// with RefinementOptions' defaults: point-to-plane <= 0.0194 m, <= 0.0604 deg, GICP <= 0.0062 m,
+/// <= 0.0216 deg; with the former 5 iterations, one pass and 20 neighbours 0.0233 m, 0.0717 deg
+/// and 0.0070 m, 0.0253 deg).
 PoseError consecutiveTolerance(Refinement method) {
   return method == Refinement::kGICP ? PoseError{0.014, 0.05} : PoseError{0.046, 0.143};
 }
@@ -115,6 +117,10 @@ TEST(Refinement, NamesAndBadOptions) {
   bad([](RefinementOptions& o) { o.neighbours = 2; }, "at least 3, got 2");
   bad([](RefinementOptions& o) { o.epsilon_rotation_rad = -1; }, "epsilons must be >= 0");
   bad([](RefinementOptions& o) { o.mask_radius_m = -0.5; }, "mask radius must be >= 0 m");
+  bad([](RefinementOptions& o) { o.coarse_max_correspondence_m = -1; },
+      "coarse maximum correspondence distance must be >= 0 m (0: off), got -1");
+  bad([](RefinementOptions& o) { o.coarse_max_correspondence_m = INFINITY; },
+      "coarse maximum correspondence distance must be >= 0 m");
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
   EXPECT_EQ(reg.getRefinementOptions().method, Refinement::kNone) << "the default is the paper's network alone";
   EXPECT_PWCLO_ERROR(reg.setRefinement(Refinement::kGICP, 0), "iterations must be at least 1");
@@ -194,10 +200,47 @@ TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
     ASSERT_TRUE(r.valid);
     const PoseError e = poseError(r.transform.cast<double>(), T);
     report(name + " known transform", e);
-    // Measured: point-to-plane 0.0008 m, 0.023 deg; GICP 0.0007 m, 0.0000 deg (the voxel grids of
-    // the two copies differ, and point-to-plane's minimum is not exactly the truth there): ~2x.
+    // Measured: point-to-plane 0.0008 m, 0.030 deg; GICP 0.0003 m, 0.0095 deg (the voxel grids of
+    // the two copies differ, and the minima are not exactly the truth there): ~2x.
     EXPECT_LT(e.t_m, 0.002) << name;
-    EXPECT_LT(e.r_deg, method == Refinement::kGICP ? 0.01 : 0.05) << name;
+    EXPECT_LT(e.r_deg, method == Refinement::kGICP ? 0.02 : 0.06) << name;
+  }
+}
+
+// Coarse to fine (coarse_max_correspondence_m): from a start 3 m off along the street, far beyond
+// the 0.5 m pairs, one pass stays off (measured 2.69 m point-to-plane, 2.88 m GICP; from 1.2 m off
+// one pass still walks in); a first pass with 4 m pairs brings the estimate into the precise
+// pass's basin, which lands on the truth as from a near start (measured 0.0006 / 0.0013 m, 0.0000 deg).
+TEST(Refinement, CoarseToFineRecoversAStartBeyondTheFineDistance) {
+  const SE3 T =
+      pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 1.0 / kRadToDeg), pwclo::Vec3(1.5, 0.1, 0.0));
+  const Cloud::Ptr target = urbanScan(0);
+  Cloud::Ptr source(new Cloud);
+  pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
+  const SE3 far_start = T * pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(-3.0, 0.0, 0.0));
+  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP}) {
+    const std::string name = refinementName(method);
+    auto refineFrom = [&](double coarse_m) {
+      RefinementOptions o = optionsFor(method);
+      o.max_iterations = 20;
+      o.coarse_max_correspondence_m = coarse_m;
+      MaskWeightedRefinement refine;
+      refine.setOptions(o);
+      refine.setSource(source);
+      refine.setTarget(target);
+      const auto r = refine.refine(far_start.cast<float>(), Mask());
+      return std::pair{r, poseError(r.transform.cast<double>(), T)};
+    };
+    const auto [one, one_error] = refineFrom(0.0);
+    const auto [two, two_error] = refineFrom(4.0);
+    report(name + " one pass (0.5 m), 3 m start", one_error);
+    report(name + " coarse 4 m then 0.5 m", two_error);
+    ASSERT_TRUE(two.valid) << name;
+    EXPECT_GT(one_error.t_m, 0.1) << name << ": from 3 m off the 0.5 m pass alone should not reach the truth";
+    // As the near start of RecoversKnownTransformsOfSyntheticPairs (0.002 m, 0.01 / 0.05 deg).
+    EXPECT_LT(two_error.t_m, 0.002) << name;
+    EXPECT_LT(two_error.r_deg, method == Refinement::kGICP ? 0.01 : 0.05) << name;
+    EXPECT_GE(two.iterations, 2) << name << ": both passes count their iterations";
   }
 }
 
@@ -257,6 +300,10 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
     RefinementOptions o = optionsFor(method);
     o.max_correspondence_m = 1.0;
     o.max_iterations = 30;
+    // This scene's planes are sampled sparsely (about 8 points per square metre, 2 cm noise): 10
+    // neighbours (the default) make GICP's covariances noisy here (the truck zeroed: 0.0167 m), so
+    // the test keeps the 20 it was measured with.
+    o.neighbours = 20;
     PoseError e[2];
     int k = 0;
     for (const Mask* mask : {&uniform, &zeroed}) {
@@ -275,8 +322,8 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
       ++k;
     }
     // Measured: uniform weights 0.178 m (point-to-plane) and 0.013 m (GICP, whose plane-to-plane
-    // terms the truck pulls less), the truck zeroed 0.004 m for both: the half and 0.01 m leave
-    // room on either side.
+    // terms the truck pulls less), the truck zeroed 0.004 m for both (30 iterations, one 1 m pass): the half and 0.01 m
+    // leave room on either side.
     EXPECT_LT(e[1].t_m, 0.5 * e[0].t_m) << name << ": zeroing the truck must bring the result toward the truth";
     EXPECT_LT(e[1].t_m, 0.01) << name;
   }

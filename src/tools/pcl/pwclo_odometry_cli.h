@@ -157,6 +157,15 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
                  "pwclo --refine: maximum correspondence distance in metres")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--refine-coarse-correspondence", a.refine.coarse_max_correspondence_m,
+                 "pwclo --refine: coarse to fine: first a pass with pairs up to this distance in metres, then the "
+                 "one with --refine-max-correspondence (0: one pass)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--refine-neighbours", a.refine.neighbours,
+                 "pwclo --refine: neighbours of each point's normal (point-to-plane) or covariance (GICP)")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000));
   app.add_option("--sensor-height", a.sensor_height_m,
                  "pwclo: the sensor's height above the road in metres; drops what lies less than 0.55 m above the "
                  "road (PWCLORegistration::setSensorHeight; 0: the default cut at z < -1.18 m, KITTI's 1.73 m mount)")
