@@ -28,7 +28,7 @@ most first):
   ndt:                  resolution 1,2,3 m; then voxel 0.25,0.5 m; then step 0.1,0.3 m
 With --refinement also PWCLO-Net's geometric refinement (pwclo_odometry --method pwclo --refine,
 the shipped model, 1 thread; row name pwclo-refine), from its former defaults (gicp, 5 iterations,
-0.5 m, one pass, voxel 0.25 m):
+0.5 m, one pass, voxel 0.25 m, 20 neighbours):
   pwclo-refine:         iterations 5,20,50; then coarse-to-fine first pass 0 (off),1,2 m; then max
                         correspondence 0.5,1 m; then kind gicp,point-to-plane; then voxel 0.25,0.4 m;
                         then neighbours of the covariances / normals 10,20
@@ -127,7 +127,7 @@ pwclo_machine_report "$build" >"$work/machine.txt"
 config_name() { tr ' =' '_' <<<"$*"; }
 config_args() {
   local kv out=()
-  if [ "$1" = pwclo-refine ]; then  # keys k (kind), c, cc (coarse first pass), i, v of --refine
+  if [ "$1" = pwclo-refine ]; then  # keys k (kind), c, cc (coarse first pass), i, v, n of --refine
     out=(--method pwclo --threads 1)
     for kv in "${@:2}"; do
       case ${kv%%=*} in

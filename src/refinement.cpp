@@ -182,12 +182,9 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   // Coarse to fine: the wide pass pulls a far-off estimate into the precise pass's basin.
   Result coarse = pass(initial, options_.coarse_max_correspondence_m, src, tgt, w);
   Result fine = pass(coarse.valid ? coarse.transform : initial, options_.max_correspondence_m, src, tgt, w);
-  if (!fine.valid && coarse.valid) {
-    coarse.iterations += fine.iterations;
-    return coarse;
-  }
-  fine.iterations += coarse.iterations;
-  return fine;
+  Result& kept = !fine.valid && coarse.valid ? coarse : fine;
+  kept.iterations = coarse.iterations + fine.iterations;
+  return kept;
 }
 
 MaskWeightedRefinement::Result MaskWeightedRefinement::pass(const Eigen::Matrix4f& initial, double max_correspondence_m,

@@ -1,7 +1,7 @@
-// Learned plus geometric: a few iterations of PCL's point-to-plane ICP or GICP after the network,
-// started from its estimate, with each source point weighted by the network's embedding mask
-// (paper Sec. 3.4, Eqs. 6-11: the mask's weights are low on points that do not fit the rigid
-// motion, moving objects above all, so those points pull less here too).
+// Learned plus geometric: PCL's point-to-plane ICP or GICP after the network, a coarse pass then a
+// precise one (RefinementOptions), started from its estimate, with each source point weighted by
+// the network's embedding mask (paper Sec. 3.4, Eqs. 6-11: the mask's weights are low on points
+// that do not fit the rigid motion, moving objects above all, so those points pull less here too).
 //
 // Built from PCL's parts: pcl::VoxelGrid, pcl::NormalEstimation, pcl::search::KdTree,
 // pcl::registration::CorrespondenceEstimation with TransformationEstimationPointToPlaneLLSWeighted
@@ -51,9 +51,9 @@ struct RefinementOptions {
   double voxel_m = 0.25;              ///< voxel grid of both clouds (the baselines' setting)
   double max_correspondence_m = 0.5;  ///< pairs farther apart are not used
   /// Coarse to fine (0 or <= max_correspondence_m: one pass): when larger, a first pass of at most
-  /// max_iterations with pairs up to this distance (a wide basin for a network estimate that is far off), then
-  /// the pass with max_correspondence_m from its result (the precise one). The first pass's
-  /// answer stands when the second is not valid; the network's when neither is.
+  /// max_iterations with pairs up to this distance (a wide basin for a network estimate that is
+  /// far off), then the pass with max_correspondence_m from its result (the precise one). The first
+  /// pass's answer stands when the second is not valid; the network's when neither is.
   double coarse_max_correspondence_m = 1.0;
   int neighbours = 10;                  ///< k of the normals / covariances (PCL GICP's default: 20)
   double epsilon_translation_m = 1e-4;  ///< stop when an iteration moves less than this ...

@@ -201,9 +201,10 @@ TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
     const PoseError e = poseError(r.transform.cast<double>(), T);
     report(name + " known transform", e);
     // Measured: point-to-plane 0.0008 m, 0.030 deg; GICP 0.0003 m, 0.0095 deg (the voxel grids of
-    // the two copies differ, and the minima are not exactly the truth there): ~2x.
+    // the two copies differ, and the minima are not exactly the truth there): ~2x (GICP's bound was
+    // 0.01 deg for the former defaults' 0.0000 deg).
     EXPECT_LT(e.t_m, 0.002) << name;
-    EXPECT_LT(e.r_deg, method == Refinement::kGICP ? 0.02 : 0.06) << name;
+    EXPECT_LT(e.r_deg, method == Refinement::kGICP ? 0.02 : 0.05) << name;
   }
 }
 
@@ -322,8 +323,8 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
       ++k;
     }
     // Measured: uniform weights 0.178 m (point-to-plane) and 0.013 m (GICP, whose plane-to-plane
-    // terms the truck pulls less), the truck zeroed 0.004 m for both (30 iterations, one 1 m pass): the half and 0.01 m
-    // leave room on either side.
+    // terms the truck pulls less), the truck zeroed 0.004 m for both (30 iterations, one 1 m
+    // pass): the half and 0.01 m leave room on either side.
     EXPECT_LT(e[1].t_m, 0.5 * e[0].t_m) << name << ": zeroing the truck must bring the result toward the truth";
     EXPECT_LT(e[1].t_m, 0.01) << name;
   }
