@@ -6,10 +6,12 @@
 //                       [--device cpu|cuda]
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "nn/ops.h"
 #include "nn/pwclo_net.h"
@@ -63,16 +65,33 @@ int main(int argc, char** argv) {
   std::printf("allocator: %s\n", malloc_default ? "glibc defaults" : "tuneAllocatorForInference()");
   torch::NoGradGuard ng;
 
-  // Point ops alone.
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  // Point ops alone; FPS by the bucketed kernel and the dense one it replaced, alternated.
   const auto pc = scan(8192, 1).to(dev);
-  double t0 = nowMs();
-  const auto idx = farthestPointSample(pc, 2048);
-  const double fps_ms = nowMs() - t0;
-  const auto centres = gatherPoints(pc, idx);
-  t0 = nowMs();
-  knn(centres, pc, 32);
-  const double knn_ms = nowMs() - t0;
-  std::printf("FPS 8192 -> 2048: %.2f ms   kNN 2048 x 8192, K = 32: %.2f ms\n", fps_ms, knn_ms);
+  std::vector<double> fps_ms, dense_ms, knn_ms;
+  torch::Tensor idx;
+  bool same = true;
+  double t0 = 0;
+  for (int r = 0; r < repeats; ++r) {
+    t0 = nowMs();
+    idx = farthestPointSample(pc, 2048);
+    fps_ms.push_back(nowMs() - t0);
+    t0 = nowMs();
+    same = same && torch::equal(farthestPointSampleDense(pc, 2048), idx);
+    dense_ms.push_back(nowMs() - t0);
+    const auto centres = gatherPoints(pc, idx);
+    t0 = nowMs();
+    knn(centres, pc, 32);
+    knn_ms.push_back(nowMs() - t0);
+  }
+  std::printf(
+      "FPS 8192 -> 2048: %.2f ms (the dense kernel: %.2f ms, %.1fx; %s picks)   kNN 2048 x 8192, K = 32: "
+      "%.2f ms (medians of %d)\n",
+      median(fps_ms), median(dense_ms), median(dense_ms) / median(fps_ms), same ? "the same" : "DIFFERENT",
+      median(knn_ms), repeats);
 
   ModelConfig c;
   c.mode = parseMode(mode);
@@ -85,17 +104,28 @@ int main(int argc, char** argv) {
   StageTimes times;
   net->setProfile(&times);
   resetFlopCount();
-  double total = 0.0;
+  std::vector<double> pair_ms, odo_ms;
   for (int r = 0; r < repeats; ++r) {
+    net->setProfile(&times);
     t0 = nowMs();
-    const auto out = net->forward(pc1, pc2);
-    out.t().cpu();
-    total += nowMs() - t0;
+    net->forward(pc1, pc2).t().cpu();
+    pair_ms.push_back(nowMs() - t0);
+    net->setProfile(nullptr);
+    // Odometry encodes each scan once: a pair costs one pyramid and the rest of the forward.
+    const auto p2 = net->encode(pc2);
+    t0 = nowMs();
+    const auto p1 = net->encode(pc1);
+    net->forward(p1, p2).t().cpu();
+    odo_ms.push_back(nowMs() - t0);
   }
-  net->setProfile(nullptr);
-  const double flops = static_cast<double>(flopCount()) / repeats;
-  const double fwd_ms = total / repeats;
-  std::printf("\nforward (both pyramids + cost volumes + refinement): %.1f ms per pair\n", fwd_ms);
+  resetFlopCount();
+  net->forward(pc1, pc2);  // the linear-layer FLOPs of one pair
+  const double flops = static_cast<double>(flopCount());
+  const double fwd_ms = median(pair_ms);
+  std::printf(
+      "\nforward per pair, median of %d: %.1f ms (both pyramids + cost volumes + refinement); %.1f ms in\n"
+      "odometry (each scan encoded once: one pyramid a pair, the other reused)\n",
+      repeats, fwd_ms, median(odo_ms));
   for (const auto& [name, ms] : times.ms) std::printf("  %-42s %8.2f ms\n", name.c_str(), ms / repeats);
   std::printf("linear-layer FLOPs per forward: %.2f GFLOP -> %.1f GFLOP/s\n", flops * 1e-9, flops / fwd_ms * 1e-6);
 

@@ -252,4 +252,44 @@ ModelConfig ModelConfig::reduced(int n, Mode mode) {
   return c;
 }
 
+namespace {
+ModelConfig scaledCounts(int n, Mode mode) {
+  if (n == 8192) {
+    ModelConfig c;
+    c.mode = mode;
+    return c;
+  }
+  return ModelConfig::reduced(n, mode);
+}
+// Copies the point counts of `from` into `to`.
+void copyCounts(const ModelConfig& from, ModelConfig& to) {
+  to.num_points = from.num_points;
+  for (std::size_t i = 0; i < to.levels.size(); ++i) {
+    to.levels[i].npoint = from.levels[i].npoint;
+    to.levels[i].k = from.levels[i].k;
+  }
+  to.embedding_k = from.embedding_k;
+  to.initial_kq = from.initial_kq;
+  to.refine_kq = from.refine_kq;
+  to.cost_k = from.cost_k;
+  to.upconv_k = from.upconv_k;
+}
+}  // namespace
+
+ModelConfig ModelConfig::withNumPoints(int n) const {
+  if (n < 64 || n > kMaxNumPoints)
+    throw Error("a model's N must be within 64.." + std::to_string(kMaxNumPoints) + " points, got " +
+                std::to_string(n));
+  // Only the standard scaling is re-scaled: the counts of this config must be those of its own N.
+  ModelConfig own = *this;
+  copyCounts(scaledCounts(num_points, mode), own);
+  if (own.serialize() != serialize())
+    throw Error("the model's point counts are not the standard scaling of its N = " + std::to_string(num_points) +
+                " (ModelConfig::reduced); a hand-made configuration is re-scaled by hand");
+  ModelConfig out = *this;
+  copyCounts(scaledCounts(n, mode), out);
+  out.validate();
+  return out;
+}
+
 }  // namespace pwclo::nn

@@ -102,6 +102,154 @@ class KdTree {
 
 }  // namespace
 
+namespace {
+
+// The O(N M) kernel: every pick updates every point's distance to the picked set.
+void fpsDense(const float* pb, int64_t N, int64_t npoint, int64_t* o) {
+  // Structure of arrays, padded to a multiple of 8 lanes (padding never wins: distance -1).
+  const int64_t Np = (N + 7) / 8 * 8;
+  std::vector<float> X(Np), Y(Np), Z(Np), mind(Np);
+  for (int64_t i = 0; i < N; ++i) X[i] = pb[3 * i], Y[i] = pb[3 * i + 1], Z[i] = pb[3 * i + 2];
+  std::fill(mind.begin(), mind.begin() + N, 1e10f);
+  std::fill(mind.begin() + N, mind.end(), -1.f);
+  int64_t last = 0;
+  o[0] = 0;
+  for (int64_t m = 1; m < npoint; ++m) {
+    const float cx = X[last], cy = Y[last], cz = Z[last];
+    float* md = mind.data();
+    for (int64_t i = 0; i < N; ++i) {  // vectorisable: the same arithmetic as dist2
+      const float dx = X[i] - cx, dy = Y[i] - cy, dz = Z[i] - cz;
+      md[i] = std::min(md[i], dx * dx + dy * dy + dz * dz);
+    }
+    // argmax, first index on ties: per-lane first maxima, then the lowest index among equals.
+    float lv[8];
+    int32_t li[8];
+    for (int l = 0; l < 8; ++l) lv[l] = -2.f, li[l] = 0;
+    for (int64_t i = 0; i < Np; i += 8)
+      for (int l = 0; l < 8; ++l) {
+        const float d = md[i + l];
+        const bool better = d > lv[l];
+        lv[l] = better ? d : lv[l];
+        li[l] = better ? static_cast<int32_t>(i + l) : li[l];
+      }
+    int best = 0;
+    for (int l = 1; l < 8; ++l)
+      if (lv[l] > lv[best] || (lv[l] == lv[best] && li[l] < li[best])) best = l;
+    last = li[best];
+    o[m] = last;
+  }
+}
+
+// The same picks with the points in spatial buckets (a k-d split into boxes of at most
+// kBucket points): a pick can lower a point's distance to the picked set only if it is nearer
+// than that distance, so a bucket whose box is farther from the pick than its largest
+// distance is left as it is. Each bucket keeps its largest distance and the lowest index that has
+// it; the pick is the largest over the buckets, ties to the lower index, as in fpsDense.
+class BucketedFps {
+ public:
+  static constexpr int64_t kBucket = 64;
+
+  BucketedFps(const float* pb, int64_t n) : n_(n) {
+    std::vector<int32_t> order(n);
+    for (int64_t i = 0; i < n; ++i) order[i] = static_cast<int32_t>(i);
+    split(pb, order.data(), order.data(), order.data() + n);
+    // Within a bucket the points go in index order, so its first maximum is its lowest index.
+    X_.resize(n), Y_.resize(n), Z_.resize(n), mind_.resize(n), idx_.resize(n);
+    for (std::size_t b = 0; b < begin_.size(); ++b) {
+      const int64_t b0 = begin_[b], b1 = b + 1 < begin_.size() ? begin_[b + 1] : n;
+      std::sort(order.begin() + b0, order.begin() + b1);
+      Box box;
+      for (int64_t i = b0; i < b1; ++i) {
+        const float* q = pb + 3 * order[i];
+        X_[i] = q[0], Y_[i] = q[1], Z_[i] = q[2], idx_[i] = order[i];
+        for (int a = 0; a < 3; ++a) box.lo[a] = std::min(box.lo[a], q[a]), box.hi[a] = std::max(box.hi[a], q[a]);
+      }
+      boxes_.push_back(box);
+    }
+    pos_.resize(n);
+    for (int64_t i = 0; i < n; ++i) pos_[idx_[i]] = static_cast<int32_t>(i);
+  }
+
+  void run(int64_t npoint, int64_t* o) {
+    std::fill(mind_.begin(), mind_.end(), 1e10f);
+    const std::size_t nb = begin_.size();
+    bmax_.assign(nb, 1e10f);
+    barg_.resize(nb);
+    for (std::size_t b = 0; b < nb; ++b) barg_[b] = idx_[begin_[b]];
+    int64_t last = 0;
+    o[0] = 0;
+    for (int64_t m = 1; m < npoint; ++m) {
+      const int32_t p = pos_[last];
+      const float cx = X_[p], cy = Y_[p], cz = Z_[p];
+      for (std::size_t b = 0; b < nb; ++b) {
+        // A bound below every point's squared distance to the pick; the margin of 1e-5 keeps
+        // float rounding from skipping a bucket that the dense kernel would change.
+        const Box& x = boxes_[b];
+        const float ex = std::max({0.f, x.lo[0] - cx, cx - x.hi[0]});
+        const float ey = std::max({0.f, x.lo[1] - cy, cy - x.hi[1]});
+        const float ez = std::max({0.f, x.lo[2] - cz, cz - x.hi[2]});
+        if ((ex * ex + ey * ey + ez * ez) * (1.f - 1e-5f) > bmax_[b]) continue;
+        update(b, cx, cy, cz);
+      }
+      std::size_t best = 0;
+      for (std::size_t b = 1; b < nb; ++b)
+        if (bmax_[b] > bmax_[best] || (bmax_[b] == bmax_[best] && barg_[b] < barg_[best])) best = b;
+      last = barg_[best];
+      o[m] = last;
+    }
+  }
+
+ private:
+  struct Box {
+    float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                   std::numeric_limits<float>::infinity()};
+    float hi[3] = {-std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                   -std::numeric_limits<float>::infinity()};
+  };
+
+  // Median split on the widest axis until a part has at most kBucket points.
+  void split(const float* pb, int32_t* base, int32_t* first, int32_t* last) {
+    const int64_t count = last - first;
+    if (count <= kBucket) {
+      begin_.push_back(static_cast<int32_t>(first - base));
+      return;
+    }
+    float lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) lo[a] = hi[a] = pb[3 * first[0] + a];
+    for (const int32_t* i = first; i != last; ++i)
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], pb[3 * *i + a]), hi[a] = std::max(hi[a], pb[3 * *i + a]);
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+    int32_t* mid = first + count / 2;
+    std::nth_element(first, mid, last, [&](int32_t u, int32_t v) { return pb[3 * u + axis] < pb[3 * v + axis]; });
+    split(pb, base, first, mid);
+    split(pb, base, mid, last);
+  }
+
+  void update(std::size_t b, float cx, float cy, float cz) {
+    const int64_t b0 = begin_[b], b1 = b + 1 < begin_.size() ? begin_[b + 1] : n_;
+    float* md = mind_.data();
+    for (int64_t i = b0; i < b1; ++i) {  // the same arithmetic as fpsDense
+      const float dx = X_[i] - cx, dy = Y_[i] - cy, dz = Z_[i] - cz;
+      md[i] = std::min(md[i], dx * dx + dy * dy + dz * dz);
+    }
+    int64_t arg = b0;
+    for (int64_t i = b0 + 1; i < b1; ++i)
+      if (md[i] > md[arg]) arg = i;
+    bmax_[b] = md[arg];
+    barg_[b] = idx_[arg];
+  }
+
+  int64_t n_;
+  std::vector<int32_t> begin_;  ///< each bucket's first slot
+  std::vector<Box> boxes_;
+  std::vector<float> X_, Y_, Z_, mind_, bmax_;
+  std::vector<int32_t> idx_, pos_, barg_;  ///< slot -> point, point -> slot, bucket -> its argmax point
+};
+
+}  // namespace
+
 torch::Tensor farthestPointSample(const torch::Tensor& xyz_in, int64_t npoint) {
   const auto xyz = hostFloat(xyz_in, "farthestPointSample: xyz");
   const int64_t B = xyz.size(0), N = xyz.size(1);
@@ -112,42 +260,25 @@ torch::Tensor farthestPointSample(const torch::Tensor& xyz_in, int64_t npoint) {
   const float* p = xyz.data_ptr<float>();
   int64_t* o = out.data_ptr<int64_t>();
   at::parallel_for(0, B, 1, [&](int64_t b0, int64_t b1) {
-    // Structure of arrays, padded to a multiple of 8 lanes (padding never wins: distance -1).
-    const int64_t Np = (N + 7) / 8 * 8;
-    std::vector<float> X(Np), Y(Np), Z(Np), mind(Np);
     for (int64_t b = b0; b < b1; ++b) {
-      const float* pb = p + b * N * 3;
-      for (int64_t i = 0; i < N; ++i) X[i] = pb[3 * i], Y[i] = pb[3 * i + 1], Z[i] = pb[3 * i + 2];
-      std::fill(mind.begin(), mind.begin() + N, 1e10f);
-      std::fill(mind.begin() + N, mind.end(), -1.f);
-      int64_t last = 0;
-      o[b * npoint] = 0;
-      for (int64_t m = 1; m < npoint; ++m) {
-        const float cx = X[last], cy = Y[last], cz = Z[last];
-        float* md = mind.data();
-        for (int64_t i = 0; i < N; ++i) {  // vectorisable: the same arithmetic as dist2
-          const float dx = X[i] - cx, dy = Y[i] - cy, dz = Z[i] - cz;
-          md[i] = std::min(md[i], dx * dx + dy * dy + dz * dz);
-        }
-        // argmax, first index on ties: per-lane first maxima, then the lowest index among equals.
-        float lv[8];
-        int32_t li[8];
-        for (int l = 0; l < 8; ++l) lv[l] = -2.f, li[l] = 0;
-        for (int64_t i = 0; i < Np; i += 8)
-          for (int l = 0; l < 8; ++l) {
-            const float d = md[i + l];
-            const bool better = d > lv[l];
-            lv[l] = better ? d : lv[l];
-            li[l] = better ? static_cast<int32_t>(i + l) : li[l];
-          }
-        int best = 0;
-        for (int l = 1; l < 8; ++l)
-          if (lv[l] > lv[best] || (lv[l] == lv[best] && li[l] < li[best])) best = l;
-        last = li[best];
-        o[b * npoint + m] = last;
-      }
+      if (N >= kFpsBucketedFrom)
+        BucketedFps(p + b * N * 3, N).run(npoint, o + b * npoint);
+      else
+        fpsDense(p + b * N * 3, N, npoint, o + b * npoint);
     }
   });
+  return out.to(xyz_in.device());
+}
+
+torch::Tensor farthestPointSampleDense(const torch::Tensor& xyz_in, int64_t npoint) {
+  const auto xyz = hostFloat(xyz_in, "farthestPointSampleDense: xyz");
+  const int64_t B = xyz.size(0), N = xyz.size(1);
+  if (npoint < 1 || npoint > N)
+    throw Error("farthestPointSampleDense: npoint = " + std::to_string(npoint) + " must be in [1, " +
+                std::to_string(N) + "]");
+  auto out = torch::empty({B, npoint}, torch::kLong);
+  for (int64_t b = 0; b < B; ++b)
+    fpsDense(xyz.data_ptr<float>() + b * N * 3, N, npoint, out.data_ptr<int64_t>() + b * npoint);
   return out.to(xyz_in.device());
 }
 

@@ -11,7 +11,12 @@ namespace pwclo::nn {
 
 /// Farthest point sampling of `npoint` indices per batch from xyz [B, N, 3], starting at index 0:
 /// exactly the picks of the naive O(N M) algorithm (ties to the lower index). Returns int64 [B, M].
+/// Clouds of at least kFpsBucketedFrom points go through spatial buckets (a bucket the new pick
+/// cannot change is skipped), smaller ones through the dense O(N M) kernel; both give these picks.
 torch::Tensor farthestPointSample(const torch::Tensor& xyz, int64_t npoint);
+constexpr int64_t kFpsBucketedFrom = 1024;
+/// The dense kernel alone (every pick visits every point), for the benchmark's comparison.
+torch::Tensor farthestPointSampleDense(const torch::Tensor& xyz, int64_t npoint);
 
 /// The k nearest `reference` points [B, N, 3] of every `query` point [B, M, 3], by squared
 /// Euclidean distance computed as dx*dx + dy*dy + dz*dz in float; ordered by (distance, index), so

@@ -84,6 +84,13 @@ PoseEstimator PoseEstimator::randomInit(const nn::ModelConfig& config, const Est
   return PoseEstimator(makeImpl(nn::PwcloNet(config), options));
 }
 
+PoseEstimator PoseEstimator::withNumPoints(int num_points, const EstimatorOptions& options) const {
+  EstimatorOptions o = options;
+  o.device = device();
+  auto cpu = nn::withNumPoints(impl_->net, num_points);
+  return PoseEstimator(makeImpl(std::move(cpu), o));
+}
+
 PoseEstimator::~PoseEstimator() = default;
 PoseEstimator::PoseEstimator(PoseEstimator&&) noexcept = default;
 PoseEstimator& PoseEstimator::operator=(PoseEstimator&&) noexcept = default;

@@ -23,5 +23,9 @@ ModelConfig readWeightsConfig(const std::string& path);
 PwcloNet loadWeights(const std::string& path);
 /// Loads into an existing network; the file's config must equal net->config.
 void loadWeightsInto(PwcloNet& net, const std::string& path);
+/// A network of `from`'s config at another N (ModelConfig::withNumPoints) holding a copy of its
+/// parameters and buffers: the same weights run or fine-tune at `num_points` (in `from`'s mode,
+/// train or eval, on the CPU).
+PwcloNet withNumPoints(const PwcloNet& from, int num_points);
 
 }  // namespace pwclo::nn

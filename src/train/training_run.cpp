@@ -243,6 +243,22 @@ void TrainingRun::buildModelAndOptimiser() {
       net_->parameters(), torch::optim::AdamOptions(o_.learning_rate).betas({0.9, 0.999}).eps(1e-8));
 }
 
+// --init: a fine-tune starts from a model file's weights (the same network, possibly at another N).
+void TrainingRun::initFromModel() {
+  nn::PwcloNet from = nn::loadWeights(o_.init_model);
+  if (from->config.num_points != o_.model.num_points) from = nn::withNumPoints(from, o_.model.num_points);
+  if (from->config.serialize() != o_.model.serialize())
+    throw Error(o_.init_model +
+                ": --init's model has another configuration than this run's (mode, ablations or "
+                "widths; only N may differ): see `pwclo_model --info " +
+                o_.init_model + "`");
+  torch::NoGradGuard ng;
+  auto src = from->named_parameters(true), dst = net_->named_parameters(true);
+  for (auto& p : dst) p.value().copy_(src[p.key()].to(device_));
+  auto srcb = from->named_buffers(true), dstb = net_->named_buffers(true);
+  for (auto& b : dstb) b.value().copy_(srcb[b.key()].to(device_));
+}
+
 void TrainingRun::resumeOrBroadcast() {
   dist_ = std::make_unique<Distributed>(o_.rank, o_.world_size);
   if (o_.resume) {
@@ -253,6 +269,7 @@ void TrainingRun::resumeOrBroadcast() {
     start_step_ = start.step;
     best_val_ = start.best_val;
   } else {
+    if (!o_.init_model.empty()) initFromModel();
     dist_->broadcastParameters(*net_);  // every rank starts from rank 0's weights
   }
   step_ = start_step_;

@@ -64,6 +64,7 @@ class TrainingRun {
   void loadSplits();
   void buildModelAndOptimiser();
   void resumeOrBroadcast();
+  void initFromModel();
   void openLoader();
   void writeHeaders();
   /// Runs `use` with precise BatchNorm statistics in the net when asked, then puts the training

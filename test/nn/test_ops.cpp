@@ -26,6 +26,28 @@ TEST(Ops, FpsMatchesNaive) {
   }
 }
 
+// Clouds from kFpsBucketedFrom points on go through the bucketed kernel: the same picks as the
+// brute force, with exact ties (a grid), duplicated points, a LiDAR-like ring cloud, and all picks.
+TEST(Ops, BucketedFpsMatchesNaive) {
+  ASSERT_GE(3000, kFpsBucketedFrom);
+  for (int variant = 0; variant < 3; ++variant) {
+    auto xyz = cloud(2, 3000, 5, variant == 1);
+    if (variant == 2) {
+      torch::manual_seed(6);
+      const auto a = torch::rand({2, 3000}) * 6.2831853, r = 2.0 + torch::rand({2, 3000}) * 28.0;
+      xyz = torch::stack({r * torch::cos(a), r * torch::sin(a), torch::rand({2, 3000}) * 4.0 - 1.5}, -1);
+      xyz.slice(1, 1500, 2000).copy_(xyz.slice(1, 0, 500));  // 500 points twice
+    }
+    const auto fast = farthestPointSample(xyz, 700);
+    EXPECT_TRUE(torch::equal(fast, farthestPointSampleBruteForce(xyz, 700))) << "variant " << variant;
+    EXPECT_TRUE(torch::equal(fast, farthestPointSampleDense(xyz, 700))) << "variant " << variant;
+  }
+  const auto xyz = cloud(1, 1100, 7);  // distinct points: every point once
+  const auto picks = farthestPointSample(xyz, 1100);
+  EXPECT_TRUE(torch::equal(std::get<0>(picks.sort(1))[0], torch::arange(1100)));
+  EXPECT_TRUE(torch::equal(picks, farthestPointSampleBruteForce(xyz, 1100)));
+}
+
 TEST(Ops, FpsAllPointsIsAPermutation) {
   const auto xyz = cloud(1, 50, 2);
   auto idx = std::get<0>(farthestPointSample(xyz, 50).sort(1));

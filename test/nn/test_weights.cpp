@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+
+#include <sys/wait.h>
 
 #include "nn/weights_io.h"
 #include "pcl_pwclo/nn/pose_estimator.h"
@@ -75,6 +78,62 @@ TEST(Weights, BadFilesFailClearly) {
   // Trailing garbage / no end marker.
   pwclo_test::writeText(dir.file("noend.pwclo"), bytes.substr(0, bytes.size() - 8) + "XXXXXXXX");
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("noend.pwclo")), "end marker");
+}
+
+// A model re-scaled to another N keeps every tensor and changes only the point counts; scaled
+// back, it gives the original outputs.
+TEST(Weights, WithNumPointsKeepsTheWeightsAndScalesThePointCounts) {
+  PwcloNet net(ModelConfig::reduced(512));
+  net->train();
+  net->forward(torch::randn({2, 512, 3}) * 5, torch::randn({2, 512, 3}) * 5);  // non-trivial BN statistics
+  net->eval();
+  auto big = withNumPoints(net, 1024);
+  EXPECT_EQ(big->config.serialize(), ModelConfig::reduced(1024).serialize());
+  EXPECT_FALSE(big->is_training());
+  auto src = net->named_buffers(true);
+  for (const auto& b : big->named_buffers(true)) EXPECT_TRUE(torch::equal(b.value(), src[b.key()])) << b.key();
+  auto back = withNumPoints(big, 512);
+  torch::NoGradGuard ng;
+  const auto a = torch::randn({1, 512, 3}) * 5, b = torch::randn({1, 512, 3}) * 5;
+  EXPECT_TRUE(torch::equal(net->forward(a, b).t(), back->forward(a, b).t()));
+  // The paper's own counts at 8192.
+  EXPECT_EQ(withNumPoints(net, 8192)->config.serialize(), ModelConfig{}.serialize());
+  EXPECT_PWCLO_ERROR(withNumPoints(net, 10), "a model's N must be within 64..131072 points, got 10");
+  auto hand = ModelConfig::reduced(512);
+  hand.levels[0].k = 7;
+  EXPECT_PWCLO_ERROR(hand.withNumPoints(1024), "not the standard scaling of its N = 512");
+  // Through the torch-free API.
+  const auto est = pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256)).withNumPoints(512);
+  EXPECT_EQ(est.numPoints(), 512);
+  EXPECT_TRUE(est.estimate(randomPoints(512, 1), randomPoints(512, 2)).transform.allFinite());
+}
+
+// The tool: pwclo_model --from writes the weights at another N, and says what it needs.
+TEST(Weights, PwcloModelFromWritesTheModelAtAnotherN) {
+  pwclo_test::TempDir dir;
+  PwcloNet net(ModelConfig::reduced(512));
+  saveWeights(net, dir.file("m512.pwclo"));
+  const std::string tool = std::string(PWCLO_TOOLS_DIR) + "/pwclo_model";
+  auto run = [&](const std::string& args) {
+    const std::string log = dir.file("log.txt");
+    const int status = std::system(("'" + tool + "' " + args + " > '" + log + "' 2>&1").c_str());
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, readAll(log));
+  };
+  const auto ok = run("--from '" + dir.file("m512.pwclo") + "' --points 2048 --out '" + dir.file("m2048.pwclo") + "'");
+  ASSERT_EQ(ok.first, 0) << ok.second;
+  EXPECT_NE(ok.second.find("at N = 2048 (trained at N = 512)"), std::string::npos) << ok.second;
+  const auto big = loadWeights(dir.file("m2048.pwclo"));
+  EXPECT_EQ(big->config.serialize(), ModelConfig::reduced(2048).serialize());
+  auto src = net->named_parameters(true);
+  for (const auto& p : big->named_parameters(true)) EXPECT_TRUE(torch::equal(p.value(), src[p.key()])) << p.key();
+  const auto no_points = run("--from '" + dir.file("m512.pwclo") + "' --out '" + dir.file("x.pwclo") + "'");
+  EXPECT_EQ(no_points.first, 1);
+  EXPECT_NE(no_points.second.find("--from needs --points N and --out OUT"), std::string::npos) << no_points.second;
+  const auto missing =
+      run("--from '" + dir.file("nowhere.pwclo") + "' --points 1024 --out '" + dir.file("x.pwclo") + "'");
+  EXPECT_NE(missing.first, 0);
+  EXPECT_NE(missing.second.find("nowhere.pwclo"), std::string::npos) << missing.second;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.pwclo")));
 }
 
 TEST(PoseEstimator, EncodeOnceReuseAsSourceAndTarget) {

@@ -235,6 +235,44 @@ TEST(Trainer, MaskSupervisionNeedsLabelsAndAValidWeight) {
   EXPECT_PWCLO_ERROR(train(o), "--mask-supervision must be a finite weight >= 0, got -1");
 }
 
+// --init: a new run starts from a model file's weights, also one trained at another N (re-scaled).
+TEST(Trainer, InitStartsFromAModelOfAnotherN) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 12, 1);
+  TrainOptions a = tinyOptions(dir.file("data"), dir.file("a"));
+  train(a);
+  TrainOptions b = tinyOptions(dir.file("data"), dir.file("b"));
+  b.model = nn::ModelConfig::reduced(256);
+  b.init_model = dir.file("a/final.pwclo");
+  b.max_steps = 1;
+  b.learning_rate = 0.0;  // one step that leaves the parameters where --init put them
+  b.lr_min = 0.0;
+  train(b);
+  auto from = nn::loadWeights(dir.file("a/final.pwclo")), to = nn::loadWeights(dir.file("b/final.pwclo"));
+  EXPECT_EQ(to->config.num_points, 256);
+  auto pf = from->named_parameters(true);
+  std::size_t n = 0;
+  for (const auto& p : to->named_parameters(true)) {
+    EXPECT_TRUE(torch::equal(p.value(), pf[p.key()])) << p.key();
+    ++n;
+  }
+  EXPECT_GT(n, 50u);
+  // Not one random initialisation: a run without --init starts elsewhere.
+  TrainOptions c = b;
+  c.out_dir = dir.file("c");
+  c.init_model.clear();
+  train(c);
+  auto fresh = nn::loadWeights(dir.file("c/final.pwclo"));
+  const std::string key = "set_conv_l0.mlp.fc0.weight";
+  ASSERT_TRUE(pf.contains(key));
+  EXPECT_FALSE(torch::equal(fresh->named_parameters(true)[key], pf[key]));
+  // Another network (release mode) is refused, naming the file.
+  TrainOptions d = b;
+  d.out_dir = dir.file("d");
+  d.model = nn::ModelConfig::reduced(256, nn::Mode::Release);
+  EXPECT_PWCLO_ERROR(train(d), "final.pwclo: --init's model has another configuration than this run's");
+}
+
 TEST(Trainer, BadInput) {
   pwclo_test::TempDir dir;
   writeDataset(dir.file("data"), "00", 5, 1);

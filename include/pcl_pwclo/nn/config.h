@@ -102,6 +102,12 @@ struct ModelConfig {
   static ModelConfig deserialize(const std::string& text, const std::string& source);
   /// A config with `n` input points and every level scaled by n / 8192 (at least k points).
   static ModelConfig reduced(int n, Mode mode = Mode::Paper);
+  /// This config with its point counts (num_points, every level's npoint and k, every
+  /// neighbour count) those of reduced(n) (or the paper's at n = 8192), everything else kept:
+  /// the weights' shapes depend on none of them, so a model trained at one N runs or fine-tunes
+  /// at another. Throws pwclo::Error when this config's point counts are not the scaled ones of
+  /// its own num_points (a hand-made config: change it by hand).
+  ModelConfig withNumPoints(int n) const;
 };
 
 }  // namespace pwclo::nn

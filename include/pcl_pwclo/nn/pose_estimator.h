@@ -102,6 +102,10 @@ class PoseEstimator {
   std::vector<std::pair<std::string, std::int64_t>> parameterCounts() const;
   /// Writes the weight file (atomic).
   void save(const std::string& path) const;
+  /// The same weights at N = `num_points` (nn::ModelConfig::withNumPoints: every level's points
+  /// scaled, the neighbour counts capped), on this estimator's device. Throws pwclo::Error for an N
+  /// out of range or a config that is not a standard scaling.
+  PoseEstimator withNumPoints(int num_points, const EstimatorOptions& options = {}) const;
 
   struct Impl;
 

@@ -55,6 +55,10 @@ struct TrainOptions {
   int threads = 0;              ///< libtorch intra-op threads (0: all cores)
   std::uint64_t seed = 1;
   bool resume = false;  ///< continue from out_dir/checkpoint.pt exactly
+  /// A new run (not --resume) starts from this weight file's parameters and BatchNorm statistics
+  /// instead of a random initialisation: a fine-tune. The file's config must be `model`'s, or the
+  /// same model at another N (re-scaled by nn::withNumPoints). Adam starts afresh at step 0.
+  std::string init_model;
   bool progress = true;
   /// Stop after the step at which this much wall time has passed (0: no limit), then validate and
   /// write the checkpoint and final.pwclo as at the end: a time-boxed run loses nothing.

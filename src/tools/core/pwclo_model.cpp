@@ -27,27 +27,44 @@ int main(int argc, char** argv) {
       "pwclo_model - create or inspect PWCLO-Net weight files.\n\n"
       "Without --info, builds a randomly initialised network (Xavier-uniform weights, zero biases)\n"
       "of the given mode and prints its per-module parameter counts and config; with --out, writes\n"
-      "it as a weight file. With --info FILE, describes an existing weight file.\n\n"
+      "it as a weight file. With --info FILE, describes an existing weight file. With --from FILE\n"
+      "--points N --out OUT, writes FILE's weights as a model of N points (every level's points\n"
+      "scaled by N / 8192; the weights' shapes do not depend on N): to run a model at another N, or\n"
+      "to start a fine-tune there (pwclo_train --init).\n\n"
       "Examples:\n"
       "  pwclo_model --mode release              # 768,718 parameters\n"
       "  pwclo_model --mode paper --out random.pwclo --seed 1\n"
-      "  pwclo_model --info models/pwclo_paper.pwclo\n"};
-  std::string mode = "paper", info, out;
+      "  pwclo_model --info models/pwclo_paper.pwclo\n"
+      "  pwclo_model --from models/pwclo_default.pwclo --points 4096 --out default_4096.pwclo\n"};
+  std::string mode = "paper", info, out, from;
   std::uint64_t seed = 0;
   int threads = 0, num_points = 8192;
   app.add_option("--mode", mode, "paper (default), paper-no-centre or release")
       ->check(CLI::IsMember({"paper", "paper-no-centre", "release"}));
   app.add_option("--info", info, "describe this weight file instead")->check(CLI::ExistingFile);
-  app.add_option("--out", out, "write the randomly initialised model here");
+  app.add_option("--out", out, "write the randomly initialised (or, with --from, re-scaled) model here");
+  app.add_option("--from", from, "a weight file to write at N = --points (needs --out)")->check(CLI::ExistingFile);
   app.add_option("--seed", seed, "random seed of the initial weights (default 0)");
-  app.add_option("--points", num_points, "N, points per scan; levels scale by N / 8192 (default 8192)")
-      ->check(CLI::Range(64, 1 << 20));
+  auto* points_opt =
+      app.add_option("--points", num_points, "N, points per scan; levels scale by N / 8192 (default 8192)")
+          ->check(CLI::Range(64, 1 << 20));
   app.add_option("--threads", threads, "torch threads (default: libtorch's)");
   CLI11_PARSE(app, argc, argv);
   return pwclo_tools::runTool("pwclo_model", [&]() -> int {
     pwclo::EstimatorOptions opts;
     opts.threads = threads;
     opts.seed = seed;
+    if (!from.empty()) {
+      if (out.empty() || !info.empty() || points_opt->count() == 0)
+        throw pwclo::Error("--from needs --points N and --out OUT (and no --info)");
+      const pwclo::PoseEstimator src(from, opts);
+      const auto est = src.withNumPoints(num_points, opts);
+      describe(est, from + " at N = " + std::to_string(num_points) +
+                        " (trained at N = " + std::to_string(src.numPoints()) + ")");
+      est.save(out);
+      std::printf("\nwrote %s\n", out.c_str());
+      return 0;
+    }
     if (!info.empty()) {
       if (!out.empty()) throw pwclo::Error("--info and --out exclude each other");
       describe(pwclo::PoseEstimator(info, opts), info);

@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
       "  pwclo_train --dataset /data/kitti --train 00-06 --val 07 --out runs/paper\n"
       "  pwclo_train --dataset data/synth --train 00-05 --val 06 --num-points 2048 --out runs/small\n"
       "  pwclo_train --dataset data/synth --train 00-05 --out runs/small --resume\n"
+      "  pwclo_train --dataset data/synth --train 00-05 --num-points 4096 --init models/pwclo_default.pwclo \\\n"
+      "      --lr 2e-5 --out runs/fine4096\n"
       "  pwclo_train --dataset data/synth --train 00-05 --nproc 2 --out runs/ddp\n"
       "  pwclo_train --dataset data/synth --train 00-05 --num-points 2048 --ablate no-mask --out runs/no_mask\n"};
   pwclo::TrainOptions o;
@@ -129,6 +131,11 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of weights, order, sampling and augmentation")->capture_default_str();
   app.add_option("--nproc", nproc, "data-parallel processes on this machine")->capture_default_str();
   app.add_flag("--resume", o.resume, "continue exactly from --out/checkpoint.pt");
+  app.add_option("--init", o.init_model,
+                 "start a new run from this model file's weights (a fine-tune; Adam and the step start at 0); "
+                 "the model may be of another N than --num-points (its levels are re-scaled)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--resume");
   double time_limit_min = 0;
   app.add_option("--time-limit", time_limit_min,
                  "minutes of wall time, then stop after the current step as at the end (validation, checkpoint, "
