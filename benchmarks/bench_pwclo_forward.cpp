@@ -102,8 +102,6 @@ int main(int argc, char** argv) {
   const auto pc1 = scan(8192, 2).to(dev), pc2 = scan(8192, 3).to(dev);
   net->forward(pc1, pc2);  // warm-up
   StageTimes times;
-  net->setProfile(&times);
-  resetFlopCount();
   std::vector<double> pair_ms, odo_ms;
   for (int r = 0; r < repeats; ++r) {
     net->setProfile(&times);

@@ -253,14 +253,6 @@ ModelConfig ModelConfig::reduced(int n, Mode mode) {
 }
 
 namespace {
-ModelConfig scaledCounts(int n, Mode mode) {
-  if (n == 8192) {
-    ModelConfig c;
-    c.mode = mode;
-    return c;
-  }
-  return ModelConfig::reduced(n, mode);
-}
 // Copies the point counts of `from` into `to`.
 void copyCounts(const ModelConfig& from, ModelConfig& to) {
   to.num_points = from.num_points;
@@ -282,12 +274,12 @@ ModelConfig ModelConfig::withNumPoints(int n) const {
                 std::to_string(n));
   // Only the standard scaling is re-scaled: the counts of this config must be those of its own N.
   ModelConfig own = *this;
-  copyCounts(scaledCounts(num_points, mode), own);
+  copyCounts(reduced(num_points, mode), own);  // reduced(8192) is the paper's config
   if (own.serialize() != serialize())
     throw Error("the model's point counts are not the standard scaling of its N = " + std::to_string(num_points) +
                 " (ModelConfig::reduced); a hand-made configuration is re-scaled by hand");
   ModelConfig out = *this;
-  copyCounts(scaledCounts(n, mode), out);
+  copyCounts(reduced(n, mode), out);
   out.validate();
   return out;
 }

@@ -100,10 +100,6 @@ class KdTree {
   Index index_;
 };
 
-}  // namespace
-
-namespace {
-
 // The O(N M) kernel: every pick updates every point's distance to the picked set.
 void fpsDense(const float* pb, int64_t N, int64_t npoint, int64_t* o) {
   // Structure of arrays, padded to a multiple of 8 lanes (padding never wins: distance -1).
@@ -149,14 +145,15 @@ class BucketedFps {
  public:
   static constexpr int64_t kBucket = 64;
 
-  BucketedFps(const float* pb, int64_t n) : n_(n) {
+  BucketedFps(const float* pb, int64_t n) {
     std::vector<int32_t> order(n);
     for (int64_t i = 0; i < n; ++i) order[i] = static_cast<int32_t>(i);
     split(pb, order.data(), order.data(), order.data() + n);
+    begin_.push_back(static_cast<int32_t>(n));  // the end of the last bucket
     // Within a bucket the points go in index order, so its first maximum is its lowest index.
     X_.resize(n), Y_.resize(n), Z_.resize(n), mind_.resize(n), idx_.resize(n);
-    for (std::size_t b = 0; b < begin_.size(); ++b) {
-      const int64_t b0 = begin_[b], b1 = b + 1 < begin_.size() ? begin_[b + 1] : n;
+    for (std::size_t b = 0; b + 1 < begin_.size(); ++b) {
+      const int64_t b0 = begin_[b], b1 = begin_[b + 1];
       std::sort(order.begin() + b0, order.begin() + b1);
       Box box;
       for (int64_t i = b0; i < b1; ++i) {
@@ -172,7 +169,7 @@ class BucketedFps {
 
   void run(int64_t npoint, int64_t* o) {
     std::fill(mind_.begin(), mind_.end(), 1e10f);
-    const std::size_t nb = begin_.size();
+    const std::size_t nb = begin_.size() - 1;
     bmax_.assign(nb, 1e10f);
     barg_.resize(nb);
     for (std::size_t b = 0; b < nb; ++b) barg_[b] = idx_[begin_[b]];
@@ -228,7 +225,7 @@ class BucketedFps {
   }
 
   void update(std::size_t b, float cx, float cy, float cz) {
-    const int64_t b0 = begin_[b], b1 = b + 1 < begin_.size() ? begin_[b + 1] : n_;
+    const int64_t b0 = begin_[b], b1 = begin_[b + 1];
     float* md = mind_.data();
     for (int64_t i = b0; i < b1; ++i) {  // the same arithmetic as fpsDense
       const float dx = X_[i] - cx, dy = Y_[i] - cy, dz = Z_[i] - cz;
@@ -241,8 +238,7 @@ class BucketedFps {
     barg_[b] = idx_[arg];
   }
 
-  int64_t n_;
-  std::vector<int32_t> begin_;  ///< each bucket's first slot
+  std::vector<int32_t> begin_;  ///< each bucket's first slot, then the end (n)
   std::vector<Box> boxes_;
   std::vector<float> X_, Y_, Z_, mind_, bmax_;
   std::vector<int32_t> idx_, pos_, barg_;  ///< slot -> point, point -> slot, bucket -> its argmax point
@@ -250,18 +246,19 @@ class BucketedFps {
 
 }  // namespace
 
-torch::Tensor farthestPointSample(const torch::Tensor& xyz_in, int64_t npoint) {
-  const auto xyz = hostFloat(xyz_in, "farthestPointSample: xyz");
+namespace {
+// Both entry points: checks, then `dense` or the choice by size, per batch element.
+torch::Tensor sampleFarthest(const torch::Tensor& xyz_in, int64_t npoint, bool dense, const std::string& what) {
+  const auto xyz = hostFloat(xyz_in, (what + ": xyz").c_str());
   const int64_t B = xyz.size(0), N = xyz.size(1);
   if (npoint < 1 || npoint > N)
-    throw Error("farthestPointSample: npoint = " + std::to_string(npoint) + " must be in [1, " + std::to_string(N) +
-                "]");
+    throw Error(what + ": npoint = " + std::to_string(npoint) + " must be in [1, " + std::to_string(N) + "]");
   auto out = torch::empty({B, npoint}, torch::kLong);
   const float* p = xyz.data_ptr<float>();
   int64_t* o = out.data_ptr<int64_t>();
   at::parallel_for(0, B, 1, [&](int64_t b0, int64_t b1) {
     for (int64_t b = b0; b < b1; ++b) {
-      if (N >= kFpsBucketedFrom)
+      if (!dense && N >= kFpsBucketedFrom)
         BucketedFps(p + b * N * 3, N).run(npoint, o + b * npoint);
       else
         fpsDense(p + b * N * 3, N, npoint, o + b * npoint);
@@ -269,17 +266,14 @@ torch::Tensor farthestPointSample(const torch::Tensor& xyz_in, int64_t npoint) {
   });
   return out.to(xyz_in.device());
 }
+}  // namespace
 
-torch::Tensor farthestPointSampleDense(const torch::Tensor& xyz_in, int64_t npoint) {
-  const auto xyz = hostFloat(xyz_in, "farthestPointSampleDense: xyz");
-  const int64_t B = xyz.size(0), N = xyz.size(1);
-  if (npoint < 1 || npoint > N)
-    throw Error("farthestPointSampleDense: npoint = " + std::to_string(npoint) + " must be in [1, " +
-                std::to_string(N) + "]");
-  auto out = torch::empty({B, npoint}, torch::kLong);
-  for (int64_t b = 0; b < B; ++b)
-    fpsDense(xyz.data_ptr<float>() + b * N * 3, N, npoint, out.data_ptr<int64_t>() + b * npoint);
-  return out.to(xyz_in.device());
+torch::Tensor farthestPointSample(const torch::Tensor& xyz, int64_t npoint) {
+  return sampleFarthest(xyz, npoint, false, "farthestPointSample");
+}
+
+torch::Tensor farthestPointSampleDense(const torch::Tensor& xyz, int64_t npoint) {
+  return sampleFarthest(xyz, npoint, true, "farthestPointSampleDense");
 }
 
 torch::Tensor knn(const torch::Tensor& query_in, const torch::Tensor& reference_in, int64_t k,

@@ -149,19 +149,22 @@ PwcloNet loadWeights(const std::string& path) {
   return net;
 }
 
-PwcloNet withNumPoints(const PwcloNet& from, int num_points) {
-  PwcloNet to(from->config.withNumPoints(num_points));
+void copyWeights(const PwcloNet& from, PwcloNet& to) {
   const auto src = namedTensors(from);
   auto dst = namedTensors(to);
   torch::NoGradGuard ng;
   for (auto& [name, t] : dst) {
     const auto it = src.find(name);
-    // The shapes depend on no point count (ModelConfig::withNumPoints); a mismatch is a bug.
     if (it == src.end() || !it->second.sizes().equals(t.sizes()))
-      throw Error("withNumPoints: tensor " + name + " differs between N = " + std::to_string(from->config.num_points) +
-                  " and N = " + std::to_string(num_points));
-    t.copy_(it->second.to(torch::kCPU));
+      throw Error("copyWeights: tensor " + name + " differs between the networks (N = " +
+                  std::to_string(from->config.num_points) + " and N = " + std::to_string(to->config.num_points) + ")");
+    t.copy_(it->second.to(t.device()));
   }
+}
+
+PwcloNet withNumPoints(const PwcloNet& from, int num_points) {
+  PwcloNet to(from->config.withNumPoints(num_points));
+  copyWeights(from, to);  // the shapes depend on no point count (ModelConfig::withNumPoints)
   to->train(from->is_training());
   return to;
 }

@@ -23,6 +23,9 @@ ModelConfig readWeightsConfig(const std::string& path);
 PwcloNet loadWeights(const std::string& path);
 /// Loads into an existing network; the file's config must equal net->config.
 void loadWeightsInto(PwcloNet& net, const std::string& path);
+/// Copies every parameter and buffer of `from` into `to` (onto `to`'s device); the two must have
+/// the same tensors by name and shape (throws pwclo::Error naming the first that differs).
+void copyWeights(const PwcloNet& from, PwcloNet& to);
 /// A network of `from`'s config at another N (ModelConfig::withNumPoints) holding a copy of its
 /// parameters and buffers: the same weights run or fine-tune at `num_points` (in `from`'s mode,
 /// train or eval, on the CPU).

@@ -252,11 +252,7 @@ void TrainingRun::initFromModel() {
                 ": --init's model has another configuration than this run's (mode, ablations or "
                 "widths; only N may differ): see `pwclo_model --info " +
                 o_.init_model + "`");
-  torch::NoGradGuard ng;
-  auto src = from->named_parameters(true), dst = net_->named_parameters(true);
-  for (auto& p : dst) p.value().copy_(src[p.key()].to(device_));
-  auto srcb = from->named_buffers(true), dstb = net_->named_buffers(true);
-  for (auto& b : dstb) b.value().copy_(srcb[b.key()].to(device_));
+  nn::copyWeights(from, net_);
 }
 
 void TrainingRun::resumeOrBroadcast() {
