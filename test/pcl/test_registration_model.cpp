@@ -26,8 +26,8 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace {
 // docs/model-card.md, "Per-pair accuracy and the tests' tolerances".
-constexpr double kTranslationTolM = 0.10;  // p95 on 07-09: 0.030-0.038 m; measured here <= 0.030 m
-constexpr double kRotationTolDeg = 0.5;    // p95 on 07-09: 0.185-0.233 deg; measured here <= 0.179 deg
+constexpr double kTranslationTolM = 0.10;  // p95 on 07-09: 0.023-0.024 m; measured here <= 0.020 m
+constexpr double kRotationTolDeg = 0.5;    // p95 on 07-09: 0.138-0.204 deg; measured here <= 0.123 deg
 
 struct PoseError {
   double t_m, r_deg;
