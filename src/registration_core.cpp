@@ -23,8 +23,9 @@ using pwclo::SE3;
 struct RegistrationCore::Slot {
   pwclo::Scan raw;
   bool sampled = false;
-  pwclo::Points samples;        // preprocessed, in the cloud's own frame
-  pwclo::EncodedCloud encoded;  // pyramid of `samples` (unwarped), when computed
+  pwclo::Points samples;                 // preprocessed, in the cloud's own frame
+  pwclo::EncodedCloud encoded;           // pyramid of `samples` (unwarped), when computed
+  pwclo::EncodedCloud encoded_mirrored;  // pyramid of `samples` mirrored (y -> -y), when computed
 };
 
 namespace {
@@ -45,6 +46,24 @@ std::shared_ptr<const pwclo::PoseEstimator> sharedModel(const std::string& path,
 
 bool isIdentity(const SE3& T) {
   return T == SE3::Identity();
+}
+
+/// The points mirrored across the x-z plane (y -> -y): the frame of pwclo::mirrorY.
+pwclo::Points mirroredY(pwclo::Points points) {
+  points.col(1) = -points.col(1);
+  return points;
+}
+
+/// The midpoint of the direct estimate and the mirrored one brought back (RegistrationOptions::
+/// mirror_average): the output transform and each level's; the mask and the raw outputs stay the
+/// direct run's.
+pwclo::PoseEstimate mirrorAveraged(pwclo::PoseEstimate direct, const pwclo::PoseEstimate& mirrored) {
+  direct.transform = pwclo::averagePose(direct.transform, pwclo::mirrorY(mirrored.transform));
+  for (std::size_t l = 0; l < direct.level_transforms.size(); ++l)
+    if (direct.has_level[l])
+      direct.level_transforms[l] =
+          pwclo::averagePose(direct.level_transforms[l], pwclo::mirrorY(mirrored.level_transforms[l]));
+  return direct;
 }
 
 }  // namespace
@@ -69,6 +88,7 @@ void RegistrationCore::invalidate() {
   for (Slot* s : {source_.get(), target_.get()}) {
     s->sampled = false;
     s->encoded = pwclo::EncodedCloud();
+    s->encoded_mirrored = pwclo::EncodedCloud();
   }
 }
 
@@ -109,13 +129,25 @@ void RegistrationCore::sample(Slot& slot, const char* which) {
   slot.sampled = true;
 }
 
-const pwclo::EncodedCloud& RegistrationCore::encodedUnwarped(Slot& slot, const char* which) {
+const pwclo::EncodedCloud& RegistrationCore::encodedUnwarped(Slot& slot, const char* which, bool mirrored) {
   sample(slot, which);
-  if (slot.encoded.empty()) {
-    slot.encoded = model_->encode(slot.samples);
+  pwclo::EncodedCloud& encoded = mirrored ? slot.encoded_mirrored : slot.encoded;
+  if (encoded.empty()) {
+    encoded = model_->encode(mirrored ? mirroredY(slot.samples) : slot.samples);
     ++encode_count_;
   }
-  return slot.encoded;
+  return encoded;
+}
+
+pwclo::PoseEstimate RegistrationCore::estimateOnce(const SE3& prewarp, bool mirrored) {
+  const pwclo::EncodedCloud& target = encodedUnwarped(*target_, "target", mirrored);
+  if (isIdentity(prewarp)) return model_->estimate(encodedUnwarped(*source_, "source", mirrored), target);
+  // Pre-warp the sampled source by the current estimate and encode it (not cached: it depends on
+  // the guess). Mirrored: the mirrored source by the mirrored pre-warp.
+  pwclo::Points warped = mirrored ? mirroredY(source_->samples) : source_->samples;
+  pwclo::transformPoints(warped, mirrored ? pwclo::mirrorY(prewarp) : prewarp);
+  ++encode_count_;
+  return model_->estimate(model_->encode(warped), target);
 }
 
 const pwclo::Points& RegistrationCore::sourceSamples() {
@@ -133,24 +165,14 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
   if (iterations < 1)
     throw pwclo::Error("PWCLORegistration: the number of iterations must be at least 1, got " +
                        std::to_string(iterations));
-  const pwclo::EncodedCloud& target = encodedUnwarped(*target_, "target");
+  sample(*target_, "target");
   sample(*source_, "source");
   Result r;
   SE3 current = guess;
   for (int it = 0; it < iterations; ++it) {
-    pwclo::EncodedCloud source;
-    if (isIdentity(current)) {
-      source = encodedUnwarped(*source_, "source");
-    } else {
-      // Pre-warp the sampled source by the current estimate and encode it (not cached: it
-      // depends on the guess).
-      pwclo::Points warped = source_->samples;
-      pwclo::transformPoints(warped, current);
-      source = model_->encode(warped);
-      ++encode_count_;
-    }
     r.last_prewarp = current;
-    r.estimate = model_->estimate(source, target);
+    r.estimate = estimateOnce(current, false);
+    if (options_.mirror_average) r.estimate = mirrorAveraged(r.estimate, estimateOnce(current, true));
     r.last_increment = r.estimate.transform;
     current = r.estimate.transform * current;
     r.iterations = it + 1;

@@ -84,6 +84,12 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// Seed of the point sampling (default 1): the same seed gives the same result.
   void setSeed(std::uint64_t seed);
   const RegistrationOptions& getOptions() const { return core_->options(); }
+  /// Mirror averaging (default off; not in the paper): also register the pair mirrored across the
+  /// sensor's x-z plane (y -> -y) and take the midpoint of the two estimates, which cancels the
+  /// part of the network's error that is not mirror-symmetric (a drift of yaw and roll); the
+  /// network's time doubles (docs/network.md, "Mirror averaging"). The caches are kept.
+  void setMirrorAveraging(bool enabled) { core_->options().mirror_average = enabled; }
+  bool getMirrorAveraging() const { return core_->options().mirror_average; }
   /// The geometric refinement after the network (refinement.h): Refinement::kNone (the default:
   /// the paper's network alone), kPointToPlane or kGICP, with at most `max_iterations` (>= 1)
   /// iterations; the other settings keep their values (RefinementOptions' defaults at first).

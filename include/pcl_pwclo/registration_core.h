@@ -19,6 +19,11 @@ struct RegistrationOptions {
   int threads = 0;                      ///< > 0: libtorch intra-op threads (process-wide); 0: leave as is
   std::uint64_t seed = 1;               ///< sampling seed: the same seed gives the same result
   pwclo::PreprocessOptions preprocess;  ///< crop, ground removal, N (0 = the model's N)
+  /// Not in the paper: also run the network on the pair mirrored across the sensor's x-z plane
+  /// (y -> -y) and take the midpoint of the two estimates (pwclo::averagePose), which cancels the
+  /// part of the network's error that is not mirror-symmetric (docs/network.md, "Mirror
+  /// averaging"); twice the network's time.
+  bool mirror_average = false;
 };
 
 /// The ground-removal cut (PreprocessOptions::ground_z_m) for a sensor mounted `height_m` above
@@ -72,7 +77,10 @@ class RegistrationCore {
  private:
   struct Slot;
   void sample(Slot& slot, const char* which);
-  const pwclo::EncodedCloud& encodedUnwarped(Slot& slot, const char* which);
+  const pwclo::EncodedCloud& encodedUnwarped(Slot& slot, const char* which, bool mirrored);
+  /// One network run on the source pre-warped by `prewarp` (mirrored: both clouds mirrored, the
+  /// pre-warp too; the estimate is returned in the mirrored frame).
+  pwclo::PoseEstimate estimateOnce(const pwclo::SE3& prewarp, bool mirrored);
 
   RegistrationOptions options_;
   std::shared_ptr<const pwclo::PoseEstimator> model_;

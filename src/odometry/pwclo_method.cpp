@@ -21,6 +21,7 @@ class PwcloOdometry : public OdometryMethod {
     reg_.setDevice(o.device);
     reg_.setNumThreads(o.threads);
     reg_.setSeed(o.seed);
+    reg_.setMirrorAveraging(o.mirror_average);
     reg_.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
     reg_.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
     reg_.setNumPoints(o.preprocess.num_points);
@@ -36,6 +37,7 @@ class PwcloOdometry : public OdometryMethod {
     s << "PWCLO-Net, model " << o.model_path << ", device " << o.device << ", N = model's, crop |x|,|y| < "
       << o.preprocess.crop_x_m << " m, ground z < " << o.preprocess.ground_z_m << " m removed, " << iterations_
       << " run(s) per pair, seed " << o.seed;
+    if (o.mirror_average) s << ", mirror averaging (the pair and its mirror image, midpoint)";
     const RefinementOptions& r = reg_.getRefinementOptions();
     if (r.method != Refinement::kNone) {
       s << ", refinement " << refinementName(r.method) << " (mask-weighted, at most " << r.max_iterations

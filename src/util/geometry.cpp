@@ -134,6 +134,20 @@ SE3 cameraToLidar(const SE3& T_cam, const SE3& Tr) {
   return Tr.inverse() * T_cam * Tr;
 }
 
+SE3 mirrorY(const SE3& T) {
+  SE3 M = SE3::Identity();
+  M(1, 1) = -1.0;
+  return M * T * M;
+}
+
+SE3 averagePose(const SE3& a, const SE3& b) {
+  const Quat qa = rotationToQuat(a.topLeftCorner<3, 3>());
+  Quat qb = rotationToQuat(b.topLeftCorner<3, 3>());
+  if (qa.dot(qb) < 0.0) qb = -qb;  // q and -q are one rotation: take the shorter arc
+  const Quat sum = qa + qb;        // |sum| >= sqrt(2) after the alignment
+  return makeSE3(Quat(sum / sum.norm()), Vec3(0.5 * (a.topRightCorner<3, 1>() + b.topRightCorner<3, 1>())));
+}
+
 // A general 4x4 inverse, as the KITTI devkit does: poses read from text are orthonormal only to
 // their printed digits (~1e-7), and P_a * relative(P_a, P_b) must give back P_b.
 SE3 relative(const SE3& P_a, const SE3& P_b) {

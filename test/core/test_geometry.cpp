@@ -113,6 +113,40 @@ TEST(SE3Test, Orthonormalize) {
   EXPECT_TRUE((Tf.topRightCorner<3, 1>().isApprox(Vec3(1, 2, 3))));
 }
 
+// mirrorY: the transform of the mirrored clouds (y -> -y). Reference: mirror the points by hand.
+TEST(SE3Test, MirrorYMapsMirroredPointsAsTheTransformMapsThePoints) {
+  const SE3 T = makeSE3(quatNormalize(Quat(0.9, 0.1, -0.2, 0.3)), Vec3(1.5, -0.4, 0.2));
+  const SE3 Tm = mirrorY(T);
+  const auto mirror = [](const Vec3& p) { return Vec3(p.x(), -p.y(), p.z()); };
+  for (const Vec3& p : {Vec3(3.0, 1.0, -0.5), Vec3(-2.0, 4.0, 1.0), Vec3(0.0, -7.0, 2.5)}) {
+    const Vec3 Tp = T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>();
+    const Vec3 Tmp = Tm.topLeftCorner<3, 3>() * mirror(p) + Tm.topRightCorner<3, 1>();
+    EXPECT_LT((Tmp - mirror(Tp)).norm(), 1e-12);
+  }
+  const double det = Tm.topLeftCorner<3, 3>().determinant();
+  EXPECT_NEAR(det, 1.0, 1e-12);                // still a proper rotation
+  EXPECT_LT((mirrorY(Tm) - T).norm(), 1e-12);  // an involution
+  // A yaw of +2 degrees becomes one of -2 degrees; the y translation changes sign.
+  const SE3 yaw = makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 2.0 * M_PI / 180), Vec3(1.0, 0.3, 0.0));
+  const SE3 expected = makeSE3(quatFromAxisAngle(Vec3::UnitZ(), -2.0 * M_PI / 180), Vec3(1.0, -0.3, 0.0));
+  EXPECT_LT((mirrorY(yaw) - expected).norm(), 1e-12);
+}
+
+// averagePose against Eigen's slerp at 1/2, for quaternions given with either sign.
+TEST(SE3Test, AveragePoseIsTheSlerpMidpointAndTheMeanTranslation) {
+  const Quat qa = quatNormalize(Quat(0.95, 0.05, -0.1, 0.2));
+  const Quat qb = quatNormalize(Quat(0.9, -0.1, 0.15, 0.3));
+  const SE3 a = makeSE3(qa, Vec3(1.0, 2.0, 3.0));
+  const SE3 b = makeSE3(Quat(-qb), Vec3(3.0, 0.0, -1.0));  // -qb: the same rotation
+  const Eigen::Quaterniond ea(qa(0), qa(1), qa(2), qa(3)), eb(qb(0), qb(1), qb(2), qb(3));
+  const Mat3 reference = ea.slerp(0.5, eb).toRotationMatrix();
+  const SE3 m = averagePose(a, b);
+  EXPECT_LT((m.topLeftCorner<3, 3>() - reference).norm(), 1e-12);
+  EXPECT_LT((m.topRightCorner<3, 1>() - Vec3(2.0, 1.0, 1.0)).norm(), 1e-12);
+  EXPECT_LT((averagePose(a, a) - a).norm(), 1e-12);
+  EXPECT_LT((averagePose(a, b) - averagePose(b, a)).norm(), 1e-12);
+}
+
 TEST(Frames, LidarCameraRoundTripWithKittiTr) {
   const SE3 Tr = kittiSequence00Calibration().Tr;
   Rng rng(11);

@@ -127,3 +127,55 @@ TEST_F(RegistrationModel, TheInverseProblemGivesTheInverse) {
   EXPECT_LT(loop.r_deg, 2 * kRotationTolDeg);
   EXPECT_LT(poseError(backward, pwclo::inverse(T)).t_m, kTranslationTolM);
 }
+
+// Mirror averaging (setMirrorAveraging): the result is the midpoint of the direct estimate and
+// the estimate on the clouds mirrored by hand (pcl::transformPointCloud with diag(1, -1, 1)),
+// brought back; each scan of an odometry loop is encoded twice (direct and mirrored), once.
+TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredEstimates) {
+  const Cloud::Ptr source = scan(2), target = scan(1);
+  Eigen::Matrix4f M = Eigen::Matrix4f::Identity();
+  M(1, 1) = -1.0f;
+  Cloud::Ptr source_m(new Cloud), target_m(new Cloud);
+  pcl::transformPointCloud(*source, *source_m, M);
+  pcl::transformPointCloud(*target, *target_m, M);
+  const SE3 direct = align(source, target);
+  const SE3 mirrored = align(source_m, target_m);
+  SE3 Md = SE3::Identity();
+  Md(1, 1) = -1.0;
+  const SE3 back = Md * mirrored * Md;
+  // The reference midpoint, by Eigen's slerp at 1/2 and the mean translation.
+  const Eigen::Quaterniond qa(Eigen::Matrix3d(direct.topLeftCorner<3, 3>())),
+      qb(Eigen::Matrix3d(back.topLeftCorner<3, 3>()));
+  SE3 expected = SE3::Identity();
+  expected.topLeftCorner<3, 3>() = qa.slerp(0.5, qb).toRotationMatrix();
+  expected.topRightCorner<3, 1>() = 0.5 * (direct.topRightCorner<3, 1>() + back.topRightCorner<3, 1>());
+
+  PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+  reg.setNumThreads(2);
+  reg.setMirrorAveraging(true);
+  EXPECT_TRUE(reg.getMirrorAveraging());
+  reg.setInputSource(source);
+  reg.setInputTarget(target);
+  Cloud out;
+  reg.align(out);
+  ASSERT_TRUE(reg.hasConverged());
+  const SE3 averaged = reg.getFinalTransformation().cast<double>();
+  EXPECT_LT((averaged.topRightCorner<3, 1>() - expected.topRightCorner<3, 1>()).norm(), 1e-4) << averaged;
+  EXPECT_LT(poseError(averaged, expected).r_deg, 1e-3) << averaged << "\nexpected\n" << expected;
+  // The two estimates differ by far more than the tolerances above (else the test shows nothing),
+  // and the midpoint is within the accuracy tolerances.
+  const PoseError apart = poseError(direct, back);
+  report("direct vs mirrored, pair 2", apart);
+  EXPECT_TRUE(apart.t_m > 1e-3 || apart.r_deg > 1e-2);
+  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  const PoseError e = poseError(averaged, seq.relativeLidar(2));
+  report("mirror-averaged pair 2", e);
+  EXPECT_LT(e.t_m, kTranslationTolM);
+  EXPECT_LT(e.r_deg, kRotationTolDeg);
+  // The odometry loop: the next scan is encoded twice (direct and mirrored), the old source none.
+  const std::size_t before = reg.getEncodeCount();
+  reg.swapSourceAndTarget();
+  reg.setInputSource(scan(3));
+  reg.align(out);
+  EXPECT_EQ(reg.getEncodeCount() - before, 2u);
+}

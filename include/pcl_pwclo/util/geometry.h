@@ -57,6 +57,15 @@ SE3 lidarToCamera(const SE3& T_lidar, const SE3& Tr);
 /// A camera-frame transform in the LiDAR frame: Tr^-1 * T_cam * Tr.
 SE3 cameraToLidar(const SE3& T_cam, const SE3& Tr);
 
+/// T seen in the frame mirrored across its x-z plane (y -> -y): M T M with M = diag(1, -1, 1, 1).
+/// If T maps cloud a into cloud b, mirrorY(T) maps mirrored a into mirrored b; a proper rigid
+/// transform stays one (the rotation's x and z components change sign, the y one does not).
+SE3 mirrorY(const SE3& T);
+/// The midpoint of two rigid transforms: the rotation halfway along the shortest arc between
+/// theirs (the normalised sum of the two unit quaternions, sign-aligned: slerp at 1/2) and the mean
+/// of the translations (rotations 180 degrees apart have two midpoints: this gives one of them).
+SE3 averagePose(const SE3& a, const SE3& b);
+
 /// The relative transform P_a^-1 * P_b that maps frame b's points into frame a's. P_a is inverted
 /// as a general matrix (as the KITTI devkit does), so P_a * relative(P_a, P_b) == P_b even for
 /// poses whose rotation is orthonormal only to the digits of a text file.
