@@ -87,9 +87,9 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// Mirror averaging (default off; not in the paper): also register the pair mirrored across the
   /// sensor's x-z plane (y -> -y) and take the midpoint of the two estimates, which cancels the
   /// part of the network's error that is not mirror-symmetric (a drift of yaw and roll); the
-  /// network's time doubles. Better on validation, worse in r_rel on most held-out sequences with
-  /// the shipped model (a pitch bias does not mirror): not recommended (docs/network.md, "Mirror
-  /// averaging"). The caches are kept.
+  /// network's time doubles. Measured with the N = 4096 fine-tune: better on validation, worse in
+  /// r_rel on most held-out sequences (a pitch bias does not mirror): not recommended
+  /// (docs/network.md, "Mirror averaging"). The caches are kept.
   void setMirrorAveraging(bool enabled) { core_->options().mirror_average = enabled; }
   bool getMirrorAveraging() const { return core_->options().mirror_average; }
   /// The geometric refinement after the network (refinement.h): Refinement::kNone (the default:

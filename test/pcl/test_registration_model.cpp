@@ -26,8 +26,8 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace {
 // docs/model-card.md, "Per-pair accuracy and the tests' tolerances".
-constexpr double kTranslationTolM = 0.10;  // p95 on 07-09: 0.023-0.024 m; measured here <= 0.020 m
-constexpr double kRotationTolDeg = 0.5;    // p95 on 07-09: 0.138-0.204 deg; measured here <= 0.123 deg
+constexpr double kTranslationTolM = 0.10;  // p95 on 07-09: 0.022-0.025 m; measured here <= 0.020 m
+constexpr double kRotationTolDeg = 0.5;    // p95 on 07-09: 0.144-0.203 deg; measured here <= 0.122 deg
 
 struct PoseError {
   double t_m, r_deg;
@@ -161,7 +161,11 @@ TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredE
   ASSERT_TRUE(reg.hasConverged());
   const SE3 averaged = reg.getFinalTransformation().cast<double>();
   EXPECT_LT((averaged.topRightCorner<3, 1>() - expected.topRightCorner<3, 1>()).norm(), 1e-4) << averaged;
-  EXPECT_LT(poseError(averaged, expected).r_deg, 1e-3) << averaged << "\nexpected\n" << expected;
+  // Entry by entry (the float result's rotation is orthonormal to ~1e-7, too coarse for an angle
+  // by acos near 0): 1e-5 in a rotation entry is ~6e-4 deg.
+  EXPECT_LT((averaged.topLeftCorner<3, 3>() - expected.topLeftCorner<3, 3>()).cwiseAbs().maxCoeff(), 1e-5)
+      << averaged << "\nexpected\n"
+      << expected;
   // The two estimates differ by far more than the tolerances above (else the test shows nothing),
   // and the midpoint is within the accuracy tolerances.
   const PoseError apart = poseError(direct, back);

@@ -143,11 +143,11 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   app.add_option("--iterations", a.net_iterations, "pwclo: network runs per pair on the re-warped source")
       ->capture_default_str();
   app.add_option("--seed", a.net.seed, "pwclo: point-sampling seed")->capture_default_str();
-  app.add_flag(
-      "--mirror-average", a.net.mirror_average,
-      "pwclo: also register the pair mirrored across the sensor's x-z plane (y -> -y) and take the midpoint "
-      "of the two estimates (not in the paper; twice the network's time; with the shipped model better on "
-      "validation, worse in r_rel on most held-out sequences: not recommended; docs/network.md, \"Mirror averaging\")");
+  app.add_flag("--mirror-average", a.net.mirror_average,
+               "pwclo: also register the pair mirrored across the sensor's x-z plane (y -> -y) and take the midpoint "
+               "of the two estimates (not in the paper; twice the network's time; measured with the N = 4096 "
+               "fine-tune: better on validation, worse in r_rel on most held-out sequences: not recommended; "
+               "docs/network.md, \"Mirror averaging\")");
   app.add_option("--refine", a.refine_name,
                  "pwclo: geometric refinement after the network: none (the network alone) | point-to-plane | gicp")
       ->capture_default_str()
