@@ -58,11 +58,11 @@ pwclo::Points mirroredY(pwclo::Points points) {
 /// mirror_average): the output transform and each level's; the mask and the raw outputs stay the
 /// direct run's.
 pwclo::PoseEstimate mirrorAveraged(pwclo::PoseEstimate direct, const pwclo::PoseEstimate& mirrored) {
-  direct.transform = pwclo::averagePose(direct.transform, pwclo::mirrorY(mirrored.transform));
+  direct.transform = pwclo::interpolatePose(direct.transform, pwclo::mirrorY(mirrored.transform), 0.5);
   for (std::size_t l = 0; l < direct.level_transforms.size(); ++l)
     if (direct.has_level[l])
       direct.level_transforms[l] =
-          pwclo::averagePose(direct.level_transforms[l], pwclo::mirrorY(mirrored.level_transforms[l]));
+          pwclo::interpolatePose(direct.level_transforms[l], pwclo::mirrorY(mirrored.level_transforms[l]), 0.5);
   return direct;
 }
 

@@ -20,7 +20,7 @@ struct RegistrationOptions {
   std::uint64_t seed = 1;               ///< sampling seed: the same seed gives the same result
   pwclo::PreprocessOptions preprocess;  ///< crop, ground removal, N (0 = the model's N)
   /// Not in the paper: also run the network on the pair mirrored across the sensor's x-z plane
-  /// (y -> -y) and take the midpoint of the two estimates (pwclo::averagePose), which cancels the
+  /// (y -> -y) and take the midpoint of the two estimates (pwclo::interpolatePose at 1/2), which cancels the
   /// part of the network's error that is not mirror-symmetric (docs/network.md, "Mirror
   /// averaging"); twice the network's time.
   bool mirror_average = false;

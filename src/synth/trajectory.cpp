@@ -13,11 +13,7 @@ SE3 EgoTrajectory::at(double time_s) const {
   const double f = std::clamp(time_s / period_s_ + 1.0, 0.0, static_cast<double>(world_.size() - 1));
   const auto i = std::min(static_cast<std::size_t>(f), world_.size() - 2);
   const double w = f - static_cast<double>(i);
-  const SE3& A = world_[i];
-  const SE3& B = world_[i + 1];
-  const Eigen::Quaterniond qa(Mat3(A.block<3, 3>(0, 0))), qb(Mat3(B.block<3, 3>(0, 0)));
-  const Vec3 t = (1.0 - w) * A.block<3, 1>(0, 3) + w * B.block<3, 1>(0, 3);
-  return makeSE3(qa.slerp(w, qb).toRotationMatrix(), t);
+  return interpolatePose(world_[i], world_[i + 1], w);
 }
 
 std::vector<SE3> EgoTrajectory::lidarPoses() const {

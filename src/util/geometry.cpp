@@ -140,12 +140,10 @@ SE3 mirrorY(const SE3& T) {
   return M * T * M;
 }
 
-SE3 averagePose(const SE3& a, const SE3& b) {
-  const Quat qa = rotationToQuat(a.topLeftCorner<3, 3>());
-  Quat qb = rotationToQuat(b.topLeftCorner<3, 3>());
-  if (qa.dot(qb) < 0.0) qb = -qb;  // q and -q are one rotation: take the shorter arc
-  const Quat sum = qa + qb;        // |sum| >= sqrt(2) after the alignment
-  return makeSE3(Quat(sum / sum.norm()), Vec3(0.5 * (a.topRightCorner<3, 1>() + b.topRightCorner<3, 1>())));
+SE3 interpolatePose(const SE3& a, const SE3& b, double w) {
+  const Eigen::Quaterniond qa(Mat3(a.topLeftCorner<3, 3>())), qb(Mat3(b.topLeftCorner<3, 3>()));
+  const Vec3 t = (1.0 - w) * a.topRightCorner<3, 1>() + w * b.topRightCorner<3, 1>();
+  return makeSE3(qa.slerp(w, qb).toRotationMatrix(), t);
 }
 
 // A general 4x4 inverse, as the KITTI devkit does: poses read from text are orthonormal only to

@@ -132,19 +132,20 @@ TEST(SE3Test, MirrorYMapsMirroredPointsAsTheTransformMapsThePoints) {
   EXPECT_LT((mirrorY(yaw) - expected).norm(), 1e-12);
 }
 
-// averagePose against Eigen's slerp at 1/2, for quaternions given with either sign.
-TEST(SE3Test, AveragePoseIsTheSlerpMidpointAndTheMeanTranslation) {
+// interpolatePose at 1/2 (the midpoint of mirror averaging) against Eigen's slerp, for quaternions
+// given with either sign.
+TEST(SE3Test, InterpolatePoseAtOneHalfIsTheSlerpMidpointAndTheMeanTranslation) {
   const Quat qa = quatNormalize(Quat(0.95, 0.05, -0.1, 0.2));
   const Quat qb = quatNormalize(Quat(0.9, -0.1, 0.15, 0.3));
   const SE3 a = makeSE3(qa, Vec3(1.0, 2.0, 3.0));
   const SE3 b = makeSE3(Quat(-qb), Vec3(3.0, 0.0, -1.0));  // -qb: the same rotation
   const Eigen::Quaterniond ea(qa(0), qa(1), qa(2), qa(3)), eb(qb(0), qb(1), qb(2), qb(3));
   const Mat3 reference = ea.slerp(0.5, eb).toRotationMatrix();
-  const SE3 m = averagePose(a, b);
+  const SE3 m = interpolatePose(a, b, 0.5);
   EXPECT_LT((m.topLeftCorner<3, 3>() - reference).norm(), 1e-12);
   EXPECT_LT((m.topRightCorner<3, 1>() - Vec3(2.0, 1.0, 1.0)).norm(), 1e-12);
-  EXPECT_LT((averagePose(a, a) - a).norm(), 1e-12);
-  EXPECT_LT((averagePose(a, b) - averagePose(b, a)).norm(), 1e-12);
+  EXPECT_LT((interpolatePose(a, a, 0.5) - a).norm(), 1e-12);
+  EXPECT_LT((interpolatePose(a, b, 0.5) - interpolatePose(b, a, 0.5)).norm(), 1e-12);
 }
 
 TEST(Frames, LidarCameraRoundTripWithKittiTr) {

@@ -61,10 +61,9 @@ SE3 cameraToLidar(const SE3& T_cam, const SE3& Tr);
 /// If T maps cloud a into cloud b, mirrorY(T) maps mirrored a into mirrored b; a proper rigid
 /// transform stays one (the rotation's x and z components change sign, the y one does not).
 SE3 mirrorY(const SE3& T);
-/// The midpoint of two rigid transforms: the rotation halfway along the shortest arc between
-/// theirs (the normalised sum of the two unit quaternions, sign-aligned: slerp at 1/2) and the mean
-/// of the translations (rotations 180 degrees apart have two midpoints: this gives one of them).
-SE3 averagePose(const SE3& a, const SE3& b);
+/// The rigid transform a fraction w of the way from a to b: the rotation by slerp along the shorter
+/// arc (Eigen's Quaterniond::slerp), the translation linearly; w = 1/2 is the midpoint.
+SE3 interpolatePose(const SE3& a, const SE3& b, double w);
 
 /// The relative transform P_a^-1 * P_b that maps frame b's points into frame a's. P_a is inverted
 /// as a general matrix (as the KITTI devkit does), so P_a * relative(P_a, P_b) == P_b even for
