@@ -6,8 +6,11 @@
 # With a 4th argument "mixture" (or PWCLO_SYNTH_MIXTURE=1) it also writes the training sequences
 # 11-22: the other sensors (HDL-32E, VLP-16, VLP-32C, OS1-64, OS1-128), the parking preset and
 # mount heights of 0.5-2 m and pitches of a few degrees (docs/synthetic-data.md, "Mixture");
-# PWCLO_MIXTURE_HOLDOUT=SENSOR leaves that sensor's sequences out (to test on it). Sequences 00-10
-# are the same in both modes.
+# PWCLO_MIXTURE_HOLDOUT=SENSOR leaves that sensor's sequences out (to test on it). With a 4th
+# argument "vibration" it writes, after 00-10, the training sequences 23-28: the presets and routes
+# of 00-05 with new seeds and road vibration (pwclo_synth --vibration 0.3: physically rendered
+# per-frame pitch and roll; docs/synthetic-data.md, "Vibration"). Sequences 00-10 are the same in
+# every mode.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/benchmark-common.sh
@@ -19,12 +22,12 @@ mixture=${4:-}
 [ -z "$mixture" ] && [ "${PWCLO_SYNTH_MIXTURE:-0}" = 1 ] && mixture=mixture
 case $mixture in
   ""|none) mixture="" ;;
-  mixture) ;;
-  *) pwclo_die "4th argument '$mixture': use 'mixture' (or leave it out)" ;;
+  mixture|vibration) ;;
+  *) pwclo_die "4th argument '$mixture': use 'mixture' or 'vibration' (or leave it out)" ;;
 esac
 holdout=${PWCLO_MIXTURE_HOLDOUT:-}
 if [ -n "$holdout" ]; then
-  [ -n "$mixture" ] || pwclo_die "PWCLO_MIXTURE_HOLDOUT=$holdout needs the mixture mode (4th argument 'mixture')"
+  [ "$mixture" = mixture ] || pwclo_die "PWCLO_MIXTURE_HOLDOUT=$holdout needs the mixture mode (4th argument 'mixture')"
   case $holdout in
     hdl64|hdl32|vlp16|vlp32c|os1-64|os1-128) ;;
     *) pwclo_die "PWCLO_MIXTURE_HOLDOUT=$holdout: not a sensor; use hdl64, hdl32, vlp16, vlp32c, os1-64 or os1-128" ;;
@@ -35,13 +38,21 @@ frames() { python3 -c "print(max(20, int($1 * $scale)))"; }
 gt=data/kitti_gt_poses
 run() { "$synth" --out "$root" --threads "$threads" --overwrite --quiet "$@"; }
 # The test split's presets and seeds live in scripts/lib/benchmark-common.sh (benchmark.sh uses them too).
-#          sequence     preset / trajectory                              seed       frames
-run --sequence 00 --preset urban                                   --seed 101 --frames "$(frames 600)"
-run --sequence 01 --preset country                                 --seed 102 --frames "$(frames 600)"
-run --sequence 02 --preset highway                                 --seed 103 --frames "$(frames 400)"
-run --sequence 03 --preset urban   --trajectory $gt/00.txt         --seed 104 --frames "$(frames 600)"
-run --sequence 04 --preset country --trajectory $gt/05.txt         --seed 105 --frames "$(frames 600)"
-run --sequence 05 --preset urban   --trajectory $gt/08.txt --trajectory-start 1000 --seed 106 --frames "$(frames 600)"
+# The six training sequences: training_set FIRST SEED [pwclo_synth options...] writes sequences
+# FIRST..FIRST+5 with seeds SEED..SEED+5 (00-05: training_set 0 101).
+training_set() {
+  local first=$1 seed=$2
+  shift 2
+  seq_name() { printf '%02d' $((first + $1)); }
+  #   sequence                   preset / trajectory                              seed                 frames
+  run --sequence "$(seq_name 0)" --preset urban                                   --seed $((seed + 0)) --frames "$(frames 600)" "$@"
+  run --sequence "$(seq_name 1)" --preset country                                 --seed $((seed + 1)) --frames "$(frames 600)" "$@"
+  run --sequence "$(seq_name 2)" --preset highway                                 --seed $((seed + 2)) --frames "$(frames 400)" "$@"
+  run --sequence "$(seq_name 3)" --preset urban   --trajectory $gt/00.txt         --seed $((seed + 3)) --frames "$(frames 600)" "$@"
+  run --sequence "$(seq_name 4)" --preset country --trajectory $gt/05.txt         --seed $((seed + 4)) --frames "$(frames 600)" "$@"
+  run --sequence "$(seq_name 5)" --preset urban   --trajectory $gt/08.txt --trajectory-start 1000 --seed $((seed + 5)) --frames "$(frames 600)" "$@"
+}
+training_set 0 101
 run --sequence 06 --preset urban                                   --seed 107 --frames "$(frames 300)"   # validation
 run --sequence 07 $(pwclo_test_sequence_args 07) --frames "$(frames 400)"   # test
 run --sequence 08 $(pwclo_test_sequence_args 08) --frames "$(frames 400)"   # test
@@ -49,6 +60,12 @@ run --sequence 09 $(pwclo_test_sequence_args 09) --frames "$(frames 400)"   # te
 run --sequence 10 $(pwclo_test_sequence_args 10) --frames "$(frames 300)"   # test
 if [ -z "$mixture" ]; then
   echo "wrote $root (sequences 00-10)"
+  exit 0
+fi
+if [ "$mixture" = vibration ]; then
+  # Seeds 501-506, used nowhere else; the presets and routes of 00-05, shaken (0.3 deg a frame).
+  training_set 23 501 --vibration 0.3
+  echo "wrote $root (sequences 00-10 and the vibration set); train with: --train 00-05,23-28 --val 06"
   exit 0
 fi
 # The mixture: training sequences of other sensors, mounts and the parking preset (seeds 401-412,

@@ -67,7 +67,15 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   PairSample out;
   out.sequence = names_[s];
   out.frame = j;
-  const Scan scan1 = seq.scan(j);
+  Scan scan1 = seq.scan(j);
+  // --augment-before-crop: T_aug moves the raw scan, then both clouds are cropped and cut in
+  // their own frames, as in a real motion (AugmentationOptions::before_crop).
+  const bool early = augment && augmentation_.before_crop;
+  SE3 T_aug = SE3::Identity();
+  if (early) {
+    T_aug = sampleAugmentation(augmentation_, rng);
+    transformScan(scan1, T_aug);
+  }
   PreprocessResult pre1 = preprocess(scan1, preprocess_of_[s], rng, seq.scanPath(j));
   out.pc1 = std::move(pre1.points);
   if (motion_labels_) {
@@ -85,7 +93,11 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   }
   out.pc2 = preprocess(seq.scan(prev), preprocess_of_[s], rng, seq.scanPath(prev)).points;
   out.T_gt = seq.relativeLidar(j);
-  if (augment) out.T_gt = augmentPair(out.pc1, out.T_gt, sampleAugmentation(augmentation_, rng));
+  if (early) {
+    out.T_gt = out.T_gt * inverse(T_aug);
+  } else if (augment) {
+    out.T_gt = augmentPair(out.pc1, out.T_gt, sampleAugmentation(augmentation_, rng));
+  }
   out.T_gt = orthonormalize(out.T_gt);
   out.q_gt = rotationToQuat(out.T_gt.topLeftCorner<3, 3>());
   out.t_gt = out.T_gt.topRightCorner<3, 1>();

@@ -93,13 +93,24 @@ SE3 sampleAugmentation(const AugmentationOptions& o, Rng& rng) {
   return inverse(C) * T_cam * C;
 }
 
-void transformPoints(Points& points, const SE3& T) {
+namespace {
+template <typename Rows>
+void transformXyz(Rows& rows, const SE3& T) {
   const Mat3 R = T.topLeftCorner<3, 3>();
   const Vec3 t = T.topRightCorner<3, 1>();
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const Vec3 p = points.row(i).cast<double>().transpose();
-    points.row(i) = (R * p + t).cast<float>().transpose();
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+    const Vec3 p = rows.row(i).template head<3>().template cast<double>().transpose();
+    rows.row(i).template head<3>() = (R * p + t).template cast<float>().transpose();
   }
+}
+}  // namespace
+
+void transformPoints(Points& points, const SE3& T) {
+  transformXyz(points, T);
+}
+
+void transformScan(Scan& scan, const SE3& T) {
+  transformXyz(scan, T);
 }
 
 SE3 augmentPair(Points& pc1, const SE3& T_gt, const SE3& T_aug) {

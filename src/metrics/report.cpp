@@ -170,6 +170,14 @@ std::string formatTable(const Evaluation& ev) {
         return pad(fixed(b.x(), 4), 8) + " " + pad(fixed(b.y(), 4), 8) + " " + pad(fixed(b.z(), 4), 8) + " ";
       });
 
+  perSequence(
+      "One-pair rotation tracking: the least-squares slope of the estimated on the true one-pair rotation about "
+      "each axis (as above; with an intercept): 1 follows the true motion, 0 ignores it",
+      "x       y       z", 29, [&](const SequenceEvaluation& s) {
+        const Vec3 k = rotationTrackingSlope(s.frame_errors);
+        return pad(fixed(k.x(), 3), 8) + " " + pad(fixed(k.y(), 3), 8) + " " + pad(fixed(k.z(), 3), 8) + " ";
+      });
+
   if (anyTiming(ev)) {
     out << "\nTime per frame pair [ms] and peak memory [MiB] (" << kTimingNote << ")\n\n";
     const std::size_t w = 9;

@@ -71,9 +71,39 @@ std::vector<FrameError> frameErrors(const std::vector<SE3>& gt, const std::vecto
                        relative(result[i - 1], result[i]).topLeftCorner<3, 3>());
       const Eigen::AngleAxisd aa(dR);
       e.relative_r_axis_deg = aa.axis() * (aa.angle() * 180.0 / M_PI);
+      const auto rotationVectorDeg = [](const SE3& T) {
+        const Eigen::AngleAxisd r(Mat3(T.topLeftCorner<3, 3>()));
+        return Vec3(r.axis() * (r.angle() * 180.0 / M_PI));
+      };
+      e.true_r_axis_deg = rotationVectorDeg(relative(gt[i - 1], gt[i]));
+      e.estimated_r_axis_deg = rotationVectorDeg(relative(result[i - 1], result[i]));
     }
   }
   return out;
+}
+
+Vec3 rotationTrackingSlope(const std::vector<FrameError>& frames) {
+  Vec3 slope = Vec3::Constant(std::nan(""));
+  std::vector<const FrameError*> pairs;
+  for (const FrameError& f : frames)
+    if (f.frame > 0) pairs.push_back(&f);
+  if (pairs.size() < 3) return slope;
+  const double n = double(pairs.size());
+  for (int a = 0; a < 3; ++a) {
+    double mt = 0.0, me = 0.0;
+    for (const FrameError* f : pairs) {
+      mt += f->true_r_axis_deg[a] / n;
+      me += f->estimated_r_axis_deg[a] / n;
+    }
+    double stt = 0.0, ste = 0.0;
+    for (const FrameError* f : pairs) {
+      const double dt = f->true_r_axis_deg[a] - mt;
+      stt += dt * dt;
+      ste += dt * (f->estimated_r_axis_deg[a] - me);
+    }
+    if (stt > 1e-18) slope[a] = ste / stt;
+  }
+  return slope;
 }
 
 }  // namespace pwclo

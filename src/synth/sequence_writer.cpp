@@ -60,6 +60,7 @@ std::string describeWorld(const World& world, const std::string& sequence) {
   out << "trajectory_start = " << o.trajectory_start << "\n";
   out << "moving_objects = " << boolText(o.moving_objects) << "\n";
   out << "traffic_scale = " << num(o.traffic_scale) << "\n";
+  if (o.vibration_deg > 0.0) out << "vibration_deg = " << num(o.vibration_deg) << "\n";  // absent: 0
   out << "rolling_shutter = " << boolText(s.rolling_shutter) << "\n";
   out << "sensor = " << s.model << "\n";
   out << "beam_layout = "

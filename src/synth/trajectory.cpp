@@ -25,7 +25,7 @@ std::vector<SE3> EgoTrajectory::lidarPoses() const {
 }
 
 EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng,
-                            double mount_pitch_rad) {
+                            double mount_pitch_rad, double vibration_rad) {
   const Mat3 mount = Eigen::AngleAxisd(mount_pitch_rad, Vec3::UnitY()).toRotationMatrix();
   // Body motion: pitch from the longitudinal acceleration (nose down when braking) and a slow
   // sway of a few hundredths of a degree.
@@ -43,9 +43,13 @@ EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double 
     const double grade_fwd = (ground.height(pf.x(), pf.y()) - ground.height(pb.x(), pb.y())) / (2.0 * h);
     const double grade_left = (ground.height(pl.x(), pl.y()) - ground.height(pr.x(), pr.y())) / (2.0 * h);
     const double accel = std::clamp(st.accel, -6.0, 6.0);
-    const double pitch =
+    double pitch =
         -std::atan(grade_fwd) - pitch_per_accel * accel + sway_pitch * std::sin(2.0 * kPi * f_pitch * time + p_pitch);
-    const double roll = std::atan(grade_left) + sway_roll * std::sin(2.0 * kPi * f_roll * time + p_roll);
+    double roll = std::atan(grade_left) + sway_roll * std::sin(2.0 * kPi * f_roll * time + p_roll);
+    if (vibration_rad > 0.0) {  // road vibration: independent per frame
+      pitch += vibration_rad * rng.normal();
+      roll += vibration_rad * rng.normal();
+    }
     Mat3 R = (Eigen::AngleAxisd(st.yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
               Eigen::AngleAxisd(roll, Vec3::UnitX()))
                  .toRotationMatrix();

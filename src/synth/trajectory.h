@@ -33,8 +33,10 @@ class EgoTrajectory {
 
 /// Places the planar drive on the ground, the sensor origin `sensor_height_m` above it. The
 /// sensor is tilted about its own y axis by `mount_pitch_rad` (positive: forward beams down), so
-/// each pose is the vehicle's pose times Ry(mount pitch): the poses are the sensor's.
+/// each pose is the vehicle's pose times Ry(mount pitch): the poses are the sensor's. With
+/// `vibration_rad` > 0 each frame's pitch and roll get independent N(0, vibration_rad) offsets
+/// (drawn from `rng` after the sway; none are drawn at 0, so the poses keep their bits).
 EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng,
-                            double mount_pitch_rad = 0.0);
+                            double mount_pitch_rad = 0.0, double vibration_rad = 0.0);
 
 }  // namespace pwclo::synth

@@ -40,6 +40,11 @@ World::World(const WorldOptions& options) : options_(options), preset_(&presetBy
     throw Error("traffic scale " + std::to_string(options.traffic_scale) +
                 ": give a factor in 0..20 (1: the preset's traffic, 3: three times the moving objects per km)");
   }
+  if (!(options.vibration_deg >= 0.0 && options.vibration_deg <= 2.0)) {
+    throw Error("vibration " + std::to_string(options.vibration_deg) +
+                " deg: give a standard deviation of the per-frame pitch and roll in 0..2 degrees (0: none, the "
+                "default; 0.3: a rough road)");
+  }
   const double period = options.sensor.period_s;
   Rng sensor_rng(streamSeed(options.seed, kSensorStream));
   sensor_ = std::make_unique<SensorModel>(options.sensor, sensor_rng);
@@ -63,9 +68,9 @@ World::World(const WorldOptions& options) : options_(options), preset_(&presetBy
   ground_ = std::make_unique<Ground>(Terrain(streamSeed(options.seed, kTerrainStream)), *raster_, gc);
   // The sensor on the ground, then the scene around the route.
   Rng body_rng(streamSeed(options.seed, kBodyMotionStream));
-  ego_ =
-      std::make_unique<EgoTrajectory>(placeOnGround(*plan_, *ground_, options.sensor.height_m, body_rng,
-                                                    options.sensor.mount_pitch_deg * 3.14159265358979323846 / 180.0));
+  ego_ = std::make_unique<EgoTrajectory>(placeOnGround(*plan_, *ground_, options.sensor.height_m, body_rng,
+                                                       options.sensor.mount_pitch_deg * 3.14159265358979323846 / 180.0,
+                                                       options.vibration_deg * 3.14159265358979323846 / 180.0));
   scene_ = std::make_unique<Scene>(*plan_, *ground_);
   Rng scene_rng(streamSeed(options.seed, kSceneStream));
   SceneOptions so;

@@ -299,6 +299,9 @@ void TrainingRun::writeHeaders() {
     f << o_.model.serialize() << "dataset=" << o_.dataset_root << "\nbatch_size=" << o_.batch_size
       << "\nworld_size=" << o_.world_size << "\nseed=" << o_.seed << "\ndevice=" << o_.device
       << "\nmask_supervision=" << o_.mask_supervision << "\n";
+    // Written only when they differ from the paper's, so older runs' config files stay as they were.
+    if (o_.augmentation.before_crop) f << "augment_before_crop=1\n";
+    if (o_.augmentation.pitch_sigma == 0.0 && o_.augmentation.roll_sigma == 0.0) f << "attitude_augmentation=0\n";
   });
 }
 

@@ -265,6 +265,28 @@ TEST(MetricsTrajectory, FrameErrorsCarryTheSignedRotationErrorAboutEachAxis) {
   }
 }
 
+// A result that follows 40 % of each pair's true pitch (about x) plus a constant 0.01 deg: the
+// tracking slope is 0.4 whatever the offset, and undefined (NaN) on axes that never turn.
+TEST(MetricsTrajectory, RotationTrackingSlopeIsTheFractionOfTheTrueRotationFollowed) {
+  std::vector<SE3> gt{SE3::Identity()}, result{SE3::Identity()};
+  for (int i = 1; i < 40; ++i) {
+    const double a_deg = 0.3 * std::sin(0.7 * i) + 0.05 * std::cos(2.1 * i);
+    const double e_deg = 0.4 * a_deg + 0.01;
+    gt.push_back(gt.back() *
+                 makeSE3(Eigen::AngleAxisd(a_deg * M_PI / 180.0, Vec3::UnitX()).toRotationMatrix(), Vec3(0, 0, 1.0)));
+    result.push_back(result.back() * makeSE3(Eigen::AngleAxisd(e_deg * M_PI / 180.0, Vec3::UnitX()).toRotationMatrix(),
+                                             Vec3(0, 0, 1.0)));
+  }
+  const auto frames = frameErrors(gt, result);
+  EXPECT_NEAR(frames[5].true_r_axis_deg.x(), 0.3 * std::sin(3.5) + 0.05 * std::cos(10.5), 1e-9);
+  const Vec3 k = rotationTrackingSlope(frames);
+  EXPECT_NEAR(k.x(), 0.4, 1e-9);
+  EXPECT_TRUE(std::isnan(k.y()));
+  EXPECT_TRUE(std::isnan(k.z()));
+  EXPECT_NEAR(rotationTrackingSlope(frameErrors(gt, gt)).x(), 1.0, 1e-12);
+  EXPECT_TRUE(std::isnan(rotationTrackingSlope({frames[0], frames[1]}).x()));  // too few pairs
+}
+
 TEST(MetricsTrajectory, FrameErrorsAreTheOneFrameRelativeErrors) {
   const auto gt = straightPath(20, 1.0);
   std::vector<SE3> result{SE3::Identity()};

@@ -80,6 +80,65 @@ TEST(PairDatasetTest, AugmentationMovesPC1AndKeepsTheGroundTruthConsistent) {
   EXPECT_GT((plain.pc1 - aug.pc1).cwiseAbs().maxCoeff(), 1e-3);
 }
 
+// --augment-before-crop: T_aug moves the raw scan 1, then it is cropped and cut in its own frame,
+// as in a real motion: every point of PC1 passes the crop and the ground cut (the paper's order
+// moves PC1 after them, so its cut plane tilts and some points fall below it), and T_gt still
+// carries each point of PC1 onto a point of scan j-1 (a static world: exactly).
+TEST(PairDatasetTest, AugmentationBeforeTheCropCutsPC1InItsOwnFrame) {
+  pwclo_test::TempDir dir;
+  Rng wr(9);
+  Points world(3000, 3);
+  for (Eigen::Index i = 0; i < world.rows(); ++i)
+    world.row(i) << float(wr.uniform(-35, 45)), float(wr.uniform(-35, 35)), float(wr.uniform(-1.8, 4));
+  std::vector<SE3> lidar{SE3::Identity()};
+  for (int j = 1; j < 3; ++j) lidar.push_back(lidar.back() * makeSE3(Mat3(Mat3::Identity()), Vec3(1.0, 0.0, 0.0)));
+  pwclo_test::writeWorldDataset(dir.path(), "00", world, lidar);
+  const PreprocessOptions pre = small();
+  // Large tilts so that the cut plane's tilt shows within a few hundred points.
+  AugmentationOptions big;
+  big.pitch_sigma = big.roll_sigma = 0.05;
+  big.pitch_clip = big.roll_clip = 0.1;
+  AugmentationOptions early = big;
+  early.before_crop = true;
+  const PairDataset paper(dir.path(), {"00"}, pre, big), ours(dir.path(), {"00"}, pre, early);
+  const Scan scan0 = KittiSequence(dir.path(), "00").scan(0);
+  int paper_below = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Rng r1(seed), r2(seed);
+    const PairSample p = paper.get(1, r1, true), q = ours.get(1, r2, true);
+    EXPECT_GT((q.T_gt - p.T_gt).norm(), 1e-6);  // moved: not the identity augmentation
+    for (Eigen::Index i = 0; i < p.pc1.rows(); ++i) paper_below += p.pc1(i, 2) < pre.ground_z_m;
+    Points mapped = q.pc1;
+    transformPoints(mapped, q.T_gt);
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < q.pc1.rows(); ++i) {
+      EXPECT_GE(q.pc1(i, 2), pre.ground_z_m);
+      EXPECT_LT(std::abs(q.pc1(i, 0)), pre.crop_x_m);
+      EXPECT_LT(std::abs(q.pc1(i, 1)), pre.crop_y_m);
+      double nearest = 1e9;
+      for (Eigen::Index k = 0; k < scan0.rows(); ++k)
+        nearest = std::min(nearest, double((scan0.row(k).head<3>() - mapped.row(i)).norm()));
+      worst = std::max(worst, nearest);
+    }
+    EXPECT_LT(worst, 1e-4) << "seed " << seed;
+  }
+  EXPECT_GT(paper_below, 0);  // the paper's order leaves points of PC1 below its own cut
+}
+
+// --no-attitude-augmentation: T_aug turns about the vertical axis only (no pitch, no roll).
+TEST(PairDatasetTest, NoAttitudeAugmentationKeepsTheVertical) {
+  AugmentationOptions o;
+  o.pitch_sigma = o.roll_sigma = 0.0;
+  Rng rng(3);
+  double yaw_sum = 0.0;
+  for (int i = 0; i < 20; ++i) {
+    const SE3 T = sampleAugmentation(o, rng);
+    EXPECT_NEAR((T.topLeftCorner<3, 3>() * Vec3::UnitZ() - Vec3::UnitZ()).norm(), 0.0, 1e-12);
+    yaw_sum += std::abs(std::atan2(T(1, 0), T(0, 0)));
+  }
+  EXPECT_GT(yaw_sum, 0.01);  // the yaw is still drawn
+}
+
 TEST(PairDatasetTest, BadSplits) {
   pwclo_test::TempDir dir;
   writeTinyDataset(dir.path(), "00", 3);

@@ -48,6 +48,12 @@ struct AugmentationOptions {
   double tx_sigma_m = 0.1, tx_clip_m = 0.2;      ///< camera x (lateral)
   double ty_sigma_m = 0.05, ty_clip_m = 0.15;    ///< camera y (vertical)
   double tz_sigma_m = 0.5, tz_clip_m = 1.0;      ///< camera z (forward)
+  /// Not in the paper (pwclo_train --augment-before-crop): move the whole raw scan 1 before the
+  /// crop and the ground cut, not the preprocessed PC1 after them. The paper's order moves PC1's
+  /// crop box and ground-cut plane with it, so their edges tell the augmentation apart from a real
+  /// motion, in which both clouds are cut in their own frames (docs/network.md, "Augmentation
+  /// order"). Draws the same numbers, before the point sampling instead of after it.
+  bool before_crop = false;
 };
 
 /// Draws T_aug and returns it in the sensor frame (the camera axes mapped to the sensor's:
@@ -63,5 +69,7 @@ SE3 augmentPair(Points& pc1, const SE3& T_gt, const SE3& T_aug);
 
 /// Applies a rigid transform to points in place, in double precision.
 void transformPoints(Points& points, const SE3& T);
+/// The same for a scan's x y z (the other columns kept).
+void transformScan(Scan& scan, const SE3& T);
 
 }  // namespace pwclo

@@ -33,9 +33,19 @@ struct FrameError {
   /// the pairs is a bias, which adds up along the trajectory (and so into r_rel) where random
   /// errors partly cancel.
   Vec3 relative_r_axis_deg = Vec3::Zero();
+  /// The pair's true and estimated rotations as rotation vectors [deg] about the same axes:
+  /// log(G_{i-1}^-1 G_i) and log(P_{i-1}^-1 P_i).
+  Vec3 true_r_axis_deg = Vec3::Zero();
+  Vec3 estimated_r_axis_deg = Vec3::Zero();
 };
 
 /// The errors of every frame (position after alignRigid(), and frame-to-frame relative errors).
 std::vector<FrameError> frameErrors(const std::vector<SE3>& gt, const std::vector<SE3>& result);
+
+/// How much of each axis' true one-pair rotation the estimate follows: per axis, the least-squares
+/// slope (with an intercept) of the estimated on the true rotation-vector component over the pairs
+/// (frame 0 excluded): 1 tracks it, 0 ignores it (an estimate stuck at a constant), 0.4 follows
+/// 40 % of it. NaN for an axis whose true component does not vary (or with fewer than 3 pairs).
+Vec3 rotationTrackingSlope(const std::vector<FrameError>& frames);
 
 }  // namespace pwclo

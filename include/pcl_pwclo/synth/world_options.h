@@ -23,6 +23,12 @@ struct WorldOptions {
   /// preset's moving cars, cyclists and pedestrians per km of route multiplied; 1 (the default)
   /// gives byte-identical files to a generator without the option; 0..20.
   double traffic_scale = 1.0;
+  /// Road vibration (pwclo_synth --vibration): every frame's pitch and roll get an independent
+  /// normal offset of this standard deviation, in degrees, rendered into the scan like any body
+  /// motion (the written poses carry it). A training source of physically rendered pitch and roll
+  /// (docs/synthetic-data.md, "Vibration"); 0 (the default) gives byte-identical files to a
+  /// generator without the option; 0..2.
+  double vibration_deg = 0.0;
   SensorConfig sensor;
 };
 

@@ -8,6 +8,7 @@
 #include "pcl_pwclo/metrics/input.h"
 #include "pcl_pwclo/train/trainer.h"
 #include "pcl_pwclo/util/error.h"
+#include "tools/core/augmentation_flags.h"
 #include "tools/tool_main.h"
 
 int main(int argc, char** argv) {
@@ -45,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_option("--workers", o.workers, "data-pipeline threads")->capture_default_str();
   app.add_option("--seed", o.seed, "seed of the batch order, sampling and augmentation")->capture_default_str();
   app.add_flag("--no-augment", no_augment, "BatchNorm batches without augmentation (the distribution of inference)");
+  pwclo_tools::AugmentationFlags augmentation_flags;
+  augmentation_flags.add(app);
   app.add_option("--device", o.device, "cpu | cuda | cuda:N")->capture_default_str();
   app.add_option("--threads", o.threads, "libtorch threads (0: libtorch's default)")->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress line");
@@ -56,6 +59,7 @@ int main(int argc, char** argv) {
     o.train_sequences = pwclo::parseSequenceList(train);
     o.progress = !quiet;
     o.augment = !no_augment;
+    augmentation_flags.apply(o.augmentation);
     pwclo::averageModels(models, out, o, bn_batches);
     std::printf("averaged %zu model(s); BatchNorm statistics %s; wrote %s\n", models.size(),
                 bn_batches > 0 ? ("over " + std::to_string(bn_batches) + " batches of " + std::to_string(o.batch_size) +

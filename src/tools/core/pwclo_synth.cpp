@@ -95,6 +95,10 @@ int main(int argc, char** argv) {
                  "multiply the preset's moving cars, cyclists and pedestrians per km of route and its crossing cars "
                  "(0..20; crowded scenes: 3; the car ahead stays one; 1 gives the same files as without it)")
       ->capture_default_str();
+  app.add_option("--vibration", w.vibration_deg,
+                 "road vibration: per-frame pitch and roll offsets, independent normal, sigma in degrees (0..2; "
+                 "0: none; the training sequences 23-28 use 0.3); the poses carry it")
+      ->capture_default_str();
   app.add_option("--sensor", sensor, "the LiDAR: hdl64, hdl32, vlp16, vlp32c, os1-64 or os1-128 (see above)")
       ->capture_default_str();
   app.add_option("--mount-height", mount_height, "the sensor origin's height above the road, metres (0.1..10)")

@@ -14,6 +14,7 @@
 #include "pcl_pwclo/metrics/input.h"
 #include "pcl_pwclo/train/trainer.h"
 #include "pcl_pwclo/util/error.h"
+#include "tools/core/augmentation_flags.h"
 #include "tools/tool_main.h"
 
 namespace {
@@ -148,6 +149,8 @@ int main(int argc, char** argv) {
                  "no-pose-warping, no-warp-refinement, first-embedding-last-level; stored in the model file");
   bool no_augment = false, quiet = false;
   app.add_flag("--no-augment", no_augment, "no augmentation of PC1");
+  pwclo_tools::AugmentationFlags augmentation_flags;
+  augmentation_flags.add(app);
   app.add_flag("--quiet", quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
 
@@ -162,6 +165,7 @@ int main(int argc, char** argv) {
         o.model.mode = m;
         for (const std::string& a : ablations) pwclo::nn::applyAblation(o.model, a);
         o.augment = !no_augment;
+        augmentation_flags.apply(o.augmentation);
         o.progress = !quiet;
         if (nproc > 1 && !std::getenv("PWCLO_TRAIN_CHILD")) {
           std::filesystem::create_directories(o.out_dir);
