@@ -35,6 +35,31 @@ Cloud::Ptr downsampled(const pwclo::Scan& scan, float voxel_m = 0.25f) {
   return out;
 }
 
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+/// A rotation as a rotation vector in degrees (sensor frame: x roll, y pitch, z yaw).
+Eigen::Vector3d rotationVectorDeg(const pwclo::SE3& T) {
+  const Eigen::AngleAxisd aa(Eigen::Matrix3d(T.topLeftCorner<3, 3>()));
+  return Eigen::Vector3d(aa.axis() * aa.angle() * kDeg);
+}
+
+/// GICP of scan j onto scan j-1 (0.1 m voxels, run to convergence) from the true translation
+/// `gt` and no rotation: the rotation it finds, as a rotation vector in degrees.
+Eigen::Vector3d rotationFoundByGicp(const pwclo::synth::World& world, std::size_t j, const pwclo::SE3& gt) {
+  pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
+  gicp.setInputSource(downsampled(world.scan(j).scan, 0.1f));
+  gicp.setInputTarget(downsampled(world.scan(j - 1).scan, 0.1f));
+  gicp.setMaxCorrespondenceDistance(0.5);
+  gicp.setMaximumIterations(100);
+  gicp.setTransformationEpsilon(1e-10);
+  Eigen::Matrix4f guess = Eigen::Matrix4f::Identity();
+  guess.topRightCorner<3, 1>() = gt.topRightCorner<3, 1>().cast<float>();
+  Cloud aligned;
+  gicp.align(aligned, guess);
+  EXPECT_TRUE(gicp.hasConverged()) << "pair " << j;
+  return rotationVectorDeg(gicp.getFinalTransformation().cast<double>());
+}
+
 /// A world without moving objects.
 synth::WorldOptions staticWorld(const std::string& preset, std::size_t frames, std::uint64_t seed) {
   synth::WorldOptions o = pwclo_test::worldOptions(preset, frames, seed);
@@ -79,11 +104,6 @@ TEST(SynthGicp, NoiseFreeScansGiveBackThePitchAndRollOfTheGroundTruth) {
   o.sensor.dropout = 0.0;
   const synth::World world(o);
   const std::vector<pwclo::SE3> poses = world.lidarPoses();
-  const double kDeg = 180.0 / 3.14159265358979323846;
-  auto rotationVectorDeg = [&](const pwclo::SE3& T) {  // sensor frame: x roll, y pitch, z yaw
-    const Eigen::AngleAxisd aa(Eigen::Matrix3d(T.topLeftCorner<3, 3>()));
-    return Eigen::Vector3d(aa.axis() * aa.angle() * kDeg);
-  };
   // The four pairs that pitch and roll the most.
   std::vector<std::pair<double, std::size_t>> by_tilt;
   for (std::size_t j = 1; j < poses.size(); ++j) {
@@ -94,20 +114,8 @@ TEST(SynthGicp, NoiseFreeScansGiveBackThePitchAndRollOfTheGroundTruth) {
   for (std::size_t k = 0; k < 4; ++k) {
     const std::size_t j = by_tilt[k].second;
     const pwclo::SE3 gt = pwclo::relative(poses[j - 1], poses[j]);
-    pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
-    gicp.setInputSource(downsampled(world.scan(j).scan, 0.1f));
-    gicp.setInputTarget(downsampled(world.scan(j - 1).scan, 0.1f));
-    gicp.setMaxCorrespondenceDistance(0.5);
-    gicp.setMaximumIterations(100);
-    gicp.setTransformationEpsilon(1e-10);
-    Eigen::Matrix4f guess = Eigen::Matrix4f::Identity();
-    guess.topRightCorner<3, 1>() = gt.topRightCorner<3, 1>().cast<float>();
-    Cloud aligned;
-    gicp.align(aligned, guess);  // run to convergence
-    ASSERT_TRUE(gicp.hasConverged()) << "pair " << j;
     const Eigen::Vector3d truth = rotationVectorDeg(gt);
-    const Eigen::Vector3d found = rotationVectorDeg(gicp.getFinalTransformation().cast<double>());
-    const Eigen::Vector3d err = found - truth;
+    const Eigen::Vector3d err = rotationFoundByGicp(world, j, gt) - truth;
     std::printf(
         "[ measured ] pair %2zu: true roll %+.4f pitch %+.4f deg, GICP error roll %+.5f pitch %+.5f yaw %+.5f deg\n", j,
         truth.x(), truth.y(), err.x(), err.y(), err.z());
@@ -121,5 +129,37 @@ TEST(SynthGicp, NoiseFreeScansGiveBackThePitchAndRollOfTheGroundTruth) {
     // Most of each tilt is recovered, not a fraction of it.
     if (std::abs(truth.x()) > 0.08) EXPECT_LT(std::abs(err.x()), 0.25 * std::abs(truth.x())) << "roll, pair " << j;
     if (std::abs(truth.y()) > 0.08) EXPECT_LT(std::abs(err.y()), 0.25 * std::abs(truth.y())) << "pitch, pair " << j;
+  }
+}
+
+TEST(SynthGicp, VibrationIsRenderedIntoTheScans) {
+  // pwclo_synth --vibration: each frame's pitch and roll get an independent N(0, sigma) offset,
+  // and the scan is cast from that pose. The poses' one-pair pitch and roll then spread by about
+  // sqrt(2) sigma, and GICP between the noise-free scans (from the true translation, no rotation)
+  // finds those tilts: scans and poses agree.
+  synth::WorldOptions o = staticWorld("urban", 10, 77);
+  o.vibration_deg = 0.5;
+  o.sensor.jitter_deg = 0.0;
+  o.sensor.range_noise_m = 0.0;
+  o.sensor.dropout = 0.0;
+  const synth::World world(o);
+  const std::vector<pwclo::SE3> poses = world.lidarPoses();
+  double sum2 = 0.0;
+  for (std::size_t j = 1; j < poses.size(); ++j) {
+    const Eigen::Vector3d r = rotationVectorDeg(pwclo::relative(poses[j - 1], poses[j]));
+    sum2 += r.x() * r.x() + r.y() * r.y();
+  }
+  const double spread = std::sqrt(sum2 / (2.0 * double(poses.size() - 1)));  // expected ~0.71
+  std::printf("[ measured ] one-pair pitch / roll spread %.3f deg (sigma 0.5: sqrt(2) x 0.5 = 0.71)\n", spread);
+  EXPECT_GT(spread, 0.4);
+  EXPECT_LT(spread, 1.1);
+  for (std::size_t j : {3u, 6u, 9u}) {
+    const pwclo::SE3 gt = pwclo::relative(poses[j - 1], poses[j]);
+    const Eigen::Vector3d truth = rotationVectorDeg(gt);
+    const Eigen::Vector3d err = rotationFoundByGicp(world, j, gt) - truth;
+    std::printf("[ measured ] pair %zu: true roll %+.3f pitch %+.3f deg, GICP error roll %+.4f pitch %+.4f deg\n", j,
+                truth.x(), truth.y(), err.x(), err.y());
+    EXPECT_LT(std::abs(err.x()), 0.03) << "roll, pair " << j;
+    EXPECT_LT(std::abs(err.y()), 0.03) << "pitch, pair " << j;
   }
 }
