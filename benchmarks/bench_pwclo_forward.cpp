@@ -16,6 +16,7 @@
 #include "nn/ops.h"
 #include "nn/pwclo_net.h"
 #include "pcl_pwclo/nn/pose_estimator.h"
+#include "pcl_pwclo/util/blas_kernels.h"
 #include "pcl_pwclo/util/clock.h"
 
 using namespace pwclo::nn;
@@ -63,6 +64,8 @@ int main(int argc, char** argv) {
               mode.c_str(), torch::get_num_threads(), device.c_str(),
               plain ? "plain layers" : "split first layers + folded BN");
   std::printf("allocator: %s\n", malloc_default ? "glibc defaults" : "tuneAllocatorForInference()");
+  std::printf("BLAS: OpenBLAS core %s\n",
+              pwclo::openblasCoreName().empty() ? "- (not OpenBLAS)" : pwclo::openblasCoreName().c_str());
   torch::NoGradGuard ng;
 
   auto median = [](std::vector<double> v) {

@@ -20,6 +20,7 @@
 #include "nn/pwclo_net.h"
 #include "pcl_pwclo/dataset/pair_loader.h"
 #include "pcl_pwclo/nn/pose_estimator.h"
+#include "pcl_pwclo/util/blas_kernels.h"
 #include "pcl_pwclo/util/clock.h"
 
 using namespace pwclo::nn;
@@ -126,6 +127,8 @@ int main(int argc, char** argv) {
       "PWCLO-Net training step: paper mode scaled to N, train mode, Adam, %d torch threads, %d measured steps "
       "after one warm-up (ms per step, medians would need more steps: run twice and compare)\n",
       torch::get_num_threads(), steps);
+  std::printf("BLAS: OpenBLAS core %s\n",
+              pwclo::openblasCoreName().empty() ? "- (not OpenBLAS)" : pwclo::openblasCoreName().c_str());
   for (const int64_t n : parseList(points)) {
     for (const int64_t b : parseList(batches)) {
       const StepTimes t = measure(n, b, steps);

@@ -42,8 +42,10 @@ TEST(SynthVibration, ShakesPitchAndRollOnly) {
     worst_xy = std::max(worst_xy, (pa[i].topRightCorner<3, 1>() - pb[i].topRightCorner<3, 1>()).norm());
   }
   const double rms = std::sqrt(sum2 / (2.0 * double(pa.size() - 1)));
-  std::printf("[ measured ] rms pitch / roll shake %.3f deg against frame 0 (sigma 0.3: sqrt(2) x 0.3 = 0.42), "
-              "largest yaw %.4f deg\n", rms, worst_yaw);
+  std::printf(
+      "[ measured ] rms pitch / roll shake %.3f deg against frame 0 (sigma 0.3: sqrt(2) x 0.3 = 0.42), "
+      "largest yaw %.4f deg\n",
+      rms, worst_yaw);
   EXPECT_GT(rms, 0.3);
   EXPECT_LT(rms, 0.6);
   EXPECT_LT(worst_yaw, 0.05);  // the heading barely moves (only through frame 0's tilt)
