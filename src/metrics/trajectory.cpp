@@ -67,16 +67,12 @@ std::vector<FrameError> frameErrors(const std::vector<SE3>& gt, const std::vecto
       const SegmentError s = segmentError(gt[i - 1], gt[i], result[i - 1], result[i]);
       e.relative_t_m = s.t_m;
       e.relative_r_deg = s.r_rad * 180.0 / M_PI;
-      const Mat3 dR = (relative(gt[i - 1], gt[i]).topLeftCorner<3, 3>().transpose() *
-                       relative(result[i - 1], result[i]).topLeftCorner<3, 3>());
-      const Eigen::AngleAxisd aa(dR);
-      e.relative_r_axis_deg = aa.axis() * (aa.angle() * 180.0 / M_PI);
-      const auto rotationVectorDeg = [](const SE3& T) {
-        const Eigen::AngleAxisd r(Mat3(T.topLeftCorner<3, 3>()));
-        return Vec3(r.axis() * (r.angle() * 180.0 / M_PI));
-      };
-      e.true_r_axis_deg = rotationVectorDeg(relative(gt[i - 1], gt[i]));
-      e.estimated_r_axis_deg = rotationVectorDeg(relative(result[i - 1], result[i]));
+      const Mat3 R_gt = relative(gt[i - 1], gt[i]).topLeftCorner<3, 3>();
+      const Mat3 R_est = relative(result[i - 1], result[i]).topLeftCorner<3, 3>();
+      constexpr double kDeg = 180.0 / M_PI;
+      e.relative_r_axis_deg = rotationVector(R_gt.transpose() * R_est) * kDeg;
+      e.true_r_axis_deg = rotationVector(R_gt) * kDeg;
+      e.estimated_r_axis_deg = rotationVector(R_est) * kDeg;
     }
   }
   return out;

@@ -108,6 +108,11 @@ double rotationAngle(const SE3& T) {
   return std::acos(c);
 }
 
+Vec3 rotationVector(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.axis() * aa.angle();
+}
+
 Mat3 orthonormalize(const Mat3& R) {
   Eigen::JacobiSVD<Mat3> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 D = Mat3::Identity();

@@ -132,6 +132,18 @@ TEST(SE3Test, MirrorYMapsMirroredPointsAsTheTransformMapsThePoints) {
   EXPECT_LT((mirrorY(yaw) - expected).norm(), 1e-12);
 }
 
+// rotationVector is the log map: axis x angle for a rotation built from them, zero for the
+// identity, and the angle of rotationAngle.
+TEST(SE3Test, RotationVectorIsAxisTimesAngle) {
+  const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
+  for (double angle : {1e-4, 0.3, 2.5}) {
+    const Mat3 R = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    EXPECT_NEAR((rotationVector(R) - angle * axis).norm(), 0.0, 1e-12) << angle;
+    EXPECT_NEAR(rotationVector(R).norm(), rotationAngle(makeSE3(R, Vec3::Zero())), 1e-9) << angle;
+  }
+  EXPECT_EQ(rotationVector(Mat3::Identity()), Vec3::Zero());
+}
+
 // interpolatePose at 1/2 (the midpoint of mirror averaging) against Eigen's slerp, for quaternions
 // given with either sign.
 TEST(SE3Test, InterpolatePoseAtOneHalfIsTheSlerpMidpointAndTheMeanTranslation) {

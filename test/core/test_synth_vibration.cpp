@@ -32,9 +32,8 @@ TEST(SynthVibration, ShakesPitchAndRollOnly) {
   const double kDeg = 180.0 / 3.14159265358979323846;
   double sum2 = 0.0, worst_yaw = 0.0, worst_xy = 0.0;
   for (std::size_t i = 1; i < pa.size(); ++i) {
-    const Eigen::Matrix3d d = pa[i].topLeftCorner<3, 3>().transpose() * pb[i].topLeftCorner<3, 3>();
-    const Eigen::AngleAxisd aa(d);
-    const Eigen::Vector3d r = aa.axis() * aa.angle() * kDeg;
+    const pwclo::Mat3 d = pa[i].topLeftCorner<3, 3>().transpose() * pb[i].topLeftCorner<3, 3>();
+    const pwclo::Vec3 r = pwclo::rotationVector(d) * kDeg;
     sum2 += r.x() * r.x() + r.y() * r.y();
     worst_yaw = std::max(worst_yaw, std::abs(r.z()));
     // The position moves only by frame 0's own shake (the poses are relative to it): well under

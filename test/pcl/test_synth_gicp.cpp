@@ -39,8 +39,7 @@ constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 /// A rotation as a rotation vector in degrees (sensor frame: x roll, y pitch, z yaw).
 Eigen::Vector3d rotationVectorDeg(const pwclo::SE3& T) {
-  const Eigen::AngleAxisd aa(Eigen::Matrix3d(T.topLeftCorner<3, 3>()));
-  return Eigen::Vector3d(aa.axis() * aa.angle() * kDeg);
+  return Eigen::Vector3d(pwclo::rotationVector(T.topLeftCorner<3, 3>()) * kDeg);
 }
 
 /// GICP of scan j onto scan j-1 (0.1 m voxels, run to convergence) from the true translation

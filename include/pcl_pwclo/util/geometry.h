@@ -44,6 +44,8 @@ SE3 compose(const SE3& a, const SE3& b);
 SE3 inverse(const SE3& T);
 /// Rotation angle of T in radians, in [0, pi].
 double rotationAngle(const SE3& T);
+/// The rotation vector (axis x angle, radians; the log map) of a rotation matrix.
+Vec3 rotationVector(const Mat3& R);
 
 /// The nearest rotation matrix in the Frobenius norm (SVD; det +1).
 Mat3 orthonormalize(const Mat3& R);
