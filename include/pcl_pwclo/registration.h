@@ -81,6 +81,11 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// 0.55 m above the road, as the default does for KITTI's HDL-64E at 1.73 m (z < 0.55 - height_m;
   /// pwclo_synth --mount-height). Throws pwclo::Error unless 0 < height_m <= 10.
   void setSensorHeight(double height_m) { setGroundRemoval(true, groundCutForSensorHeight(height_m)); }
+  /// Level ground cut (default off; not in the paper): tilt the ground-removal plane parallel to the
+  /// road plane fitted to each cloud (PreprocessOptions::level_ground_cut; docs/network.md, "Level
+  /// ground cut").
+  void setLevelGroundCut(bool enabled);
+  bool getLevelGroundCut() const { return core_->options().preprocess.level_ground_cut; }
   /// Seed of the point sampling (default 1): the same seed gives the same result.
   void setSeed(std::uint64_t seed);
   const RegistrationOptions& getOptions() const { return core_->options(); }

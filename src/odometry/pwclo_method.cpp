@@ -24,6 +24,7 @@ class PwcloOdometry : public OdometryMethod {
     reg_.setMirrorAveraging(o.mirror_average);
     reg_.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
     reg_.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
+    reg_.setLevelGroundCut(o.preprocess.level_ground_cut);
     reg_.setNumPoints(o.preprocess.num_points);
     reg_.setMaximumIterations(iterations);
     reg_.setRefinementOptions(refinement);
@@ -37,6 +38,7 @@ class PwcloOdometry : public OdometryMethod {
     s << "PWCLO-Net, model " << o.model_path << ", device " << o.device << ", N = model's, crop |x|,|y| < "
       << o.preprocess.crop_x_m << " m, ground z < " << o.preprocess.ground_z_m << " m removed, " << iterations_
       << " run(s) per pair, seed " << o.seed;
+    if (o.preprocess.level_ground_cut) s << ", level ground cut (parallel to the fitted road plane)";
     if (o.mirror_average) s << ", mirror averaging (the pair and its mirror image, midpoint)";
     const RefinementOptions& r = reg_.getRefinementOptions();
     if (r.method != Refinement::kNone) {

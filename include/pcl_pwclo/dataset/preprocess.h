@@ -18,7 +18,13 @@ struct PreprocessOptions {
   double crop_y_m = 30.0;     ///< keep |y| < crop_y_m
   bool remove_ground = true;  ///< drop points below ground_z_m
   double ground_z_m = -1.18;  ///< 0.55 m above the road for a sensor 1.73 m high (HDL-64E in KITTI)
-  int num_points = 8192;      ///< N, the points fed to the network
+  /// Not in the paper (default off): tilt the cut plane parallel to the road plane fitted to the
+  /// scan (pwclo::fitGroundPlane), keeping its height ground_z_m under the sensor: keep
+  /// z - (slope_x x + slope_y y) >= ground_z_m. The paper's cut is level in the sensor frame, so
+  /// between two scans whose pitch or roll differ it cuts the scene along two different planes,
+  /// and the cut edges say "no tilt" (docs/network.md, "Level ground cut").
+  bool level_ground_cut = false;
+  int num_points = 8192;  ///< N, the points fed to the network
 };
 
 struct PreprocessResult {

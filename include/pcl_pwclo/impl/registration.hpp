@@ -138,6 +138,12 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::setGroundRemoval(bool 
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setLevelGroundCut(bool enabled) {
+  core_->options().preprocess.level_ground_cut = enabled;
+  core_->invalidate();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::setSeed(std::uint64_t seed) {
   core_->options().seed = seed;
   core_->invalidate();

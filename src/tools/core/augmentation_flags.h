@@ -1,5 +1,6 @@
-// The augmentation flags shared by pwclo_train and pwclo_swa (whose BatchNorm statistics should
-// see the training distribution): the order of the augmentation and whether it tilts PC1.
+// The training-distribution flags shared by pwclo_train and pwclo_swa (whose BatchNorm statistics
+// should see the training distribution): the order of the augmentation, whether it tilts PC1, and
+// the ground cut's plane.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -11,6 +12,7 @@ namespace pwclo_tools {
 struct AugmentationFlags {
   bool before_crop = false;
   bool no_attitude = false;
+  bool level_ground_cut = false;
 
   void add(CLI::App& app) {
     app.add_flag("--augment-before-crop", before_crop,
@@ -19,11 +21,16 @@ struct AugmentationFlags {
     app.add_flag("--no-attitude-augmentation", no_attitude,
                  "not in the paper: no pitch or roll in the augmentation (yaw and translation kept); pitch and "
                  "roll are then learned from the data's own motion, e.g. pwclo_synth --vibration");
+    app.add_flag("--level-ground-cut", level_ground_cut,
+                 "not in the paper: cut the ground parallel to the road plane fitted to each scan, not level in the "
+                 "sensor frame; a model trained with it is run with it (pwclo_odometry --level-ground-cut; "
+                 "docs/network.md, \"Level ground cut\")");
   }
   void apply(pwclo::AugmentationOptions& a) const {
     a.before_crop = before_crop;
     if (no_attitude) a.pitch_sigma = a.roll_sigma = 0.0;
   }
+  void apply(pwclo::PreprocessOptions& p) const { p.level_ground_cut = level_ground_cut; }
 };
 
 }  // namespace pwclo_tools

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     o.progress = !quiet;
     o.augment = !no_augment;
     augmentation_flags.apply(o.augmentation);
+    augmentation_flags.apply(o.preprocess);
     pwclo::averageModels(models, out, o, bn_batches);
     std::printf("averaged %zu model(s); BatchNorm statistics %s; wrote %s\n", models.size(),
                 bn_batches > 0 ? ("over " + std::to_string(bn_batches) + " batches of " + std::to_string(o.batch_size) +

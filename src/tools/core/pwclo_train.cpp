@@ -166,6 +166,7 @@ int main(int argc, char** argv) {
         for (const std::string& a : ablations) pwclo::nn::applyAblation(o.model, a);
         o.augment = !no_augment;
         augmentation_flags.apply(o.augmentation);
+        augmentation_flags.apply(o.preprocess);
         o.progress = !quiet;
         if (nproc > 1 && !std::getenv("PWCLO_TRAIN_CHILD")) {
           std::filesystem::create_directories(o.out_dir);

@@ -143,6 +143,9 @@ int main(int argc, char** argv) {
   app.add_option("--device", net.device, "cpu | cuda | cuda:N")->capture_default_str();
   app.add_option("--threads", net.threads, "libtorch threads (0: all cores)")->capture_default_str();
   app.add_option("--seed", net.seed, "point-sampling seed")->capture_default_str();
+  app.add_flag("--level-ground-cut", net.preprocess.level_ground_cut,
+               "cut the ground parallel to the road plane fitted to each scan (for a model trained with "
+               "pwclo_train --level-ground-cut; docs/network.md, \"Level ground cut\")");
   app.add_option("--out", out_csv, "also write the table as CSV to this file");
   app.add_flag("--quiet", quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);

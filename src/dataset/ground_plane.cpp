@@ -1,0 +1,62 @@
+#include "pcl_pwclo/dataset/ground_plane.h"
+
+#include <cmath>
+
+#include "pcl_pwclo/dataset/preprocess.h"
+#include "pcl_pwclo/util/geometry.h"
+
+namespace pwclo {
+
+namespace {
+/// One least-squares plane z = a x + b y + c over the candidates (within `band` of `previous`
+/// when given).
+GroundPlane fitOnce(const Scan& scan, const std::vector<Eigen::Index>& candidates, const GroundPlane* previous) {
+  Mat3 A = Mat3::Zero();
+  Vec3 rhs = Vec3::Zero();
+  std::size_t n = 0;
+  for (const Eigen::Index i : candidates) {
+    const double x = scan(i, 0), y = scan(i, 1), z = scan(i, 2);
+    if (previous && std::abs(z - (previous->slope_x * x + previous->slope_y * y + previous->height)) >= kGroundInlierM)
+      continue;
+    const Vec3 u(x, y, 1.0);
+    A += u * u.transpose();
+    rhs += u * z;
+    ++n;
+  }
+  GroundPlane p;
+  p.inliers = n;
+  if (n < kGroundMinInliers) return p;
+  const Vec3 s = A.ldlt().solve(rhs);
+  if (!s.allFinite()) return p;
+  p.slope_x = s.x();
+  p.slope_y = s.y();
+  p.height = s.z();
+  p.fitted = true;
+  return p;
+}
+}  // namespace
+
+GroundPlane fitGroundPlane(const Scan& scan, const PreprocessOptions& o) {
+  constexpr double kBelowCutM = 1.5;
+  std::vector<Eigen::Index> candidates;
+  for (Eigen::Index i = 0; i < scan.rows(); ++i) {
+    const float x = scan(i, 0), y = scan(i, 1), z = scan(i, 2);
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
+    if (!(std::abs(x) < o.crop_x_m) || !(std::abs(y) < o.crop_y_m)) continue;
+    if (z < o.ground_z_m && z > o.ground_z_m - kBelowCutM) candidates.push_back(i);
+  }
+  GroundPlane p = fitOnce(scan, candidates, nullptr);
+  for (int it = 0; it < 3 && p.fitted; ++it) {
+    const GroundPlane next = fitOnce(scan, candidates, &p);
+    p = next;
+  }
+  const double tilt_deg = std::atan(std::hypot(p.slope_x, p.slope_y)) * 180.0 / M_PI;
+  if (!p.fitted || tilt_deg > kGroundMaxTiltDeg) {
+    const std::size_t inliers = p.inliers;
+    p = GroundPlane();
+    p.inliers = inliers;
+  }
+  return p;
+}
+
+}  // namespace pwclo

@@ -1,0 +1,97 @@
+// The road-plane fit and the level ground cut (PreprocessOptions::level_ground_cut; docs/network.md,
+// "Level ground cut"), against planes and points built with known slopes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pcl_pwclo/dataset/ground_plane.h"
+#include "pcl_pwclo/dataset/preprocess.h"
+#include "pcl_pwclo/util/random.h"
+
+using namespace pwclo;
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// A road z = a x + b y + c sampled on a disc of `radius` metres (`road` points), with `objects`
+/// points of walls and cars 0.8-4 m above it and `curbs` points 0.2-0.4 m above it (outliers of
+/// the fit).
+Scan roadScan(double a, double b, double c, int road, int objects, int curbs, std::uint64_t seed,
+              double radius = 25.0) {
+  Rng rng(seed);
+  Scan s(road + objects + curbs, 4);
+  auto put = [&](Eigen::Index i, double lo, double hi) {
+    const double r = radius * std::sqrt(rng.uniform()), phi = rng.uniform(0.0, 2.0 * 3.14159265358979323846);
+    const double x = r * std::cos(phi), y = r * std::sin(phi);
+    s.row(i) << float(x), float(y), float(a * x + b * y + c + rng.uniform(lo, hi)), 0.5f;
+  };
+  Eigen::Index i = 0;
+  for (int k = 0; k < road; ++k) put(i++, 0.0, 0.0);
+  for (int k = 0; k < objects; ++k) put(i++, 0.8, 4.0);
+  for (int k = 0; k < curbs; ++k) put(i++, 0.2, 0.4);
+  return s;
+}
+}  // namespace
+
+// A road tilted by 1 deg of pitch and 0.5 deg of roll under a sensor 1.73 m up: the fit recovers the
+// slopes and the height to float precision, the curbs and objects left out by the inlier band.
+TEST(GroundPlane, RecoversTheSlopesOfATiltedRoadThroughCurbsAndObjects) {
+  const double a = std::tan(1.0 * kDeg), b = std::tan(-0.5 * kDeg), c = -1.73;
+  const Scan scan = roadScan(a, b, c, 20000, 8000, 1500, 7);
+  const GroundPlane p = fitGroundPlane(scan, PreprocessOptions{});
+  ASSERT_TRUE(p.fitted);
+  EXPECT_NEAR(p.slope_x, a, 2e-6);
+  EXPECT_NEAR(p.slope_y, b, 2e-6);
+  EXPECT_NEAR(p.height, c, 2e-5);
+  // Only the road is within the band at the end (a curb point lies 0.2 m or more above it); the
+  // road points below the cut plane: those with a x + b y + c < -1.18, i.e. all within 25 m here.
+  EXPECT_EQ(p.inliers, 20000u);
+}
+
+// The level cut keeps what lies 0.55 m or more above the tilted road; the paper's cut (level in
+// the sensor frame) keeps and drops by the sensor's z, whatever the road does.
+TEST(GroundPlane, LevelCutFollowsTheRoadThePapersCutTheSensor) {
+  const double a = std::tan(2.0 * kDeg), c = -1.73;
+  Scan scan = roadScan(a, 0.0, c, 5000, 0, 0, 3);
+  const Eigen::Index road = scan.rows();
+  scan.conservativeResize(road + 2, 4);
+  // Two points 0.60 m above the road: 20 m ahead, where the road is 0.70 m higher (z = -0.43), and
+  // 20 m behind, where it is 0.70 m lower (z = -1.83, under the paper's cut at -1.18).
+  scan.row(road) << 20.0f, 0.0f, float(20.0 * a + c + 0.60), 0.5f;
+  scan.row(road + 1) << -20.0f, 0.0f, float(-20.0 * a + c + 0.60), 0.5f;
+  PreprocessOptions o;
+  const auto paper = validPointIndices(scan, o);
+  o.level_ground_cut = true;
+  const auto level = validPointIndices(scan, o);
+  // Level: exactly the two points 0.60 m above the road (0.55 m is the clearance).
+  ASSERT_EQ(level.size(), 2u);
+  EXPECT_EQ(level[0], std::uint32_t(road));
+  EXPECT_EQ(level[1], std::uint32_t(road + 1));
+  // Paper's cut: the point behind is under z = -1.18 and dropped, and the road ahead beyond
+  // (1.73 - 1.18) / tan(2 deg) = 15.7 m is kept as if it were scenery.
+  std::size_t road_kept = 0;
+  bool behind_kept = false;
+  for (const auto i : paper) {
+    if (i < std::uint32_t(road)) ++road_kept;
+    if (i == std::uint32_t(road + 1)) behind_kept = true;
+  }
+  EXPECT_FALSE(behind_kept);
+  EXPECT_GT(road_kept, 500u);
+}
+
+// Too steep (15 deg, on a 2.5 m disc so that all of it lies in the fit's band under the cut) or
+// too few low points: no fit, and the level cut is the paper's.
+TEST(GroundPlane, RefusesSteepOrSparseGroundAndFallsBackToThePapersCut) {
+  const Scan steep = roadScan(std::tan(15.0 * kDeg), 0.0, -1.93, 5000, 0, 0, 5, 2.5);
+  const GroundPlane p = fitGroundPlane(steep, PreprocessOptions{});
+  EXPECT_FALSE(p.fitted);
+  EXPECT_EQ(p.slope_x, 0.0);
+  EXPECT_EQ(p.slope_y, 0.0);
+  PreprocessOptions o;
+  const auto paper = validPointIndices(steep, o);
+  o.level_ground_cut = true;
+  EXPECT_EQ(validPointIndices(steep, o), paper);
+
+  const Scan sparse = roadScan(0.01, 0.0, -1.73, int(kGroundMinInliers) - 1, 3000, 0, 9);
+  EXPECT_FALSE(fitGroundPlane(sparse, PreprocessOptions{}).fitted);
+}
