@@ -117,6 +117,8 @@ void RegistrationCore::sample(Slot& slot, const char* which) {
   if (slot.sampled) return;
   pwclo::PreprocessOptions p = options_.preprocess;
   const int n = modelNumPoints();
+  // A model trained with the level ground cut is always run with it (nn::ModelConfig).
+  p.level_ground_cut = p.level_ground_cut || model_->config().level_ground_cut;
   if (p.num_points == 0) p.num_points = n;
   if (p.num_points != n) {
     throw pwclo::Error("PWCLORegistration: " + std::to_string(p.num_points) + " points requested, but the model " +

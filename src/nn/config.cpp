@@ -178,7 +178,14 @@ std::string ModelConfig::serialize() const {
   o << "ablate_no_pose_warping=" << ablate_no_pose_warping << "\n";
   o << "ablate_no_warp_refinement=" << ablate_no_warp_refinement << "\n";
   o << "ablate_first_embedding_last_level=" << ablate_first_embedding_last_level << "\n";
+  if (level_ground_cut) o << "level_ground_cut=1\n";
   return o.str();
+}
+
+std::string ModelConfig::networkKey() const {
+  ModelConfig c = *this;
+  c.level_ground_cut = false;
+  return c.serialize();
 }
 
 ModelConfig ModelConfig::deserialize(const std::string& text, const std::string& source) {
@@ -227,6 +234,8 @@ ModelConfig ModelConfig::deserialize(const std::string& text, const std::string&
     c.ablate_no_pose_warping = get("ablate_no_pose_warping") == "1";
     c.ablate_no_warp_refinement = get("ablate_no_warp_refinement") == "1";
     c.ablate_first_embedding_last_level = get("ablate_first_embedding_last_level") == "1";
+    const auto level = kv.find("level_ground_cut");  // optional: older files have none
+    c.level_ground_cut = level != kv.end() && level->second == "1";
   } catch (const std::logic_error& e) {
     throw Error(source + ": malformed config value (" + e.what() + ")");
   }

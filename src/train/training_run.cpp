@@ -155,7 +155,7 @@ Resumed loadCheckpoint(const std::string& path, nn::PwcloNet& net, torch::optim:
     torch::Tensor config, step, best, rng;
     archive.read("config", config);
     const std::string text(static_cast<const char*>(config.data_ptr()), std::size_t(config.numel()));
-    if (text != net->config.serialize()) {
+    if (nn::ModelConfig::deserialize(text, path).networkKey() != net->config.networkKey()) {
       throw Error(path +
                   ": the checkpoint holds another model config than the options given; resume with the "
                   "options of the run that wrote it (see config.txt beside it)");
@@ -225,6 +225,7 @@ void TrainingRun::prepareOutputFolder() {
 void TrainingRun::loadSplits() {
   PreprocessOptions pre = o_.preprocess;
   pre.num_points = o_.model.num_points;
+  pre.level_ground_cut = pre.level_ground_cut || o_.model.level_ground_cut;
   train_set_ = std::make_unique<PairDataset>(o_.dataset_root, o_.train_sequences, pre, o_.augmentation);
   train_set_->loadMotionLabels(o_.mask_supervision > 0);
   if (o_.val_sequences.empty()) return;
@@ -247,7 +248,7 @@ void TrainingRun::buildModelAndOptimiser() {
 void TrainingRun::initFromModel() {
   nn::PwcloNet from = nn::loadWeights(o_.init_model);
   if (from->config.num_points != o_.model.num_points) from = nn::withNumPoints(from, o_.model.num_points);
-  if (from->config.serialize() != o_.model.serialize())
+  if (from->config.networkKey() != o_.model.networkKey())
     throw Error(o_.init_model +
                 ": --init's model has another configuration than this run's (mode, ablations or "
                 "widths; only N may differ): see `pwclo_model --info " +
@@ -302,7 +303,7 @@ void TrainingRun::writeHeaders() {
     // Written only when they differ from the paper's, so older runs' config files stay as they were.
     if (o_.augmentation.before_crop) f << "augment_before_crop=1\n";
     if (o_.augmentation.pitch_sigma == 0.0 && o_.augmentation.roll_sigma == 0.0) f << "attitude_augmentation=0\n";
-    if (o_.preprocess.level_ground_cut) f << "level_ground_cut=1\n";
+    if (o_.preprocess.level_ground_cut && !o_.model.level_ground_cut) f << "level_ground_cut=1\n";
   });
 }
 

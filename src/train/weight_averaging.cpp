@@ -41,10 +41,13 @@ void averageModels(const std::vector<std::string>& model_paths, const std::strin
   if (o.threads > 0) torch::set_num_threads(o.threads);
   const torch::Device device = nn::parseDevice(o.device);
   nn::PwcloNet net = averageWeights(model_paths);
+  // --level-ground-cut stamps the cut into the average (models trained before the config recorded it).
+  if (o.preprocess.level_ground_cut) net->config.level_ground_cut = true;
   net->to(device);
   if (bn_batches > 0) {
     PreprocessOptions pre = o.preprocess;
     pre.num_points = net->config.num_points;
+    pre.level_ground_cut = pre.level_ground_cut || net->config.level_ground_cut;
     const PairDataset data(o.dataset_root, o.train_sequences, pre, o.augmentation);
     recalibrateBatchNorm(net, data, trainingLoaderOptions(o), bn_batches, device, o.progress);
   }

@@ -44,3 +44,21 @@ TEST(Ablation, AnUnknownNameListsTheNames) {
                      "unknown ablation 'no-attention' (the paper's Table 3); use no-mask, independent-masks");
   EXPECT_EQ(switches(c), (std::array<bool, 5>{}));
 }
+
+// The level ground cut is the preprocessing the weights expect: stored in the config text only
+// when set (older files read as false) and left out of the key that a checkpoint or --init model
+// must share with its run.
+TEST(LevelGroundCut, IsStoredOnlyWhenSetAndLeftOutOfTheNetworkKey) {
+  ModelConfig plain = ModelConfig::reduced(2048);
+  EXPECT_EQ(plain.serialize().find("level_ground_cut"), std::string::npos);
+  EXPECT_FALSE(ModelConfig::deserialize(plain.serialize(), "old").level_ground_cut);
+  ModelConfig level = plain;
+  level.level_ground_cut = true;
+  EXPECT_NE(level.serialize().find("level_ground_cut=1\n"), std::string::npos);
+  EXPECT_TRUE(ModelConfig::deserialize(level.serialize(), "new").level_ground_cut);
+  EXPECT_NE(level.serialize(), plain.serialize());
+  EXPECT_EQ(level.networkKey(), plain.networkKey());
+  ModelConfig other = plain;
+  other.ablate_no_mask = true;
+  EXPECT_NE(other.networkKey(), plain.networkKey());
+}

@@ -16,6 +16,7 @@
 #include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/registration_core.h"
 #include "pcl_pwclo/util/geometry.h"
 #include "pcl_pwclo/util/model_path.h"
 #include "test_util.h"
@@ -182,4 +183,38 @@ TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredE
   reg.setInputSource(scan(3));
   reg.align(out);
   EXPECT_EQ(reg.getEncodeCount() - before, 2u);
+}
+
+// A model that records the level ground cut (pwclo_swa --level-ground-cut stamps it) is run with
+// it without being asked: on a road pitched by 2 deg the samples all lie 0.55 m or more above the
+// road, while the shipped model (the paper's cut, level in the sensor frame) keeps the far road.
+TEST_F(RegistrationModel, AModelTrainedWithTheLevelGroundCutIsRunWithIt) {
+  const std::string level = dir_->file("level.pwclo");
+  const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_swa --model '" + pwclo::defaultModelPath() +
+                          "' --bn-batches 0 --level-ground-cut --out '" + level + "' > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const double slope = std::tan(2.0 * M_PI / 180.0), road_z = -1.73;
+  pwclo::Scan scan(2500 + 5000, 4);
+  Eigen::Index row = 0;
+  for (int i = 0; i < 50; ++i)
+    for (int j = 0; j < 50; ++j) {  // the road, 1 m apart
+      const double x = -24.5 + i, y = -24.5 + j;
+      scan.row(row++) << float(x), float(y), float(slope * x + road_z), 0.5f;
+    }
+  for (int k = 0; k < 5000; ++k) {  // scenery 1-3 m above it
+    const double x = -24.9 + 0.00996 * k, y = 20.0 * std::sin(0.37 * k);
+    scan.row(row++) << float(x), float(y), float(slope * x + road_z + 1.0 + 2.0 * ((k * 7) % 100) / 100.0), 0.5f;
+  }
+  auto lowest = [&](const std::string& model) {  // the lowest sample's height above the road
+    RegistrationCore core;
+    core.options().model_path = model;
+    core.options().preprocess.num_points = 0;  // the model's N
+    core.setSource(scan);
+    const pwclo::Points& s = core.sourceSamples();
+    double h = 1e9;
+    for (Eigen::Index i = 0; i < s.rows(); ++i) h = std::min(h, s(i, 2) - (slope * s(i, 0) + road_z));
+    return h;
+  };
+  EXPECT_GE(lowest(level), 0.55 - 1e-4);
+  EXPECT_LT(lowest(pwclo::defaultModelPath()), 0.01);
 }

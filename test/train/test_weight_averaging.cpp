@@ -77,6 +77,14 @@ TEST(WeightAveraging, AveragedModelFileRoundTripsAndBadInputFailsClearly) {
   const PwcloNet direct = averageWeights({a, b});
   for (const auto& p : written->named_parameters(true))
     EXPECT_TRUE(torch::equal(p.value(), direct->named_parameters(true)[p.key()])) << p.key();
+  EXPECT_FALSE(written->config.level_ground_cut);
+  // The level ground cut (pwclo_swa --level-ground-cut) is stamped into the average:
+  // PWCLORegistration then runs it that way.
+  o.preprocess.level_ground_cut = true;
+  averageModels({a, b}, dir.file("level.pwclo"), o, /*bn_batches=*/0);
+  const PwcloNet stamped = nn::loadWeights(dir.file("level.pwclo"));
+  EXPECT_TRUE(stamped->config.level_ground_cut);
+  EXPECT_EQ(stamped->config.networkKey(), written->config.networkKey());
 
   EXPECT_PWCLO_ERROR(averageWeights({}), "at least one model");
   const std::string other = writeModel(dir, "other.pwclo", 3, 512);
@@ -101,6 +109,9 @@ TEST(WeightAveraging, PwcloSwaWritesTheMeanAndNamesWhatIsMissing) {
   const PwcloNet direct = averageWeights({a, b});
   for (const auto& p : written->named_parameters(true))
     EXPECT_TRUE(torch::equal(p.value(), direct->named_parameters(true)[p.key()])) << p.key();
+  const auto level = run("--model '" + a + "' --bn-batches 0 --level-ground-cut --out '" + dir.file("l.pwclo") + "'");
+  ASSERT_EQ(level.first, 0) << level.second;
+  EXPECT_TRUE(nn::loadWeights(dir.file("l.pwclo"))->config.level_ground_cut);
 
   const auto no_data = run("--model '" + a + "' --out '" + dir.file("x.pwclo") + "'");
   EXPECT_EQ(no_data.first, 1);

@@ -83,6 +83,13 @@ struct ModelConfig {
   bool ablate_no_warp_refinement = false;          ///< only the coarse l3 pose (one output level)
   bool ablate_first_embedding_last_level = false;  ///< initial cost volume at l3 (64 points)
 
+  /// The preprocessing the weights expect, not the network: trained with the level ground cut
+  /// (not in the paper; PreprocessOptions::level_ground_cut, docs/network.md, "Level ground cut").
+  /// PWCLORegistration then always cuts that way. Stored in the config text only when set, so
+  /// older files read as false; ignored where a checkpoint or --init model is matched to a run
+  /// (networkKey).
+  bool level_ground_cut = false;
+
   /// True when the composition in effect is Residual.
   bool residualComposition() const;
   /// True when the release's 6-channel set-conv input [x_k - x_i, x_k] is used.
@@ -98,6 +105,9 @@ struct ModelConfig {
   void validate() const;
   /// A canonical "key=value" text, one a line: stored in weight files and compared on load.
   std::string serialize() const;
+  /// serialize() without the preprocessing keys (level_ground_cut): what a checkpoint or an --init
+  /// model must share with the run that loads it.
+  std::string networkKey() const;
   /// Inverse of serialize(); throws pwclo::Error naming `source` and the bad line.
   static ModelConfig deserialize(const std::string& text, const std::string& source);
   /// A config with `n` input points and every level scaled by n / 8192 (at least k points).

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "pcl_pwclo/dataset/preprocess.h"
+#include "pcl_pwclo/nn/config.h"
 
 namespace pwclo_tools {
 
@@ -31,6 +32,8 @@ struct AugmentationFlags {
     if (no_attitude) a.pitch_sigma = a.roll_sigma = 0.0;
   }
   void apply(pwclo::PreprocessOptions& p) const { p.level_ground_cut = level_ground_cut; }
+  /// pwclo_train: the model records the cut it is trained with (nn::ModelConfig::level_ground_cut).
+  void apply(pwclo::nn::ModelConfig& c) const { c.level_ground_cut = level_ground_cut; }
 };
 
 }  // namespace pwclo_tools

@@ -167,6 +167,7 @@ int main(int argc, char** argv) {
         o.augment = !no_augment;
         augmentation_flags.apply(o.augmentation);
         augmentation_flags.apply(o.preprocess);
+        augmentation_flags.apply(o.model);
         o.progress = !quiet;
         if (nproc > 1 && !std::getenv("PWCLO_TRAIN_CHILD")) {
           std::filesystem::create_directories(o.out_dir);
