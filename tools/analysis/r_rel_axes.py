@@ -7,24 +7,9 @@ frames, segment end at the first frame past the length), the rotation error
 E = (P_a^-1 P_b)^-1 (G_a^-1 G_b) as a rotation vector; prints r_rel and the mean |component| / length
 per axis in deg/100 m (KITTI camera frame: x pitch, y yaw, z roll). Plain Python, no numpy."""
 # prints the mean |component| per axis / length in deg/100 m (camera frame: x pitch, y yaw, z roll).
-import sys, math
-def load(p):
-    out=[]
-    for line in open(p):
-        v=[float(x) for x in line.split()]
-        out.append([v[0:4],v[4:8],v[8:12],[0,0,0,1]])
-    return out
-def mul(a,b): return [[sum(a[i][k]*b[k][j] for k in range(4)) for j in range(4)] for i in range(4)]
-def inv(a):
-    R=[[a[j][i] for j in range(3)] for i in range(3)]
-    t=[-sum(R[i][k]*a[k][3] for k in range(3)) for i in range(3)]
-    return [R[0]+[t[0]],R[1]+[t[1]],R[2]+[t[2]],[0,0,0,1]]
-def rotvec(m):
-    tr=m[0][0]+m[1][1]+m[2][2]; c=max(-1,min(1,(tr-1)/2)); th=math.acos(c)
-    v=[m[2][1]-m[1][2], m[0][2]-m[2][0], m[1][0]-m[0][1]]
-    s=math.sin(th)
-    k= th/(2*s) if s>1e-12 else 0.5
-    return [x*k for x in v]
+import math, os, sys
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from kitti_poses import load, mul, inv, rotvec
 gt=load(sys.argv[1]); res=load(sys.argv[2])
 dist=[0.0]
 for i in range(1,len(gt)):
