@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
+
+#include "pcl_pwclo/dataset/ground_plane.h"
 
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/model_path.h"
@@ -23,9 +26,10 @@ using pwclo::SE3;
 struct RegistrationCore::Slot {
   pwclo::Scan raw;
   bool sampled = false;
-  pwclo::Points samples;                 // preprocessed, in the cloud's own frame
-  pwclo::EncodedCloud encoded;           // pyramid of `samples` (unwarped), when computed
-  pwclo::EncodedCloud encoded_mirrored;  // pyramid of `samples` mirrored (y -> -y), when computed
+  pwclo::Points samples;                     // preprocessed, in the cloud's own frame
+  pwclo::EncodedCloud encoded;               // pyramid of `samples` (unwarped), when computed
+  pwclo::EncodedCloud encoded_mirrored;      // pyramid of `samples` mirrored (y -> -y), when computed
+  std::optional<pwclo::GroundPlane> ground;  // the road plane of `raw` (ground_attitude), when fitted
 };
 
 namespace {
@@ -89,6 +93,7 @@ void RegistrationCore::invalidate() {
     s->sampled = false;
     s->encoded = pwclo::EncodedCloud();
     s->encoded_mirrored = pwclo::EncodedCloud();
+    s->ground.reset();
   }
 }
 
@@ -178,6 +183,11 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
     r.last_increment = r.estimate.transform;
     current = r.estimate.transform * current;
     r.iterations = it + 1;
+  }
+  if (options_.ground_attitude) {
+    for (Slot* s : {source_.get(), target_.get()})
+      if (!s->ground) s->ground = pwclo::fitGroundPlane(s->raw, options_.preprocess);
+    current = pwclo::alignGroundNormals(current, *source_->ground, *target_->ground);
   }
   r.final_transform = current;
   const auto R = r.final_transform.topLeftCorner<3, 3>();

@@ -36,6 +36,15 @@ GroundPlane fitOnce(const Scan& scan, const std::vector<Eigen::Index>& candidate
 }
 }  // namespace
 
+SE3 alignGroundNormals(const SE3& T, const GroundPlane& source, const GroundPlane& target) {
+  if (!source.fitted || !target.fitted) return T;
+  const Vec3 moved = T.topLeftCorner<3, 3>() * source.normal();
+  const Mat3 dR = Eigen::Quaterniond::FromTwoVectors(moved, target.normal()).toRotationMatrix();
+  SE3 out = T;
+  out.topLeftCorner<3, 3>() = dR * T.topLeftCorner<3, 3>();
+  return out;
+}
+
 GroundPlane fitGroundPlane(const Scan& scan, const PreprocessOptions& o) {
   constexpr double kBelowCutM = 1.5;
   std::vector<Eigen::Index> candidates;

@@ -95,3 +95,39 @@ TEST(GroundPlane, RefusesSteepOrSparseGroundAndFallsBackToThePapersCut) {
   const Scan sparse = roadScan(0.01, 0.0, -1.73, int(kGroundMinInliers) - 1, 3000, 0, 9);
   EXPECT_FALSE(fitGroundPlane(sparse, PreprocessOptions{}).fitted);
 }
+
+// alignGroundNormals takes pitch and roll from the roads and keeps the rest: an estimate that is
+// off by 0.3 deg of tilt and 0.2 deg of yaw comes out with the source's road normal exactly on the
+// target's, the yaw error kept, the translation untouched; without a fitted plane, unchanged.
+TEST(GroundPlane, AlignGroundNormalsCorrectsTiltOnlyAndNeedsBothPlanes) {
+  GroundPlane source;
+  source.slope_x = std::tan(0.8 * kDeg);
+  source.slope_y = std::tan(-0.6 * kDeg);
+  source.fitted = true;
+  const Mat3 R_true = Eigen::AngleAxisd(3.0 * kDeg, Vec3::UnitZ()).toRotationMatrix() *
+                      Eigen::AngleAxisd(0.4 * kDeg, Vec3::UnitY()).toRotationMatrix();
+  const Vec3 n_target = R_true * source.normal();
+  GroundPlane target;
+  target.slope_x = -n_target.x() / n_target.z();
+  target.slope_y = -n_target.y() / n_target.z();
+  target.fitted = true;
+  ASSERT_LT((target.normal() - n_target).norm(), 1e-12);
+
+  const Vec3 t(1.2, -0.1, 0.05);
+  const Mat3 R_err = Eigen::AngleAxisd(0.2 * kDeg, n_target).toRotationMatrix() *
+                     Eigen::AngleAxisd(0.3 * kDeg, Vec3(1.0, 1.0, 0.0).normalized()).toRotationMatrix();
+  const SE3 estimate = makeSE3(Mat3(R_err * R_true), t);
+  const SE3 out = alignGroundNormals(estimate, source, target);
+  EXPECT_LT((out.topLeftCorner<3, 3>() * source.normal() - n_target).norm(), 1e-12);
+  EXPECT_EQ(Vec3(out.topRightCorner<3, 1>()), t);
+  // What is left is a rotation about the road normal: the yaw error, to second order in the tilt.
+  const Vec3 left = rotationVector(out.topLeftCorner<3, 3>() * R_true.transpose());
+  EXPECT_NEAR(left.dot(n_target) / kDeg, 0.2, 1e-3);
+  EXPECT_LT(left.cross(n_target).norm() / kDeg, 1e-9);
+  EXPECT_LT(orthonormalityError(out.topLeftCorner<3, 3>()), 1e-12);
+
+  GroundPlane unfitted = target;
+  unfitted.fitted = false;
+  EXPECT_EQ(alignGroundNormals(estimate, source, unfitted), estimate);
+  EXPECT_EQ(alignGroundNormals(estimate, unfitted, target), estimate);
+}

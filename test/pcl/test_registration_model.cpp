@@ -218,3 +218,46 @@ TEST_F(RegistrationModel, AModelTrainedWithTheLevelGroundCutIsRunWithIt) {
   EXPECT_GE(lowest(level), 0.55 - 1e-4);
   EXPECT_LT(lowest(pwclo::defaultModelPath()), 0.01);
 }
+
+// Pitch and roll from the road (setGroundAttitude): on a shaken sequence (pwclo_synth --vibration
+// 0.3: each frame's pitch and roll offset by N(0, 0.3 deg)) the tilt error of each pair falls to
+// the road fit's precision (0.015-0.018 deg sd a pair on validation 06, docs/model-card.md), while
+// the translation stays the network's and the yaw moves by less than the tilt correction's second
+// order.
+TEST_F(RegistrationModel, GroundAttitudeTakesPitchAndRollFromTheRoad) {
+  const std::string root = dir_->file("shaken");
+  const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --out " + root +
+                          " --frames 3 --preset urban --seed 12 --vibration 0.3 --quiet";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const pwclo::KittiSequence seq(root, "00");
+  for (int j = 1; j < 3; ++j) {
+    const Cloud::Ptr source = loadCloudXYZ(pwclo::kittiScanPath(root, "00", std::size_t(j)));
+    const Cloud::Ptr target = loadCloudXYZ(pwclo::kittiScanPath(root, "00", std::size_t(j - 1)));
+    SE3 estimate[2];
+    for (int ground = 0; ground < 2; ++ground) {
+      PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+      reg.setNumThreads(2);
+      reg.setGroundAttitude(ground == 1);
+      EXPECT_EQ(reg.getGroundAttitude(), ground == 1);
+      reg.setInputSource(source);
+      reg.setInputTarget(target);
+      Cloud out;
+      reg.align(out);
+      ASSERT_TRUE(reg.hasConverged());
+      estimate[ground] = reg.getFinalTransformation().cast<double>();
+    }
+    const SE3 truth = seq.relativeLidar(std::size_t(j));
+    auto tiltErrorDeg = [&](const SE3& e) {  // the error's rotation about the sensor's x and y axes
+      const pwclo::Vec3 r = pwclo::rotationVector(truth.topLeftCorner<3, 3>().transpose() * e.topLeftCorner<3, 3>());
+      return std::hypot(r.x(), r.y()) * 180.0 / M_PI;
+    };
+    const pwclo::Vec3 true_tilt = pwclo::rotationVector(truth.topLeftCorner<3, 3>()) * 180.0 / M_PI;
+    std::printf("[ measured ] pair %d: true tilt %.3f deg; tilt error network %.3f deg, with the road %.3f deg\n", j,
+                std::hypot(true_tilt.x(), true_tilt.y()), tiltErrorDeg(estimate[0]), tiltErrorDeg(estimate[1]));
+    EXPECT_LT(tiltErrorDeg(estimate[1]), 0.06) << "pair " << j;
+    EXPECT_LT((estimate[1].topRightCorner<3, 1>() - estimate[0].topRightCorner<3, 1>()).norm(), 1e-6);
+    const pwclo::Vec3 yaw0 = pwclo::rotationVector(estimate[0].topLeftCorner<3, 3>());
+    const pwclo::Vec3 yaw1 = pwclo::rotationVector(estimate[1].topLeftCorner<3, 3>());
+    EXPECT_LT(std::abs(yaw1.z() - yaw0.z()) * 180.0 / M_PI, 0.01) << "pair " << j;
+  }
+}

@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "pcl_pwclo/dataset/scan.h"
+#include "pcl_pwclo/util/geometry.h"
 
 namespace pwclo {
 
@@ -15,6 +16,9 @@ struct GroundPlane {
   double slope_x = 0.0, slope_y = 0.0, height = 0.0;
   std::size_t inliers = 0;  ///< points within kGroundInlierM of the plane at the last fit
   bool fitted = false;      ///< false: too few low points or too steep; the slopes are then 0
+
+  /// The unit normal pointing up, (-slope_x, -slope_y, 1) normalised.
+  Vec3 normal() const { return Vec3(-slope_x, -slope_y, 1.0).normalized(); }
 };
 
 /// Points within this distance of the plane count as road in the fit.
@@ -29,5 +33,12 @@ inline constexpr double kGroundMaxTiltDeg = 10.0;
 /// (curbs, low objects and multipath fall out). The band selects by z, so a road tilted by much
 /// more than atan(1.5 m / the crop's half-width) is seen only in part.
 GroundPlane fitGroundPlane(const Scan& scan, const PreprocessOptions& options);
+
+/// Pitch and roll from the road (RegistrationOptions::ground_attitude; not in the paper, the
+/// ground step of LeGO-LOAM, Shan and Englot, IROS 2018): `T` (source -> target) turned by the
+/// smallest rotation that brings T's image of the source's road normal onto the target's, about
+/// the target's origin, the translation kept. The rotation about the road normal (yaw) stays T's.
+/// Both planes must be fitted (GroundPlane::fitted); otherwise T is returned unchanged.
+SE3 alignGroundNormals(const SE3& T, const GroundPlane& source, const GroundPlane& target);
 
 }  // namespace pwclo
