@@ -29,7 +29,7 @@ struct RegistrationCore::Slot {
   pwclo::Points samples;                     // preprocessed, in the cloud's own frame
   pwclo::EncodedCloud encoded;               // pyramid of `samples` (unwarped), when computed
   pwclo::EncodedCloud encoded_mirrored;      // pyramid of `samples` mirrored (y -> -y), when computed
-  std::optional<pwclo::GroundPlane> ground;  // the road plane of `raw` (ground_attitude), when fitted
+  std::optional<pwclo::GroundPlane> ground;  // the road plane of `raw` (ground_alignment), when fitted
 };
 
 namespace {
@@ -184,10 +184,10 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
     current = r.estimate.transform * current;
     r.iterations = it + 1;
   }
-  if (options_.ground_attitude) {
+  if (options_.ground_alignment) {
     for (Slot* s : {source_.get(), target_.get()})
       if (!s->ground) s->ground = pwclo::fitGroundPlane(s->raw, options_.preprocess);
-    current = pwclo::alignGroundNormals(current, *source_->ground, *target_->ground);
+    current = pwclo::alignToGround(current, *source_->ground, *target_->ground);
   }
   r.final_transform = current;
   const auto R = r.final_transform.topLeftCorner<3, 3>();

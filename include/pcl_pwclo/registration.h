@@ -85,12 +85,13 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// road plane fitted to each cloud (PreprocessOptions::level_ground_cut; docs/network.md, "Level
   /// ground cut").
   void setLevelGroundCut(bool enabled);
-  /// Pitch and roll from the road (default off; not in the paper): turn the final transform by the
-  /// smallest rotation that brings the source's fitted road normal onto the target's
-  /// (RegistrationOptions::ground_attitude, pwclo::alignGroundNormals; docs/network.md, "Pitch and
-  /// roll from the road"). The network's yaw and translation are kept.
-  void setGroundAttitude(bool enabled) { core_->options().ground_attitude = enabled; }
-  bool getGroundAttitude() const { return core_->options().ground_attitude; }
+  /// Pitch, roll and height from the road (default off; not in the paper): turn the final
+  /// transform by the smallest rotation that brings the source's fitted road normal onto the
+  /// target's and set its translation along that normal from the two roads' heights
+  /// (RegistrationOptions::ground_alignment, pwclo::alignToGround; docs/network.md, "Pitch, roll
+  /// and height from the road"). The network's yaw and translation along the road are kept.
+  void setGroundAlignment(bool enabled) { core_->options().ground_alignment = enabled; }
+  bool getGroundAlignment() const { return core_->options().ground_alignment; }
   bool getLevelGroundCut() const { return core_->options().preprocess.level_ground_cut; }
   /// Seed of the point sampling (default 1): the same seed gives the same result.
   void setSeed(std::uint64_t seed);

@@ -24,10 +24,10 @@ struct RegistrationOptions {
   /// part of the network's error that is not mirror-symmetric (docs/network.md, "Mirror
   /// averaging"); twice the network's time.
   bool mirror_average = false;
-  /// Not in the paper: pitch and roll from the road planes fitted to the two clouds
-  /// (pwclo::alignGroundNormals; docs/network.md, "Pitch and roll from the road"), applied to the
-  /// final transform; the network's yaw and translation kept.
-  bool ground_attitude = false;
+  /// Not in the paper: pitch, roll and height from the road planes fitted to the two clouds
+  /// (pwclo::alignToGround; docs/network.md, "Pitch, roll and height from the road"), applied to
+  /// the final transform; the network's yaw and translation along the road kept.
+  bool ground_alignment = false;
 };
 
 /// The ground-removal cut (PreprocessOptions::ground_z_m) for a sensor mounted `height_m` above

@@ -36,12 +36,18 @@ GroundPlane fitOnce(const Scan& scan, const std::vector<Eigen::Index>& candidate
 }
 }  // namespace
 
-SE3 alignGroundNormals(const SE3& T, const GroundPlane& source, const GroundPlane& target) {
+SE3 alignToGround(const SE3& T, const GroundPlane& source, const GroundPlane& target) {
   if (!source.fitted || !target.fitted) return T;
+  const Vec3 n = target.normal();
+  // Pitch and roll: the smallest rotation taking T's image of the source normal onto the target's.
   const Vec3 moved = T.topLeftCorner<3, 3>() * source.normal();
-  const Mat3 dR = Eigen::Quaterniond::FromTwoVectors(moved, target.normal()).toRotationMatrix();
   SE3 out = T;
-  out.topLeftCorner<3, 3>() = dR * T.topLeftCorner<3, 3>();
+  out.topLeftCorner<3, 3>() = Eigen::Quaterniond::FromTwoVectors(moved, n).toRotationMatrix() * T.topLeftCorner<3, 3>();
+  // Height: with R n_s = n_t, a source road point p (n_s . p = d_s) lands on the target road
+  // (n_t . (R p + t) = d_t) exactly when n_t . t = d_t - d_s, where d = height x n_z.
+  const Vec3 t = T.topRightCorner<3, 1>();
+  const double d_source = source.height * source.normal().z(), d_target = target.height * n.z();
+  out.topRightCorner<3, 1>() = t + (d_target - d_source - n.dot(t)) * n;
   return out;
 }
 

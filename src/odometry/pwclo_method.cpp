@@ -25,7 +25,7 @@ class PwcloOdometry : public OdometryMethod {
     reg_.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
     reg_.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
     reg_.setLevelGroundCut(o.preprocess.level_ground_cut);
-    reg_.setGroundAttitude(o.ground_attitude);
+    reg_.setGroundAlignment(o.ground_alignment);
     reg_.setNumPoints(o.preprocess.num_points);
     reg_.setMaximumIterations(iterations);
     reg_.setRefinementOptions(refinement);
@@ -40,7 +40,7 @@ class PwcloOdometry : public OdometryMethod {
       << o.preprocess.crop_x_m << " m, ground z < " << o.preprocess.ground_z_m << " m removed, " << iterations_
       << " run(s) per pair, seed " << o.seed;
     if (o.preprocess.level_ground_cut) s << ", level ground cut (parallel to the fitted road plane)";
-    if (o.ground_attitude) s << ", pitch and roll from the fitted road planes";
+    if (o.ground_alignment) s << ", pitch, roll and height from the fitted road planes";
     if (o.mirror_average) s << ", mirror averaging (the pair and its mirror image, midpoint)";
     const RefinementOptions& r = reg_.getRefinementOptions();
     if (r.method != Refinement::kNone) {

@@ -96,13 +96,15 @@ TEST(GroundPlane, RefusesSteepOrSparseGroundAndFallsBackToThePapersCut) {
   EXPECT_FALSE(fitGroundPlane(sparse, PreprocessOptions{}).fitted);
 }
 
-// alignGroundNormals takes pitch and roll from the roads and keeps the rest: an estimate that is
-// off by 0.3 deg of tilt and 0.2 deg of yaw comes out with the source's road normal exactly on the
-// target's, the yaw error kept, the translation untouched; without a fitted plane, unchanged.
-TEST(GroundPlane, AlignGroundNormalsCorrectsTiltOnlyAndNeedsBothPlanes) {
+// alignToGround takes pitch, roll and height from the roads and keeps the rest: an estimate that is
+// off by 0.3 deg of tilt, 0.2 deg of yaw and 0.1 m of height comes out with the source's road
+// exactly on the target's, the yaw error and the translation along the road kept; without a
+// fitted plane, unchanged.
+TEST(GroundPlane, AlignToGroundCorrectsTiltAndHeightOnlyAndNeedsBothPlanes) {
   GroundPlane source;
   source.slope_x = std::tan(0.8 * kDeg);
   source.slope_y = std::tan(-0.6 * kDeg);
+  source.height = -1.73;
   source.fitted = true;
   const Mat3 R_true = Eigen::AngleAxisd(3.0 * kDeg, Vec3::UnitZ()).toRotationMatrix() *
                       Eigen::AngleAxisd(0.4 * kDeg, Vec3::UnitY()).toRotationMatrix();
@@ -110,16 +112,27 @@ TEST(GroundPlane, AlignGroundNormalsCorrectsTiltOnlyAndNeedsBothPlanes) {
   GroundPlane target;
   target.slope_x = -n_target.x() / n_target.z();
   target.slope_y = -n_target.y() / n_target.z();
+  const Vec3 t_true(1.2, -0.1, 0.05);
+  // The source's road mapped by the true motion: n_t . q = d_s + n_t . t_true for its points q.
+  target.height = (source.height * source.normal().z() + n_target.dot(t_true)) / n_target.z();
   target.fitted = true;
   ASSERT_LT((target.normal() - n_target).norm(), 1e-12);
 
-  const Vec3 t(1.2, -0.1, 0.05);
+  const Vec3 t = t_true + Vec3(0.02, 0.03, 0.1);
   const Mat3 R_err = Eigen::AngleAxisd(0.2 * kDeg, n_target).toRotationMatrix() *
                      Eigen::AngleAxisd(0.3 * kDeg, Vec3(1.0, 1.0, 0.0).normalized()).toRotationMatrix();
   const SE3 estimate = makeSE3(Mat3(R_err * R_true), t);
-  const SE3 out = alignGroundNormals(estimate, source, target);
+  const SE3 out = alignToGround(estimate, source, target);
   EXPECT_LT((out.topLeftCorner<3, 3>() * source.normal() - n_target).norm(), 1e-12);
-  EXPECT_EQ(Vec3(out.topRightCorner<3, 1>()), t);
+  // Height: the translation's error along the normal is gone, the one along the road kept.
+  const Vec3 t_error = Vec3(out.topRightCorner<3, 1>()) - t_true;
+  EXPECT_NEAR(t_error.dot(n_target), 0.0, 1e-12);
+  const Vec3 along = (t - t_true) - (t - t_true).dot(n_target) * n_target;
+  EXPECT_LT((t_error - along).norm(), 1e-12);
+  // Every source road point lands on the target road.
+  const Vec3 p(10.0, -4.0, source.slope_x * 10.0 + source.slope_y * -4.0 + source.height);
+  const Vec3 q = out.topLeftCorner<3, 3>() * p + out.topRightCorner<3, 1>();
+  EXPECT_NEAR(q.z(), target.slope_x * q.x() + target.slope_y * q.y() + target.height, 1e-12);
   // What is left is a rotation about the road normal: the yaw error, to second order in the tilt.
   const Vec3 left = rotationVector(out.topLeftCorner<3, 3>() * R_true.transpose());
   EXPECT_NEAR(left.dot(n_target) / kDeg, 0.2, 1e-3);
@@ -128,6 +141,6 @@ TEST(GroundPlane, AlignGroundNormalsCorrectsTiltOnlyAndNeedsBothPlanes) {
 
   GroundPlane unfitted = target;
   unfitted.fitted = false;
-  EXPECT_EQ(alignGroundNormals(estimate, source, unfitted), estimate);
-  EXPECT_EQ(alignGroundNormals(estimate, unfitted, target), estimate);
+  EXPECT_EQ(alignToGround(estimate, source, unfitted), estimate);
+  EXPECT_EQ(alignToGround(estimate, unfitted, target), estimate);
 }

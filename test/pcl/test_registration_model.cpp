@@ -219,12 +219,12 @@ TEST_F(RegistrationModel, AModelTrainedWithTheLevelGroundCutIsRunWithIt) {
   EXPECT_LT(lowest(pwclo::defaultModelPath()), 0.01);
 }
 
-// Pitch and roll from the road (setGroundAttitude): on a shaken sequence (pwclo_synth --vibration
-// 0.3: each frame's pitch and roll offset by N(0, 0.3 deg)) the tilt error of each pair falls to
-// the road fit's precision (0.015-0.018 deg sd a pair on validation 06, docs/model-card.md), while
-// the translation stays the network's and the yaw moves by less than the tilt correction's second
-// order.
-TEST_F(RegistrationModel, GroundAttitudeTakesPitchAndRollFromTheRoad) {
+// Pitch, roll and height from the road (setGroundAlignment): on a shaken sequence (pwclo_synth
+// --vibration 0.3: each frame's pitch and roll offset by N(0, 0.3 deg)) the tilt error of each pair
+// falls to the road fit's precision (0.015-0.018 deg sd a pair on validation 06,
+// docs/model-card.md), the height error to a few millimetres, while the translation along the road
+// stays the network's and the yaw moves by less than the tilt correction's second order.
+TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
   const std::string root = dir_->file("shaken");
   const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --out " + root +
                           " --frames 3 --preset urban --seed 12 --vibration 0.3 --quiet";
@@ -237,8 +237,8 @@ TEST_F(RegistrationModel, GroundAttitudeTakesPitchAndRollFromTheRoad) {
     for (int ground = 0; ground < 2; ++ground) {
       PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
       reg.setNumThreads(2);
-      reg.setGroundAttitude(ground == 1);
-      EXPECT_EQ(reg.getGroundAttitude(), ground == 1);
+      reg.setGroundAlignment(ground == 1);
+      EXPECT_EQ(reg.getGroundAlignment(), ground == 1);
       reg.setInputSource(source);
       reg.setInputTarget(target);
       Cloud out;
@@ -255,7 +255,12 @@ TEST_F(RegistrationModel, GroundAttitudeTakesPitchAndRollFromTheRoad) {
     std::printf("[ measured ] pair %d: true tilt %.3f deg; tilt error network %.3f deg, with the road %.3f deg\n", j,
                 std::hypot(true_tilt.x(), true_tilt.y()), tiltErrorDeg(estimate[0]), tiltErrorDeg(estimate[1]));
     EXPECT_LT(tiltErrorDeg(estimate[1]), 0.06) << "pair " << j;
-    EXPECT_LT((estimate[1].topRightCorner<3, 1>() - estimate[0].topRightCorner<3, 1>()).norm(), 1e-6);
+    const pwclo::Vec3 dt = estimate[1].topRightCorner<3, 1>() - estimate[0].topRightCorner<3, 1>();
+    EXPECT_LT(std::hypot(dt.x(), dt.y()), 0.005) << "pair " << j;  // the road is within 1 deg of level
+    const double height_error = std::abs(estimate[1](2, 3) - truth(2, 3));
+    std::printf("[ measured ] pair %d: height error network %.4f m, with the road %.4f m\n", j,
+                std::abs(estimate[0](2, 3) - truth(2, 3)), height_error);
+    EXPECT_LT(height_error, 0.003) << "pair " << j;  // the network alone: 0.0036 and 0.0058 m here
     const pwclo::Vec3 yaw0 = pwclo::rotationVector(estimate[0].topLeftCorner<3, 3>());
     const pwclo::Vec3 yaw1 = pwclo::rotationVector(estimate[1].topLeftCorner<3, 3>());
     EXPECT_LT(std::abs(yaw1.z() - yaw0.z()) * 180.0 / M_PI, 0.01) << "pair " << j;

@@ -34,11 +34,13 @@ inline constexpr double kGroundMaxTiltDeg = 10.0;
 /// more than atan(1.5 m / the crop's half-width) is seen only in part.
 GroundPlane fitGroundPlane(const Scan& scan, const PreprocessOptions& options);
 
-/// Pitch and roll from the road (RegistrationOptions::ground_attitude; not in the paper, the
-/// ground step of LeGO-LOAM, Shan and Englot, IROS 2018): `T` (source -> target) turned by the
-/// smallest rotation that brings T's image of the source's road normal onto the target's, about
-/// the target's origin, the translation kept. The rotation about the road normal (yaw) stays T's.
-/// Both planes must be fitted (GroundPlane::fitted); otherwise T is returned unchanged.
-SE3 alignGroundNormals(const SE3& T, const GroundPlane& source, const GroundPlane& target);
+/// Pitch, roll and height from the road (RegistrationOptions::ground_alignment; not in the paper,
+/// the ground step of LeGO-LOAM, Shan and Englot, IROS 2018): `T` (source -> target) turned by the
+/// smallest rotation that brings T's image of the source's road normal onto the target's (about
+/// the target's origin), and its translation along the target's normal set so that the source's
+/// road lands on the target's. The rotation about the road normal (yaw) and the translation
+/// along the road stay T's. Both planes must be fitted (GroundPlane::fitted); otherwise T is
+/// returned unchanged.
+SE3 alignToGround(const SE3& T, const GroundPlane& source, const GroundPlane& target);
 
 }  // namespace pwclo

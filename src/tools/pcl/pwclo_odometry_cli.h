@@ -146,10 +146,10 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   app.add_flag("--level-ground-cut", a.net.preprocess.level_ground_cut,
                "pwclo: cut the ground parallel to the road plane fitted to each scan, not level in the sensor frame "
                "(not in the paper; PWCLORegistration::setLevelGroundCut; docs/network.md, \"Level ground cut\")");
-  app.add_flag("--ground-attitude", a.net.ground_attitude,
-               "pwclo: take pitch and roll from the road planes fitted to the two scans, the network's yaw and "
-               "translation kept (not in the paper; PWCLORegistration::setGroundAttitude; docs/network.md, "
-               "\"Pitch and roll from the road\")");
+  app.add_flag("--ground-alignment", a.net.ground_alignment,
+               "pwclo: take pitch, roll and height from the road planes fitted to the two scans, the network's yaw "
+               "and translation along the road kept (not in the paper; PWCLORegistration::setGroundAlignment; "
+               "docs/network.md, \"Pitch, roll and height from the road\")");
   app.add_flag("--mirror-average", a.net.mirror_average,
                "pwclo: also register the pair mirrored across the sensor's x-z plane (y -> -y) and take the midpoint "
                "of the two estimates (not in the paper; twice the network's time; measured with the N = 4096 "
