@@ -85,6 +85,7 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// road plane fitted to each cloud (PreprocessOptions::level_ground_cut; docs/network.md, "Level
   /// ground cut").
   void setLevelGroundCut(bool enabled);
+  bool getLevelGroundCut() const { return core_->options().preprocess.level_ground_cut; }
   /// Pitch, roll and height from the road (default off; not in the paper): turn the final
   /// transform by the smallest rotation that brings the source's fitted road normal onto the
   /// target's and set its translation along that normal from the two roads' heights
@@ -92,7 +93,6 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// and height from the road"). The network's yaw and translation along the road are kept.
   void setGroundAlignment(bool enabled) { core_->options().ground_alignment = enabled; }
   bool getGroundAlignment() const { return core_->options().ground_alignment; }
-  bool getLevelGroundCut() const { return core_->options().preprocess.level_ground_cut; }
   /// Seed of the point sampling (default 1): the same seed gives the same result.
   void setSeed(std::uint64_t seed);
   const RegistrationOptions& getOptions() const { return core_->options(); }

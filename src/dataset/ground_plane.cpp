@@ -8,8 +8,8 @@
 namespace pwclo {
 
 namespace {
-/// One least-squares plane z = a x + b y + c over the candidates (within `band` of `previous`
-/// when given).
+/// One least-squares plane z = a x + b y + c over the candidates (those within kGroundInlierM of
+/// `previous` when given).
 GroundPlane fitOnce(const Scan& scan, const std::vector<Eigen::Index>& candidates, const GroundPlane* previous) {
   Mat3 A = Mat3::Zero();
   Vec3 rhs = Vec3::Zero();
@@ -56,20 +56,14 @@ GroundPlane fitGroundPlane(const Scan& scan, const PreprocessOptions& o) {
   std::vector<Eigen::Index> candidates;
   for (Eigen::Index i = 0; i < scan.rows(); ++i) {
     const float x = scan(i, 0), y = scan(i, 1), z = scan(i, 2);
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
-    if (!(std::abs(x) < o.crop_x_m) || !(std::abs(y) < o.crop_y_m)) continue;
-    if (z < o.ground_z_m && z > o.ground_z_m - kBelowCutM) candidates.push_back(i);
+    if (finiteInsideCrop(x, y, z, o) && z < o.ground_z_m && z > o.ground_z_m - kBelowCutM) candidates.push_back(i);
   }
   GroundPlane p = fitOnce(scan, candidates, nullptr);
-  for (int it = 0; it < 3 && p.fitted; ++it) {
-    const GroundPlane next = fitOnce(scan, candidates, &p);
-    p = next;
-  }
+  for (int it = 0; it < 3 && p.fitted; ++it) p = fitOnce(scan, candidates, &p);
   const double tilt_deg = std::atan(std::hypot(p.slope_x, p.slope_y)) * 180.0 / M_PI;
-  if (!p.fitted || tilt_deg > kGroundMaxTiltDeg) {
-    const std::size_t inliers = p.inliers;
-    p = GroundPlane();
-    p.inliers = inliers;
+  if (p.fitted && tilt_deg > kGroundMaxTiltDeg) {  // refused: slopes 0 (an unfitted fit has them 0)
+    p.slope_x = p.slope_y = p.height = 0.0;
+    p.fitted = false;
   }
   return p;
 }

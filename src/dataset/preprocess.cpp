@@ -17,8 +17,7 @@ std::vector<std::uint32_t> validPointIndices(const Scan& scan, const PreprocessO
   if (o.remove_ground && o.level_ground_cut) plane = fitGroundPlane(scan, o);
   for (Eigen::Index i = 0; i < scan.rows(); ++i) {
     const float x = scan(i, 0), y = scan(i, 1), z = scan(i, 2);
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) continue;
-    if (!(std::abs(x) < o.crop_x_m) || !(std::abs(y) < o.crop_y_m)) continue;
+    if (!finiteInsideCrop(x, y, z, o)) continue;
     if (o.remove_ground && !(z - (plane.slope_x * x + plane.slope_y * y) >= o.ground_z_m)) continue;
     valid.push_back(static_cast<std::uint32_t>(i));
   }

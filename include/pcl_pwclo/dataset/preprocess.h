@@ -3,6 +3,7 @@
 // (x forward, y left, z up).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,6 +41,13 @@ struct PreprocessResult {
 /// point survives the filters (an empty or all-NaN scan), naming `source`.
 PreprocessResult preprocess(const Scan& scan, const PreprocessOptions& options, Rng& rng,
                             const std::string& source = "scan");
+
+/// True for a finite point inside the |x| < crop_x_m, |y| < crop_y_m crop (the first two filters of
+/// validPointIndices; fitGroundPlane's candidates pass them too).
+inline bool finiteInsideCrop(float x, float y, float z, const PreprocessOptions& o) {
+  return std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::abs(x) < o.crop_x_m &&
+         std::abs(y) < o.crop_y_m;
+}
 
 /// The indices of the points that pass the finite / crop / ground filters, in scan order.
 std::vector<std::uint32_t> validPointIndices(const Scan& scan, const PreprocessOptions& options);
