@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Where learning wins, measured (issue 14, item 3; docs/benchmarks.md, "Where learning wins"):
-# every method (PCL's four with their tuned parameter sets, PWCLO-Net alone and with --refine
-# gicp), the identity guess for all, on held-out synthetic sequences, in three regimes:
+# every method (PCL's four with their tuned parameter sets, PWCLO-Net alone, with the ground
+# alignment and with --refine gicp), the identity guess for all, on held-out synthetic sequences, in three regimes:
 #   full   every scan (10 Hz)                       - (c) no initial guess at all
 #   5hz    every 2nd scan, 3.3hz every 3rd scan     - (a) lower frame rates
 #   crowd  --traffic-scale 3 (three times the moving traffic per km) - (b) crowded scenes
@@ -22,9 +22,10 @@ objects):
   WORK/regimes/data   00 urban seed 851, 01 highway seed 852 (--frames each);
                       02 urban seed 853, 03 highway seed 854 with --traffic-scale 3
   WORK/done/data      00 urban seed 801, 01 highway seed 802 (100 frames each)
-Every table: rows icp, icp_plane, gicp, ndt (tuned sets, 1 thread), pwclo-id-t1 and
-pwclo-id-t1-gicp (the shipped model, 1 thread), all from the identity guess; segments of
-10, 20, 30 m every 5 frames (the sequences are short: not KITTI's 100..800 m).
+Every table: rows icp, icp_plane, gicp, ndt (tuned sets, 1 thread), pwclo-id-t1,
+pwclo-id-t1-ground (pitch, roll and height from the road) and pwclo-id-t1-gicp (the shipped
+model, 1 thread), all from the identity guess; segments of 10, 20, 30 m every 5 frames (the
+sequences are short: not KITTI's 100..800 m).
 
 Options:
   --work DIR       work folder (default work); tables in DIR/regimes/TABLE/eval/table.md and
@@ -61,7 +62,7 @@ gen() {
   [ -d "$root/sequences/$s/velodyne" ] && return 0
   "$build/pwclo_synth" --out "$root" --sequence "$s" --frames "$n" --threads 1 --quiet "$@"
 }
-refines=none,gicp lengths=10,20,30
+refines=none,ground,gicp lengths=10,20,30
 common=(--methods "$methods" --threads 1 --guesses identity --pcl-guess identity --refine "$refines"
   --baseline-params tuned --lengths "$lengths" --step 5)
 for t in "${tables[@]}"; do

@@ -118,12 +118,16 @@ int RegistrationCore::modelNumPoints() {
   return model_->numPoints();
 }
 
+bool RegistrationCore::levelGroundCutInEffect() {
+  loadModel();
+  return model_->config().levelGroundCutFor(options_.preprocess.level_ground_cut);
+}
+
 void RegistrationCore::sample(Slot& slot, const char* which) {
   if (slot.sampled) return;
   pwclo::PreprocessOptions p = options_.preprocess;
   const int n = modelNumPoints();
-  // A model trained with the level ground cut is always run with it (nn::ModelConfig).
-  p.level_ground_cut = p.level_ground_cut || model_->config().level_ground_cut;
+  p.level_ground_cut = levelGroundCutInEffect();
   if (p.num_points == 0) p.num_points = n;
   if (p.num_points != n) {
     throw pwclo::Error("PWCLORegistration: " + std::to_string(p.num_points) + " points requested, but the model " +
@@ -187,7 +191,10 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
   if (options_.ground_alignment) {
     for (Slot* s : {source_.get(), target_.get()})
       if (!s->ground) s->ground = pwclo::fitGroundPlane(s->raw, options_.preprocess);
-    current = pwclo::alignToGround(current, *source_->ground, *target_->ground);
+    r.source_ground = *source_->ground;
+    r.target_ground = *target_->ground;
+    r.ground_aligned = r.source_ground.fitted && r.target_ground.fitted;
+    current = pwclo::alignToGround(current, r.source_ground, r.target_ground);
   }
   r.final_transform = current;
   const auto R = r.final_transform.topLeftCorner<3, 3>();

@@ -85,7 +85,9 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// road plane fitted to each cloud (PreprocessOptions::level_ground_cut; docs/network.md, "Level
   /// ground cut").
   void setLevelGroundCut(bool enabled);
-  bool getLevelGroundCut() const { return core_->options().preprocess.level_ground_cut; }
+  /// Whether the cut is applied: set here, or recorded in the model (a model trained with the cut
+  /// is always run with it; pwclo::nn::ModelConfig::level_ground_cut). Loads the model.
+  bool getLevelGroundCut() const { return core_->levelGroundCutInEffect(); }
   /// Pitch, roll and height from the road (default off; not in the paper): turn the final
   /// transform by the smallest rotation that brings the source's fitted road normal onto the
   /// target's and set its translation along that normal from the two roads' heights
@@ -93,6 +95,11 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// and height from the road"). The network's yaw and translation along the road are kept.
   void setGroundAlignment(bool enabled) { core_->options().ground_alignment = enabled; }
   bool getGroundAlignment() const { return core_->options().ground_alignment; }
+  /// Whether the last align() took pitch, roll and height from the road: the option on and a road
+  /// plane fitted in both clouds. When a fit is refused (fewer than pwclo::kGroundMinInliers road
+  /// points, or tilted above pwclo::kGroundMaxTiltDeg) a PCL_WARN says so and the network's
+  /// estimate stands.
+  bool getGroundAligned() const { return ground_aligned_; }
   /// Seed of the point sampling (default 1): the same seed gives the same result.
   void setSeed(std::uint64_t seed);
   const RegistrationOptions& getOptions() const { return core_->options(); }
@@ -153,6 +160,7 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   pcl::PointCloud<pcl::PointXYZI>::Ptr mask_;
   MaskWeightedRefinement refinement_;
   int refinement_iterations_ = 0;
+  bool ground_aligned_ = false;
 };
 
 }  // namespace pcl_pwclo

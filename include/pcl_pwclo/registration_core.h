@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "pcl_pwclo/dataset/ground_plane.h"
 #include "pcl_pwclo/dataset/preprocess.h"
 #include "pcl_pwclo/dataset/scan.h"
 #include "pcl_pwclo/nn/pose_estimator.h"
@@ -65,6 +66,10 @@ class RegistrationCore {
     bool valid = false;            ///< finite, proper rotation
     pwclo::PoseEstimate estimate;  ///< the last network output
     pwclo::SE3 last_prewarp;       ///< the transform applied to the source before the last run
+    /// ground_alignment: applied (both road planes fitted), and the two fits; false without the
+    /// option or when a fit was refused (the network's pitch, roll and height then stand).
+    bool ground_aligned = false;
+    pwclo::GroundPlane source_ground, target_ground;
   };
   /// Runs the network `iterations` times, each on the source re-warped by the current estimate,
   /// starting from `guess` (docs/design.md, "Frames and conventions": the guess pre-warps the
@@ -77,6 +82,9 @@ class RegistrationCore {
   /// How many times a cloud was encoded since construction (tests check the caches with it).
   std::size_t encodeCount() const { return encode_count_; }
   int modelNumPoints();
+  /// Whether the clouds are cut level with their road (options().preprocess.level_ground_cut, or
+  /// recorded in the model: a model trained with the cut is always run with it). Loads the model.
+  bool levelGroundCutInEffect();
 
  private:
   struct Slot;

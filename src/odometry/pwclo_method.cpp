@@ -39,7 +39,10 @@ class PwcloOdometry : public OdometryMethod {
     s << "PWCLO-Net, model " << o.model_path << ", device " << o.device << ", N = model's, crop |x|,|y| < "
       << o.preprocess.crop_x_m << " m, ground z < " << o.preprocess.ground_z_m << " m removed, " << iterations_
       << " run(s) per pair, seed " << o.seed;
-    if (o.preprocess.level_ground_cut) s << ", level ground cut (parallel to the fitted road plane)";
+    if (reg_.getLevelGroundCut()) {
+      s << ", level ground cut (parallel to the fitted road plane"
+        << (o.preprocess.level_ground_cut ? ")" : "; the model was trained with it)");
+    }
     if (o.ground_alignment) s << ", pitch, roll and height from the fitted road planes";
     if (o.mirror_average) s << ", mirror averaging (the pair and its mirror image, midpoint)";
     const RefinementOptions& r = reg_.getRefinementOptions();
@@ -50,6 +53,20 @@ class PwcloOdometry : public OdometryMethod {
     return s.str();
   }
   int threads() const override { return options_.threads; }
+  std::string runSummary() const override {
+    if (!options_.ground_alignment) return {};
+    return "ground_aligned_pairs " + std::to_string(aligned_pairs_) + "\nground_not_aligned_pairs " +
+           std::to_string(not_aligned_pairs_) + "\n";
+  }
+  std::string runWarning() const override {
+    if (not_aligned_pairs_ == 0) return {};
+    return "the ground alignment found no road plane in " + std::to_string(not_aligned_pairs_) + " of " +
+           std::to_string(aligned_pairs_ + not_aligned_pairs_) + " pairs (fewer than " +
+           std::to_string(pwclo::kGroundMinInliers) + " points near a plane under the ground cut, or a tilt above " +
+           std::to_string(int(pwclo::kGroundMaxTiltDeg)) +
+           " deg); their pitch, roll and height are the network's. Check --sensor-height (the ground cut) "
+           "for this sensor, or leave out --ground-alignment where there is no road";
+  }
   void reset() override { has_previous_ = false; }
 
   pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3& guess, FrameTiming& timing, bool& converged) override {
@@ -68,6 +85,7 @@ class PwcloOdometry : public OdometryMethod {
     Cloud aligned;
     reg_.align(aligned, guess.cast<float>());
     converged = reg_.hasConverged();
+    if (options_.ground_alignment) ++(reg_.getGroundAligned() ? aligned_pairs_ : not_aligned_pairs_);
     const pwclo::SE3 T = reg_.getFinalTransformation().cast<double>();
     reg_.swapSourceAndTarget();  // this scan, already encoded, is the next target
     timing.register_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -79,6 +97,7 @@ class PwcloOdometry : public OdometryMethod {
   int iterations_;
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg_;
   bool has_previous_ = false;
+  std::size_t aligned_pairs_ = 0, not_aligned_pairs_ = 0;  // with the ground alignment
 };
 
 }  // namespace

@@ -225,7 +225,7 @@ void TrainingRun::prepareOutputFolder() {
 void TrainingRun::loadSplits() {
   PreprocessOptions pre = o_.preprocess;
   pre.num_points = o_.model.num_points;
-  pre.level_ground_cut = pre.level_ground_cut || o_.model.level_ground_cut;
+  pre.level_ground_cut = o_.model.levelGroundCutFor(pre.level_ground_cut);
   train_set_ = std::make_unique<PairDataset>(o_.dataset_root, o_.train_sequences, pre, o_.augmentation);
   train_set_->loadMotionLabels(o_.mask_supervision > 0);
   if (o_.val_sequences.empty()) return;

@@ -47,7 +47,7 @@ void averageModels(const std::vector<std::string>& model_paths, const std::strin
   if (bn_batches > 0) {
     PreprocessOptions pre = o.preprocess;
     pre.num_points = net->config.num_points;
-    pre.level_ground_cut = pre.level_ground_cut || net->config.level_ground_cut;
+    pre.level_ground_cut = net->config.levelGroundCutFor(pre.level_ground_cut);
     const PairDataset data(o.dataset_root, o.train_sequences, pre, o.augmentation);
     recalibrateBatchNorm(net, data, trainingLoaderOptions(o), bn_batches, device, o.progress);
   }

@@ -12,11 +12,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/registration.h"
 #include "pcl_pwclo/registration_core.h"
+#include "pcl_pwclo/util/file_io.h"
 #include "pcl_pwclo/util/geometry.h"
 #include "pcl_pwclo/util/model_path.h"
 #include "test_util.h"
@@ -217,6 +219,13 @@ TEST_F(RegistrationModel, AModelTrainedWithTheLevelGroundCutIsRunWithIt) {
   };
   EXPECT_GE(lowest(level), 0.55 - 1e-4);
   EXPECT_LT(lowest(pwclo::defaultModelPath()), 0.01);
+  // The getter says what is in effect: the model's cut although it was not asked for.
+  PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> with_level, shipped;
+  with_level.setModelPath(level);
+  EXPECT_TRUE(with_level.getLevelGroundCut());
+  EXPECT_FALSE(shipped.getLevelGroundCut());
+  shipped.setLevelGroundCut(true);
+  EXPECT_TRUE(shipped.getLevelGroundCut());
 }
 
 // Pitch, roll and height from the road (setGroundAlignment): on a shaken sequence (pwclo_synth
@@ -244,6 +253,7 @@ TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
       Cloud out;
       reg.align(out);
       ASSERT_TRUE(reg.hasConverged());
+      EXPECT_EQ(reg.getGroundAligned(), ground == 1);
       estimate[ground] = reg.getFinalTransformation().cast<double>();
     }
     const SE3 truth = seq.relativeLidar(std::size_t(j));
@@ -265,4 +275,42 @@ TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
     const pwclo::Vec3 yaw1 = pwclo::rotationVector(estimate[1].topLeftCorner<3, 3>());
     EXPECT_LT(std::abs(yaw1.z() - yaw0.z()) * 180.0 / M_PI, 0.01) << "pair " << j;
   }
+}
+
+// pwclo_odometry --ground-alignment counts the pairs it aligned in NN_summary.txt, and warns when
+// a road fit was refused: with the ground cut of a sensor 9 m up (--sensor-height 9: z < -8.45 m)
+// no point lies under the cut, so no pair is aligned. The summary keeps every line however long
+// the parameters line is (a model path of 300 characters, mirror averaging, a refinement).
+TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned) {
+  const std::string long_dir = dir_->file(std::string(150, 'm') + "/" + std::string(150, 'n'));
+  std::filesystem::create_directories(long_dir);
+  const std::string model = long_dir + "/model.pwclo";
+  std::filesystem::copy_file(pwclo::defaultModelPath(), model);
+  auto run = [&](const std::string& args, std::string& summary, std::string& err) {
+    const std::string out = dir_->file("odometry_out");
+    std::filesystem::remove_all(out);
+    const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_odometry --method pwclo --model '" + model +
+                            "' --dataset " + dir_->file("synth") + " --sequence 00 --threads 2 --quiet --out " + out +
+                            " " + args + " > /dev/null 2> " + dir_->file("odometry_err.txt");
+    const int rc = std::system(cmd.c_str());
+    summary = pwclo::readFileBytes(out + "/00_summary.txt");
+    err = pwclo::readFileBytes(dir_->file("odometry_err.txt"));
+    return rc;
+  };
+  std::string summary, err;
+  ASSERT_EQ(run("--ground-alignment --mirror-average --refine gicp", summary, err), 0) << err;
+  EXPECT_NE(summary.find("pairs 3\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\npeak_rss_mib "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\nground_aligned_pairs 3\nground_not_aligned_pairs 0\n"), std::string::npos) << summary;
+  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+
+  ASSERT_EQ(run("--ground-alignment --sensor-height 9", summary, err), 0) << err;
+  EXPECT_NE(summary.find("\nground_aligned_pairs 0\nground_not_aligned_pairs 3\n"), std::string::npos) << summary;
+  EXPECT_NE(err.find("pwclo_odometry: warning: the ground alignment found no road plane in 3 of 3 pairs"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("no road plane in the"), std::string::npos) << err;  // the registration's PCL_WARN
+
+  ASSERT_EQ(run("", summary, err), 0) << err;
+  EXPECT_EQ(summary.find("ground_aligned_pairs"), std::string::npos) << summary;
 }

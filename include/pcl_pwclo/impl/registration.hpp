@@ -170,6 +170,18 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
   const RegistrationCore::Result r = core_->align(guess.template cast<double>(), max_iterations_);
   nr_iterations_ = r.iterations;
   converged_ = r.valid;
+  ground_aligned_ = r.ground_aligned;
+  if (core_->options().ground_alignment && !r.ground_aligned) {
+    const char* which = r.source_ground.fitted   ? "target cloud"
+                        : r.target_ground.fitted ? "source cloud"
+                                                 : "source and target clouds";
+    const pwclo::GroundPlane& refused = r.source_ground.fitted ? r.target_ground : r.source_ground;
+    PCL_WARN(
+        "[pcl_pwclo::%s::computeTransformation] ground alignment: no road plane in the %s (%zu points "
+        "near a plane under the ground cut, %zu needed, or tilted above %.0f deg; check setSensorHeight / "
+        "setGroundRemoval); pitch, roll and height are the network's\n",
+        reg_name_.c_str(), which, refused.inliers, pwclo::kGroundMinInliers, pwclo::kGroundMaxTiltDeg);
+  }
   if (!r.valid) {
     PCL_ERROR(
         "[pcl_pwclo::%s::computeTransformation] the network gave a non-finite or improper transform; "

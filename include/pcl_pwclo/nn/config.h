@@ -89,6 +89,9 @@ struct ModelConfig {
   /// older files read as false; ignored where a checkpoint or --init model is matched to a run
   /// (networkKey).
   bool level_ground_cut = false;
+  /// The level ground cut a run of this model uses: the one asked for, and always when the model
+  /// was trained with it (level_ground_cut).
+  bool levelGroundCutFor(bool requested) const { return requested || level_ground_cut; }
 
   /// True when the composition in effect is Residual.
   bool residualComposition() const;

@@ -28,6 +28,12 @@ class OdometryMethod {
   virtual std::string parameters() const = 0;
   /// Threads the method uses (PCL 1.13's ICP, GICP and NDT: 1).
   virtual int threads() const { return 1; }
+  /// What happened over the run, for the summary file: "key value" lines ending in '\n' (PWCLO-Net
+  /// with the ground alignment: the pairs it aligned); empty by default.
+  virtual std::string runSummary() const { return {}; }
+  /// A warning about the run for the user (PWCLO-Net: pairs the ground alignment could not
+  /// align); empty when there is none.
+  virtual std::string runWarning() const { return {}; }
   /// Forgets the previous scan (the next call to next() starts a new sequence).
   virtual void reset() = 0;
   /// Takes scan j. Returns T mapping scan j into scan j-1 (identity for the first scan), starting

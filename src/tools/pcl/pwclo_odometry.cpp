@@ -82,15 +82,19 @@ int main(int argc, char** argv) {
     const auto s = pcl_pwclo::summarizeTimings(result.timings);
     std::size_t not_converged = 0;
     for (bool c : result.converged) not_converged += c ? 0 : 1;
-    char line[512];
-    std::snprintf(line, sizeof line,
-                  "method %s\nparameters %s\nthreads %d\nguess %s\nframes %zu\nstride %zu\npairs %zu\n"
+    char figures[512];  // fixed-width figures only; the free text (parameters) goes in separately
+    std::snprintf(figures, sizeof figures,
                   "ms_per_pair_median %.2f\nms_per_pair_p90 %.2f\nms_per_pair_p99 %.2f\nms_per_pair_max %.2f\n"
                   "ms_per_pair_mean %.2f\nnot_converged %zu\npeak_rss_mib %.1f\n",
-                  method->name().c_str(), method->parameters().c_str(), method->threads(), guess_name.c_str(),
-                  scans.size(), stride, s.pairs, s.median_ms, s.p90_ms, s.p99_ms, s.max_ms, s.mean_ms, not_converged,
-                  pwclo::peakRssMiB());
-    pwclo::writeFileAtomic(base_path + "_summary.txt", [&](std::ostream& o) { o << line; });
+                  s.median_ms, s.p90_ms, s.p99_ms, s.max_ms, s.mean_ms, not_converged, pwclo::peakRssMiB());
+    pwclo::writeFileAtomic(base_path + "_summary.txt", [&](std::ostream& o) {
+      o << "method " << method->name() << "\nparameters " << method->parameters() << "\nthreads " << method->threads()
+        << "\nguess " << guess_name << "\nframes " << scans.size() << "\nstride " << stride << "\npairs " << s.pairs
+        << "\n"
+        << figures << method->runSummary();
+    });
+    if (const std::string warning = method->runWarning(); !warning.empty())
+      std::fprintf(stderr, "pwclo_odometry: warning: %s\n", warning.c_str());
     std::printf("%s: %zu frames, %.1f ms per pair (median; p99 %.1f, max %.1f), peak RSS %.0f MiB -> %s.txt\n",
                 method->name().c_str(), scans.size(), s.median_ms, s.p99_ms, s.max_ms, pwclo::peakRssMiB(),
                 base_path.c_str());
