@@ -37,9 +37,11 @@ Methods:
   --model FILE         PWCLO-Net weight file (default models/pwclo_default.pwclo)
   --threads LIST       PWCLO-Net's thread sweep (default 1..all cores: $(seq -s, 1 "$(nproc)"))
   --guesses LIST       PWCLO-Net's initial guess policies (default identity,constant-velocity)
-  --refine LIST        PWCLO-Net's refinements after the network, any of none,ground,point-to-plane,gicp
-                       (default none; rows pwclo-id-t1-gicp ... for the others; ground: pitch, roll
-                       and height from the road planes, pwclo_odometry --ground-alignment)
+  --refine LIST        PWCLO-Net's refinements after the network, any of
+                       none,ground,ground-mirror,point-to-plane,gicp (default none; rows
+                       pwclo-id-t1-gicp ... for the others; ground: pitch, roll and height from
+                       the road planes, pwclo_odometry --ground-alignment; ground-mirror: that and
+                       the mirror-averaged rotation, --mirror-average-rotation)
   --pcl-guess POLICY   the guess of PCL's methods (default constant-velocity)
   --baseline-params LIST
                        the PCL methods' parameter sets, any of tuned,shared (default tuned: one set
@@ -120,8 +122,8 @@ list() { tr ',' ' ' <<<"$1"; }
 [[ -z $step || $step =~ ^[1-9][0-9]*$ ]] || pwclo_die "--step '$step': give a positive whole number of frames"
 [[ $stride =~ ^[1-9][0-9]*$ ]] || pwclo_die "--stride '$stride': give a positive whole number (2: every 2nd scan)"
 for r in $(list "$refines"); do
-  [[ $r == none || $r == ground || $r == point-to-plane || $r == gicp ]] ||
-    pwclo_die "--refine: unknown refinement '$r'; choose from none,ground,point-to-plane,gicp"
+  [[ $r == none || $r == ground || $r == ground-mirror || $r == point-to-plane || $r == gicp ]] ||
+    pwclo_die "--refine: unknown refinement '$r'; choose from none,ground,ground-mirror,point-to-plane,gicp"
 done
 for p in $(list "$baseline_params"); do
   [[ $p == tuned || $p == shared ]] || pwclo_die "--baseline-params: unknown parameter set '$p'; choose from tuned,shared"
@@ -194,7 +196,11 @@ for m in $(list "$methods"); do
     for r in $(list "$refines"); do
       suffix="" && [ "$r" != none ] && suffix=-$r
       for g in $(list "$guesses"); do
-        options="--refine $r" && [ "$r" = ground ] && options="--refine none --ground-alignment"
+        case $r in
+          ground) options="--refine none --ground-alignment" ;;
+          ground-mirror) options="--refine none --ground-alignment --mirror-average-rotation" ;;
+          *) options="--refine $r" ;;
+        esac
         for t in $(list "$threads"); do rows+=("pwclo-$(short "$g")-t$t$suffix pwclo $g $t $model $options"); done
       done
     done

@@ -23,8 +23,8 @@ objects):
                       02 urban seed 853, 03 highway seed 854 with --traffic-scale 3
   WORK/done/data      00 urban seed 801, 01 highway seed 802 (100 frames each)
 Every table: rows icp, icp_plane, gicp, ndt (tuned sets, 1 thread), pwclo-id-t1,
-pwclo-id-t1-ground (pitch, roll and height from the road) and pwclo-id-t1-gicp (the shipped
-model, 1 thread), all from the identity guess; segments of 10, 20, 30 m every 5 frames (the
+pwclo-id-t1-ground (pitch, roll and height from the road), pwclo-id-t1-ground-mirror (that and
+the mirror-averaged rotation) and pwclo-id-t1-gicp (the shipped model, 1 thread), all from the identity guess; segments of 10, 20, 30 m every 5 frames (the
 sequences are short: not KITTI's 100..800 m).
 
 Options:
@@ -62,7 +62,7 @@ gen() {
   [ -d "$root/sequences/$s/velodyne" ] && return 0
   "$build/pwclo_synth" --out "$root" --sequence "$s" --frames "$n" --threads 1 --quiet "$@"
 }
-refines=none,ground,gicp lengths=10,20,30
+refines=none,ground,ground-mirror,gicp lengths=10,20,30
 common=(--methods "$methods" --threads 1 --guesses identity --pcl-guess identity --refine "$refines"
   --baseline-params tuned --lengths "$lengths" --step 5)
 for t in "${tables[@]}"; do

@@ -4,8 +4,9 @@
 #   2. generate a short synthetic urban sequence with moving cars and cyclists along a turning
 #      stretch of the real KITTI 07 path (frames 230-349 by default: 66 m, a 119 degree turn);
 #   3. scan-to-scan odometry with the shipped PWCLO-Net model (alone, with pitch, roll and height
-#      from the road planes: --ground-alignment, and with the GICP refinement after it: --refine
-#      gicp) and PCL's ICP point-to-point, point-to-plane, GICP and NDT with
+#      from the road planes: --ground-alignment, with that and the mirror-averaged rotation:
+#      --mirror-average-rotation, and with the GICP refinement after it: --refine gicp) and PCL's
+#      ICP point-to-point, point-to-plane, GICP and NDT with
 #      their tuned parameter sets (pwclo_odometry, same data, same machine);
 #   4. the KITTI metric of every method beside the others with the time per frame pair, and plots
 #      (pwclo_eval, through scripts/benchmark.sh: the same comparison on a short sequence).
@@ -40,9 +41,10 @@ fi
 echo; echo "== 2. odometry ($methods) and 3. the KITTI metric (segments of 10..50 m: the sequence is short)"
 # PCL's methods start each pair at the previous pair's motion; the shipped model (a reduced one:
 # docs/model-card.md) is steadier from the identity. One libtorch thread: at N = 2048 more are no
-# faster (docs/benchmarks.md). --refine none,ground,gicp: the network alone, with the ground
-# alignment (pitch, roll and height from the road) and with the GICP refinement the docs
-# recommend. --force: the data is new.
+# faster (docs/benchmarks.md). --refine none,ground,ground-mirror,gicp: the network alone, with the
+# ground alignment (pitch, roll and height from the road), with that and the mirror-averaged
+# rotation (the learned recommendation, docs/model-card.md) and with the GICP refinement.
+# --force: the data is new.
 PWCLO_BUILD_DIR=$build scripts/benchmark.sh --data "$work/data" --sequences 00 --out "$work" --methods "$methods" \
-  --model "$model" --threads 1 --guesses identity --refine none,ground,gicp --baseline-params "$baseline_params" \
+  --model "$model" --threads 1 --guesses identity --refine none,ground,ground-mirror,gicp --baseline-params "$baseline_params" \
   --lengths 10,20,30,40,50 --step 5 --force

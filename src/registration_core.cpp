@@ -58,15 +58,21 @@ pwclo::Points mirroredY(pwclo::Points points) {
   return points;
 }
 
-/// The midpoint of the direct estimate and the mirrored one brought back (RegistrationOptions::
-/// mirror_average): the output transform and each level's; the mask and the raw outputs stay the
-/// direct run's.
-pwclo::PoseEstimate mirrorAveraged(pwclo::PoseEstimate direct, const pwclo::PoseEstimate& mirrored) {
-  direct.transform = pwclo::interpolatePose(direct.transform, pwclo::mirrorY(mirrored.transform), 0.5);
+/// The midpoint of `direct` and `mirrored` brought back (mirrorY): the whole pose, or (kRotation)
+/// the rotation only, the translation `direct`'s.
+SE3 mirrorMidpoint(const SE3& direct, const SE3& mirrored, MirrorPart part) {
+  SE3 mid = pwclo::interpolatePose(direct, pwclo::mirrorY(mirrored), 0.5);
+  if (part == MirrorPart::kRotation) mid.topRightCorner<3, 1>() = direct.topRightCorner<3, 1>();
+  return mid;
+}
+
+/// The direct estimate averaged with the mirrored one (RegistrationOptions::mirror_average): the
+/// output transform and each level's; the mask and the raw outputs stay the direct run's.
+pwclo::PoseEstimate mirrorAveraged(pwclo::PoseEstimate direct, const pwclo::PoseEstimate& mirrored, MirrorPart part) {
+  direct.transform = mirrorMidpoint(direct.transform, mirrored.transform, part);
   for (std::size_t l = 0; l < direct.level_transforms.size(); ++l)
     if (direct.has_level[l])
-      direct.level_transforms[l] =
-          pwclo::interpolatePose(direct.level_transforms[l], pwclo::mirrorY(mirrored.level_transforms[l]), 0.5);
+      direct.level_transforms[l] = mirrorMidpoint(direct.level_transforms[l], mirrored.level_transforms[l], part);
   return direct;
 }
 
@@ -183,7 +189,8 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
   for (int it = 0; it < iterations; ++it) {
     r.last_prewarp = current;
     r.estimate = estimateOnce(current, false);
-    if (options_.mirror_average) r.estimate = mirrorAveraged(r.estimate, estimateOnce(current, true));
+    if (options_.mirror_average)
+      r.estimate = mirrorAveraged(r.estimate, estimateOnce(current, true), options_.mirror_part);
     r.last_increment = r.estimate.transform;
     current = r.estimate.transform * current;
     r.iterations = it + 1;

@@ -108,9 +108,15 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// part of the network's error that is not mirror-symmetric (a drift of yaw and roll); the
   /// network's time doubles. Measured with the N = 4096 fine-tune: better on validation, worse in
   /// r_rel on most held-out sequences (a pitch bias does not mirror): not recommended
-  /// (docs/network.md, "Mirror averaging"). The caches are kept.
-  void setMirrorAveraging(bool enabled) { core_->options().mirror_average = enabled; }
+  /// (docs/network.md, "Mirror averaging"). `part` = MirrorPart::kRotation averages the rotation
+  /// only and keeps the direct run's translation (docs/model-card.md, "Mirror-averaged rotation").
+  /// The caches are kept.
+  void setMirrorAveraging(bool enabled, MirrorPart part = MirrorPart::kPose) {
+    core_->options().mirror_average = enabled;
+    core_->options().mirror_part = part;
+  }
   bool getMirrorAveraging() const { return core_->options().mirror_average; }
+  MirrorPart getMirrorPart() const { return core_->options().mirror_part; }
   /// The geometric refinement after the network (refinement.h): Refinement::kNone (the default:
   /// the paper's network alone), kPointToPlane or kGICP, with at most `max_iterations` (>= 1)
   /// iterations; the other settings keep their values (RefinementOptions' defaults at first).

@@ -13,6 +13,12 @@
 
 namespace pcl_pwclo {
 
+/// What mirror averaging averages (RegistrationOptions::mirror_part).
+enum class MirrorPart {
+  kPose,      ///< the midpoint of the two poses: rotation (slerp) and translation (mean)
+  kRotation,  ///< the rotation's midpoint; the translation the direct run's
+};
+
 /// Options of the registration, with the paper's defaults.
 struct RegistrationOptions {
   std::string model_path;               ///< empty: the shipped default model (pwclo::defaultModelPath)
@@ -25,6 +31,9 @@ struct RegistrationOptions {
   /// part of the network's error that is not mirror-symmetric (docs/network.md, "Mirror
   /// averaging"); twice the network's time.
   bool mirror_average = false;
+  /// With mirror_average: the whole pose, or the rotation only (the mirrored run misjudges a
+  /// highway's speed, docs/model-card.md, "Mirror-averaged rotation").
+  MirrorPart mirror_part = MirrorPart::kPose;
   /// Not in the paper: pitch, roll and height from the road planes fitted to the two clouds
   /// (pwclo::alignToGround; docs/network.md, "Pitch, roll and height from the road"), applied to
   /// the final transform; the network's yaw and translation along the road kept.

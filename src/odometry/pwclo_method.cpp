@@ -21,7 +21,7 @@ class PwcloOdometry : public OdometryMethod {
     reg_.setDevice(o.device);
     reg_.setNumThreads(o.threads);
     reg_.setSeed(o.seed);
-    reg_.setMirrorAveraging(o.mirror_average);
+    reg_.setMirrorAveraging(o.mirror_average, o.mirror_part);
     reg_.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
     reg_.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
     reg_.setLevelGroundCut(o.preprocess.level_ground_cut);
@@ -44,7 +44,10 @@ class PwcloOdometry : public OdometryMethod {
         << (o.preprocess.level_ground_cut ? ")" : "; the model was trained with it)");
     }
     if (o.ground_alignment) s << ", pitch, roll and height from the fitted road planes";
-    if (o.mirror_average) s << ", mirror averaging (the pair and its mirror image, midpoint)";
+    if (o.mirror_average) {
+      s << ", mirror averaging (the pair and its mirror image, midpoint"
+        << (o.mirror_part == MirrorPart::kRotation ? " of the rotation; the direct translation)" : ")");
+    }
     const RefinementOptions& r = reg_.getRefinementOptions();
     if (r.method != Refinement::kNone) {
       s << ", refinement " << refinementName(r.method) << " (mask-weighted, at most " << r.max_iterations

@@ -185,6 +185,21 @@ TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredE
   reg.setInputSource(scan(3));
   reg.align(out);
   EXPECT_EQ(reg.getEncodeCount() - before, 2u);
+
+  // MirrorPart::kRotation: the same rotation midpoint, the direct run's translation.
+  PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> rot;
+  rot.setNumThreads(2);
+  rot.setMirrorAveraging(true, MirrorPart::kRotation);
+  EXPECT_EQ(rot.getMirrorPart(), MirrorPart::kRotation);
+  rot.setInputSource(source);
+  rot.setInputTarget(target);
+  rot.align(out);
+  ASSERT_TRUE(rot.hasConverged());
+  const SE3 rotation_only = rot.getFinalTransformation().cast<double>();
+  EXPECT_LT((rotation_only.topRightCorner<3, 1>() - direct.topRightCorner<3, 1>()).norm(), 1e-5) << rotation_only;
+  EXPECT_LT((rotation_only.topLeftCorner<3, 3>() - expected.topLeftCorner<3, 3>()).cwiseAbs().maxCoeff(), 1e-5)
+      << rotation_only;
+  EXPECT_GT((direct.topRightCorner<3, 1>() - expected.topRightCorner<3, 1>()).norm(), 1e-4);  // else it shows nothing
 }
 
 // A model that records the level ground cut (pwclo_swa --level-ground-cut stamps it) is run with
@@ -281,6 +296,7 @@ TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
 // a road fit was refused: with the ground cut of a sensor 9 m up (--sensor-height 9: z < -8.45 m)
 // no point lies under the cut, so no pair is aligned. The summary keeps every line however long
 // the parameters line is (a model path of 300 characters, mirror averaging, a refinement).
+// --mirror-average-rotation is named in the parameters and excludes --mirror-average.
 TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned) {
   const std::string long_dir = dir_->file(std::string(150, 'm') + "/" + std::string(150, 'n'));
   std::filesystem::create_directories(long_dir);
@@ -293,7 +309,8 @@ TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned
                             "' --dataset " + dir_->file("synth") + " --sequence 00 --threads 2 --quiet --out " + out +
                             " " + args + " > /dev/null 2> " + dir_->file("odometry_err.txt");
     const int rc = std::system(cmd.c_str());
-    summary = pwclo::readFileBytes(out + "/00_summary.txt");
+    const std::string summary_path = out + "/00_summary.txt";
+    summary = std::filesystem::exists(summary_path) ? pwclo::readFileBytes(summary_path) : "";
     err = pwclo::readFileBytes(dir_->file("odometry_err.txt"));
     return rc;
   };
@@ -311,6 +328,12 @@ TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned
       << err;
   EXPECT_NE(err.find("no road plane in the"), std::string::npos) << err;  // the registration's PCL_WARN
 
-  ASSERT_EQ(run("", summary, err), 0) << err;
+  ASSERT_EQ(run("--mirror-average-rotation", summary, err), 0) << err;
   EXPECT_EQ(summary.find("ground_aligned_pairs"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("mirror averaging (the pair and its mirror image, midpoint of the rotation; the direct "
+                         "translation)"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(run("--mirror-average --mirror-average-rotation", summary, err), 0);
+  EXPECT_NE(err.find("excludes"), std::string::npos) << err;
 }

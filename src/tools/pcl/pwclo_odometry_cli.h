@@ -150,11 +150,22 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
                "pwclo: take pitch, roll and height from the road planes fitted to the two scans, the network's yaw "
                "and translation along the road kept (not in the paper; PWCLORegistration::setGroundAlignment; "
                "docs/network.md, \"Pitch, roll and height from the road\")");
-  app.add_flag("--mirror-average", a.net.mirror_average,
-               "pwclo: also register the pair mirrored across the sensor's x-z plane (y -> -y) and take the midpoint "
-               "of the two estimates (not in the paper; twice the network's time; measured with the N = 4096 "
-               "fine-tune: better on validation, worse in r_rel on most held-out sequences: not recommended; "
-               "docs/network.md, \"Mirror averaging\")");
+  auto* mirror = app.add_flag(
+      "--mirror-average", a.net.mirror_average,
+      "pwclo: also register the pair mirrored across the sensor's x-z plane (y -> -y) and take the midpoint "
+      "of the two estimates (not in the paper; twice the network's time; measured with the N = 4096 "
+      "fine-tune: better on validation, worse in r_rel on most held-out sequences: not recommended; "
+      "docs/network.md, \"Mirror averaging\")");
+  app.add_flag_callback(
+         "--mirror-average-rotation",
+         [&a] {
+           a.net.mirror_average = true;
+           a.net.mirror_part = pcl_pwclo::MirrorPart::kRotation;
+         },
+         "pwclo: mirror averaging of the rotation only, the translation the direct run's (not in the paper; "
+         "twice the network's time; PWCLORegistration::setMirrorAveraging(true, MirrorPart::kRotation); "
+         "docs/model-card.md, \"Mirror-averaged rotation\")")
+      ->excludes(mirror);
   app.add_option("--refine", a.refine_name,
                  "pwclo: geometric refinement after the network: none (the network alone) | point-to-plane | gicp")
       ->capture_default_str()
