@@ -109,9 +109,9 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// network's time doubles. Measured with the N = 4096 fine-tune: better on validation, worse in
   /// r_rel on most held-out sequences (a pitch bias does not mirror): not recommended
   /// (docs/network.md, "Mirror averaging"). `part` = MirrorPart::kRotation averages the rotation
-  /// only and keeps the direct run's translation: with setGroundAlignment(true), recommended at
-  /// urban and country speeds where twice the network's time is affordable (docs/model-card.md,
-  /// "Mirror-averaged rotation"). The caches are kept.
+  /// only and keeps the direct run's translation: with setGroundAlignment(true) it lowers the mean
+  /// held-out rotation error, not on every route (docs/model-card.md, "Mirror-averaged
+  /// rotation"). The caches are kept.
   void setMirrorAveraging(bool enabled, MirrorPart part = MirrorPart::kPose) {
     core_->options().mirror_average = enabled;
     core_->options().mirror_part = part;
