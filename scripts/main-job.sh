@@ -43,7 +43,7 @@ echo; echo "== 2. odometry ($methods) and 3. the KITTI metric (segments of 10..5
 # docs/model-card.md) is steadier from the identity. One libtorch thread: at N = 2048 more are no
 # faster (docs/benchmarks.md). --refine none,ground,ground-mirror,gicp: the network alone, with the
 # ground alignment (pitch, roll and height from the road), with that and the mirror-averaged
-# rotation (the learned recommendation, docs/model-card.md) and with the GICP refinement.
+# rotation (an option, docs/model-card.md, "Mirror-averaged rotation") and with the GICP refinement.
 # --force: the data is new.
 PWCLO_BUILD_DIR=$build scripts/benchmark.sh --data "$work/data" --sequences 00 --out "$work" --methods "$methods" \
   --model "$model" --threads 1 --guesses identity --refine none,ground,ground-mirror,gicp --baseline-params "$baseline_params" \
