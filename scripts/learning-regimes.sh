@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Where learning wins, measured (issue 14, item 3; docs/benchmarks.md, "Where learning wins"):
 # every method (PCL's four with their tuned parameter sets, PWCLO-Net alone, with the ground
-# alignment and with --refine gicp), the identity guess for all, on held-out synthetic sequences, in three regimes:
+# alignment, with the mirror-averaged rotation on top and with --refine gicp), the identity guess
+# for all, on held-out synthetic sequences, in three regimes:
 #   full   every scan (10 Hz)                       - (c) no initial guess at all
 #   5hz    every 2nd scan, 3.3hz every 3rd scan     - (a) lower frame rates
 #   crowd  --traffic-scale 3 (three times the moving traffic per km) - (b) crowded scenes
@@ -24,8 +25,9 @@ objects):
   WORK/done/data      00 urban seed 801, 01 highway seed 802 (100 frames each)
 Every table: rows icp, icp_plane, gicp, ndt (tuned sets, 1 thread), pwclo-id-t1,
 pwclo-id-t1-ground (pitch, roll and height from the road), pwclo-id-t1-ground-mirror (that and
-the mirror-averaged rotation) and pwclo-id-t1-gicp (the shipped model, 1 thread), all from the identity guess; segments of 10, 20, 30 m every 5 frames (the
-sequences are short: not KITTI's 100..800 m).
+the mirror-averaged rotation) and pwclo-id-t1-gicp (the shipped model, 1 thread), all from the
+identity guess; segments of 10, 20, 30 m every 5 frames (the sequences are short: not KITTI's
+100..800 m).
 
 Options:
   --work DIR       work folder (default work); tables in DIR/regimes/TABLE/eval/table.md and

@@ -200,7 +200,6 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
       if (!s->ground) s->ground = pwclo::fitGroundPlane(s->raw, options_.preprocess);
     r.source_ground = *source_->ground;
     r.target_ground = *target_->ground;
-    r.ground_aligned = r.source_ground.fitted && r.target_ground.fitted;
     current = pwclo::alignToGround(current, r.source_ground, r.target_ground);
   }
   r.final_transform = current;

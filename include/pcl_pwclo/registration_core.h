@@ -75,10 +75,11 @@ class RegistrationCore {
     bool valid = false;            ///< finite, proper rotation
     pwclo::PoseEstimate estimate;  ///< the last network output
     pwclo::SE3 last_prewarp;       ///< the transform applied to the source before the last run
-    /// ground_alignment: applied (both road planes fitted), and the two fits; false without the
-    /// option or when a fit was refused (the network's pitch, roll and height then stand).
-    bool ground_aligned = false;
+    /// ground_alignment: the two road fits (unfitted without the option).
     pwclo::GroundPlane source_ground, target_ground;
+    /// Whether the ground alignment was applied: both road planes fitted; false without the option
+    /// or when a fit was refused (the network's pitch, roll and height then stand).
+    bool groundAligned() const { return source_ground.fitted && target_ground.fitted; }
   };
   /// Runs the network `iterations` times, each on the source re-warped by the current estimate,
   /// starting from `guess` (docs/design.md, "Frames and conventions": the guess pre-warps the

@@ -170,8 +170,8 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
   const RegistrationCore::Result r = core_->align(guess.template cast<double>(), max_iterations_);
   nr_iterations_ = r.iterations;
   converged_ = r.valid;
-  ground_aligned_ = r.ground_aligned;
-  if (core_->options().ground_alignment && !r.ground_aligned) {
+  ground_aligned_ = r.groundAligned();
+  if (core_->options().ground_alignment && !ground_aligned_) {
     const char* which = r.source_ground.fitted   ? "target cloud"
                         : r.target_ground.fitted ? "source cloud"
                                                  : "source and target clouds";
