@@ -98,6 +98,14 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   } else if (augment) {
     out.T_gt = augmentPair(out.pc1, out.T_gt, sampleAugmentation(augmentation_, rng));
   }
+  // --mirror-augmentation: the whole pair and its ground truth mirrored left-right
+  // (AugmentationOptions::mirror); M T M is a rigid motion again.
+  if (augment && augmentation_.mirror && rng.uniform() < 0.5) {
+    mirrorPoints(out.pc1);
+    mirrorPoints(out.pc2);
+    const SE3 M = leftRightMirror();
+    out.T_gt = M * out.T_gt * M;
+  }
   out.T_gt = orthonormalize(out.T_gt);
   out.q_gt = rotationToQuat(out.T_gt.topLeftCorner<3, 3>());
   out.t_gt = out.T_gt.topRightCorner<3, 1>();

@@ -115,6 +115,16 @@ void transformScan(Scan& scan, const SE3& T) {
   transformXyz(scan, T);
 }
 
+SE3 leftRightMirror() {
+  SE3 M = SE3::Identity();
+  M(1, 1) = -1.0;
+  return M;
+}
+
+void mirrorPoints(Points& points) {
+  points.col(1) = -points.col(1);
+}
+
 SE3 augmentPair(Points& pc1, const SE3& T_gt, const SE3& T_aug) {
   transformPoints(pc1, T_aug);
   return T_gt * inverse(T_aug);

@@ -139,6 +139,68 @@ TEST(PairDatasetTest, NoAttitudeAugmentationKeepsTheVertical) {
   EXPECT_GT(yaw_sum, 0.01);  // the yaw is still drawn
 }
 
+// --mirror-augmentation: a mirrored pair is the unmirrored one's clouds with y -> -y (the same
+// sampling draws) and a ground truth that carries the mirrored PC1 onto the mirrored scan j-1 (a
+// static world: exactly), turning right where the sensor turned left and moving to the other side;
+// about half the pairs are mirrored.
+TEST(PairDatasetTest, MirrorAugmentationMirrorsBothCloudsAndTheGroundTruth) {
+  pwclo_test::TempDir dir;
+  Rng wr(11);
+  Points world(3000, 3);
+  for (Eigen::Index i = 0; i < world.rows(); ++i)
+    world.row(i) << float(wr.uniform(-25, 40)), float(wr.uniform(-25, 25)), float(wr.uniform(-1.0, 4));
+  const double yaw = 0.03;
+  std::vector<SE3> lidar{SE3::Identity()};
+  for (int j = 1; j < 3; ++j)
+    lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), yaw), Vec3(1.0, 0.4, 0.0)));
+  pwclo_test::writeWorldDataset(dir.path(), "00", world, lidar);
+  AugmentationOptions still;  // no tilt, turn or shift: only the mirror
+  still.pitch_sigma = still.yaw_sigma = still.roll_sigma = 0.0;
+  still.tx_sigma_m = still.ty_sigma_m = still.tz_sigma_m = 0.0;
+  AugmentationOptions mirrored = still;
+  mirrored.mirror = true;
+  const PairDataset plain(dir.path(), {"00"}, small(), still), ours(dir.path(), {"00"}, small(), mirrored);
+  Scan scan0 = KittiSequence(dir.path(), "00").scan(0);
+  int mirrored_count = 0;
+  const int draws = 200;
+  for (int seed = 1; seed <= draws; ++seed) {
+    Rng r1(seed), r2(seed);
+    const PairSample p = plain.get(1, r1, true), q = ours.get(1, r2, true);
+    EXPECT_NEAR(p.q_gt[3], std::sin(yaw / 2), 1e-9);
+    if (q.q_gt[3] > 0.0) {  // not mirrored: the same pair
+      EXPECT_TRUE(samePair(p, q)) << "seed " << seed;
+      continue;
+    }
+    ++mirrored_count;
+    EXPECT_NEAR(q.q_gt[3], -std::sin(yaw / 2), 1e-9);  // turns right
+    EXPECT_NEAR(q.t_gt.x(), p.t_gt.x(), 1e-9);
+    EXPECT_NEAR(q.t_gt.y(), -p.t_gt.y(), 1e-9);  // moves to the other side
+    EXPECT_NEAR(std::abs(q.T_gt.topLeftCorner<3, 3>().determinant() - 1.0), 0.0, 1e-12);
+    EXPECT_TRUE((q.pc1.col(0).array() == p.pc1.col(0).array()).all());
+    EXPECT_TRUE((q.pc1.col(1).array() == -p.pc1.col(1).array()).all());
+    EXPECT_TRUE((q.pc2.col(1).array() == -p.pc2.col(1).array()).all());
+    if (mirrored_count > 2) continue;  // the geometry below for a few pairs: O(N x scan)
+    Points mapped = q.pc1;
+    transformPoints(mapped, q.T_gt);
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < mapped.rows(); ++i) {
+      double nearest = 1e9;
+      for (Eigen::Index k = 0; k < scan0.rows(); ++k) {
+        const Vec3 s(scan0(k, 0), -scan0(k, 1), scan0(k, 2));  // the mirrored scan j-1
+        nearest = std::min(nearest, (s - mapped.row(i).transpose().cast<double>()).norm());
+      }
+      worst = std::max(worst, nearest);
+    }
+    EXPECT_LT(worst, 1e-4) << "seed " << seed;
+  }
+  // Binomial(200, 1/2): 100 +- 7 (one sigma); 70..130 is over 4 sigma.
+  EXPECT_GT(mirrored_count, 70);
+  EXPECT_LT(mirrored_count, 130);
+  // Not in validation (augment = false).
+  Rng r(1);
+  EXPECT_GT(ours.get(1, r, false).q_gt[3], 0.0);
+}
+
 TEST(PairDatasetTest, BadSplits) {
   pwclo_test::TempDir dir;
   writeTinyDataset(dir.path(), "00", 3);

@@ -68,7 +68,22 @@ struct AugmentationOptions {
   /// motion, in which both clouds are cut in their own frames (docs/network.md, "Augmentation
   /// order"). Draws the same numbers, before the point sampling instead of after it.
   bool before_crop = false;
+  /// Not in the paper (pwclo_train --mirror-augmentation): with probability 1/2 a training pair is
+  /// mirrored left-right, both clouds (sensor y -> -y) and the ground truth with them
+  /// (T -> M T M, M = diag(1, -1, 1): the yaw and the lateral motion change sign), after the
+  /// paper's augmentation. A mirrored world is as real as the world (a road driven on the other
+  /// side, a sensor spinning the other way), so the network sees every left turn as often as the
+  /// right one and a yaw bias learned from one-sided scenes has nothing to feed on
+  /// (docs/network.md, "Mirrored training pairs"). One draw a pair, after the others, so the
+  /// stream of a run without it is unchanged.
+  bool mirror = false;
 };
+
+/// The left-right mirror of the sensor frame, M = diag(1, -1, 1) as a transform (det -1: not a
+/// rigid motion). A pair mirrored as M PC1, M PC2 has the ground truth M T M.
+SE3 leftRightMirror();
+/// Mirrors points in place (y -> -y).
+void mirrorPoints(Points& points);
 
 /// Draws T_aug and returns it in the sensor frame (the camera axes mapped to the sensor's:
 /// camera x = -lidar y, camera y = -lidar z, camera z = lidar x).

@@ -1,6 +1,6 @@
 // The training-distribution flags shared by pwclo_train and pwclo_swa (whose BatchNorm statistics
-// should see the training distribution): the order of the augmentation, whether it tilts PC1, and
-// the ground cut's plane.
+// should see the training distribution): the order of the augmentation, whether it tilts PC1,
+// whether it mirrors half the pairs, and the ground cut's plane.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -14,6 +14,7 @@ struct AugmentationFlags {
   bool before_crop = false;
   bool no_attitude = false;
   bool level_ground_cut = false;
+  bool mirror = false;
 
   void add(CLI::App& app) {
     app.add_flag("--augment-before-crop", before_crop,
@@ -26,9 +27,14 @@ struct AugmentationFlags {
                  "not in the paper: cut the ground parallel to the road plane fitted to each scan, not level in the "
                  "sensor frame; a model trained with it is run with it (pwclo_odometry --level-ground-cut; "
                  "docs/network.md, \"Level ground cut\")");
+    app.add_flag("--mirror-augmentation", mirror,
+                 "not in the paper: mirror half of the training pairs left-right, both clouds and the ground "
+                 "truth (the yaw and the lateral motion change sign), so that left and right turns are equally "
+                 "common (docs/network.md, \"Mirrored training pairs\")");
   }
   void apply(pwclo::AugmentationOptions& a) const {
     a.before_crop = before_crop;
+    a.mirror = mirror;
     if (no_attitude) a.pitch_sigma = a.roll_sigma = 0.0;
   }
   void apply(pwclo::PreprocessOptions& p) const { p.level_ground_cut = level_ground_cut; }

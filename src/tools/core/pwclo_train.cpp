@@ -164,6 +164,10 @@ int main(int argc, char** argv) {
         o.model = num_points == 8192 ? pwclo::nn::ModelConfig{} : pwclo::nn::ModelConfig::reduced(num_points, m);
         o.model.mode = m;
         for (const std::string& a : ablations) pwclo::nn::applyAblation(o.model, a);
+        if (no_augment && augmentation_flags.mirror)
+          throw pwclo::Error(
+              "--mirror-augmentation is part of the augmentation, which --no-augment turns off: "
+              "give one of the two");
         o.augment = !no_augment;
         augmentation_flags.apply(o.augmentation);
         augmentation_flags.apply(o.preprocess);
