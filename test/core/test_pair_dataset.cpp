@@ -13,12 +13,26 @@
 using namespace pwclo;
 
 namespace {
-// A tiny KITTI-layout dataset: random points of a static world seen from a moving sensor.
-void writeTinyDataset(const std::string& root, const std::string& seq, std::size_t frames, bool with_gt = true) {
-  Rng rng(4);
+// 3,000 uniform random points in the box [x0, x1] x [y0, y1] x [z0, z1].
+Points randomWorld(std::uint64_t seed, double x0, double x1, double y0, double y1, double z0, double z1) {
+  Rng rng(seed);
   Points world(3000, 3);
   for (Eigen::Index i = 0; i < world.rows(); ++i)
-    world.row(i) << float(rng.uniform(-25, 40)), float(rng.uniform(-25, 25)), float(rng.uniform(-1.0, 4));
+    world.row(i) << float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)), float(rng.uniform(z0, z1));
+  return world;
+}
+
+// The largest distance from a point of `points` to its nearest point of `cloud` (brute force).
+double farthestFromCloud(const Points& points, const Points& cloud) {
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    worst = std::max(worst, double((cloud.rowwise() - points.row(i)).rowwise().norm().minCoeff()));
+  return worst;
+}
+
+// A tiny KITTI-layout dataset: random points of a static world seen from a moving sensor.
+void writeTinyDataset(const std::string& root, const std::string& seq, std::size_t frames, bool with_gt = true) {
+  const Points world = randomWorld(4, -25, 40, -25, 25, -1.0, 4);
   std::vector<SE3> lidar{SE3::Identity()};
   for (std::size_t j = 1; j < frames; ++j)
     lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 0.02), Vec3(1.0, 0.0, 0.0)));
@@ -86,10 +100,7 @@ TEST(PairDatasetTest, AugmentationMovesPC1AndKeepsTheGroundTruthConsistent) {
 // carries each point of PC1 onto a point of scan j-1 (a static world: exactly).
 TEST(PairDatasetTest, AugmentationBeforeTheCropCutsPC1InItsOwnFrame) {
   pwclo_test::TempDir dir;
-  Rng wr(9);
-  Points world(3000, 3);
-  for (Eigen::Index i = 0; i < world.rows(); ++i)
-    world.row(i) << float(wr.uniform(-35, 45)), float(wr.uniform(-35, 35)), float(wr.uniform(-1.8, 4));
+  const Points world = randomWorld(9, -35, 45, -35, 35, -1.8, 4);
   std::vector<SE3> lidar{SE3::Identity()};
   for (int j = 1; j < 3; ++j) lidar.push_back(lidar.back() * makeSE3(Mat3(Mat3::Identity()), Vec3(1.0, 0.0, 0.0)));
   pwclo_test::writeWorldDataset(dir.path(), "00", world, lidar);
@@ -101,26 +112,21 @@ TEST(PairDatasetTest, AugmentationBeforeTheCropCutsPC1InItsOwnFrame) {
   AugmentationOptions early = big;
   early.before_crop = true;
   const PairDataset paper(dir.path(), {"00"}, pre, big), ours(dir.path(), {"00"}, pre, early);
-  const Scan scan0 = KittiSequence(dir.path(), "00").scan(0);
+  const Points scan0 = KittiSequence(dir.path(), "00").scan(0).leftCols<3>();
   int paper_below = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Rng r1(seed), r2(seed);
     const PairSample p = paper.get(1, r1, true), q = ours.get(1, r2, true);
     EXPECT_GT((q.T_gt - p.T_gt).norm(), 1e-6);  // moved: not the identity augmentation
     for (Eigen::Index i = 0; i < p.pc1.rows(); ++i) paper_below += p.pc1(i, 2) < pre.ground_z_m;
-    Points mapped = q.pc1;
-    transformPoints(mapped, q.T_gt);
-    double worst = 0.0;
     for (Eigen::Index i = 0; i < q.pc1.rows(); ++i) {
       EXPECT_GE(q.pc1(i, 2), pre.ground_z_m);
       EXPECT_LT(std::abs(q.pc1(i, 0)), pre.crop_x_m);
       EXPECT_LT(std::abs(q.pc1(i, 1)), pre.crop_y_m);
-      double nearest = 1e9;
-      for (Eigen::Index k = 0; k < scan0.rows(); ++k)
-        nearest = std::min(nearest, double((scan0.row(k).head<3>() - mapped.row(i)).norm()));
-      worst = std::max(worst, nearest);
     }
-    EXPECT_LT(worst, 1e-4) << "seed " << seed;
+    Points mapped = q.pc1;
+    transformPoints(mapped, q.T_gt);
+    EXPECT_LT(farthestFromCloud(mapped, scan0), 1e-4) << "seed " << seed;
   }
   EXPECT_GT(paper_below, 0);  // the paper's order leaves points of PC1 below its own cut
 }
@@ -145,10 +151,7 @@ TEST(PairDatasetTest, NoAttitudeAugmentationKeepsTheVertical) {
 // about half the pairs are mirrored.
 TEST(PairDatasetTest, MirrorAugmentationMirrorsBothCloudsAndTheGroundTruth) {
   pwclo_test::TempDir dir;
-  Rng wr(11);
-  Points world(3000, 3);
-  for (Eigen::Index i = 0; i < world.rows(); ++i)
-    world.row(i) << float(wr.uniform(-25, 40)), float(wr.uniform(-25, 25)), float(wr.uniform(-1.0, 4));
+  const Points world = randomWorld(11, -25, 40, -25, 25, -1.0, 4);
   const double yaw = 0.03;
   std::vector<SE3> lidar{SE3::Identity()};
   for (int j = 1; j < 3; ++j)
@@ -160,7 +163,8 @@ TEST(PairDatasetTest, MirrorAugmentationMirrorsBothCloudsAndTheGroundTruth) {
   AugmentationOptions mirrored = still;
   mirrored.mirror = true;
   const PairDataset plain(dir.path(), {"00"}, small(), still), ours(dir.path(), {"00"}, small(), mirrored);
-  Scan scan0 = KittiSequence(dir.path(), "00").scan(0);
+  Points mirrored_scan0 = KittiSequence(dir.path(), "00").scan(0).leftCols<3>();
+  mirrorPoints(mirrored_scan0);
   int mirrored_count = 0;
   const int draws = 200;
   for (int seed = 1; seed <= draws; ++seed) {
@@ -182,16 +186,7 @@ TEST(PairDatasetTest, MirrorAugmentationMirrorsBothCloudsAndTheGroundTruth) {
     if (mirrored_count > 2) continue;  // the geometry below for a few pairs: O(N x scan)
     Points mapped = q.pc1;
     transformPoints(mapped, q.T_gt);
-    double worst = 0.0;
-    for (Eigen::Index i = 0; i < mapped.rows(); ++i) {
-      double nearest = 1e9;
-      for (Eigen::Index k = 0; k < scan0.rows(); ++k) {
-        const Vec3 s(scan0(k, 0), -scan0(k, 1), scan0(k, 2));  // the mirrored scan j-1
-        nearest = std::min(nearest, (s - mapped.row(i).transpose().cast<double>()).norm());
-      }
-      worst = std::max(worst, nearest);
-    }
-    EXPECT_LT(worst, 1e-4) << "seed " << seed;
+    EXPECT_LT(farthestFromCloud(mapped, mirrored_scan0), 1e-4) << "seed " << seed;
   }
   // Binomial(200, 1/2): 100 +- 7 (one sigma); 70..130 is over 4 sigma.
   EXPECT_GT(mirrored_count, 70);
