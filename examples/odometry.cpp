@@ -18,9 +18,11 @@ int main(int argc, char** argv) {
     const auto folder = pcl_pwclo::makeScanFolder(argv[1]);
     pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
     if (argc > 3) reg.setModelPath(argv[3]);
+    // Recommended for a ground vehicle: pitch, roll and height from the road planes (no road: the
+    // network's, with a PCL_WARN).
+    reg.setGroundAlignment(true);
     std::vector<pwclo::SE3> poses{pwclo::SE3::Identity()};
     std::vector<double> times{0.0};
-    Eigen::Matrix4f velocity = Eigen::Matrix4f::Identity();  // constant-velocity guess
     for (std::size_t j = 0; j < folder->size(); ++j) {
       Cloud::Ptr cloud = pcl_pwclo::toCloudXYZ(folder->scan(j));
       if (j == 0) {
@@ -29,9 +31,11 @@ int main(int argc, char** argv) {
       }
       reg.setInputSource(cloud);
       Cloud aligned;
-      reg.align(aligned, velocity);
-      velocity = reg.getFinalTransformation();
-      poses.push_back(poses.back() * velocity.cast<double>());  // P_j = P_{j-1} T
+      // No guess: unlike ICP, the network needs none, and it is not trained on pre-warped pairs (a
+      // constant-velocity guess makes the shipped model diverge at highway speed; docs/benchmarks.md).
+      reg.align(aligned);
+      const Eigen::Matrix4f T = reg.getFinalTransformation();
+      poses.push_back(poses.back() * T.cast<double>());  // P_j = P_{j-1} T
       times.push_back(0.1 * double(j));
       reg.swapSourceAndTarget();  // scan j (already encoded) is the next target
     }

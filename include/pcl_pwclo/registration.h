@@ -10,7 +10,9 @@
 // The network runs in the clouds' sensor frame (x forward, y left, z up): each cloud is cropped
 // (|x|, |y| < 30 m), its ground removed (z < -1.18 m, for a sensor 1.73 m above the road) and
 // N = 8192 points sampled (seeded), as in the paper. A guess G pre-warps the source; the result is
-// R * G. Inference lives in a non-templated core behind a pointer: no torch header reaches here.
+// R * G. Leave it out (the identity): the network is not trained on pre-warped pairs, and the shipped
+// model diverges from a constant-velocity guess at highway speed (docs/benchmarks.md). Inference
+// lives in a non-templated core behind a pointer: no torch header reaches here.
 //
 // setRefinement(Refinement::kPointToPlane or kGICP, n) adds, after the network, at most n
 // iterations of PCL's point-to-plane ICP or GICP on voxel-downsampled clouds, started from the

@@ -252,6 +252,7 @@ TEST(BaselineParams, TheToolRunsTunedByDefaultAndExplicitOptionsOverride) {
             std::string::npos)
       << over;
   EXPECT_NE(ndt.find("NDT resolution 2 m, step 0.2 m, max 9 iterations, epsilon 0.001"), std::string::npos) << ndt;
+  EXPECT_NE(tuned.find("\nguess constant-velocity\n"), std::string::npos) << tuned;  // PCL's default guess
 }
 
 // --stride N: every N-th scan, one pose each (pwclo_eval --gt-stride N compares them).

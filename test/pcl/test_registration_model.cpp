@@ -296,7 +296,8 @@ TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
 // a road fit was refused: with the ground cut of a sensor 9 m up (--sensor-height 9: z < -8.45 m)
 // no point lies under the cut, so no pair is aligned. The summary keeps every line however long
 // the parameters line is (a model path of 300 characters, mirror averaging, a refinement).
-// --mirror-average-rotation is named in the parameters and excludes --mirror-average.
+// --mirror-average-rotation is named in the parameters and excludes --mirror-average. PWCLO-Net's
+// guess is the identity unless --guess says otherwise (pwclo_tools::defaultGuess).
 TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned) {
   const std::string long_dir = dir_->file(std::string(150, 'm') + "/" + std::string(150, 'n'));
   std::filesystem::create_directories(long_dir);
@@ -318,6 +319,7 @@ TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned
   ASSERT_EQ(run("--ground-alignment --mirror-average --refine gicp", summary, err), 0) << err;
   EXPECT_NE(summary.find("pairs 3\n"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\npeak_rss_mib "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\nguess identity\n"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\nground_aligned_pairs 3\nground_not_aligned_pairs 0\n"), std::string::npos) << summary;
   EXPECT_EQ(err.find("warning"), std::string::npos) << err;
 
@@ -328,7 +330,8 @@ TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned
       << err;
   EXPECT_NE(err.find("no road plane in the"), std::string::npos) << err;  // the registration's PCL_WARN
 
-  ASSERT_EQ(run("--mirror-average-rotation", summary, err), 0) << err;
+  ASSERT_EQ(run("--mirror-average-rotation --guess constant-velocity", summary, err), 0) << err;
+  EXPECT_NE(summary.find("\nguess constant-velocity\n"), std::string::npos) << summary;
   EXPECT_EQ(summary.find("ground_aligned_pairs"), std::string::npos) << summary;
   EXPECT_NE(summary.find("mirror averaging (the pair and its mirror image, midpoint of the rotation; the direct "
                          "translation)"),

@@ -25,10 +25,11 @@ int main(int argc, char** argv) {
   pwclo_tools::OdometryArgs args;
   pwclo_tools::setupOdometryCli(app, args);
   CLI11_PARSE(app, argc, argv);
-  const auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_name, first, frames, stride, quiet,
+  const auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_given, first, frames, stride, quiet,
                baseline_params, base_overrides, net_, net_iterations, refine_name, refine_, sensor_height_m] = args;
   auto net = net_;
   auto refine = refine_;
+  const std::string guess_name = guess_given.empty() ? pwclo_tools::defaultGuess(method_name) : guess_given;
 
   return pwclo_tools::runTool("pwclo_odometry", [&]() -> int {
     refine.method = pcl_pwclo::parseRefinement(refine_name);

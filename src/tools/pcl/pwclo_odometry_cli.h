@@ -18,7 +18,7 @@ namespace pwclo_tools {
 
 /// What the command line sets.
 struct OdometryArgs {
-  std::string method_name, dataset, sequence = "00", scans_dir, out_dir, guess_name = "constant-velocity";
+  std::string method_name, dataset, sequence = "00", scans_dir, out_dir, guess_name;  ///< guess: empty = defaultGuess()
   std::size_t first = 0, frames = 0, stride = 1;
   bool quiet = false;
   std::string baseline_params = "tuned";  ///< PCL methods: the parameter set (parseBaselineParams)
@@ -30,6 +30,14 @@ struct OdometryArgs {
   pcl_pwclo::RefinementOptions refine;
   double sensor_height_m = 0.0;  ///< pwclo: > 0 sets the ground removal for this mount height
 };
+
+/// The guess policy when --guess is not given: the identity for PWCLO-Net, whose training pairs are
+/// never pre-warped (from constant velocity the shipped model diverges at highway speed: held-out
+/// 10, 442 % t_rel against 2.21 % from the identity, docs/benchmarks.md), constant velocity for
+/// PCL's methods, whose convergence basin it widens.
+inline std::string defaultGuess(const std::string& method) {
+  return method == "pwclo" ? "identity" : "constant-velocity";
+}
 
 /// Adds a PCL-method option that, when given, sets `field` of the parameter set (over --baseline-params).
 template <typename T>
@@ -109,8 +117,10 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       app.add_option("--scans", a.scans_dir, "a folder of .bin / .pcd / .ply scans, sorted by name (no ground truth)");
   ds->excludes(sc);
   app.add_option("--out", a.out_dir, "output folder")->required();
-  app.add_option("--guess", a.guess_name, "initial guess of each pair: identity | constant-velocity")
-      ->capture_default_str()
+  app.add_option("--guess", a.guess_name,
+                 "initial guess of each pair: identity | constant-velocity (default: identity for pwclo, which "
+                 "is not trained on pre-warped pairs and diverges from constant velocity at highway speed; "
+                 "constant-velocity for the PCL methods)")
       ->check(CLI::IsMember({"identity", "constant-velocity"}));
   app.add_option("--first", a.first, "first frame")->capture_default_str();
   app.add_option("--frames", a.frames, "number of frames (0: to the end; pwclo_eval needs the whole sequence)")
