@@ -52,12 +52,6 @@ bool isIdentity(const SE3& T) {
   return T == SE3::Identity();
 }
 
-/// The points mirrored across the x-z plane (y -> -y): the frame of pwclo::mirrorY.
-pwclo::Points mirroredY(pwclo::Points points) {
-  points.col(1) = -points.col(1);
-  return points;
-}
-
 /// The midpoint of `direct` and `mirrored` brought back (mirrorY): the whole pose, or (kRotation)
 /// the rotation only, the translation `direct`'s.
 SE3 mirrorMidpoint(const SE3& direct, const SE3& mirrored, MirrorPart part) {
@@ -150,7 +144,7 @@ const pwclo::EncodedCloud& RegistrationCore::encodedUnwarped(Slot& slot, const c
   sample(slot, which);
   pwclo::EncodedCloud& encoded = mirrored ? slot.encoded_mirrored : slot.encoded;
   if (encoded.empty()) {
-    encoded = model_->encode(mirrored ? mirroredY(slot.samples) : slot.samples);
+    encoded = model_->encode(mirrored ? pwclo::mirroredY(slot.samples) : slot.samples);
     ++encode_count_;
   }
   return encoded;
@@ -161,7 +155,7 @@ pwclo::PoseEstimate RegistrationCore::estimateOnce(const SE3& prewarp, bool mirr
   if (isIdentity(prewarp)) return model_->estimate(encodedUnwarped(*source_, "source", mirrored), target);
   // Pre-warp the sampled source by the current estimate and encode it (not cached: it depends on
   // the guess). Mirrored: the mirrored source by the mirrored pre-warp.
-  pwclo::Points warped = mirrored ? mirroredY(source_->samples) : source_->samples;
+  pwclo::Points warped = mirrored ? pwclo::mirroredY(source_->samples) : source_->samples;
   pwclo::transformPoints(warped, mirrored ? pwclo::mirrorY(prewarp) : prewarp);
   ++encode_count_;
   return model_->estimate(model_->encode(warped), target);

@@ -3,9 +3,11 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <utility>
 
 #include "pcl_pwclo/synth/labels.h"
 #include "pcl_pwclo/util/error.h"
+#include "pcl_pwclo/util/geometry.h"
 
 namespace pwclo {
 namespace {
@@ -99,12 +101,11 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
     out.T_gt = augmentPair(out.pc1, out.T_gt, sampleAugmentation(augmentation_, rng));
   }
   // --mirror-augmentation: the whole pair and its ground truth mirrored left-right
-  // (AugmentationOptions::mirror); M T M is a rigid motion again.
+  // (AugmentationOptions::mirror); mirrorY(T) = M T M is a rigid motion again.
   if (augment && augmentation_.mirror && rng.uniform() < 0.5) {
-    mirrorPoints(out.pc1);
-    mirrorPoints(out.pc2);
-    const SE3 M = leftRightMirror();
-    out.T_gt = M * out.T_gt * M;
+    out.pc1 = mirroredY(std::move(out.pc1));
+    out.pc2 = mirroredY(std::move(out.pc2));
+    out.T_gt = mirrorY(out.T_gt);
   }
   out.T_gt = orthonormalize(out.T_gt);
   out.q_gt = rotationToQuat(out.T_gt.topLeftCorner<3, 3>());

@@ -115,14 +115,9 @@ void transformScan(Scan& scan, const SE3& T) {
   transformXyz(scan, T);
 }
 
-SE3 leftRightMirror() {
-  SE3 M = SE3::Identity();
-  M(1, 1) = -1.0;
-  return M;
-}
-
-void mirrorPoints(Points& points) {
+Points mirroredY(Points points) {
   points.col(1) = -points.col(1);
+  return points;
 }
 
 SE3 augmentPair(Points& pc1, const SE3& T_gt, const SE3& T_aug) {

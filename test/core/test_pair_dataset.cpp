@@ -163,8 +163,7 @@ TEST(PairDatasetTest, MirrorAugmentationMirrorsBothCloudsAndTheGroundTruth) {
   AugmentationOptions mirrored = still;
   mirrored.mirror = true;
   const PairDataset plain(dir.path(), {"00"}, small(), still), ours(dir.path(), {"00"}, small(), mirrored);
-  Points mirrored_scan0 = KittiSequence(dir.path(), "00").scan(0).leftCols<3>();
-  mirrorPoints(mirrored_scan0);
+  const Points mirrored_scan0 = mirroredY(KittiSequence(dir.path(), "00").scan(0).leftCols<3>());
   int mirrored_count = 0;
   const int draws = 200;
   for (int seed = 1; seed <= draws; ++seed) {

@@ -79,11 +79,9 @@ struct AugmentationOptions {
   bool mirror = false;
 };
 
-/// The left-right mirror of the sensor frame, M = diag(1, -1, 1) as a transform (det -1: not a
-/// rigid motion). A pair mirrored as M PC1, M PC2 has the ground truth M T M.
-SE3 leftRightMirror();
-/// Mirrors points in place (y -> -y).
-void mirrorPoints(Points& points);
+/// The points mirrored across the sensor's x-z plane (y -> -y): the frame of pwclo::mirrorY, so a
+/// pair mirrored as mirroredY(PC1), mirroredY(PC2) has the ground truth mirrorY(T).
+Points mirroredY(Points points);
 
 /// Draws T_aug and returns it in the sensor frame (the camera axes mapped to the sensor's:
 /// camera x = -lidar y, camera y = -lidar z, camera z = lidar x).
