@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# Measures a model on the validation data of every preset, as the shipping rules of
+# docs/model-card.md ("The mirrored run's next stretch, judged over every preset") read it:
+# urban 06 (point-sampling seeds 1 and 2, segments 10..80 m) and the 60-frame validation
+# sequences of seeds 701-709 (urban 701/704/707, country 702/705/708, highway 703/706/709; seed 1,
+# segments 10, 20, 30 m), each with and without the ground alignment, plus the embedding mask's
+# moving / static weight ratio on 06 and on each preset's three 70x sequences. Never a test sequence.
+#
+# Usage: scripts/validation-suite.sh [options] MODEL OUT_DIR
+#   --synth ROOT       the training dataset holding validation sequence 06 (default data/synth)
+#   --val ROOT         where the 70x sequences live; missing ones are generated (default data/val70x)
+#   --reference DIR    a previous OUT_DIR (e.g. the shipped model's): also write the ratios to it
+#                      and the rule's score (OUT_DIR/score.txt)
+#   --no-alone         skip the runs without the ground alignment (and the rule's part E3)
+# PWCLO_BUILD_DIR (default build) holds pwclo_odometry, pwclo_eval, pwclo_mask_stats, pwclo_synth.
+# Writes OUT_DIR/metrics.csv (mode,sequence,preset,t_rel_pct,r_rel_deg_per_100m; 06 is the mean of
+# its two seeds), OUT_DIR/mask.csv (set,ratio) and the runs' logs under OUT_DIR/runs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# shellcheck source=scripts/lib/benchmark-common.sh
+source scripts/lib/benchmark-common.sh
+
+usage() { sed -n '2,19p' "$0" | cut -c3-; }
+synth=data/synth val=data/val70x reference="" alone=1
+args=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    -h | --help) usage; exit 0 ;;
+    --synth) synth=${2:?--synth needs a folder}; shift 2 ;;
+    --val) val=${2:?--val needs a folder}; shift 2 ;;
+    --reference) reference=${2:?--reference needs a folder}; shift 2 ;;
+    --no-alone) alone=0; shift ;;
+    -*) pwclo_die "unknown option '$1' (see --help)" ;;
+    *) args+=("$1"); shift ;;
+  esac
+done
+[ ${#args[@]} -eq 2 ] || pwclo_die "usage: scripts/validation-suite.sh [options] MODEL OUT_DIR (see --help)"
+model=${args[0]} out=${args[1]}
+build=${PWCLO_BUILD_DIR:-build}
+[ -f "$model" ] || pwclo_die "$model: no such model file (give a .pwclo written by pwclo_train or pwclo_swa)"
+[ -d "$synth/sequences/06" ] || pwclo_die "$synth/sequences/06: missing; write the dataset with scripts/make-synthetic-dataset.sh $synth, or pass --synth"
+if [ -n "$reference" ] && [ ! -f "$reference/metrics.csv" ]; then
+  pwclo_die "$reference/metrics.csv: missing; run this script on the reference model first (--reference takes its OUT_DIR)"
+fi
+pwclo_require_tools "$build" pwclo_odometry pwclo_eval pwclo_mask_stats
+
+# The 70x sequences: name, preset, seed (701-703 first written for the tuning of the PCL baselines).
+val_sequences=("00 urban 701" "01 country 702" "02 highway 703" "03 urban 704" "04 country 705"
+  "05 highway 706" "06 urban 707" "07 country 708" "08 highway 709")
+for entry in "${val_sequences[@]}"; do
+  read -r name preset seed <<<"$entry"
+  [ -d "$val/sequences/$name" ] && continue
+  pwclo_require_tools "$build" pwclo_synth
+  echo "writing $val/sequences/$name ($preset, seed $seed, 60 frames)"
+  "$build/pwclo_synth" --out "$val" --sequence "$name" --preset "$preset" --seed "$seed" --frames 60 --quiet
+done
+for entry in "${val_sequences[@]}"; do
+  read -r name preset seed <<<"$entry"
+  got=$(sed -n 's/^seed = //p' "$val/sequences/$name/synth.txt")
+  [ "$got" = "$seed" ] || pwclo_die "$val/sequences/$name/synth.txt: seed $got, expected $seed; move that folder away so that the validation sequence is written"
+done
+
+mkdir -p "$out/runs"
+echo "mode,sequence,preset,t_rel_pct,r_rel_deg_per_100m" >"$out/metrics.csv"
+modes=(ground)
+[ "$alone" = 1 ] && modes+=(alone)
+# odometry MODE ROOT SEQUENCE SEED: one run into $out/runs/MODE/sSEED.
+odometry() {
+  local flags=()
+  [ "$1" = ground ] && flags=(--ground-alignment)
+  "$build/pwclo_odometry" --method pwclo --model "$model" --dataset "$2" --sequence "$3" --guess identity \
+    --threads 1 --seed "$4" --quiet --out "$out/runs/$1/s$4_$(basename "$2")" "${flags[@]}" \
+    >"$out/runs/$1/odometry_$(basename "$2")_$3_s$4.log" 2>&1 ||
+    pwclo_die "pwclo_odometry failed on $2 sequence $3 (log: $out/runs/$1/odometry_$(basename "$2")_$3_s$4.log)"
+}
+# evaluate MODE ROOT SEQUENCES SEED LENGTHS: prints "sequence,t,r" rows.
+evaluate() {
+  local dir="$out/runs/$1/s$4_$(basename "$2")"
+  "$build/pwclo_eval" --gt-dir "$2" --result-dir "$dir" --sequences "$3" --lengths "$5" --out "$dir.eval" \
+    >"$dir.eval.log" 2>&1 || pwclo_die "pwclo_eval failed (log: $dir.eval.log)"
+  awk -F, -v m="$(basename "$dir")" '$1 == m && $2 ~ /^[0-9]+$/ { print $2 "," $3 "," $4 }' "$dir.eval/metrics.csv"
+}
+for mode in "${modes[@]}"; do
+  mkdir -p "$out/runs/$mode"
+  echo "$(date -u +%H:%M:%S) $mode: 06 (seeds 1, 2) and 70x 00-08"
+  odometry "$mode" "$synth" 06 1
+  odometry "$mode" "$synth" 06 2
+  for entry in "${val_sequences[@]}"; do odometry "$mode" "$val" "${entry%% *}" 1; done
+  {
+    evaluate "$mode" "$synth" 06 1 10,20,30,40,50,60,70,80
+    evaluate "$mode" "$synth" 06 2 10,20,30,40,50,60,70,80
+  } | awk -F, -v m="$mode" '{ t += $2; r += $3 } END { printf "%s,06,urban,%.6f,%.6f\n", m, t / NR, r / NR }' >>"$out/metrics.csv"
+  evaluate "$mode" "$val" 00-08 1 10,20,30 | while IFS=, read -r name t r; do
+    for entry in "${val_sequences[@]}"; do
+      read -r n preset seed <<<"$entry"
+      [ "$n" = "$name" ] && echo "$mode,$seed,$preset,$t,$r"
+    done
+  done >>"$out/metrics.csv"
+done
+
+echo "$(date -u +%H:%M:%S) mask: 06 and each preset's 70x sequences"
+echo "set,ratio" >"$out/mask.csv"
+# mask SET ROOT SEQUENCES: the "all" row's moving / static ratio.
+mask() {
+  "$build/pwclo_mask_stats" --model "$model" --dataset "$2" --sequences "$3" --threads 1 --quiet \
+    >"$out/runs/mask_$1.txt" 2>&1 || pwclo_die "pwclo_mask_stats failed (log: $out/runs/mask_$1.txt)"
+  awk -v s="$1" '$1 == "all" { print s "," $(NF - 1) }' "$out/runs/mask_$1.txt" >>"$out/mask.csv"
+}
+mask 06 "$synth" 06
+mask urban "$val" 00,03,06
+mask country "$val" 01,04,07
+mask highway "$val" 02,05,08
+column -t -s, "$out/metrics.csv"
+column -t -s, "$out/mask.csv"
+
+[ -n "$reference" ] || exit 0
+# The rule's score: a sequence's ratio is the mean of its t_rel and r_rel ratios to the reference's,
+# a preset's the mean over its sequences, the score the mean over the three presets.
+awk -F, '
+  FNR == 1 { next }
+  NR == FNR { rt[$1 "," $2] = $4; rr[$1 "," $2] = $5; next }
+  ($1 "," $2) in rt {
+    q = ($4 / rt[$1 "," $2] + $5 / rr[$1 "," $2]) / 2
+    printf "%s sequence %s (%s): t_rel %.3f / %.3f, r_rel %.3f / %.3f, ratio %.3f\n", $1, $2, $3, $4, rt[$1 "," $2], $5, rr[$1 "," $2], q
+    sum[$1 "," $3] += q; n[$1 "," $3]++
+    if (q > worst[$1]) { worst[$1] = q; worst_at[$1] = $2 }
+    modes[$1] = 1
+  }
+  END {
+    for (m in modes) {
+      score = 0; top = 0
+      split("urban country highway", presets, " ")
+      for (i = 1; i <= 3; i++) {
+        p = sum[m "," presets[i]] / n[m "," presets[i]]; score += p / 3
+        if (p > top) top = p
+        printf "%s preset %s: ratio %.3f\n", m, presets[i], p
+      }
+      printf "%s score %.3f (worst preset %.3f, worst sequence %.3f at %s)\n", m, score, top, worst[m], worst_at[m]
+    }
+  }' "$reference/metrics.csv" "$out/metrics.csv" | tee "$out/score.txt"
