@@ -124,10 +124,12 @@ awk -F, '
     printf "%s sequence %s (%s): t_rel %.3f / %.3f, r_rel %.3f / %.3f, ratio %.3f\n", $1, $2, $3, $4, rt[$1 "," $2], $5, rr[$1 "," $2], q
     sum[$1 "," $3] += q; n[$1 "," $3]++
     if (q > worst[$1]) { worst[$1] = q; worst_at[$1] = $2 }
-    modes[$1] = 1
   }
   END {
-    for (m in modes) {
+    split("ground alone", ms, " ")
+    for (k = 1; k <= 2; k++) {
+      m = ms[k]
+      if (!((m ",urban") in n)) continue
       score = 0; top = 0
       split("urban country highway", presets, " ")
       for (i = 1; i <= 3; i++) {
