@@ -75,7 +75,8 @@ odometry() {
 }
 # evaluate MODE ROOT SEQUENCES SEED LENGTHS: prints "sequence,t,r" rows.
 evaluate() {
-  local dir="$out/runs/$1/s$4_$(basename "$2")"
+  local dir
+  dir="$out/runs/$1/s$4_$(basename "$2")"
   "$build/pwclo_eval" --gt-dir "$2" --result-dir "$dir" --sequences "$3" --lengths "$5" --out "$dir.eval" \
     >"$dir.eval.log" 2>&1 || pwclo_die "pwclo_eval failed (log: $dir.eval.log)"
   awk -F, -v m="$(basename "$dir")" '$1 == m && $2 ~ /^[0-9]+$/ { print $2 "," $3 "," $4 }' "$dir.eval/metrics.csv"
