@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Measures a model on the validation data of every preset, as the shipping rules of
 # docs/model-card.md ("The mirrored run's next stretch, judged over every preset") read it:
-# urban 06 (point-sampling seeds 1 and 2, segments 10..80 m) and the 60-frame validation
-# sequences of seeds 701-709 (urban 701/704/707, country 702/705/708, highway 703/706/709; seed 1,
-# segments 10, 20, 30 m), each with and without the ground alignment, plus the embedding mask's
+# urban 06 (segments 10..80 m) and the 60-frame validation sequences of seeds 701-709 (urban
+# 701/704/707, country 702/705/708, highway 703/706/709; segments 10, 20, 30 m), each with and
+# without the ground alignment and the mean of point-sampling seeds 1 and 2, plus the embedding mask's
 # moving / static weight ratio on 06 and on each preset's three 70x sequences. Never a test sequence.
 #
 # Usage: scripts/validation-suite.sh [options] MODEL OUT_DIR
@@ -13,8 +13,8 @@
 #                      and the rule's score (OUT_DIR/score.txt)
 #   --no-alone         skip the runs without the ground alignment (and the rule's part E3)
 # PWCLO_BUILD_DIR (default build) holds pwclo_odometry, pwclo_eval, pwclo_mask_stats, pwclo_synth.
-# Writes OUT_DIR/metrics.csv (mode,sequence,preset,t_rel_pct,r_rel_deg_per_100m; 06 is the mean of
-# its two seeds), OUT_DIR/mask.csv (set,ratio) and the runs' logs under OUT_DIR/runs.
+# Writes OUT_DIR/metrics.csv (mode,sequence,preset,t_rel_pct,r_rel_deg_per_100m; each the mean of
+# the two seeds), OUT_DIR/mask.csv (set,ratio) and the runs' logs under OUT_DIR/runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/benchmark-common.sh
@@ -81,24 +81,29 @@ evaluate() {
     >"$dir.eval.log" 2>&1 || pwclo_die "pwclo_eval failed (log: $dir.eval.log)"
   awk -F, -v m="$(basename "$dir")" '$1 == m && $2 ~ /^[0-9]+$/ { print $2 "," $3 "," $4 }' "$dir.eval/metrics.csv"
 }
+# mean_by_sequence MODE: "sequence,t,r" rows of both sampling seeds -> their mean per sequence,
+# as "MODE,SEQUENCE,t,r" in the order first seen.
+mean_by_sequence() {
+  awk -F, -v m="$1" '!($1 in n) { order[++k] = $1 } { t[$1] += $2; r[$1] += $3; n[$1]++ }
+    END { for (i = 1; i <= k; i++) { s = order[i]; printf "%s,%s,%.6f,%.6f\n", m, s, t[s] / n[s], r[s] / n[s] } }'
+}
 for mode in "${modes[@]}"; do
   mkdir -p "$out/runs/$mode"
-  echo "$(date -u +%H:%M:%S) $mode: 06 (seeds 1, 2) and 70x 00-08"
-  odometry "$mode" "$synth" 06 1
-  odometry "$mode" "$synth" 06 2
-  for entry in "${val_sequences[@]}"; do odometry "$mode" "$val" "${entry%% *}" 1; done
-  {
-    evaluate "$mode" "$synth" 06 1 10,20,30,40,50,60,70,80
-    evaluate "$mode" "$synth" 06 2 10,20,30,40,50,60,70,80
-  } | awk -F, -v m="$mode" '{ t += $2; r += $3 } END { printf "%s,06,urban,%.6f,%.6f\n", m, t / NR, r / NR }' >>"$out/metrics.csv"
-  evaluate "$mode" "$val" 00-08 1 10,20,30 | while IFS=, read -r name t r; do
-    for entry in "${val_sequences[@]}"; do
-      read -r n preset seed <<<"$entry"
-      [ "$n" = "$name" ] && echo "$mode,$seed,$preset,$t,$r"
-    done
-  done >>"$out/metrics.csv"
+  echo "$(date -u +%H:%M:%S) $mode: 06 and 70x 00-08, point-sampling seeds 1 and 2"
+  for seed in 1 2; do
+    odometry "$mode" "$synth" 06 "$seed"
+    for entry in "${val_sequences[@]}"; do odometry "$mode" "$val" "${entry%% *}" "$seed"; done
+  done
+  for seed in 1 2; do evaluate "$mode" "$synth" 06 "$seed" 10,20,30,40,50,60,70,80; done |
+    mean_by_sequence "$mode" | sed 's/^\([a-z]*\),06,/\1,06,urban,/' >>"$out/metrics.csv"
+  for seed in 1 2; do evaluate "$mode" "$val" 00-08 "$seed" 10,20,30; done | mean_by_sequence "$mode" |
+    while IFS=, read -r m name t r; do
+      for entry in "${val_sequences[@]}"; do
+        read -r n preset seed <<<"$entry"
+        [ "$n" = "$name" ] && echo "$m,$seed,$preset,$t,$r"
+      done
+    done >>"$out/metrics.csv"
 done
-
 echo "$(date -u +%H:%M:%S) mask: 06 and each preset's 70x sequences"
 echo "set,ratio" >"$out/mask.csv"
 # mask SET ROOT SEQUENCES: the "all" row's moving / static ratio.
