@@ -116,8 +116,8 @@ mask 06 "$synth" 06
 mask urban "$val" 00,03,06
 mask country "$val" 01,04,07
 mask highway "$val" 02,05,08
-column -t -s, "$out/metrics.csv"
-column -t -s, "$out/mask.csv"
+awk -F, '{ printf "%-7s %-9s %-8s %-10s %s\n", $1, $2, $3, $4, $5 }' "$out/metrics.csv"
+awk -F, '{ printf "%-8s %s\n", $1, $2 }' "$out/mask.csv"
 
 [ -n "$reference" ] || exit 0
 # The rule's score: a sequence's ratio is the mean of its t_rel and r_rel ratios to the reference's,
