@@ -22,8 +22,8 @@ struct ScriptRun {
 
 ScriptRun runSuite(const pwclo_test::TempDir& tmp, const std::string& args) {
   const std::string log = tmp.file("suite_output.txt");
-  const std::string cmd = "PWCLO_BUILD_DIR='" + std::string(PWCLO_TOOLS_DIR) + "' '" + kScript + "' " + args +
-                          " > '" + log + "' 2>&1";
+  const std::string cmd =
+      "PWCLO_BUILD_DIR='" + std::string(PWCLO_TOOLS_DIR) + "' '" + kScript + "' " + args + " > '" + log + "' 2>&1";
   const int status = std::system(cmd.c_str());
   ScriptRun r;
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -50,8 +50,8 @@ TEST(ValidationSuite, AMissingModelIsNamed) {
 
 TEST(ValidationSuite, AMissingValidationSequence06SaysHowToWriteIt) {
   pwclo_test::TempDir tmp;
-  const ScriptRun r =
-      runSuite(tmp, "--synth '" + tmp.file("empty") + "' '" + pwclo::defaultModelPath() + "' '" + tmp.file("out") + "'");
+  const ScriptRun r = runSuite(
+      tmp, "--synth '" + tmp.file("empty") + "' '" + pwclo::defaultModelPath() + "' '" + tmp.file("out") + "'");
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find(tmp.file("empty") + "/sequences/06: missing"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("make-synthetic-dataset.sh"), std::string::npos) << r.output;
