@@ -158,6 +158,8 @@ class PlotWriter {
         gpString("(" + ev_.options.describeLengths() + ")");
     s << "set multiplot layout 1,2 title " << title << "\n"
       << "set xlabel 'Segment length [m]'\nset yrange [0:*]\nset grid\n"
+      // room for the two-line title: without it the title touches the top tick labels
+      << "set tmargin 3.5\n"
       // below the axes, never over a curve; the points inside the frame
       << "set key outside bottom center horizontal height 1\nset offsets 0, 0, graph 0.05, 0\n"
       << lengthWindow();
@@ -244,7 +246,8 @@ std::vector<std::string> writePlots(const std::string& out_dir, const Evaluation
     const std::string png = (fs::path(writer.dir()) / (f.name + ".png")).string();
     const std::string script = (fs::path(writer.dir()) / (f.name + ".gp")).string();
     const bool tall = f.name.rfind("frames_", 0) == 0, square = f.name.rfind("traj_", 0) == 0;
-    const std::string size = square ? "900,900" : tall ? "1000,1000" : "1100,450";
+    const bool titled = f.name.rfind("length_", 0) == 0;  // a two-line title above the pair of plots
+    const std::string size = square ? "900,900" : tall ? "1000,1000" : titled ? "1100,540" : "1100,450";
     // The saved script renders NAME.png; the run below renders NAME.png.tmp and renames it. Both
     // run in plots/ (the paths inside are relative to it).
     auto header = [&](const std::string& output) {

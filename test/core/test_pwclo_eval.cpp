@@ -163,6 +163,13 @@ TEST_F(PwcloEval, StraightShortRouteGetsASquareWindowAndLegendsOutside) {
   for (const char* f : {"traj_00.gp", "length_00.gp", "length_all.gp", "frames_00.gp"}) {
     EXPECT_NE(readAll(tmp.file(std::string("out/plots/") + f)).find("set key outside"), std::string::npos) << f;
   }
+  // The error-vs-length figures' two-line title gets its own room above the plots (it touched the
+  // top tick labels at 1100x450 without a top margin).
+  for (const char* f : {"length_00.gp", "length_all.gp"}) {
+    const std::string gp = readAll(tmp.file(std::string("out/plots/") + f));
+    EXPECT_NE(gp.find("set tmargin 3.5"), std::string::npos) << f;
+    EXPECT_NE(gp.find("size 1100,540"), std::string::npos) << f;
+  }
 }
 
 TEST_F(PwcloEval, TinyRouteGetsTheMinimumSpan) {
