@@ -46,8 +46,9 @@ std::string num(double v) {
 
 // A figure: its script, the PNG it renders (to PNG.tmp first) and the data files it reads.
 struct Figure {
-  std::string name;    // "traj_07"
-  std::string script;  // gnuplot commands after the terminal/output lines
+  std::string name;               // "traj_07"
+  std::string script;             // gnuplot commands after the terminal/output lines
+  std::string size = "1100,450";  // pixels, "W,H", of its pngcairo terminal
 };
 
 class PlotWriter {
@@ -125,7 +126,7 @@ class PlotWriter {
     }
     s << ", \\\n  " << gpString(data("traj_" + seq + "_gt.dat", gt.str()))
       << " every ::0::0 using 1:2 with points pt 4 ps 2 lw 2 lc rgb 'black' title 'Start'\n";
-    return {"traj_" + seq, s.str()};
+    return {"traj_" + seq, s.str(), "900,900"};  // square: equal scales
   }
 
   // The x range of the length plots: every configured length, 5 % of their span (10 % of a
@@ -172,7 +173,7 @@ class PlotWriter {
       s << "\n";
     }
     s << "unset multiplot\n";
-    return {"length_" + tag, s.str()};
+    return {"length_" + tag, s.str(), "1100,540"};  // taller: the two-line title above the pair
   }
 
   Figure errorsAlongTrajectory(std::size_t k) {
@@ -201,7 +202,7 @@ class PlotWriter {
       s << "\n";
     }
     s << "unset multiplot\n";
-    return {"frames_" + seq, s.str()};
+    return {"frames_" + seq, s.str(), "1000,1000"};  // three plots stacked
   }
 
   // The time of every frame pair along the sequence, one line per method with timings (log scale:
@@ -245,13 +246,10 @@ std::vector<std::string> writePlots(const std::string& out_dir, const Evaluation
   for (const Figure& f : figures) {
     const std::string png = (fs::path(writer.dir()) / (f.name + ".png")).string();
     const std::string script = (fs::path(writer.dir()) / (f.name + ".gp")).string();
-    const bool tall = f.name.rfind("frames_", 0) == 0, square = f.name.rfind("traj_", 0) == 0;
-    const bool titled = f.name.rfind("length_", 0) == 0;  // a two-line title above the pair of plots
-    const std::string size = square ? "900,900" : tall ? "1000,1000" : titled ? "1100,540" : "1100,450";
     // The saved script renders NAME.png; the run below renders NAME.png.tmp and renames it. Both
     // run in plots/ (the paths inside are relative to it).
     auto header = [&](const std::string& output) {
-      return "set terminal pngcairo size " + size + " noenhanced\nset output " + gpString(output) + "\n";
+      return "set terminal pngcairo size " + f.size + " noenhanced\nset output " + gpString(output) + "\n";
     };
     writeText(script, header(f.name + ".png") + f.script);
     if (!have_gnuplot) continue;
