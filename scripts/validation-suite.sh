@@ -81,12 +81,16 @@ evaluate() {
     >"$dir.eval.log" 2>&1 || pwclo_die "pwclo_eval failed (log: $dir.eval.log)"
   awk -F, -v m="$(basename "$dir")" '$1 == m && $2 ~ /^[0-9]+$/ { print $2 "," $3 "," $4 }' "$dir.eval/metrics.csv"
 }
-# mean_by_sequence MODE: "sequence,t,r" rows of both sampling seeds -> their mean per sequence,
-# as "MODE,SEQUENCE,t,r" in the order first seen.
-mean_by_sequence() {
-  awk -F, -v m="$1" '!($1 in n) { order[++k] = $1 } { t[$1] += $2; r[$1] += $3; n[$1]++ }
-    END { for (i = 1; i <= k; i++) { s = order[i]; printf "%s,%s,%.6f,%.6f\n", m, s, t[s] / n[s], r[s] / n[s] } }'
+# label MODE TABLE: "sequence,t,r" rows of both sampling seeds -> their mean per sequence, as
+# "MODE,SEQUENCE,PRESET,t,r" rows in the order first seen; TABLE's "NAME PRESET LABEL" entries
+# (space-separated, ";" between entries) give each sequence folder its preset and its label.
+label() {
+  awk -F, -v m="$1" -v table="$2" '
+    BEGIN { n = split(table, rows, ";"); for (i = 1; i <= n; i++) { split(rows[i], f, " "); preset[f[1]] = f[2]; name[f[1]] = f[3] } }
+    !($1 in c) { order[++k] = $1 } { t[$1] += $2; r[$1] += $3; c[$1]++ }
+    END { for (i = 1; i <= k; i++) { s = order[i]; printf "%s,%s,%s,%.6f,%.6f\n", m, name[s], preset[s], t[s] / c[s], r[s] / c[s] } }'
 }
+val_table=$(IFS=";"; echo "${val_sequences[*]}")
 for mode in "${modes[@]}"; do
   mkdir -p "$out/runs/$mode"
   echo "$(date -u +%H:%M:%S) $mode: 06 and 70x 00-08, point-sampling seeds 1 and 2"
@@ -95,14 +99,8 @@ for mode in "${modes[@]}"; do
     for entry in "${val_sequences[@]}"; do odometry "$mode" "$val" "${entry%% *}" "$seed"; done
   done
   for seed in 1 2; do evaluate "$mode" "$synth" 06 "$seed" 10,20,30,40,50,60,70,80; done |
-    mean_by_sequence "$mode" | sed 's/^\([a-z]*\),06,/\1,06,urban,/' >>"$out/metrics.csv"
-  for seed in 1 2; do evaluate "$mode" "$val" 00-08 "$seed" 10,20,30; done | mean_by_sequence "$mode" |
-    while IFS=, read -r m name t r; do
-      for entry in "${val_sequences[@]}"; do
-        read -r n preset seed <<<"$entry"
-        [ "$n" = "$name" ] && echo "$m,$seed,$preset,$t,$r"
-      done
-    done >>"$out/metrics.csv"
+    label "$mode" "06 urban 06" >>"$out/metrics.csv"
+  for seed in 1 2; do evaluate "$mode" "$val" 00-08 "$seed" 10,20,30; done | label "$mode" "$val_table" >>"$out/metrics.csv"
 done
 echo "$(date -u +%H:%M:%S) mask: 06 and each preset's 70x sequences"
 echo "set,ratio" >"$out/mask.csv"
@@ -113,9 +111,9 @@ mask() {
   awk -v s="$1" '$1 == "all" { print s "," $(NF - 1) }' "$out/runs/mask_$1.txt" >>"$out/mask.csv"
 }
 mask 06 "$synth" 06
-mask urban "$val" 00,03,06
-mask country "$val" 01,04,07
-mask highway "$val" 02,05,08
+for preset in urban country highway; do  # each preset's 70x sequences together, from the table
+  mask "$preset" "$val" "$(printf '%s\n' "${val_sequences[@]}" | awk -v p="$preset" '$2 == p { print $1 }' | paste -sd,)"
+done
 awk -F, '{ printf "%-7s %-9s %-8s %-10s %s\n", $1, $2, $3, $4, $5 }' "$out/metrics.csv"
 awk -F, '{ printf "%-8s %s\n", $1, $2 }' "$out/mask.csv"
 
