@@ -20,7 +20,7 @@ cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/benchmark-common.sh
 source scripts/lib/benchmark-common.sh
 
-usage() { sed -n '2,19p' "$0" | cut -c3-; }
+usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { print substr($0, 3) }' "$0"; }  # the header comment
 synth=data/synth val=data/val70x reference="" alone=1
 args=()
 while [ $# -gt 0 ]; do

@@ -87,3 +87,14 @@ TEST(ValidationSuite, AnUnknownOptionIsNamed) {
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find("unknown option '--frames'"), std::string::npos) << r.output;
 }
+
+TEST(ValidationSuite, HelpIsTheWholeHeaderCommentAndNoCode) {
+  pwclo_test::TempDir tmp;
+  const ScriptRun r = runSuite(tmp, "--help");
+  EXPECT_EQ(r.rc, 0) << r.output;
+  EXPECT_NE(r.output.find("Usage: scripts/validation-suite.sh [options] MODEL OUT_DIR"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the runs' logs under OUT_DIR/runs."), std::string::npos) << r.output;  // its last line
+  EXPECT_EQ(r.output.find("pipefail"), std::string::npos) << r.output;  // nothing after the comment
+  EXPECT_EQ(r.output.find("dirname"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("#"), std::string::npos) << r.output;
+}
