@@ -16,7 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/benchmark-common.sh
 source scripts/lib/benchmark-common.sh
-case ${1:-} in -h | --help) sed -n '2,12p' "$0" | cut -c3-; exit 0 ;; esac
+case ${1:-} in -h | --help) pwclo_print_header "$0"; exit 0 ;; esac
 work=${1:-work}
 frames=${2:-120}
 baseline_params=${3:-tuned}

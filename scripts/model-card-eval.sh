@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/benchmark-common.sh
 source scripts/lib/benchmark-common.sh
-case ${1:-} in -h | --help) sed -n '2,6p' "$0" | cut -c3-; exit 0 ;; esac
+case ${1:-} in -h | --help) pwclo_print_header "$0"; exit 0 ;; esac
 [ $# -ge 3 ] || pwclo_die "usage: scripts/model-card-eval.sh DATA_ROOT OUT_DIR MODEL [frames (default 120)] [methods]"
 root=$1 out=$2 model=$3 frames=${4:-120}
 methods=${5:-"pwclo icp icp_plane gicp ndt"}

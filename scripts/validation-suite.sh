@@ -20,12 +20,11 @@ cd "$(dirname "$0")/.."
 # shellcheck source=scripts/lib/benchmark-common.sh
 source scripts/lib/benchmark-common.sh
 
-usage() { awk 'NR > 1 && !/^#/ { exit } NR > 1 { print substr($0, 3) }' "$0"; }  # the header comment
 synth=data/synth val=data/val70x reference="" alone=1
 args=()
 while [ $# -gt 0 ]; do
   case $1 in
-    -h | --help) usage; exit 0 ;;
+    -h | --help) pwclo_print_header "$0"; exit 0 ;;
     --synth) synth=${2:?--synth needs a folder}; shift 2 ;;
     --val) val=${2:?--val needs a folder}; shift 2 ;;
     --reference) reference=${2:?--reference needs a folder}; shift 2 ;;

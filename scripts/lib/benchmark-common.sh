@@ -3,6 +3,12 @@
 # scripts/benchmark.sh, scripts/main-job.sh, scripts/model-card-eval.sh and
 # scripts/make-synthetic-dataset.sh. The caller has cd'd to the repository root.
 
+# Prints a script's header comment, the lines after "#!" up to its first line of code, without
+# their "# ": the --help of the scripts that keep their usage there. Usage: pwclo_print_header "$0"
+pwclo_print_header() {
+  awk 'NR > 1 && !/^#/ { exit } NR > 1 { print substr($0, 3) }' "$1"
+}
+
 # Prints "SCRIPT: error: MESSAGE" on stderr and exits with status 2 (a usage or input error).
 pwclo_die() {
   echo "$(basename "$0"): error: $*" >&2
