@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,8 +27,8 @@ struct Shape {
 
 // The network's layer shapes and the awkward ones: a single row (the pose head), K = 3 (xyz
 // inputs), odd sizes on every side.
-const std::vector<Shape> kShapes = {{4099, 3, 8},  {2053, 35, 32}, {1031, 131, 64}, {517, 259, 128},
-                                    {77, 1000, 45}, {1, 128, 256}, {4099, 128, 128}, {33, 7, 1}};
+const std::vector<Shape> kShapes = {{4099, 3, 8},   {2053, 35, 32}, {1031, 131, 64},  {517, 259, 128},
+                                    {77, 1000, 45}, {1, 128, 256},  {4099, 128, 128}, {33, 7, 1}};
 
 // The largest violation of |c - c_ref| <= 2 K u sum_k |a_ik| |b_kj| (u = 2^-24, float's unit
 // roundoff; the classical bound of a K-term dot product is K u), as a multiple of that bound: <= 1
@@ -70,8 +70,8 @@ TEST(BlasProducts, EveryFormMatchesANaiveDoubleSum) {
   for (const Shape& s : kShapes) {
     const auto a = torch::randn({s.m, s.k});
     const auto b = torch::randn({s.k, s.n});
-    const std::string what = "M " + std::to_string(s.m) + ", K " + std::to_string(s.k) + ", N " +
-                             std::to_string(s.n) + " (BLAS core '" + core + "')";
+    const std::string what = "M " + std::to_string(s.m) + ", K " + std::to_string(s.k) + ", N " + std::to_string(s.n) +
+                             " (BLAS core '" + core + "')";
     const auto at = a.t().contiguous(), bt = b.t().contiguous();
     const std::vector<std::pair<std::string, torch::Tensor>> forms = {
         {"A B (a layer's forward)", torch::mm(a, b)},
