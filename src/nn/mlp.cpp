@@ -76,7 +76,9 @@ void SharedMlpImpl::layerWeights(size_t i, torch::Tensor& w, torch::Tensor& b) c
 torch::Tensor SharedMlpImpl::finish(size_t i, torch::Tensor y) {
   if (!(fold_batchnorm && !is_training())) {
     const auto shape = y.sizes().vec();
-    y = bn[i]->forward(y.reshape({-1, shape.back()})).view(shape);
+    const auto rows = y.reshape({-1, shape.back()});
+    y = (cross_rank_sum && is_training() ? syncBatchNorm(rows, *bn[i], cross_rank_sum) : bn[i]->forward(rows))
+            .view(shape);
   }
   return torch::relu(y);
 }
@@ -206,6 +208,12 @@ void setFastPaths(torch::nn::Module& module, bool split, bool fold) {
       mlp->split_first_layer = split;
       mlp->fold_batchnorm = fold;
     }
+  });
+}
+
+void setCrossRankSum(torch::nn::Module& module, const CrossRankSum& sum) {
+  visit(module, [&](torch::nn::Module& m) {
+    if (auto* mlp = dynamic_cast<SharedMlpImpl*>(&m)) mlp->cross_rank_sum = sum;
   });
 }
 

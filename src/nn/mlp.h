@@ -15,6 +15,8 @@
 
 #include <vector>
 
+#include "nn/sync_batchnorm.h"
+
 namespace pwclo::nn {
 
 /// One part of a per-pair MLP input [B, M, K, c] (M centres, K neighbours each).
@@ -63,6 +65,9 @@ struct SharedMlpImpl : torch::nn::Module {
   std::vector<torch::nn::BatchNorm1d> bn;
   bool split_first_layer = true;  ///< the split form of the first layer (exact algebra)
   bool fold_batchnorm = true;     ///< fold BN into the weights in eval mode (exact algebra)
+  /// Data-parallel training: when set, training-mode BatchNorm uses every rank's rows
+  /// (src/nn/sync_batchnorm.h); empty: this process's batch alone.
+  CrossRankSum cross_rank_sum;
 
  private:
   void layerWeights(size_t i, torch::Tensor& w, torch::Tensor& b) const;
@@ -83,6 +88,10 @@ void initXavier(torch::nn::Module& module);
 
 /// Sets the speed-up switches of every SharedMlp below `module`.
 void setFastPaths(torch::nn::Module& module, bool split_first_layer, bool fold_batchnorm);
+
+/// Sets (or, with an empty `sum`, clears) the cross-rank sum of every SharedMlp below `module`:
+/// synchronised BatchNorm for data-parallel training (src/nn/sync_batchnorm.h).
+void setCrossRankSum(torch::nn::Module& module, const CrossRankSum& sum);
 
 /// Sets the momentum of every BatchNorm below `module` (torch momentum = 1 - TF decay,
 /// docs/spec/network-spec.md §3.6).

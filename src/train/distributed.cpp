@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "nn/mlp.h"
 #include "pcl_pwclo/util/error.h"
 
 #ifdef PWCLO_WITH_GLOO
@@ -121,11 +122,28 @@ void Distributed::allReduceGradients(torch::nn::Module& module) {
 #endif
 }
 
+void Distributed::allReduceSum(torch::Tensor& t) {
+  if (!enabled()) return;
+#ifdef PWCLO_WITH_GLOO
+  std::vector<at::Tensor> one{t};
+  impl_->group->allreduce(one)->wait();
+#endif
+}
+
 void Distributed::barrier() {
   if (!enabled()) return;
 #ifdef PWCLO_WITH_GLOO
   impl_->group->barrier()->wait();
 #endif
+}
+
+CrossRankBatchNorm::CrossRankBatchNorm(torch::nn::Module& module, Distributed& dist)
+    : module_(module), enabled_(dist.enabled()) {
+  if (enabled_) nn::setCrossRankSum(module_, [&dist](torch::Tensor& t) { dist.allReduceSum(t); });
+}
+
+CrossRankBatchNorm::~CrossRankBatchNorm() {
+  if (enabled_) nn::setCrossRankSum(module_, {});
 }
 
 }  // namespace pwclo

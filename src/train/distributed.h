@@ -22,6 +22,8 @@ class Distributed {
   void broadcastParameters(torch::nn::Module& module);
   /// Averages the gradients of every parameter over the ranks (one flat all-reduce).
   void allReduceGradients(torch::nn::Module& module);
+  /// Sums `t` over the ranks, in place (synchronised BatchNorm, src/nn/sync_batchnorm.h).
+  void allReduceSum(torch::Tensor& t);
   /// Waits for every rank.
   void barrier();
   /// True on every rank when `flag` is true on any (an all-reduce of one value; `flag` itself when
@@ -33,6 +35,21 @@ class Distributed {
  private:
   int rank_, world_size_;
   std::unique_ptr<Impl> impl_;
+};
+
+/// For its scope, every SharedMlp below `module` takes its training-mode BatchNorm statistics over
+/// the ranks of `dist` (synchronised BatchNorm, src/nn/sync_batchnorm.h): W ranks of B pairs then
+/// compute what one process computes on W B pairs. A no-op with one rank.
+class CrossRankBatchNorm {
+ public:
+  CrossRankBatchNorm(torch::nn::Module& module, Distributed& dist);
+  ~CrossRankBatchNorm();
+  CrossRankBatchNorm(const CrossRankBatchNorm&) = delete;
+  CrossRankBatchNorm& operator=(const CrossRankBatchNorm&) = delete;
+
+ private:
+  torch::nn::Module& module_;
+  bool enabled_;
 };
 
 }  // namespace pwclo

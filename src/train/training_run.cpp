@@ -318,6 +318,10 @@ void TrainingRun::trainStep() {
   const std::vector<PairSample> batch = loader_->next();
   const BatchTensors t = toTensors(batch, device_);
   opt_->zero_grad();
+  // With several ranks, BatchNorm uses the global batch (src/nn/sync_batchnorm.h): W ranks of B
+  // pairs train as one process on W B pairs. Only here: validation and precise BatchNorm run on
+  // rank 0 alone.
+  const CrossRankBatchNorm sync(*net_, *dist_);
   const nn::Pyramid pyramid1 = net_->encode(t.pc1);
   const nn::PwcloOutput out = net_->forward(pyramid1, net_->encode(t.pc2));
   loss_ = net_->loss->forward(out, t.q_gt, t.t_gt);

@@ -356,3 +356,35 @@ TEST(DistributedTest, AllReduceAveragesGradientsLikeOneProcessOnTheCombinedBatch
   EXPECT_TRUE(torch::equal(grads[0], grads[1]));
   EXPECT_TRUE(torch::allclose(grads[0], single->weight.grad(), 1e-6, 1e-7));
 }
+
+// Two ranks (threads over c10d Gloo) train one run end to end with synchronised BatchNorm
+// (src/nn/sync_batchnorm.h): the global batch is both ranks' pairs, and the validation and precise
+// BatchNorm on rank 0 alone do not wait for the other rank (they run without the synchronisation).
+TEST(DistributedTest, TwoRanksTrainValidateAndRecalibrateTogether) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 12, 1);
+  writeDataset(dir.file("data"), "01", 16, 2);
+  setenv("PWCLO_DIST_FILE", dir.file("rendezvous").c_str(), 1);
+  std::vector<TrainSummary> summaries(2);
+  auto rank = [&](int r) {
+    TrainOptions o = tinyOptions(dir.file("data"), dir.file("run"));
+    o.rank = r;
+    o.world_size = 2;
+    o.val_sequences = {"01"};
+    o.validate_every = 3;
+    o.precise_bn_batches = 2;
+    summaries[r] = train(o);
+  };
+  std::thread t0(rank, 0), t1(rank, 1);
+  t0.join();
+  t1.join();
+  unsetenv("PWCLO_DIST_FILE");
+  EXPECT_EQ(summaries[0].steps, 6);
+  EXPECT_EQ(summaries[1].steps, 6);
+  EXPECT_EQ(summaries[0].samples, 6 * 2 * 2);  // 6 steps of 2 pairs on each of 2 ranks
+  const auto samples = column(dir.file("run/train_log.csv"), 2);
+  ASSERT_EQ(samples.size(), 6u);
+  EXPECT_EQ(samples.back(), 24.0);
+  EXPECT_EQ(column(dir.file("run/val_log.csv"), 0), (std::vector<double>{3, 6}));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("run/final.pwclo")));
+}

@@ -85,14 +85,16 @@ int main(int argc, char** argv) {
       "  train_log.csv   step, loss per level, s_x, s_q, lr, samples/s, peak RSS;  loss.png\n"
       "  val_log.csv     validation t_rel / r_rel (segments 100..800 m, or 10..80 m on short paths)\n\n"
       "Distributed (c10d Gloo): --nproc N on one machine, or the usual RANK, WORLD_SIZE, MASTER_ADDR,\n"
-      "MASTER_PORT environment on each machine (one process each); every rank reads its own shard.\n\n"
+      "MASTER_PORT environment on each machine (one process each); every rank reads its own shard of\n"
+      "--batch-size pairs a step (the global batch: N x --batch-size), gradients are averaged and\n"
+      "BatchNorm is synchronised over the ranks, so N ranks of B pairs train as one process of N B.\n\n"
       "Examples:\n"
       "  pwclo_train --dataset /data/kitti --train 00-06 --val 07 --out runs/paper\n"
       "  pwclo_train --dataset data/synth --train 00-05 --val 06 --num-points 2048 --out runs/small\n"
       "  pwclo_train --dataset data/synth --train 00-05 --out runs/small --resume\n"
       "  pwclo_train --dataset data/synth --train 00-05 --num-points 4096 --init models/pwclo_default.pwclo \\\n"
       "      --lr 2e-5 --out runs/fine4096\n"
-      "  pwclo_train --dataset data/synth --train 00-05 --nproc 2 --out runs/ddp\n"
+      "  pwclo_train --dataset data/synth --train 00-05 --nproc 2 --threads 1 --batch-size 4 --out runs/ddp\n"
       "  pwclo_train --dataset data/synth --train 00-05 --num-points 2048 --ablate no-mask --out runs/no_mask\n"};
   pwclo::TrainOptions o;
   std::string train = "00-06", val, mode = "paper";
