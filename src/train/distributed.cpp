@@ -137,8 +137,8 @@ void Distributed::barrier() {
 #endif
 }
 
-CrossRankBatchNorm::CrossRankBatchNorm(torch::nn::Module& module, Distributed& dist)
-    : module_(module), enabled_(dist.enabled()) {
+CrossRankBatchNorm::CrossRankBatchNorm(torch::nn::Module& module, Distributed& dist, bool enabled)
+    : module_(module), enabled_(enabled && dist.enabled()) {
   if (enabled_) nn::setCrossRankSum(module_, [&dist](torch::Tensor& t) { dist.allReduceSum(t); });
 }
 

@@ -39,10 +39,10 @@ class Distributed {
 
 /// For its scope, every SharedMlp below `module` takes its training-mode BatchNorm statistics over
 /// the ranks of `dist` (synchronised BatchNorm, src/nn/sync_batchnorm.h): W ranks of B pairs then
-/// compute what one process computes on W B pairs. A no-op with one rank.
+/// compute what one process computes on W B pairs. A no-op with one rank or `enabled` false.
 class CrossRankBatchNorm {
  public:
-  CrossRankBatchNorm(torch::nn::Module& module, Distributed& dist);
+  CrossRankBatchNorm(torch::nn::Module& module, Distributed& dist, bool enabled = true);
   ~CrossRankBatchNorm();
   CrossRankBatchNorm(const CrossRankBatchNorm&) = delete;
   CrossRankBatchNorm& operator=(const CrossRankBatchNorm&) = delete;

@@ -303,6 +303,7 @@ void TrainingRun::writeHeaders() {
     // Written only when they differ from the paper's, so older runs' config files stay as they were.
     if (o_.augmentation.before_crop) f << "augment_before_crop=1\n";
     if (o_.augmentation.mirror) f << "mirror_augmentation=1\n";
+    if (o_.sync_batchnorm && o_.world_size > 1) f << "sync_batchnorm=1\n";
     if (o_.augmentation.pitch_sigma == 0.0 && o_.augmentation.roll_sigma == 0.0) f << "attitude_augmentation=0\n";
     if (o_.preprocess.level_ground_cut && !o_.model.level_ground_cut) f << "level_ground_cut=1\n";
   });
@@ -318,10 +319,10 @@ void TrainingRun::trainStep() {
   const std::vector<PairSample> batch = loader_->next();
   const BatchTensors t = toTensors(batch, device_);
   opt_->zero_grad();
-  // With several ranks, BatchNorm uses the global batch (src/nn/sync_batchnorm.h): W ranks of B
-  // pairs train as one process on W B pairs. Only here: validation and precise BatchNorm run on
-  // rank 0 alone.
-  const CrossRankBatchNorm sync(*net_, *dist_);
+  // --sync-batchnorm with several ranks: BatchNorm uses the global batch (src/nn/sync_batchnorm.h),
+  // W ranks of B pairs train as one process on W B pairs. Only here: validation and precise
+  // BatchNorm run on rank 0 alone.
+  const CrossRankBatchNorm sync(*net_, *dist_, o_.sync_batchnorm);
   const nn::Pyramid pyramid1 = net_->encode(t.pc1);
   const nn::PwcloOutput out = net_->forward(pyramid1, net_->encode(t.pc2));
   loss_ = net_->loss->forward(out, t.q_gt, t.t_gt);

@@ -373,6 +373,7 @@ TEST(DistributedTest, TwoRanksTrainValidateAndRecalibrateTogether) {
     o.val_sequences = {"01"};
     o.validate_every = 3;
     o.precise_bn_batches = 2;
+    o.sync_batchnorm = true;
     summaries[r] = train(o);
   };
   std::thread t0(rank, 0), t1(rank, 1);
@@ -387,4 +388,5 @@ TEST(DistributedTest, TwoRanksTrainValidateAndRecalibrateTogether) {
   EXPECT_EQ(samples.back(), 24.0);
   EXPECT_EQ(column(dir.file("run/val_log.csv"), 0), (std::vector<double>{3, 6}));
   EXPECT_TRUE(std::filesystem::exists(dir.file("run/final.pwclo")));
+  EXPECT_NE(readFileBytes(dir.file("run/config.txt")).find("sync_batchnorm=1"), std::string::npos);
 }

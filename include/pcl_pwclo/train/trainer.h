@@ -69,6 +69,10 @@ struct TrainOptions {
 
   // Data-parallel training (c10d); rank 0 writes the outputs.
   int rank = 0, world_size = 1;
+  /// With several ranks, BatchNorm takes its statistics over every rank's rows (src/nn/sync_batchnorm.h):
+  /// W ranks of B pairs then train as one process of W B. Off: each rank's own B pairs (PyTorch's
+  /// DDP default), which is faster on the CPU over Gloo (docs/network.md, "Training notes").
+  bool sync_batchnorm = false;
 };
 
 struct TrainSummary {

@@ -86,8 +86,9 @@ int main(int argc, char** argv) {
       "  val_log.csv     validation t_rel / r_rel (segments 100..800 m, or 10..80 m on short paths)\n\n"
       "Distributed (c10d Gloo): --nproc N on one machine, or the usual RANK, WORLD_SIZE, MASTER_ADDR,\n"
       "MASTER_PORT environment on each machine (one process each); every rank reads its own shard of\n"
-      "--batch-size pairs a step (the global batch: N x --batch-size), gradients are averaged and\n"
-      "BatchNorm is synchronised over the ranks, so N ranks of B pairs train as one process of N B.\n\n"
+      "--batch-size pairs a step (the global batch: N x --batch-size) and gradients are averaged;\n"
+      "BatchNorm uses each rank's pairs unless --sync-batchnorm (then N ranks of B pairs train as one\n"
+      "process of N B).\n\n"
       "Examples:\n"
       "  pwclo_train --dataset /data/kitti --train 00-06 --val 07 --out runs/paper\n"
       "  pwclo_train --dataset data/synth --train 00-05 --val 06 --num-points 2048 --out runs/small\n"
@@ -133,6 +134,9 @@ int main(int argc, char** argv) {
   app.add_option("--device", o.device, "cpu | cuda | cuda:N")->capture_default_str();
   app.add_option("--seed", o.seed, "seed of weights, order, sampling and augmentation")->capture_default_str();
   app.add_option("--nproc", nproc, "data-parallel processes on this machine")->capture_default_str();
+  app.add_flag("--sync-batchnorm", o.sync_batchnorm,
+               "with several ranks, BatchNorm statistics over every rank's pairs (N ranks of B train as one "
+               "process of N B; slower on the CPU: docs/network.md, \"Training notes\"); default: each rank's own");
   app.add_flag("--resume", o.resume, "continue exactly from --out/checkpoint.pt");
   app.add_option("--init", o.init_model,
                  "start a new run from this model file's weights (a fine-tune; Adam and the step start at 0); "
