@@ -78,7 +78,7 @@ torch::Tensor syncBatchNorm(const torch::Tensor& x, torch::nn::BatchNorm1dImpl& 
     var = var_d.to(x.scalar_type());
     // The running statistics as torch::nn::BatchNorm1d updates them (unbiased variance).
     const double momentum = bn.options.momentum().value();
-    bn.running_mean.mul_(1.0 - momentum).add_(mean_d.to(x.scalar_type()), momentum);
+    bn.running_mean.mul_(1.0 - momentum).add_(mean, momentum);
     bn.running_var.mul_(1.0 - momentum).add_((var_d * (count / (count - 1.0))).to(x.scalar_type()), momentum);
     bn.num_batches_tracked.add_(1);
   }

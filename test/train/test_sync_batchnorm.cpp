@@ -125,15 +125,12 @@ TEST(SyncBatchNorm, TwoRanksOfHalfABatchTrainAsOneProcessOnTheWholeBatch) {
   const auto q = torch::nn::functional::normalize(torch::tensor({{1.f, 0.01f, -0.02f, 0.03f}}).repeat({4, 1}),
                                                   torch::nn::functional::NormalizeFuncOptions().dim(1));
   const auto t = torch::randn({4, 3});
-  std::vector<PwcloNet> copies;
-  for (int r = 0; r < 2; ++r) {
-    copies.emplace_back(config);
-    copyWeights(single, copies.back());
-  }
+  PwcloNet initial(config);  // the weights and BatchNorm buffers before the step, for every run below
+  copyWeights(single, initial);
   const Step whole = trainStep(single, pc1, pc2, q, t, 0, 4, nullptr, false);
   // The same step in double precision: what float rounding alone costs a whole-network gradient.
   PwcloNet exact(config);
-  copyWeights(copies[0], exact);
+  copyWeights(initial, exact);
   exact->to(torch::kDouble);
   auto dbl = [](const torch::Tensor& x) { return x.to(torch::kDouble); };
   const Step whole_d = trainStep(exact, dbl(pc1), dbl(pc2), dbl(q), dbl(t), 0, 4, nullptr, false);
@@ -147,7 +144,7 @@ TEST(SyncBatchNorm, TwoRanksOfHalfABatchTrainAsOneProcessOnTheWholeBatch) {
     std::vector<PwcloNet> nets;
     for (int r = 0; r < 2; ++r) {
       nets.emplace_back(config);
-      copyWeights(copies[r], nets.back());
+      copyWeights(initial, nets.back());
     }
     auto rank = [&](int r) {
       pwclo::Distributed dist(r, 2);
