@@ -10,6 +10,7 @@ option(PWCLO_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark and the co
 option(PWCLO_BUILD_EXAMPLES "Build the examples" ON)
 option(PWCLO_WITH_PCL "Build the PCL adapter (pcl_pwclo); OFF builds pwclo_core and its tools alone" ON)
 option(PWCLO_USE_PCH "Precompile the libtorch headers" ON)
+option(PWCLO_WITH_TCMALLOC "Link the executables with tcmalloc where found (cmake/PwcloMalloc.cmake)" ON)
 set(PWCLO_SANITIZE "" CACHE STRING "Sanitizer build: '' (none), 'address' (ASan+UBSan) or 'thread' (TSan)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -34,6 +35,7 @@ find_package(CLI11 REQUIRED)
 find_package(nanoflann REQUIRED)          # the KD-tree behind the network's kNN (src/nn/ops.cpp)
 find_package(nlohmann_json 3 REQUIRED)    # the metric report's metrics.json (src/metrics/report.cpp)
 include(PwcloTorch)  # Torch::Torch-like target `pwclo::torch`, PCH helper pwclo_use_torch_pch()
+include(PwcloMalloc)  # `pwclo::malloc`: tcmalloc for the executables
 
 if(PWCLO_WITH_PCL)
   find_package(MPI COMPONENTS C)  # VTK (through PCL) refers to MPI::MPI_C
@@ -130,7 +132,7 @@ function(pwclo_add_tools dir)
   foreach(src ${tool_sources})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE ${ARGN} CLI11::CLI11)
+    target_link_libraries(${name} PRIVATE ${ARGN} CLI11::CLI11 pwclo::malloc)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # tools/tool_main.h
     set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
     install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

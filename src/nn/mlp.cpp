@@ -77,8 +77,10 @@ torch::Tensor SharedMlpImpl::finish(size_t i, torch::Tensor y) {
   if (!(fold_batchnorm && !is_training())) {
     const auto shape = y.sizes().vec();
     const auto rows = y.reshape({-1, shape.back()});
-    y = (cross_rank_sum && is_training() ? syncBatchNorm(rows, *bn[i], cross_rank_sum) : bn[i]->forward(rows))
-            .view(shape);
+    auto z = cross_rank_sum && is_training() ? syncBatchNorm(rows, *bn[i], cross_rank_sum) : bn[i]->forward(rows);
+    // In place on BatchNorm's fresh output (its backward keeps the input, not the output), before
+    // the view: one pass and no buffer more.
+    return torch::relu_(z).view(shape);
   }
   return torch::relu(y);
 }
@@ -132,14 +134,35 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
   } else {
     // W x = sum over parts of W_part x_part; per-point parts once per point (Sec. "split").
     torch::Tensor centre = b.view({1, 1, -1}), source, pair;
-    auto acc = [](torch::Tensor& s, const torch::Tensor& v) { s = s.defined() ? s + v : v; };
+    // s is a fresh product: without autograd, sum in place (with it, s is a view of the product,
+    // where autograd's in-place handling costs more than the pass it saves).
+    const bool grad = torch::GradMode::is_enabled();
+    auto acc = [grad](torch::Tensor& s, const torch::Tensor& v) { s = !s.defined() ? v : grad ? s + v : s.add_(v); };
+    const bool fused = fold_batchnorm && !is_training() && !torch::GradMode::is_enabled() && b.is_cpu() &&
+                       b.scalar_type() == torch::kFloat;
+    // A lone one-channel pair part (|q_k - p_i| of Eqs. 2 and 4) beside a source part: its product
+    // is an outer product, which the fused kernel forms on the fly (no [B, M, K, C] in memory).
+    int pair_parts = 0;
+    bool gathers = false;
+    for (const auto& p : parts) {
+      pair_parts += p.kind == PairPart::Kind::Pair;
+      gathers |= p.kind == PairPart::Kind::Source || p.kind == PairPart::Kind::Offset;
+    }
+    const bool outer = fused && gathers && pair_parts == 1;
+    torch::Tensor pair_scale, pair_weight;
     int64_t col = 0;
     for (const auto& p : parts) {
       const auto wp = w.narrow(1, col, p.channels());
       col += p.channels();
       switch (p.kind) {
         case PairPart::Kind::Pair:
-          acc(pair, countedMatmul(p.a, wp.t()));
+          if (outer && p.channels() == 1) {
+            pair_scale = p.a;
+            pair_weight = wp.reshape({-1});
+            addFlops(2 * p.a.numel() * wp.size(0));
+          } else {
+            acc(pair, countedMatmul(p.a, wp.t()));
+          }
           break;
         case PairPart::Kind::Centre:
           centre = centre + countedMatmul(p.a, wp.t());
@@ -153,9 +176,8 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
           break;
       }
     }
-    const bool fused = fold_batchnorm && !is_training() && !torch::GradMode::is_enabled() && centre.is_cpu() &&
-                       centre.scalar_type() == torch::kFloat;
-    if (fused && source.defined()) return rest(gatherAddRelu(source, idx, centre, pair));  // gather + add + ReLU
+    if (fused && source.defined())  // gather + add + ReLU
+      return rest(gatherAddRelu(source, idx, centre, pair, pair_scale, pair_weight));
     if (fused && pair.defined() && pair.is_contiguous()) {
       // relu(pair + centre) in place on the fresh per-pair product: one pass.
       const auto c = centre.contiguous();

@@ -33,10 +33,13 @@ torch::Tensor groupPoints(const torch::Tensor& points, const torch::Tensor& idx)
 
 /// Fused inference kernels (no autograd; CPU float; used in eval mode under NoGradGuard, where
 /// they give the same values as the composed torch ops they replace):
-/// relu(source[idx] + centre + pair): source [B, N, C], idx [B, M, K], centre [B, M, C] or
-/// [1, 1, C], pair [B, M, K, C] or undefined -> [B, M, K, C].
+/// relu(source[idx] + centre + pair [+ pair_scale * pair_weight]): source [B, N, C], idx [B, M, K],
+/// centre [B, M, C] or [1, 1, C], pair [B, M, K, C] or undefined, and optionally an outer product
+/// pair_scale [B, M, K, 1] x pair_weight [C] (a one-channel pair part's product, formed on the fly)
+/// -> [B, M, K, C].
 torch::Tensor gatherAddRelu(const torch::Tensor& source, const torch::Tensor& idx, const torch::Tensor& centre,
-                            const torch::Tensor& pair);
+                            const torch::Tensor& pair, const torch::Tensor& pair_scale = {},
+                            const torch::Tensor& pair_weight = {});
 /// max over the K axis of [B, M, K, C] -> [B, M, C].
 torch::Tensor maxOverNeighbours(const torch::Tensor& x);
 /// sum_k softmax_k(logits)[b, m, k, c] * values[b, m, k, c]; values either [B, M, K, C], or

@@ -105,6 +105,26 @@ TEST(Ops, CudaMatchesCpu) {
   EXPECT_TRUE(torch::equal(knn(xyz.cuda(), xyz.cuda(), 16).cpu(), knn(xyz, xyz, 16)));
 }
 
+TEST(Ops, MaxOverNeighboursTrainsLikeTorchMax) {
+  // The training path (autograd on, its own arg-max kernel) against libtorch's max over K: the same
+  // values and the same gradient, also where ReLU's zeros tie (their gradient is killed either way).
+  torch::manual_seed(12);
+  for (const bool after_relu : {false, true}) {
+    const auto base = torch::randn({2, 20, 5, 7});
+    auto a = base.clone().requires_grad_(true), b = base.clone().requires_grad_(true);
+    const auto in_a = after_relu ? torch::relu(a) : a * 1.0, in_b = after_relu ? torch::relu(b) : b * 1.0;
+    const auto y = maxOverNeighbours(in_a), ref = std::get<0>(in_b.max(2));
+    ASSERT_NE(y.grad_fn(), nullptr);
+    EXPECT_NE(y.grad_fn()->name().find("MaxOverNeighbours"), std::string::npos) << y.grad_fn()->name();
+    EXPECT_TRUE(torch::equal(y, ref));
+    const auto g = torch::randn({2, 20, 7});
+    (y * g).sum().backward();
+    (ref * g).sum().backward();
+    EXPECT_TRUE(torch::equal(a.grad(), b.grad())) << "after_relu " << after_relu;
+    EXPECT_GT(a.grad().ne(0).sum().item<int64_t>(), 100);  // 280 maxima, fewer after ReLU
+  }
+}
+
 TEST(Ops, FusedInferenceKernelsMatchTorch) {
   torch::manual_seed(11);
   const auto src = torch::randn({2, 50, 7}), centre = torch::randn({2, 20, 7}), pair = torch::randn({2, 20, 5, 7});
@@ -118,6 +138,12 @@ TEST(Ops, FusedInferenceKernelsMatchTorch) {
   torch::NoGradGuard ng;  // the fused kernels run only without autograd
   EXPECT_TRUE(torch::allclose(gatherAddRelu(src, idx, centre, pair), ref_gar, 1e-6, 1e-6));
   EXPECT_TRUE(torch::allclose(gatherAddRelu(src, idx, centre, {}), ref_gar2, 1e-6, 1e-6));
+  // A one-channel pair part as an outer product formed in the kernel: the GEMM's values, to the bit.
+  const auto scale = torch::rand({2, 20, 5, 1}), weight = torch::randn({7});
+  const auto outer = torch::matmul(scale, weight.view({1, 7}));
+  EXPECT_TRUE(torch::equal(gatherAddRelu(src, idx, centre, {}, scale, weight), gatherAddRelu(src, idx, centre, outer)));
+  EXPECT_TRUE(torch::allclose(gatherAddRelu(src, idx, centre, pair, scale, weight),
+                              torch::relu(centre.unsqueeze(2) + groupPoints(src, idx) + pair + outer), 1e-6, 1e-6));
   EXPECT_TRUE(torch::equal(maxOverNeighbours(pair), ref_max));
   EXPECT_TRUE(torch::allclose(attentionPool(logits, pair), ref_att, 1e-5, 1e-6));
   EXPECT_TRUE(torch::allclose(attentionPool(logits, src, idx), ref_att_idx, 1e-5, 1e-6));

@@ -136,7 +136,12 @@ TEST(SyncBatchNorm, TwoRanksOfHalfABatchTrainAsOneProcessOnTheWholeBatch) {
   const Step whole_d = trainStep(exact, dbl(pc1), dbl(pc2), dbl(q), dbl(t), 0, 4, nullptr, false);
   std::vector<torch::Tensor> whole_f;
   for (const auto& g : whole_d.grads) whole_f.push_back(g.to(torch::kFloat));
-  std::printf("one float process against double: gradients %.2e\n", worstGradientError(whole.grads, whole_f));
+  // The float step runs the training kernels (maxOverNeighbours' own arg-max, ReLU in place after
+  // BatchNorm); the double one libtorch's max and the composed ops: the same step to float rounding.
+  const double float_vs_double = worstGradientError(whole.grads, whole_f);
+  std::printf("one float process against double: gradients %.2e\n", float_vs_double);
+  EXPECT_NEAR(whole.loss, whole_d.loss, 1e-4 * std::abs(whole_d.loss));
+  EXPECT_LT(float_vs_double, 2e-3);
 
   auto run = [&](bool sync, int round) {
     setenv("PWCLO_DIST_FILE", dir.file("rendezvous" + std::to_string(round)).c_str(), 1);
