@@ -5,11 +5,16 @@
 // autograd runs them as one graph) and the Adam step — and, with --dataset, the data loader alone
 // (PairLoader at the same batch size and workers: it must stay off the critical path). Synthetic
 // LiDAR-like clouds, train mode, the paper's model scaled to N (ModelConfig::reduced). Prints
-// figures; not a timed test. Run it once per thread count (libtorch's pool is process-wide).
+// figures; not a timed test. Run it once per thread count (libtorch's pool is process-wide). With
+// --ops, S more steps run under libtorch's profiler and the operators with the most self time are
+// printed: what share of a step the matrix products (aten::mm) take, and so how far any change to
+// the rest could go (docs/model-card.md, "Training throughput against the filing code's best").
 //
-//   bench_train_step [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT]
+//   bench_train_step [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT] [--ops]
+#include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -97,11 +102,58 @@ double loaderMsPerBatch(const std::string& root, int64_t n, int64_t batch, int b
   for (int i = 0; i < batches; ++i) loader.next();
   return (nowMs() - t0) / batches;
 }
+
+// The same training step as measure(), `steps` times under libtorch's (legacy) profiler: each
+// operator's self time (its own time less that of the operators it called), per step.
+void printOperatorShares(int64_t n, int64_t batch, int steps) {
+  namespace prof = torch::autograd::profiler;
+  torch::manual_seed(1);
+  PwcloNet net(ModelConfig::reduced(int(n)));
+  net->train();
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-4));
+  const auto pc1 = scans(batch, n, 1), pc2 = scans(batch, n, 2);
+  auto q_gt = torch::zeros({batch, 4});
+  q_gt.select(1, 0).fill_(1.0);
+  const auto t_gt = torch::zeros({batch, 3});
+  auto step = [&] {
+    opt.zero_grad();
+    net->loss->forward(net->forward(pc1, pc2), q_gt, t_gt).total.backward();
+    opt.step();
+  };
+  step();  // warm-up
+  prof::enableProfilerLegacy(torch::profiler::impl::ProfilerConfig(torch::profiler::impl::ProfilerState::CPU));
+  for (int s = 0; s < steps; ++s) step();
+  const auto lists = prof::disableProfilerLegacy();
+  std::map<std::string, double> self_us;
+  double total_us = 0;
+  for (const auto& events : lists) {
+    std::vector<std::pair<const prof::LegacyEvent*, double>> open;  // (push event, its children's time)
+    for (const auto& e : events) {
+      if (e.kindStr() == "push") {
+        open.emplace_back(&e, 0.0);
+      } else if (e.kindStr() == "pop" && !open.empty()) {
+        const auto [push, children] = open.back();
+        open.pop_back();
+        const double us = push->cpuElapsedUs(e);
+        self_us[push->name()] += us - children;
+        (open.empty() ? total_us : open.back().second) += us;
+      }
+    }
+  }
+  std::vector<std::pair<double, std::string>> order;
+  for (const auto& [name, us] : self_us) order.emplace_back(us, name);
+  std::sort(order.rbegin(), order.rend());
+  std::printf("  operators by self time under the profiler (%.1f ms a step there):\n", total_us / 1000 / steps);
+  for (size_t i = 0; i < std::min<size_t>(12, order.size()); ++i)
+    std::printf("    %-42s %9.1f ms  %5.1f %%\n", order[i].second.c_str(), order[i].first / 1000 / steps,
+                100 * order[i].first / total_us);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   int threads = 0, steps = 3;
   std::string points = "2048,8192", batches = "1,4,8", dataset;
+  bool ops = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--threads" && i + 1 < argc)
@@ -114,9 +166,12 @@ int main(int argc, char** argv) {
       steps = std::atoi(argv[++i]);
     else if (a == "--dataset" && i + 1 < argc)
       dataset = argv[++i];
+    else if (a == "--ops")
+      ops = true;
     else {
       std::fprintf(stderr,
-                   "usage: %s [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT]\n",
+                   "usage: %s [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT] "
+                   "[--ops]\n",
                    argv[0]);
       return 2;
     }
@@ -143,6 +198,7 @@ int main(int argc, char** argv) {
       if (!dataset.empty())
         std::printf("  %-44s %9.1f ms (2 workers, sequence 00)\n", "data loader alone, per batch",
                     loaderMsPerBatch(dataset, n, b, 5));
+      if (ops) printOperatorShares(n, b, steps);
     }
   }
   return 0;
