@@ -375,7 +375,8 @@ torch::Tensor gatherAddRelu(const torch::Tensor& source_in, const torch::Tensor&
 }
 
 namespace {
-// Max over K with its arg-max kept (first of equal maxima), for training: one pass forward, and a
+// Max over K with its arg-max kept (first of equal maxima; the first NaN, which stays, as libtorch's
+// max), for training: one pass forward, and a
 // backward that writes the gradient into the K rows in one pass (what x.max(2)'s backward does as
 // zeros + scatter), the same values and gradients. x [B, M, K, C] contiguous CPU float.
 struct MaxOverNeighboursFn : torch::autograd::Function<MaxOverNeighboursFn> {
@@ -394,7 +395,7 @@ struct MaxOverNeighboursFn : torch::autograd::Function<MaxOverNeighboursFn> {
         for (int64_t j = 0; j < C; ++j) d[j] = s[j], ar[j] = 0;
         for (int64_t k = 1; k < K; ++k)
           for (int64_t j = 0; j < C; ++j) {
-            const bool more = s[k * C + j] > d[j];
+            const bool more = s[k * C + j] > d[j] || s[k * C + j] != s[k * C + j];  // a NaN wins, as in max()
             d[j] = more ? s[k * C + j] : d[j];
             ar[j] = more ? int32_t(k) : ar[j];
           }

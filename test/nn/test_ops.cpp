@@ -1,6 +1,9 @@
 // Point ops (Sec. 3.2; docs/spec/network-spec.md §1.6) against brute-force references.
 #include <gtest/gtest.h>
+
 #include <torch/torch.h>
+#include <cmath>
+#include <limits>
 
 #include "nn/ops.h"
 #include "test_util.h"
@@ -123,6 +126,16 @@ TEST(Ops, MaxOverNeighboursTrainsLikeTorchMax) {
     EXPECT_TRUE(torch::equal(a.grad(), b.grad())) << "after_relu " << after_relu;
     EXPECT_GT(a.grad().ne(0).sum().item<int64_t>(), 100);  // 280 maxima, fewer after ReLU
   }
+  // A NaN among the neighbours is the maximum, as in libtorch's max (a diverged step stays visible).
+  auto base = torch::randn({1, 2, 4, 3});
+  base[0][1][2][1] = std::numeric_limits<float>::quiet_NaN();
+  auto a = base.clone().requires_grad_(true), b = base.clone().requires_grad_(true);
+  const auto y = maxOverNeighbours(a * 1.0), ref = std::get<0>((b * 1.0).max(2));
+  EXPECT_TRUE(std::isnan(y[0][1][1].item<float>()));
+  EXPECT_TRUE(torch::allclose(y, ref, 0.0, 0.0, /*equal_nan=*/true));
+  y.nan_to_num(0.0).sum().backward();
+  ref.nan_to_num(0.0).sum().backward();
+  EXPECT_TRUE(torch::equal(a.grad(), b.grad()));
 }
 
 TEST(Ops, FusedInferenceKernelsMatchTorch) {
