@@ -52,15 +52,29 @@ struct StepTimes {
   double forward_ms = 0, loss_ms = 0, backward_ms = 0, optimiser_ms = 0, step_ms = 0;
 };
 
+// One training setup: the paper's model scaled to N in train mode, Adam, a fixed batch of
+// LiDAR-like pairs with the identity as ground truth.
+struct Setup {
+  Setup(int64_t n, int64_t batch)
+      : net((torch::manual_seed(1), PwcloNet(ModelConfig::reduced(int(n))))),
+        opt(net->parameters(), torch::optim::AdamOptions(1e-4)),
+        pc1(scans(batch, n, 1)),
+        pc2(scans(batch, n, 2)),
+        q_gt(torch::zeros({batch, 4})),
+        t_gt(torch::zeros({batch, 3})) {
+    net->train();
+    q_gt.select(1, 0).fill_(1.0);
+  }
+  PwcloNet net;
+  torch::optim::Adam opt;
+  torch::Tensor pc1, pc2, q_gt, t_gt;
+};
+
 StepTimes measure(int64_t n, int64_t batch, int steps) {
-  torch::manual_seed(1);
-  PwcloNet net(ModelConfig::reduced(int(n)));
-  net->train();
-  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-4));
-  const auto pc1 = scans(batch, n, 1), pc2 = scans(batch, n, 2);
-  auto q_gt = torch::zeros({batch, 4});
-  q_gt.select(1, 0).fill_(1.0);
-  const auto t_gt = torch::zeros({batch, 3});
+  Setup setup(n, batch);
+  PwcloNet& net = setup.net;
+  torch::optim::Adam& opt = setup.opt;
+  const torch::Tensor &pc1 = setup.pc1, &pc2 = setup.pc2, &q_gt = setup.q_gt, &t_gt = setup.t_gt;
   StepTimes t;
   for (int s = -1; s < steps; ++s) {  // step -1 warms up
     StageTimes stages;
@@ -107,14 +121,10 @@ double loaderMsPerBatch(const std::string& root, int64_t n, int64_t batch, int b
 // operator's self time (its own time less that of the operators it called), per step.
 void printOperatorShares(int64_t n, int64_t batch, int steps) {
   namespace prof = torch::autograd::profiler;
-  torch::manual_seed(1);
-  PwcloNet net(ModelConfig::reduced(int(n)));
-  net->train();
-  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-4));
-  const auto pc1 = scans(batch, n, 1), pc2 = scans(batch, n, 2);
-  auto q_gt = torch::zeros({batch, 4});
-  q_gt.select(1, 0).fill_(1.0);
-  const auto t_gt = torch::zeros({batch, 3});
+  Setup setup(n, batch);
+  PwcloNet& net = setup.net;
+  torch::optim::Adam& opt = setup.opt;
+  const torch::Tensor &pc1 = setup.pc1, &pc2 = setup.pc2, &q_gt = setup.q_gt, &t_gt = setup.t_gt;
   auto step = [&] {
     opt.zero_grad();
     net->loss->forward(net->forward(pc1, pc2), q_gt, t_gt).total.backward();
