@@ -3,10 +3,10 @@
 #
 # Provides the interface target `pwclo::malloc`, linked into the tools, benchmarks and tests (not
 # into the libraries: an allocator is the program's choice, docs/network.md "Training notes").
-# Why: a training step allocates and frees the same few hundred buffers every step, several of
-# them above glibc's largest mmap threshold (32 MiB), which glibc hands back to the kernel and
-# faults in again each step; tcmalloc keeps them. Measured: docs/model-card.md, "Training
-# throughput". Off under the sanitizers (they bring their own allocator) and with
+# Why: a training step allocates and frees the same buffers every step; tcmalloc keeps freed
+# buffers of every size for reuse, where glibc hands those above its largest mmap threshold
+# (32 MiB) back to the kernel. Measured (about 4 % for two-rank training): docs/model-card.md,
+# "Training throughput against the filing code's best". Off under the sanitizers (they bring their own allocator) and with
 # -DPWCLO_WITH_TCMALLOC=OFF; without the package the build goes on with glibc's malloc.
 
 add_library(pwclo_malloc INTERFACE)
@@ -20,7 +20,7 @@ if(PWCLO_WITH_TCMALLOC AND PWCLO_SANITIZE STREQUAL "")
     set(PWCLO_MALLOC "tcmalloc (${PWCLO_TCMALLOC_LIBRARY})")
   else()
     message(WARNING "tcmalloc not found (Debian: libgoogle-perftools-dev, scripts/install-deps.sh): the "
-                    "executables use glibc's malloc, and training runs about 10 % slower")
+                    "executables use glibc's malloc, and training runs a few per cent slower")
   endif()
 endif()
 message(STATUS "allocator of the executables: ${PWCLO_MALLOC}")

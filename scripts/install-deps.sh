@@ -14,7 +14,7 @@ packages=(
   libtorch-dev           # libtorch 1.13: the network, autograd, training
   libopenblas0-openmp    # fast BLAS for libtorch (else the reference BLAS, 3-4x slower)
   libgloo-dev            # c10d ProcessGroupGloo for distributed training on CPU
-  libgoogle-perftools-dev  # tcmalloc for the executables (cmake/PwcloMalloc.cmake: training ~10 % faster)
+  libgoogle-perftools-dev  # tcmalloc for the executables (cmake/PwcloMalloc.cmake: training ~4 % faster)
   libcli11-dev           # command lines of every tool
   libnanoflann-dev       # the KD-tree of the network's kNN
   nlohmann-json3-dev     # metrics.json of the metric report

@@ -138,17 +138,12 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
     // where autograd's in-place handling costs more than the pass it saves).
     const bool grad = torch::GradMode::is_enabled();
     auto acc = [grad](torch::Tensor& s, const torch::Tensor& v) { s = !s.defined() ? v : grad ? s + v : s.add_(v); };
-    const bool fused = fold_batchnorm && !is_training() && !torch::GradMode::is_enabled() && b.is_cpu() &&
-                       b.scalar_type() == torch::kFloat;
-    // A lone one-channel pair part (|q_k - p_i| of Eqs. 2 and 4) beside a source part: its product
-    // is an outer product, which the fused kernel forms on the fly (no [B, M, K, C] in memory).
-    int pair_parts = 0;
-    bool gathers = false;
-    for (const auto& p : parts) {
-      pair_parts += p.kind == PairPart::Kind::Pair;
-      gathers |= p.kind == PairPart::Kind::Source || p.kind == PairPart::Kind::Offset;
-    }
-    const bool outer = fused && gathers && pair_parts == 1;
+    const bool fused = fold_batchnorm && !is_training() && !grad && b.is_cpu() && b.scalar_type() == torch::kFloat;
+    // A one-channel pair part (|q_k - p_i| of Eqs. 2 and 4) beside a source part: its product is an
+    // outer product, which the fused kernel forms on the fly (no [B, M, K, C] in memory).
+    const bool outer = fused && std::any_of(parts.begin(), parts.end(), [](const PairPart& p) {
+                         return p.kind == PairPart::Kind::Source || p.kind == PairPart::Kind::Offset;
+                       });
     torch::Tensor pair_scale, pair_weight;
     int64_t col = 0;
     for (const auto& p : parts) {
@@ -156,7 +151,7 @@ torch::Tensor SharedMlpImpl::forward(const std::vector<PairPart>& parts, const t
       col += p.channels();
       switch (p.kind) {
         case PairPart::Kind::Pair:
-          if (outer && p.channels() == 1) {
+          if (outer && p.channels() == 1 && !pair_scale.defined()) {
             pair_scale = p.a;
             pair_weight = wp.reshape({-1});
             addFlops(2 * p.a.numel() * wp.size(0));
