@@ -44,7 +44,7 @@ endif()
 
 # ---------------------------------------------------------------------------------------------
 # The libraries, one per dependency set, each a list of folders under src/ (the parts):
-#   pwclo_base  src/{util,dataset,metrics,synth}   (no torch, no PCL)
+#   pwclo_base  src/{util,dataset,metrics,synth,geometric}   (no torch, no PCL)
 #   pwclo_core  src/{nn,train}  (libtorch PRIVATE) and pwclo_base PUBLIC
 #   pcl_pwclo   src/*.cpp (registration, refinement, registration_core), src/{io,odometry}  (PCL)
 # so that a program that never touches the network does not load libtorch (1-2 s of start-up per
@@ -63,7 +63,7 @@ function(pwclo_glob_parts out)
   endforeach()
   set(${out} ${files} PARENT_SCOPE)
 endfunction()
-pwclo_glob_parts(PWCLO_BASE_SOURCES util dataset metrics synth)
+pwclo_glob_parts(PWCLO_BASE_SOURCES util dataset metrics synth geometric)
 pwclo_glob_parts(PWCLO_NET_SOURCES nn train)
 if(NOT PWCLO_NET_SOURCES)
   set(PWCLO_NET_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
@@ -75,7 +75,7 @@ target_include_directories(pwclo_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(pwclo_base PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(pwclo_base PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(pwclo_base PUBLIC Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json nanoflann::nanoflann)
 target_compile_definitions(pwclo_base PRIVATE
   PWCLO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PWCLO_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/pcl_pwclo")

@@ -25,3 +25,11 @@ set_target_properties(bench_pwclo_forward PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 if(TARGET bench_align)
   set_target_properties(bench_align PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
 endif()
+
+#   bench_refinement      this project's refinement against PCL's GICP and point-to-plane on the same pairs
+if(PWCLO_WITH_PCL)
+  add_executable(bench_refinement bench_refinement.cpp)
+  target_link_libraries(bench_refinement PRIVATE pcl_pwclo CLI11::CLI11 pwclo::malloc)
+  target_include_directories(bench_refinement PRIVATE ${PROJECT_SOURCE_DIR}/src)  # synth/world.h
+  set_target_properties(bench_refinement PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+endif()

@@ -1,46 +1,51 @@
 #include "pcl_pwclo/refinement.h"
 
-#include <pcl/common/io.h>
-#include <pcl/common/transforms.h>
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/registration/correspondence_estimation.h>
 #include <pcl/registration/gicp.h>
-#include <pcl/registration/transformation_estimation_point_to_plane_lls_weighted.h>
 #include <pcl/search/kdtree.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
-#include "pcl_pwclo/odometry/pcl_baselines.h"
+#include "pcl_pwclo/geometric/scan_geometry.h"
+#include "pcl_pwclo/geometric/weighted_alignment.h"
 #include "pcl_pwclo/util/error.h"
 
 namespace pcl_pwclo {
+namespace geo = pwclo::geometric;
 namespace {
 
-using PointN = pcl::PointNormal;
-using CloudN = pcl::PointCloud<PointN>;
+/// Starts closer than this to an earlier one are not refined again (the same basin).
+constexpr double kSameStartTranslationM = 0.02;
+constexpr double kSameStartRotationRad = 0.1 * M_PI / 180.0;
+/// The fitness is measured on every this-many-th source point (a few ms a start).
+constexpr int kFitnessStride = 2;
 
-/// PCL's GICP, with its covariance estimate (k neighbours, plane-regularised; Segal et al. 2009)
-/// callable on its own so that each cloud's covariances are computed once and handed back.
+/// PCL's GICP with its covariance estimate callable on its own, so that each cloud's covariances
+/// are computed once and handed back.
 class CovarianceGicp : public pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> {
  public:
   using pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>::computeCovariances;
   int iterations() const { return nr_iterations_; }
 };
 
-/// A weight of 0 would make a singular covariance: GICP divides by at least this.
+/// A weight of 0 would make a singular covariance: kPclGICP divides by at least this.
 constexpr float kMinWeight = 1e-3f;
-/// Fewer pairs than this in an iteration: the refinement gives up (and the network's answer stands).
-constexpr std::size_t kMinCorrespondences = 30;
 
-bool finitePoint(const pcl::PointXYZ& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+bool sameStart(const Eigen::Matrix4f& a, const Eigen::Matrix4f& b) {
+  const pwclo::SE3 d = pwclo::inverse(a.cast<double>()) * b.cast<double>();
+  return d.topRightCorner<3, 1>().norm() < kSameStartTranslationM && pwclo::rotationAngle(d) < kSameStartRotationRad;
 }
 
-/// The rotation angle of T's rotation part, in radians.
-double rotationAngle(const Eigen::Matrix4f& T) {
-  const double c = (double(T(0, 0)) + T(1, 1) + T(2, 2) - 1.0) / 2.0;
-  return std::acos(std::clamp(c, -1.0, 1.0));
+geo::Residual residualOf(Refinement r) {
+  switch (r) {
+    case Refinement::kPointToPlane:
+      return geo::Residual::kPointToPlane;
+    case Refinement::kGICP:
+      return geo::Residual::kGICP;
+    default:
+      return geo::Residual::kVoxelGICP;
+  }
 }
 
 }  // namespace
@@ -53,15 +58,20 @@ std::string refinementName(Refinement r) {
       return "point-to-plane";
     case Refinement::kGICP:
       return "gicp";
+    case Refinement::kVoxelGICP:
+      return "vgicp";
+    case Refinement::kPclGICP:
+      return "pcl-gicp";
   }
   return "none";
 }
 
 Refinement parseRefinement(const std::string& name) {
-  for (Refinement r : {Refinement::kNone, Refinement::kPointToPlane, Refinement::kGICP}) {
+  for (Refinement r : {Refinement::kNone, Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP,
+                       Refinement::kPclGICP}) {
     if (name == refinementName(r)) return r;
   }
-  throw pwclo::Error("unknown refinement '" + name + "'; choose none, point-to-plane or gicp");
+  throw pwclo::Error("unknown refinement '" + name + "'; choose none, point-to-plane, gicp, vgicp or pcl-gicp");
 }
 
 void validate(const RefinementOptions& o) {
@@ -78,16 +88,18 @@ void validate(const RefinementOptions& o) {
     fail("the coarse maximum correspondence distance must be >= 0 m (0: off), got " +
          std::to_string(o.coarse_max_correspondence_m));
   if (!(o.mask_radius_m >= 0)) fail("the mask radius must be >= 0 m, got " + std::to_string(o.mask_radius_m));
+  if (!(o.degeneracy_ratio >= 0 && o.degeneracy_ratio < 1))
+    fail("the degeneracy ratio must be in [0, 1) (0: off), got " + std::to_string(o.degeneracy_ratio));
+  if (o.threads < 1) fail("the threads must be at least 1, got " + std::to_string(o.threads));
 }
 
 /// One cloud and what the refinement has computed for it so far.
 struct MaskWeightedRefinement::Prepared {
   Cloud::ConstPtr raw;
-  Cloud::Ptr points;                              // finite, voxel-downsampled
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;   // over points (GICP)
-  CovarianceGicp::MatricesVectorPtr covariances;  // of points (GICP)
-  CloudN::Ptr planar;                             // points with a normal (point-to-plane target)
-  pcl::search::KdTree<PointN>::Ptr planar_tree;   // over planar
+  std::unique_ptr<geo::ScanGeometry> geometry;  // downsampled points, tree, covariances, voxels
+  Cloud::Ptr points;                            // the downsampled points as a PCL cloud (sourcePoints)
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr pcl_tree;  // kPclGICP: PCL's tree and covariances
+  CovarianceGicp::MatricesVectorPtr pcl_covariances;
 };
 
 MaskWeightedRefinement::MaskWeightedRefinement() = default;
@@ -99,15 +111,15 @@ void MaskWeightedRefinement::setOptions(const RefinementOptions& o) {
   options_ = o;
   if (!geometry_changed) return;
   for (auto* slot : {&source_, &target_}) {
-    if (*slot) **slot = Prepared{(*slot)->raw};
+    if (*slot) **slot = Prepared{(*slot)->raw, nullptr, nullptr, nullptr, nullptr};
   }
 }
 
 void MaskWeightedRefinement::setSource(Cloud::ConstPtr raw) {
-  source_ = raw ? std::make_unique<Prepared>(Prepared{raw}) : nullptr;
+  source_ = raw ? std::make_unique<Prepared>(Prepared{raw, nullptr, nullptr, nullptr, nullptr}) : nullptr;
 }
 void MaskWeightedRefinement::setTarget(Cloud::ConstPtr raw) {
-  target_ = raw ? std::make_unique<Prepared>(Prepared{raw}) : nullptr;
+  target_ = raw ? std::make_unique<Prepared>(Prepared{raw, nullptr, nullptr, nullptr, nullptr}) : nullptr;
 }
 bool MaskWeightedRefinement::hasSource() const {
   return source_ != nullptr;
@@ -128,18 +140,14 @@ void MaskWeightedRefinement::swap() {
 MaskWeightedRefinement::Prepared& MaskWeightedRefinement::prepared(std::unique_ptr<Prepared>& slot, const char* which) {
   if (!slot) throw pwclo::Error(std::string("refinement: no ") + which + " cloud; set it before refining");
   Prepared& p = *slot;
-  if (p.points) return p;
-  Cloud::Ptr finite(new Cloud);
-  finite->reserve(p.raw->size());
-  for (const auto& q : *p.raw) {
-    if (finitePoint(q)) finite->push_back(q);
-  }
+  if (p.geometry) return p;
+  pwclo::Points raw(Eigen::Index(p.raw->size()), 3);
+  for (std::size_t i = 0; i < p.raw->size(); ++i) raw.row(Eigen::Index(i)) = (*p.raw)[i].getVector3fMap().transpose();
+  p.geometry = std::make_unique<geo::ScanGeometry>(raw, geo::GeometryOptions{options_.voxel_m, options_.neighbours});
   p.points.reset(new Cloud);
-  pcl::VoxelGrid<pcl::PointXYZ> grid;
-  const float leaf = float(options_.voxel_m);
-  grid.setLeafSize(leaf, leaf, leaf);
-  grid.setInputCloud(finite);
-  grid.filter(*p.points);
+  const pwclo::Points& pts = p.geometry->points();
+  p.points->resize(std::size_t(pts.rows()));
+  for (Eigen::Index i = 0; i < pts.rows(); ++i) (*p.points)[std::size_t(i)].getVector3fMap() = pts.row(i).transpose();
   ++prepare_count_;
   return p;
 }
@@ -169,7 +177,8 @@ std::vector<float> MaskWeightedRefinement::maskWeights(const Mask& mask) {
   return w;
 }
 
-MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matrix4f& initial, const Mask& mask) {
+MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matrix4f& initial, const Mask& mask,
+                                                              const std::vector<Eigen::Matrix4f>& other_starts) {
   Result none;
   none.transform = initial;
   none.valid = true;
@@ -177,101 +186,115 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   Prepared& src = prepared(source_, "source");
   Prepared& tgt = prepared(target_, "target");
   const std::vector<float> w = maskWeights(mask);
-  if (options_.coarse_max_correspondence_m <= options_.max_correspondence_m)
-    return pass(initial, options_.max_correspondence_m, src, tgt, w);
-  // Coarse to fine: the wide pass pulls a far-off estimate into the precise pass's basin.
-  Result coarse = pass(initial, options_.coarse_max_correspondence_m, src, tgt, w);
-  Result fine = pass(coarse.valid ? coarse.transform : initial, options_.max_correspondence_m, src, tgt, w);
-  Result& kept = !fine.valid && coarse.valid ? coarse : fine;
-  kept.iterations = coarse.iterations + fine.iterations;
-  return kept;
+  std::vector<Eigen::Matrix4f> starts{initial};
+  for (const Eigen::Matrix4f& s : other_starts) {
+    if (!options_.other_starts || !s.allFinite()) continue;
+    if (std::none_of(starts.begin(), starts.end(), [&](const Eigen::Matrix4f& k) { return sameStart(k, s); }))
+      starts.push_back(s);
+  }
+  Result best;
+  best.transform = initial;
+  best.fitness = std::numeric_limits<double>::infinity();
+  std::vector<double> fitness(other_starts.size() + 1, std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    Result r = fromStart(starts[k], src, tgt, w);
+    if (!r.valid) continue;
+    r.fitness = geo::truncatedFitness(*src.geometry, *tgt.geometry, w, r.transform.cast<double>(),
+                                      options_.max_correspondence_m, kFitnessStride);
+    // Report the fitness under the caller's numbering (a skipped duplicate start keeps infinity).
+    std::size_t caller = 0;
+    for (std::size_t i = 0; i < other_starts.size() && k > 0; ++i) {
+      if (other_starts[i] == starts[k]) {
+        caller = i + 1;
+        break;
+      }
+    }
+    fitness[caller] = r.fitness;
+    r.start = int(caller);
+    if (!best.valid || r.fitness < best.fitness) best = r;
+  }
+  best.start_fitness = fitness;
+  return best;
 }
 
-MaskWeightedRefinement::Result MaskWeightedRefinement::pass(const Eigen::Matrix4f& initial, double max_correspondence_m,
-                                                            Prepared& src, Prepared& tgt, const std::vector<float>& w) {
-  Result r = options_.method == Refinement::kGICP ? gicp(initial, max_correspondence_m, src, tgt, w)
-                                                  : pointToPlane(initial, max_correspondence_m, src, tgt, w);
-  if (!r.transform.allFinite()) {
-    r.valid = false;
-    r.transform = initial;
+MaskWeightedRefinement::Result MaskWeightedRefinement::fromStart(const Eigen::Matrix4f& start, Prepared& src,
+                                                                 Prepared& tgt, const std::vector<float>& w) {
+  geo::AlignmentOptions a;
+  a.residual = residualOf(options_.method);
+  a.max_iterations = options_.max_iterations;
+  a.kernel = options_.kernel;
+  a.degeneracy_ratio = options_.degeneracy_ratio;
+  a.epsilon_translation_m = options_.epsilon_translation_m;
+  a.epsilon_rotation_rad = options_.epsilon_rotation_rad;
+  a.threads = options_.threads;
+  auto pass = [&](const pwclo::SE3& from, double distance) {
+    if (options_.method == Refinement::kPclGICP) {
+      const Result p = pclGicp(from.cast<float>(), distance, src, tgt, w);
+      geo::AlignmentResult g;
+      g.transform = p.transform.cast<double>();
+      g.iterations = p.iterations;
+      g.valid = p.valid;
+      return g;
+    }
+    a.max_correspondence_m = distance;
+    a.voxel_m = 2.0 * distance;  // VGICP: a point pairs with the mean of its voxel, within about this
+    return geo::alignScans(*src.geometry, *tgt.geometry, w, from, a);
+  };
+  const pwclo::SE3 s = start.cast<double>();
+  geo::AlignmentResult fine;
+  int iterations = 0;
+  bool coarse_valid = false;
+  pwclo::SE3 coarse_transform = s;
+  if (options_.coarse_max_correspondence_m > options_.max_correspondence_m) {
+    const geo::AlignmentResult coarse = pass(s, options_.coarse_max_correspondence_m);
+    iterations += coarse.iterations;
+    coarse_valid = coarse.valid;
+    if (coarse.valid) coarse_transform = coarse.transform;
   }
-  return r;
-}
-
-// Point-to-plane ICP (Chen and Medioni): per iteration, nearest neighbours within the maximum
-// distance (pcl::registration::CorrespondenceEstimation, the target's cached tree), then PCL's
-// weighted linear least squares. That estimator scales each pair's normal, and so its residual,
-// by the weight, so the pair's squared residual counts sqrt(w)^2 = w.
-MaskWeightedRefinement::Result MaskWeightedRefinement::pointToPlane(const Eigen::Matrix4f& initial,
-                                                                    double max_correspondence_m, Prepared& src,
-                                                                    Prepared& tgt, const std::vector<float>& w) {
-  if (!tgt.planar) {
-    tgt.planar = estimateNormals(tgt.points, options_.neighbours);
-    tgt.planar_tree.reset(new pcl::search::KdTree<PointN>);
-    tgt.planar_tree->setInputCloud(tgt.planar);
-  }
+  fine = pass(coarse_transform, options_.max_correspondence_m);
+  iterations += fine.iterations;
   Result r;
-  r.transform = initial;
-  if (tgt.planar->size() < kMinCorrespondences || src.points->size() < kMinCorrespondences) return r;
-  CloudN source;
-  pcl::copyPointCloud(*src.points, source);
-  CloudN::Ptr moved(new CloudN);
-  pcl::registration::CorrespondenceEstimation<PointN, PointN> estimation;
-  estimation.setInputTarget(tgt.planar);
-  estimation.setSearchMethodTarget(tgt.planar_tree, true);
-  pcl::registration::TransformationEstimationPointToPlaneLLSWeighted<PointN, PointN> solver;
-  pcl::Correspondences pairs;
-  for (r.iterations = 1; r.iterations <= options_.max_iterations; ++r.iterations) {
-    pcl::transformPointCloud(source, *moved, r.transform);
-    estimation.setInputSource(moved);
-    estimation.determineCorrespondences(pairs, max_correspondence_m);
-    r.correspondences = pairs.size();
-    if (pairs.size() < kMinCorrespondences) return r;  // not valid
-    for (auto& c : pairs) c.weight = std::sqrt(w[std::size_t(c.index_query)]);
-    Eigen::Matrix4f step = Eigen::Matrix4f::Identity();
-    solver.estimateRigidTransformation(*moved, *tgt.planar, pairs, step);
-    r.transform = step * r.transform;
-    if (step.block<3, 1>(0, 3).norm() < options_.epsilon_translation_m &&
-        rotationAngle(step) < options_.epsilon_rotation_rad)
-      break;
-  }
-  r.iterations = std::min(r.iterations, options_.max_iterations);
-  r.valid = true;
+  r.iterations = iterations;
+  r.correspondences = fine.correspondences;
+  r.valid = fine.valid || coarse_valid;
+  r.transform = (fine.valid ? fine.transform : coarse_transform).cast<float>();
+  if (!r.valid) r.transform = start;
   return r;
 }
 
-// GICP (Segal et al.): PCL's own, with each cloud's tree and covariances handed in (computed once
-// per cloud), the source covariances divided by the mask weights.
-MaskWeightedRefinement::Result MaskWeightedRefinement::gicp(const Eigen::Matrix4f& initial, double max_correspondence_m,
-                                                            Prepared& src, Prepared& tgt, const std::vector<float>& w) {
+// PCL's GICP (Segal et al.) with each cloud's tree and covariances handed in (computed once per
+// cloud), the source covariances divided by the mask weights.
+MaskWeightedRefinement::Result MaskWeightedRefinement::pclGicp(const Eigen::Matrix4f& start,
+                                                               double max_correspondence_m, Prepared& src,
+                                                               Prepared& tgt, const std::vector<float>& w) {
   CovarianceGicp reg;
   reg.setCorrespondenceRandomness(options_.neighbours);
   Result r;
-  r.transform = initial;
+  r.transform = start;
   for (Prepared* p : {&src, &tgt}) {
-    if (p->points->size() < std::max<std::size_t>(kMinCorrespondences, std::size_t(options_.neighbours))) return r;
-    if (p->covariances) continue;
-    p->tree.reset(new pcl::search::KdTree<pcl::PointXYZ>);
-    p->tree->setInputCloud(p->points);
-    p->covariances.reset(new CovarianceGicp::MatricesVector);
-    reg.computeCovariances<pcl::PointXYZ>(p->points, p->tree, *p->covariances);
+    if (p->points->size() < std::size_t(std::max(30, options_.neighbours))) return r;
+    if (p->pcl_covariances) continue;
+    p->pcl_tree.reset(new pcl::search::KdTree<pcl::PointXYZ>);
+    p->pcl_tree->setInputCloud(p->points);
+    p->pcl_covariances.reset(new CovarianceGicp::MatricesVector);
+    reg.computeCovariances<pcl::PointXYZ>(p->points, p->pcl_tree, *p->pcl_covariances);
   }
-  auto scaled = std::make_shared<CovarianceGicp::MatricesVector>(*src.covariances);
+  auto scaled = std::make_shared<CovarianceGicp::MatricesVector>(*src.pcl_covariances);
   for (std::size_t i = 0; i < scaled->size(); ++i) (*scaled)[i] /= double(std::max(w[i], kMinWeight));
   reg.setInputSource(src.points);
   reg.setSourceCovariances(scaled);
-  reg.setSearchMethodSource(src.tree, true);
+  reg.setSearchMethodSource(src.pcl_tree, true);
   reg.setInputTarget(tgt.points);
-  reg.setTargetCovariances(tgt.covariances);
-  reg.setSearchMethodTarget(tgt.tree, true);
+  reg.setTargetCovariances(tgt.pcl_covariances);
+  reg.setSearchMethodTarget(tgt.pcl_tree, true);
   reg.setMaxCorrespondenceDistance(max_correspondence_m);
   reg.setMaximumIterations(options_.max_iterations);
   reg.setTransformationEpsilon(options_.epsilon_translation_m);
   reg.setRotationEpsilon(options_.epsilon_rotation_rad);
   Cloud aligned;
-  reg.align(aligned, initial);
+  reg.align(aligned, start);
   r.iterations = reg.iterations();
-  r.valid = reg.hasConverged();
+  r.valid = reg.hasConverged() && reg.getFinalTransformation().allFinite();
   if (r.valid) r.transform = reg.getFinalTransformation();
   return r;
 }

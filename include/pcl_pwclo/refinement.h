@@ -1,23 +1,25 @@
-// Learned plus geometric: PCL's point-to-plane ICP or GICP after the network, a coarse pass then a
-// precise one (RefinementOptions), started from its estimate, with each source point weighted by
-// the network's embedding mask (paper Sec. 3.4, Eqs. 6-11: the mask's weights are low on points
-// that do not fit the rigid motion, moving objects above all, so those points pull less here too).
+// Learned plus geometric: this project's own registration (geometric/weighted_alignment.h:
+// voxelised GICP, GICP or point-to-plane, Gauss-Newton on SE(3) with a robust kernel) after the
+// network, with each source point weighted by the network's embedding mask (paper Sec. 3.4, Eqs.
+// 6-11: the mask's weights are low on points that do not fit the rigid motion, moving objects above
+// all, so those points pull less here too), from several starts.
 //
-// Built from PCL's parts: pcl::VoxelGrid, pcl::NormalEstimation, pcl::search::KdTree,
-// pcl::registration::CorrespondenceEstimation with TransformationEstimationPointToPlaneLLSWeighted
-// (point-to-plane), pcl::GeneralizedIterativeClosestPoint with caller-given covariances (GICP).
-// Each cloud's structures (downsampled points, search tree, normals or covariances) are computed
-// once, when first needed, and travel with the cloud through swap(): in scan-to-scan odometry
-// every scan is prepared once.
+// Each cloud is prepared once (voxel-downsampled points, KD-tree, covariances, voxel
+// distributions; geometric/scan_geometry.h), when first needed, and travels with the cloud through
+// swap(): in scan-to-scan odometry every scan is prepared once.
 //
-// The mask's weights reach the refinement by this rule (mask_radius_m, maskWeights()): a source
+// Starts: the network's estimate and any others the caller gives (the align() guess, constant
+// velocity in odometry). Each is refined (a coarse pass, then the precise one), and the result
+// with the lowest truncated fitness wins (geometric::truncatedFitness over the precise pass's
+// pairing distance, mask-weighted): a network estimate far off loses to a good guess and the other
+// way round. Result::start says which won.
+//
+// The mask's weights reach the residuals by this rule (mask_radius_m, maskWeights()): a source
 // point takes the weight w of its nearest mask point, as M * w (M mask points: 1 is the uniform
 // weight of a softmax over points) capped at 1, so that points the network trusts at least
 // uniformly count fully and the others in proportion; a point with no mask point within
 // mask_radius_m (the ground and the far field, which the network's crop and ground removal drop)
-// counts fully. Point-to-plane weights each squared residual by it; GICP divides the point's
-// source covariance by it (a low weight spreads the point's distribution, so its Mahalanobis term
-// shrinks; PCL's GICP takes covariances, not weights).
+// counts fully. Each residual's squared cost is multiplied by its point's weight.
 #pragma once
 
 #include <pcl/point_cloud.h>
@@ -29,36 +31,43 @@
 #include <string>
 #include <vector>
 
+#include "pcl_pwclo/geometric/robust_kernel.h"
+
 namespace pcl_pwclo {
 
 enum class Refinement {
-  kNone,          ///< the paper's network alone (the default)
-  kPointToPlane,  ///< point-to-plane ICP, mask-weighted residuals
-  kGICP,          ///< generalized ICP, mask-scaled source covariances
+  kNone,          ///< the paper's network alone (a setting)
+  kPointToPlane,  ///< point-to-plane (Chen and Medioni)
+  kGICP,          ///< generalized ICP (Segal et al.), nearest-neighbour pairs
+  kVoxelGICP,     ///< voxelised GICP (Koide et al.): the target's voxel distributions, no search (default)
+  /// PCL's GICP with the source covariances divided by the mask weights (PCL's GICP takes
+  /// covariances, not weights), from the same starts: the comparison this project's own is measured by
+  kPclGICP,
 };
 
-/// "none", "point-to-plane", "gicp".
+/// "none", "point-to-plane", "gicp", "vgicp", "pcl-gicp".
 std::string refinementName(Refinement r);
 /// The inverse of refinementName; throws pwclo::Error naming the value and the choices.
 Refinement parseRefinement(const std::string& name);
 
 struct RefinementOptions {
-  Refinement method = Refinement::kNone;
-  // The defaults are the set tuned on validation data (scripts/tune-baselines.sh --refinement;
-  // docs/benchmarks.md, "Tuning the refinement"): GICP's numbers; 50 iterations a pass, a coarse
-  // pass with 1 m pairs, then 0.5 m; 0.25 m voxels; covariances of 10 neighbours.
-  int max_iterations = 50;            ///< ICP / GICP iterations at most, per pass (>= 1)
-  double voxel_m = 0.25;              ///< voxel grid of both clouds (the baselines' setting)
-  double max_correspondence_m = 0.5;  ///< pairs farther apart are not used
-  /// Coarse to fine (0 or <= max_correspondence_m: one pass): when larger, a first pass of at most
-  /// max_iterations with pairs up to this distance (a wide basin for a network estimate that is
-  /// far off), then the pass with max_correspondence_m from its result (the precise one). The first
-  /// pass's answer stands when the second is not valid; the network's when neither is.
+  Refinement method = Refinement::kVoxelGICP;  ///< the default of PWCLORegistration and pwclo_odometry
+  int max_iterations = 30;            ///< Gauss-Newton iterations at most, per pass (>= 1)
+  double voxel_m = 0.25;              ///< voxel downsampling of both clouds
+  double max_correspondence_m = 0.5;  ///< the precise pass's pairing distance (VGICP: voxels of twice it)
+  /// Coarse to fine (0 or <= max_correspondence_m: one pass): when larger, a first pass with pairs
+  /// up to this distance (a wide basin for a start that is far off), then the precise pass from its
+  /// result. The first pass's answer stands when the second is not valid.
   double coarse_max_correspondence_m = 1.0;
-  int neighbours = 10;                  ///< k of the normals / covariances (PCL GICP's default: 20)
+  int neighbours = 10;                  ///< k of the covariances and normals
   double epsilon_translation_m = 1e-4;  ///< stop when an iteration moves less than this ...
   double epsilon_rotation_rad = 1e-5;   ///< ... and turns less than this
   double mask_radius_m = 1.0;           ///< see the header comment: farther from every mask point, weight 1
+  pwclo::geometric::RobustKernel kernel = pwclo::geometric::RobustKernel::kGemanMcClure;  ///< adaptive scale
+  /// > 0: keep the update out of directions the residuals hardly constrain (weighted_alignment.h)
+  double degeneracy_ratio = 0.0;
+  int threads = 1;  ///< threads of the residual sums (>= 1; 1: the sequential result)
+  bool other_starts = true;  ///< false: refine the network's estimate alone (the other starts are ignored)
 };
 
 /// Throws pwclo::Error naming the option when one is out of range.
@@ -88,14 +97,18 @@ class MaskWeightedRefinement {
 
   struct Result {
     Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();  ///< maps the raw source into the target
-    int iterations = 0;
+    int iterations = 0;                                       ///< of the winning start, both passes
     bool valid = false;               ///< finite, and enough correspondences every iteration
-    std::size_t correspondences = 0;  ///< pairs used in the last iteration
+    std::size_t correspondences = 0;  ///< pairs of the last iteration
+    int start = 0;                    ///< which start won: 0 the first (the network's), 1.. the others
+    double fitness = 0.0;             ///< its truncated fitness (m^2; lower is better)
+    std::vector<double> start_fitness;  ///< every start's, after refining (infinity: not valid)
   };
-  /// Refines `initial` (source -> target) with options().method (kNone returns `initial`), the
-  /// source points weighted by `mask` (points in the source's frame, weights in intensity; an
-  /// empty mask weighs every point 1). Throws pwclo::Error when a cloud is missing.
-  Result refine(const Eigen::Matrix4f& initial, const Mask& mask);
+  /// Refines `initial` (source -> target) and each of `other_starts` with options().method (kNone
+  /// returns `initial`), the source points weighted by `mask` (points in the source's frame,
+  /// weights in intensity; an empty mask weighs every point 1), and returns the best by fitness.
+  /// Throws pwclo::Error when a cloud is missing.
+  Result refine(const Eigen::Matrix4f& initial, const Mask& mask, const std::vector<Eigen::Matrix4f>& other_starts = {});
 
   /// The downsampled source (prepared on demand) and its weights from `mask` by the rule above.
   const Cloud& sourcePoints();
@@ -106,13 +119,11 @@ class MaskWeightedRefinement {
  private:
   struct Prepared;
   Prepared& prepared(std::unique_ptr<Prepared>& slot, const char* which);
-  /// One pass of options().method with pairs up to max_correspondence_m.
-  Result pass(const Eigen::Matrix4f& initial, double max_correspondence_m, Prepared& src, Prepared& tgt,
-              const std::vector<float>& w);
-  Result pointToPlane(const Eigen::Matrix4f& initial, double max_correspondence_m, Prepared& src, Prepared& tgt,
-                      const std::vector<float>& w);
-  Result gicp(const Eigen::Matrix4f& initial, double max_correspondence_m, Prepared& src, Prepared& tgt,
-              const std::vector<float>& w);
+  /// kPclGICP: one pass of PCL's GICP with pairs up to max_correspondence_m.
+  Result pclGicp(const Eigen::Matrix4f& start, double max_correspondence_m, Prepared& src, Prepared& tgt,
+                 const std::vector<float>& w);
+  /// Both passes from one start.
+  Result fromStart(const Eigen::Matrix4f& start, Prepared& src, Prepared& tgt, const std::vector<float>& w);
 
   RefinementOptions options_;
   std::unique_ptr<Prepared> source_, target_;

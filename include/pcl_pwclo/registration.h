@@ -9,15 +9,18 @@
 //
 // The network runs in the clouds' sensor frame (x forward, y left, z up): each cloud is cropped
 // (|x|, |y| < 30 m), its ground removed (z < -1.18 m, for a sensor 1.73 m above the road) and
-// N = 8192 points sampled (seeded), as in the paper. A guess G pre-warps the source; the result is
-// R * G. Leave it out (the identity): the network is not trained on pre-warped pairs, and the shipped
-// model diverges from a constant-velocity guess at highway speed (docs/benchmarks.md). Inference
-// lives in a non-templated core behind a pointer: no torch header reaches here.
+// N = 8192 points sampled (seeded), as in the paper. Inference lives in a non-templated core
+// behind a pointer: no torch header reaches here.
 //
-// setRefinement(Refinement::kPointToPlane or kGICP, n) adds, after the network, at most n
-// iterations of PCL's point-to-plane ICP or GICP on voxel-downsampled clouds, started from the
-// network's estimate and weighted by its embedding mask (refinement.h); getFinalTransformation()
-// is then the refined result and getLevelTransformations() still the network's.
+// By default the network's estimate is refined by this project's mask-weighted voxelised GICP
+// (refinement.h; Refinement::kNone gives the paper's network alone), from two starts: the
+// network's estimate and the align() guess (the identity when none is given); the start whose
+// refined result fits better wins (getRefinementStart()). The network itself then runs on the
+// raw pair: it is not trained on pre-warped pairs (the shipped model diverges from a
+// constant-velocity pre-warp at highway speed, docs/benchmarks.md). With setGuessPrewarp(true), or
+// with the refinement off, the guess G pre-warps the source before the network, as in PCL's
+// registrations: the result is R * G. getFinalTransformation() is the refined result and
+// getLevelTransformations() still the network's.
 #pragma once
 
 #include <pcl/memory.h>
@@ -28,6 +31,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "pcl_pwclo/refinement.h"
 #include "pcl_pwclo/registration_core.h"
@@ -120,14 +124,19 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   }
   bool getMirrorAveraging() const { return core_->options().mirror_average; }
   MirrorPart getMirrorPart() const { return core_->options().mirror_part; }
-  /// The geometric refinement after the network (refinement.h): Refinement::kNone (the default:
-  /// the paper's network alone), kPointToPlane or kGICP, with at most `max_iterations` (>= 1)
-  /// iterations; the other settings keep their values (RefinementOptions' defaults at first).
-  /// Throws pwclo::Error for max_iterations < 1.
+  /// The geometric refinement after the network (refinement.h): Refinement::kVoxelGICP (the
+  /// default), kGICP, kPointToPlane or kNone (the paper's network alone), with at most
+  /// `max_iterations` (>= 1) iterations a pass; the other settings keep their values
+  /// (RefinementOptions' defaults at first). Throws pwclo::Error for max_iterations < 1.
   void setRefinement(Refinement r, int max_iterations = RefinementOptions().max_iterations);
   /// Every setting of the refinement at once (validated: pwclo::Error naming a bad value).
   void setRefinementOptions(const RefinementOptions& o) { refinement_.setOptions(o); }
   const RefinementOptions& getRefinementOptions() const { return refinement_.options(); }
+  /// Whether align()'s guess pre-warps the network's source (final = R * G) even with a refinement
+  /// (default false: the network registers the raw pair and the guess is the refinement's second
+  /// start). Without a refinement the guess always pre-warps.
+  void setGuessPrewarp(bool enabled) { guess_prewarp_ = enabled; }
+  bool getGuessPrewarp() const { return guess_prewarp_; }
 
   // ---- results beyond PCL's --------------------------------------------------------------------
   /// Per output level l = 0 (final) .. 3 (coarse, 64 points), the last run's estimates composed with
@@ -142,6 +151,12 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// ICP / GICP iterations of the last align's refinement (0 without one, or when it gave up:
   /// then the network's estimate is the result and a PCL_WARN says so).
   int getRefinementIterations() const { return refinement_iterations_; }
+  /// Which start the last align's refinement kept: 0 the network's estimate, 1 the guess; -1 without
+  /// a refinement (or when it gave up).
+  int getRefinementStart() const { return refinement_start_; }
+  /// The truncated fitness of each start after refining (index as getRefinementStart(); m^2, lower
+  /// is better, infinity where a start did not converge to a valid result); empty without one.
+  const std::vector<double>& getRefinementStartFitness() const { return refinement_start_fitness_; }
   /// Clouds the refinement downsampled since construction (its caches at work; for tests).
   std::size_t getRefinementPrepareCount() const { return refinement_.prepareCount(); }
   /// Clouds encoded since construction (the caches at work; for tests and benchmarks).
@@ -169,6 +184,9 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   pcl::PointCloud<pcl::PointXYZI>::Ptr mask_;
   MaskWeightedRefinement refinement_;
   int refinement_iterations_ = 0;
+  int refinement_start_ = -1;
+  std::vector<double> refinement_start_fitness_;
+  bool guess_prewarp_ = false;
   bool ground_aligned_ = false;
 };
 

@@ -101,10 +101,10 @@ const std::string& smallModel() {
 }  // namespace
 
 TEST(Refinement, NamesAndBadOptions) {
-  for (Refinement r : {Refinement::kNone, Refinement::kPointToPlane, Refinement::kGICP}) {
+  for (Refinement r : {Refinement::kNone, Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
     EXPECT_EQ(parseRefinement(refinementName(r)), r);
   }
-  EXPECT_PWCLO_ERROR(parseRefinement("icp"), "unknown refinement 'icp'; choose none, point-to-plane or gicp");
+  EXPECT_PWCLO_ERROR(parseRefinement("icp"), "unknown refinement 'icp'; choose none, point-to-plane, gicp or vgicp");
   auto bad = [](auto change, const char* message) {
     RefinementOptions o;
     change(o);
@@ -121,8 +121,10 @@ TEST(Refinement, NamesAndBadOptions) {
       "coarse maximum correspondence distance must be >= 0 m (0: off), got -1");
   bad([](RefinementOptions& o) { o.coarse_max_correspondence_m = INFINITY; },
       "coarse maximum correspondence distance must be >= 0 m");
+  bad([](RefinementOptions& o) { o.degeneracy_ratio = 1.5; }, "degeneracy ratio must be in [0, 1)");
+  bad([](RefinementOptions& o) { o.threads = 0; }, "threads must be at least 1, got 0");
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
-  EXPECT_EQ(reg.getRefinementOptions().method, Refinement::kNone) << "the default is the paper's network alone";
+  EXPECT_EQ(reg.getRefinementOptions().method, Refinement::kVoxelGICP) << "the default is the accurate mode";
   EXPECT_PWCLO_ERROR(reg.setRefinement(Refinement::kGICP, 0), "iterations must be at least 1");
   MaskWeightedRefinement alone;
   alone.setOptions(optionsFor(Refinement::kPointToPlane));
@@ -171,7 +173,7 @@ TEST(Refinement, MaskWeightsFollowTheNearestMaskPoint) {
 // the truth moved by a network-sized error, and the same scan moved by a known transform.
 TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
   const std::vector<SE3> poses = urbanWorld().lidarPoses();
-  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP}) {
+  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
     const std::string name = refinementName(method);
     for (std::size_t j = 1; j < 5; ++j) {
       const SE3 truth = pwclo::relative(poses[j - 1], poses[j]);  // maps scan j into scan j-1
@@ -219,7 +221,7 @@ TEST(Refinement, CoarseToFineRecoversAStartBeyondTheFineDistance) {
   Cloud::Ptr source(new Cloud);
   pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
   const SE3 far_start = T * pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(-3.0, 0.0, 0.0));
-  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP}) {
+  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
     const std::string name = refinementName(method);
     auto refineFrom = [&](double coarse_m) {
       RefinementOptions o = optionsFor(method);
@@ -296,7 +298,7 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
     p.intensity = i < world.size() ? p.intensity : 0.0f;
     zeroed.push_back(p);
   }
-  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP}) {
+  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
     const std::string name = refinementName(method);
     RefinementOptions o = optionsFor(method);
     o.max_correspondence_m = 1.0;
@@ -347,6 +349,7 @@ TEST(Refinement, OffIsBitIdenticalToTheNetworkAlone) {
     reg->setInputSource(source);
     reg->setInputTarget(target);
   }
+  plain.setRefinement(Refinement::kNone);
   toggled.setRefinement(Refinement::kGICP, 5);
   toggled.setRefinement(Refinement::kNone, 5);
   refined.setRefinement(Refinement::kPointToPlane, 5);
@@ -371,10 +374,11 @@ TEST(Refinement, OffIsBitIdenticalToTheNetworkAlone) {
 // the network's estimate with getEmbeddingMask(), and not the same as with uniform weights. In
 // odometry (swapSourceAndTarget) each cloud is downsampled once.
 TEST(Refinement, TheRegistrationRefinesWithItsMaskAndPreparesEachCloudOnce) {
-  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP}) {
+  for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
     const std::string name = refinementName(method);
     PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> network, odometry;
     network.setModelPath(smallModel());
+    network.setRefinement(Refinement::kNone);
     odometry.setModelPath(smallModel());
     odometry.setRefinement(method, 10);
     MaskWeightedRefinement by_hand;
@@ -393,9 +397,12 @@ TEST(Refinement, TheRegistrationRefinesWithItsMaskAndPreparesEachCloudOnce) {
       ASSERT_GT(mask->size(), 0u);
       by_hand.setSource(source);
       by_hand.setTarget(target);
-      const auto with_mask = by_hand.refine(network.getFinalTransformation(), *mask);
+      // The two starts: the network's estimate and align()'s guess (the identity here).
+      const std::vector<Eigen::Matrix4f> guess{Eigen::Matrix4f::Identity()};
+      const auto with_mask = by_hand.refine(network.getFinalTransformation(), *mask, guess);
       EXPECT_TRUE(with_mask.transform == odometry.getFinalTransformation()) << name << " pair " << j;
-      const auto uniform = by_hand.refine(network.getFinalTransformation(), Mask());
+      EXPECT_EQ(with_mask.start, odometry.getRefinementStart()) << name << " pair " << j;
+      const auto uniform = by_hand.refine(network.getFinalTransformation(), Mask(), guess);
       EXPECT_GT((uniform.transform - odometry.getFinalTransformation()).cwiseAbs().maxCoeff(), 1e-6)
           << name << " pair " << j << ": the mask's weights must change the answer";
       odometry.swapSourceAndTarget();

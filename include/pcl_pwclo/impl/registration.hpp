@@ -167,7 +167,11 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
     throw std::invalid_argument(
         "PWCLORegistration::align: output must not share its buffer with the source or the target cloud");
   }
-  const RegistrationCore::Result r = core_->align(guess.template cast<double>(), max_iterations_);
+  // With a refinement the guess is its second start and the network sees the raw pair (registration.h).
+  const bool refining = refinement_.options().method != Refinement::kNone;
+  const bool prewarp = guess_prewarp_ || !refining;
+  const RegistrationCore::Result r =
+      core_->align(prewarp ? pwclo::SE3(guess.template cast<double>()) : pwclo::SE3::Identity(), max_iterations_);
   nr_iterations_ = r.iterations;
   converged_ = r.valid;
   ground_aligned_ = r.groundAligned();
@@ -210,19 +214,25 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
     p.z = pts(i, 2);
     p.intensity = i < r.estimate.mask_weights.size() ? r.estimate.mask_weights[i] : 0.0f;
   }
-  // Learned plus geometric (refinement.h): ICP / GICP from the network's estimate, mask-weighted.
+  // Learned plus geometric (refinement.h): from the network's estimate and the guess, mask-weighted.
   refinement_iterations_ = 0;
-  if (r.valid && refinement_.options().method != Refinement::kNone) {
+  refinement_start_ = -1;
+  refinement_start_fitness_.clear();
+  if (r.valid && refining) {
     if (!refinement_.hasSource()) refinement_.setSource(detail::toXYZ<PointSource>(input_));
     if (!refinement_.hasTarget()) refinement_.setTarget(detail::toXYZ<PointTarget>(target_));
+    std::vector<Eigen::Matrix4f> others;
+    if (!prewarp) others.push_back(guess.template cast<float>());
     const MaskWeightedRefinement::Result refined =
-        refinement_.refine(final_transformation_.template cast<float>(), *mask_);
+        refinement_.refine(final_transformation_.template cast<float>(), *mask_, others);
     if (refined.valid) {
       // The last increment is the refinement's correction: final = correction * network's.
       const Matrix4 network = final_transformation_;
       final_transformation_ = refined.transform.template cast<Scalar>();
       transformation_ = final_transformation_ * network.inverse();
       refinement_iterations_ = refined.iterations;
+      refinement_start_ = refined.start;
+      refinement_start_fitness_ = refined.start_fitness;
     } else {
       PCL_WARN(
           "[pcl_pwclo::%s::computeTransformation] the %s refinement found too few correspondences (%zu); "

@@ -29,15 +29,16 @@ int main(int argc, char** argv) {
                baseline_params, base_overrides, net_, net_iterations, refine_name, refine_, sensor_height_m] = args;
   auto net = net_;
   auto refine = refine_;
-  const std::string guess_name = guess_given.empty() ? pwclo_tools::defaultGuess(method_name) : guess_given;
 
   return pwclo_tools::runTool("pwclo_odometry", [&]() -> int {
-    refine.method = pcl_pwclo::parseRefinement(refine_name);
+    if (!refine_name.empty()) refine.method = pcl_pwclo::parseRefinement(refine_name);
+    const std::string guess_name = guess_given.empty() ? pwclo_tools::defaultGuess(method_name, refine.method)
+                                                       : guess_given;
     if (sensor_height_m > 0.0) {
       net.preprocess.remove_ground = true;
       net.preprocess.ground_z_m = pcl_pwclo::groundCutForSensorHeight(sensor_height_m);
     }
-    if (refine.method != pcl_pwclo::Refinement::kNone && method_name != "pwclo") {
+    if (!refine_name.empty() && refine.method != pcl_pwclo::Refinement::kNone && method_name != "pwclo") {
       throw pwclo::Error("--refine " + refine_name + " refines PWCLO-Net's estimate: use it with --method pwclo");
     }
     // The PCL methods' parameter set, checked before any data is read (pwclo ignores it).

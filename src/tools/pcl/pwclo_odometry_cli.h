@@ -26,17 +26,18 @@ struct OdometryArgs {
   std::vector<std::function<void(pcl_pwclo::BaselineOptions&)>> base_overrides;
   pcl_pwclo::RegistrationOptions net;
   int net_iterations = 1;
-  std::string refine_name = "none";  ///< pwclo: the refinement after the network (parseRefinement)
+  std::string refine_name;  ///< pwclo: the refinement after the network (parseRefinement; empty: the default)
   pcl_pwclo::RefinementOptions refine;
   double sensor_height_m = 0.0;  ///< pwclo: > 0 sets the ground removal for this mount height
 };
 
-/// The guess policy when --guess is not given: the identity for PWCLO-Net, whose training pairs are
-/// never pre-warped (from constant velocity the shipped model diverges at highway speed: held-out
-/// 10, 442 % t_rel against 2.21 % from the identity, docs/benchmarks.md), constant velocity for
-/// PCL's methods, whose convergence basin it widens.
-inline std::string defaultGuess(const std::string& method) {
-  return method == "pwclo" ? "identity" : "constant-velocity";
+/// The guess policy when --guess is not given: constant velocity for PCL's methods, whose
+/// convergence basin it widens, and for PWCLO-Net with a refinement, where it is the refinement's
+/// second start beside the network's estimate (the network registers the raw pair); the identity
+/// for the network alone, whose training pairs are never pre-warped (from constant velocity the
+/// shipped model diverges at highway speed, docs/benchmarks.md).
+inline std::string defaultGuess(const std::string& method, pcl_pwclo::Refinement refine) {
+  return method == "pwclo" && refine == pcl_pwclo::Refinement::kNone ? "identity" : "constant-velocity";
 }
 
 /// Adds a PCL-method option that, when given, sets `field` of the parameter set (over --baseline-params).
@@ -87,10 +88,11 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "iterations, epsilon 1e-6; NDT resolution 1.0 m, step 0.1 m, 35 iterations, epsilon 1e-4);\n"
       "--voxel, --max-correspondence, ... override single values of either set. pwclo: PWCLO-Net through "
       "PWCLORegistration with swap reuse\n"
-      "(each scan encoded once), the shipped model unless --model is given; --refine point-to-plane\n"
-      "or gicp adds a few iterations of PCL's point-to-plane ICP or GICP after the network, from its\n"
-      "estimate, on voxel-downsampled clouds, each source point weighted by the network's embedding\n"
-      "mask (moving points pull less).\n\n"
+      "(each scan encoded once), the shipped model unless --model is given, followed by this project's\n"
+      "mask-weighted voxelised GICP (--refine vgicp, the default; gicp and point-to-plane the other\n"
+      "residuals; none: the network alone) on voxel-downsampled clouds, each source point weighted by\n"
+      "the network's embedding mask (moving points pull less), from the network's estimate and from the\n"
+      "guess, the better fit kept.\n\n"
       "Examples:\n"
       "  pwclo_odometry --method gicp --dataset /data/kitti --sequence 07 --out results/gicp\n"
       "  pwclo_odometry --method icp --scans my_scans/ --out results/icp --guess constant-velocity\n"
@@ -118,9 +120,10 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   ds->excludes(sc);
   app.add_option("--out", a.out_dir, "output folder")->required();
   app.add_option("--guess", a.guess_name,
-                 "initial guess of each pair: identity | constant-velocity (default: identity for pwclo, which "
-                 "is not trained on pre-warped pairs and diverges from constant velocity at highway speed; "
-                 "constant-velocity for the PCL methods)")
+                 "initial guess of each pair: identity | constant-velocity (default: constant-velocity; for "
+                 "pwclo the refinement's second start beside the network's estimate, the network seeing the raw "
+                 "pair; identity for pwclo --refine none, whose network is not trained on pre-warped pairs and "
+                 "diverges from constant velocity at highway speed)")
       ->check(CLI::IsMember({"identity", "constant-velocity"}));
   app.add_option("--first", a.first, "first frame")->capture_default_str();
   app.add_option("--frames", a.frames, "number of frames (0: to the end; pwclo_eval needs the whole sequence)")
@@ -177,17 +180,18 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
          "docs/model-card.md, \"Mirror-averaged rotation\")")
       ->excludes(mirror);
   app.add_option("--refine", a.refine_name,
-                 "pwclo: geometric refinement after the network: none (the network alone) | point-to-plane | gicp")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"none", "point-to-plane", "gicp"}));
-  app.add_option("--refine-iterations", a.refine.max_iterations, "pwclo --refine: ICP / GICP iterations at most")
+                 "pwclo: geometric refinement after the network: vgicp (default) | gicp | point-to-plane | none "
+                 "(the network alone) | pcl-gicp (PCL's GICP, mask-scaled covariances: for comparison)")
+      ->check(CLI::IsMember({"none", "point-to-plane", "gicp", "vgicp", "pcl-gicp"}));
+  app.add_option("--refine-iterations", a.refine.max_iterations,
+                 "pwclo --refine: Gauss-Newton iterations at most, per pass")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--refine-voxel", a.refine.voxel_m, "pwclo --refine: voxel size of both clouds in metres")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--refine-max-correspondence", a.refine.max_correspondence_m,
-                 "pwclo --refine: maximum correspondence distance in metres")
+                 "pwclo --refine: the precise pass's pairing distance in metres (vgicp: voxels of twice it)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--refine-coarse-correspondence", a.refine.coarse_max_correspondence_m,
@@ -199,6 +203,21 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
                  "pwclo --refine: neighbours of each point's normal (point-to-plane) or covariance (GICP)")
       ->capture_default_str()
       ->check(CLI::Range(3, 1000));
+  app.add_option_function<std::string>(
+         "--refine-kernel", [&a](const std::string& k) { a.refine.kernel = pwclo::geometric::parseRobustKernel(k); },
+         "pwclo --refine: robust kernel: geman-mcclure (default, adaptive scale) | none")
+      ->check(CLI::IsMember({"none", "geman-mcclure"}));
+  app.add_option("--refine-degeneracy", a.refine.degeneracy_ratio,
+                 "pwclo --refine: keep the update out of directions whose curvature is below this fraction of the "
+                 "largest (0: off; the start stands there)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.999));
+  app.add_flag_callback(
+      "--refine-single-start", [&a] { a.refine.other_starts = false; },
+      "pwclo --refine: refine the network's estimate alone (not also from the guess)");
+  app.add_option("--refine-threads", a.refine.threads, "pwclo --refine: threads of the residual sums")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   app.add_option("--sensor-height", a.sensor_height_m,
                  "pwclo: the sensor's height above the road in metres; drops what lies less than 0.55 m above the "
                  "road (PWCLORegistration::setSensorHeight; 0: the default cut at z < -1.18 m, KITTI's 1.73 m mount)")

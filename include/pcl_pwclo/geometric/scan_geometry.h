@@ -1,0 +1,50 @@
+// What the geometric registration computes for one cloud, once: the voxel-downsampled points,
+// their KD-tree, plane-regularised covariances and normals, and (on first use) the voxel
+// distributions of voxelised GICP. A cloud prepared as a source serves as a target too, so that
+// scan-to-scan odometry prepares every scan once.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "pcl_pwclo/dataset/scan.h"
+#include "pcl_pwclo/geometric/covariances.h"
+#include "pcl_pwclo/geometric/kd_tree.h"
+#include "pcl_pwclo/geometric/voxel_distributions.h"
+
+namespace pwclo::geometric {
+
+struct GeometryOptions {
+  double voxel_m = 0.25;  ///< voxel downsampling of the cloud (> 0)
+  int neighbours = 10;    ///< k of each point's covariance and normal (>= 3)
+};
+
+/// Throws pwclo::Error naming the option when one is out of range.
+void validate(const GeometryOptions& o);
+
+class ScanGeometry {
+ public:
+  /// Downsamples the finite points of `raw`, builds the tree and the covariances. With `voxel_of`:
+  /// each raw point's row in points() (voxelDownsample).
+  ScanGeometry(const Points& raw, const GeometryOptions& options, std::vector<std::uint32_t>* voxel_of = nullptr);
+
+  const GeometryOptions& options() const { return options_; }
+  const Points& points() const { return tree_.points(); }
+  std::size_t size() const { return tree_.size(); }
+  const KdTree& tree() const { return tree_; }
+  const Covariances& covariances() const { return covariances_; }
+  const Normals& normals() const { return normals_; }
+  /// The voxel distributions of edge voxel_m, built on the first call for that size (not
+  /// thread-safe: prepare before sharing a ScanGeometry between threads).
+  const VoxelDistributions& voxels(double voxel_m) const;
+
+ private:
+  GeometryOptions options_;
+  KdTree tree_;
+  Covariances covariances_;
+  Normals normals_;
+  mutable std::unique_ptr<VoxelDistributions> voxels_;
+};
+
+}  // namespace pwclo::geometric

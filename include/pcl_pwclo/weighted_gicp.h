@@ -1,0 +1,189 @@
+// WeightedGICP: this project's geometric registration (geometric/weighted_alignment.h) as a plain
+// pcl::Registration, for use without the network, like pcl::GeneralizedIterativeClosestPoint:
+//
+//   pcl_pwclo::WeightedGICP<pcl::PointXYZ, pcl::PointXYZ> reg;   // voxelised GICP
+//   reg.setInputSource(scan_j);
+//   reg.setInputTarget(scan_j_minus_1);
+//   reg.align(aligned, guess);
+//   Eigen::Matrix4f T = reg.getFinalTransformation();
+//
+// Residuals: voxelised GICP (default), GICP or point-to-plane; per-point source weights
+// (setSourceWeights: each residual's squared cost times its point's weight); a Geman-McClure
+// kernel with an adaptive scale; an optional degeneracy-aware step; threads for the sums.
+// PCL's options mean what they mean in PCL: setMaxCorrespondenceDistance (GICP, point-to-plane:
+// the pairing distance; voxelised GICP: voxels of twice it), setMaximumIterations,
+// setTransformationEpsilon (translation, m) and setTransformationRotationEpsilon (as a rotation
+// angle's cosine, PCL's convention). getFitnessScore() is PCL's (mean squared nearest-neighbour
+// distance of the aligned source); hasConverged() is false when too few pairs were found.
+// Each cloud is prepared once (downsampled, KD-tree, covariances) and kept across
+// swapSourceAndTarget().
+#pragma once
+
+#include <pcl/common/transforms.h>
+#include <pcl/point_cloud.h>
+#include <pcl/registration/registration.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "pcl_pwclo/geometric/scan_geometry.h"
+#include "pcl_pwclo/geometric/voxel_downsample.h"
+#include "pcl_pwclo/geometric/weighted_alignment.h"
+#include "pcl_pwclo/util/error.h"
+
+namespace pcl_pwclo {
+
+template <typename PointSource, typename PointTarget, typename Scalar = float>
+class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> {
+ public:
+  using Base = pcl::Registration<PointSource, PointTarget, Scalar>;
+  using typename Base::Matrix4;
+  using typename Base::PointCloudSource;
+  using typename Base::PointCloudSourceConstPtr;
+  using typename Base::PointCloudTargetConstPtr;
+  using Ptr = pcl::shared_ptr<WeightedGICP>;
+  using Residual = pwclo::geometric::Residual;
+
+  WeightedGICP() {
+    reg_name_ = "WeightedGICP";
+    max_iterations_ = 30;
+    corr_dist_threshold_ = 1.0;
+    transformation_epsilon_ = 1e-4;
+    transformation_rotation_epsilon_ = std::cos(1e-5);
+  }
+
+  void setInputSource(const PointCloudSourceConstPtr& cloud) override {
+    Base::setInputSource(cloud);
+    source_.reset();
+    weights_.clear();
+  }
+  void setInputTarget(const PointCloudTargetConstPtr& cloud) override {
+    Base::setInputTarget(cloud);
+    target_geometry_.reset();
+  }
+  /// Exchanges source and target with what was prepared for them (the weights are dropped).
+  void swapSourceAndTarget() {
+    static_assert(std::is_same_v<PointSource, PointTarget>, "swapSourceAndTarget needs one point type");
+    std::swap(input_, target_);
+    std::swap(source_, target_geometry_);
+    weights_.clear();
+    source_cloud_updated_ = target_cloud_updated_ = true;
+  }
+
+  void setResidual(Residual r) { residual_ = r; }
+  Residual getResidual() const { return residual_; }
+  /// Voxel downsampling of both clouds (> 0 m; default 0.25) and the covariances' neighbours
+  /// (>= 3; default 10); a change drops the prepared clouds. Throws pwclo::Error for a bad value.
+  void setVoxelSize(double voxel_m) { setGeometry({voxel_m, geometry_.neighbours}); }
+  double getVoxelSize() const { return geometry_.voxel_m; }
+  void setNeighbours(int k) { setGeometry({geometry_.voxel_m, k}); }
+  int getNeighbours() const { return geometry_.neighbours; }
+  void setRobustKernel(pwclo::geometric::RobustKernel k) { kernel_ = k; }
+  void setDegeneracyRatio(double ratio) { degeneracy_ratio_ = ratio; }
+  void setNumThreads(int threads) { threads_ = threads; }
+  /// One weight in [0, 1] per point of the source cloud set last (the mean of its points' weights
+  /// goes to each downsampled point); empty: all 1. Throws pwclo::Error for a count that does not match.
+  void setSourceWeights(std::vector<float> weights) {
+    if (!weights.empty() && (!input_ || weights.size() != input_->size())) {
+      throw pwclo::Error("WeightedGICP::setSourceWeights: " + std::to_string(weights.size()) +
+                         " weights for a source of " + std::to_string(input_ ? input_->size() : 0) +
+                         " points; set the source first and give one weight per point");
+    }
+    weights_ = std::move(weights);
+  }
+  /// Clouds prepared since construction (the caches at work; for tests).
+  std::size_t getPrepareCount() const { return prepare_count_; }
+
+ protected:
+  void computeTransformation(PointCloudSource& output, const Matrix4& guess) override {
+    pwclo::geometric::AlignmentOptions o;
+    o.residual = residual_;
+    o.max_iterations = max_iterations_;
+    o.max_correspondence_m = corr_dist_threshold_;
+    o.voxel_m = 2.0 * corr_dist_threshold_;
+    o.kernel = kernel_;
+    o.degeneracy_ratio = degeneracy_ratio_;
+    o.epsilon_translation_m = transformation_epsilon_;
+    o.epsilon_rotation_rad = transformation_rotation_epsilon_ > 0 && transformation_rotation_epsilon_ <= 1
+                                 ? std::acos(transformation_rotation_epsilon_)
+                                 : 0.0;
+    o.threads = threads_;
+    std::vector<std::uint32_t> voxel_of;
+    if (!source_) source_ = prepare(*input_, &voxel_of);
+    if (!target_geometry_) target_geometry_ = prepare(*target_, nullptr);
+    const pwclo::geometric::AlignmentResult r =
+        pwclo::geometric::alignScans(*source_, *target_geometry_, downsampledWeights(voxel_of),
+                                     guess.template cast<double>(), o);
+    nr_iterations_ = r.iterations;
+    converged_ = r.valid;
+    final_transformation_ = r.valid ? Matrix4(r.transform.template cast<Scalar>()) : guess;
+    transformation_ = final_transformation_;
+    pcl::transformPointCloud(*input_, output, final_transformation_);
+  }
+
+  using Base::converged_;
+  using Base::corr_dist_threshold_;
+  using Base::final_transformation_;
+  using Base::input_;
+  using Base::max_iterations_;
+  using Base::nr_iterations_;
+  using Base::reg_name_;
+  using Base::source_cloud_updated_;
+  using Base::target_;
+  using Base::target_cloud_updated_;
+  using Base::transformation_;
+  using Base::transformation_epsilon_;
+  using Base::transformation_rotation_epsilon_;
+
+ private:
+  using Geometry = std::shared_ptr<const pwclo::geometric::ScanGeometry>;
+
+  template <typename PointT>
+  Geometry prepare(const pcl::PointCloud<PointT>& cloud, std::vector<std::uint32_t>* voxel_of) {
+    pwclo::Points pts(Eigen::Index(cloud.size()), 3);
+    for (std::size_t i = 0; i < cloud.size(); ++i) pts.row(Eigen::Index(i)) << cloud[i].x, cloud[i].y, cloud[i].z;
+    ++prepare_count_;
+    return std::make_shared<const pwclo::geometric::ScanGeometry>(pts, geometry_, voxel_of);
+  }
+  std::vector<float> downsampledWeights(std::vector<std::uint32_t>& voxel_of) {
+    if (weights_.empty()) return {};
+    if (voxel_of.empty()) {  // prepared earlier: redo the assignment
+      pwclo::Points pts(Eigen::Index(input_->size()), 3);
+      for (std::size_t i = 0; i < input_->size(); ++i)
+        pts.row(Eigen::Index(i)) << (*input_)[i].x, (*input_)[i].y, (*input_)[i].z;
+      pwclo::geometric::voxelDownsample(pts, geometry_.voxel_m, &voxel_of);
+    }
+    std::vector<double> sum(source_->size(), 0.0), count(source_->size(), 0.0);
+    for (std::size_t i = 0; i < voxel_of.size(); ++i) {
+      if (voxel_of[i] == pwclo::geometric::kNoVoxel) continue;
+      sum[voxel_of[i]] += double(std::clamp(weights_[i], 0.0f, 1.0f));
+      count[voxel_of[i]] += 1.0;
+    }
+    std::vector<float> w(source_->size(), 1.0f);
+    for (std::size_t v = 0; v < w.size(); ++v) w[v] = count[v] > 0 ? float(sum[v] / count[v]) : 1.0f;
+    return w;
+  }
+  void setGeometry(const pwclo::geometric::GeometryOptions& g) {
+    pwclo::geometric::validate(g);
+    geometry_ = g;
+    source_.reset();
+    target_geometry_.reset();
+  }
+
+  Residual residual_ = Residual::kVoxelGICP;
+  pwclo::geometric::GeometryOptions geometry_;
+  pwclo::geometric::RobustKernel kernel_ = pwclo::geometric::RobustKernel::kGemanMcClure;
+  double degeneracy_ratio_ = 0.0;
+  int threads_ = 1;
+  std::vector<float> weights_;
+  Geometry source_, target_geometry_;  // target_ is the base class's target cloud
+  std::size_t prepare_count_ = 0;
+};
+
+}  // namespace pcl_pwclo

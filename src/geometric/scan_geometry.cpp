@@ -1,0 +1,38 @@
+#include "pcl_pwclo/geometric/scan_geometry.h"
+
+#include <cmath>
+#include <string>
+
+#include "pcl_pwclo/geometric/voxel_downsample.h"
+#include "pcl_pwclo/util/error.h"
+
+namespace pwclo::geometric {
+
+void validate(const GeometryOptions& o) {
+  if (!(o.voxel_m > 0) || !std::isfinite(o.voxel_m))
+    throw pwclo::Error("geometric registration: the voxel size must be > 0 m, got " + std::to_string(o.voxel_m));
+  if (o.neighbours < 3)
+    throw pwclo::Error("geometric registration: the neighbours of a covariance must be at least 3, got " +
+                       std::to_string(o.neighbours));
+}
+
+namespace {
+Points checkedDownsample(const Points& raw, const GeometryOptions& o, std::vector<std::uint32_t>* voxel_of) {
+  validate(o);
+  return voxelDownsample(raw, o.voxel_m, voxel_of);
+}
+}  // namespace
+
+ScanGeometry::ScanGeometry(const Points& raw, const GeometryOptions& options, std::vector<std::uint32_t>* voxel_of)
+    : options_(options), tree_(checkedDownsample(raw, options, voxel_of)) {
+  estimateCovariances(tree_, options_.neighbours, covariances_, normals_);
+}
+
+const VoxelDistributions& ScanGeometry::voxels(double voxel_m) const {
+  if (!voxels_ || voxels_->voxelSize() != voxel_m) {
+    voxels_ = std::make_unique<VoxelDistributions>(points(), covariances_, voxel_m);
+  }
+  return *voxels_;
+}
+
+}  // namespace pwclo::geometric

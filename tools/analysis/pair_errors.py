@@ -1,0 +1,47 @@
+#!/usr/bin/env python3
+"""Per-pair errors and end drift of odometry results against reference poses, for short real
+sequences where the KITTI segment metric says little (scripts/accurate-mode.sh).
+
+Usage: pair_errors.py GT.txt RESULT.txt [RESULT.txt ...]   (KITTI 3x4 poses, one frame a line)
+
+For each result: the median and p90 over the pairs (i-1 -> i) of the translation error [cm] and
+rotation error [deg] of the relative pose, and the end drift: the distance between the last
+estimated and the last reference position, in % of the reference path length. The poses must be in
+one frame for both (the real sets' calib.txt holds an identity Tr). Plain Python."""
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import kitti_poses as kp  # noqa: E402
+
+
+def quantile(v, q):
+    v = sorted(v)
+    return v[min(len(v) - 1, int(q * len(v)))] if v else float("nan")
+
+
+def evaluate(gt, est):
+    n = min(len(gt), len(est))
+    t_err, r_err = [], []
+    for i in range(1, n):
+        e = kp.mul(kp.inv(kp.relative(gt, i)), kp.relative(est, i))
+        t_err.append(100.0 * math.sqrt(sum(e[k][3] ** 2 for k in range(3))))
+        tr = e[0][0] + e[1][1] + e[2][2]
+        r_err.append(math.degrees(math.acos(max(-1.0, min(1.0, (tr - 1) / 2)))))
+    path = sum(math.sqrt(sum((gt[i][k][3] - gt[i - 1][k][3]) ** 2 for k in range(3))) for i in range(1, n))
+    end = math.sqrt(sum((gt[n - 1][k][3] - est[n - 1][k][3]) ** 2 for k in range(3)))
+    return quantile(t_err, 0.5), quantile(t_err, 0.9), quantile(r_err, 0.5), quantile(r_err, 0.9), 100.0 * end / path
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    gt = kp.load(sys.argv[1])
+    print("%-40s %9s %9s %9s %9s %9s" % ("result", "t med cm", "t p90 cm", "r med deg", "r p90 deg", "drift %"))
+    for path in sys.argv[2:]:
+        print("%-40s %9.2f %9.2f %9.3f %9.3f %9.2f" % ((path,) + evaluate(gt, kp.load(path))))
+
+
+if __name__ == "__main__":
+    main()
