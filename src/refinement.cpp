@@ -3,6 +3,8 @@
 #include <pcl/registration/gicp.h>
 #include <pcl/search/kdtree.h>
 
+#include <utility>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,8 +20,10 @@ namespace {
 /// Starts closer than this to an earlier one are not refined again (the same basin).
 constexpr double kSameStartTranslationM = 0.02;
 constexpr double kSameStartRotationRad = 0.1 * M_PI / 180.0;
-/// The fitness is measured on every this-many-th source point (a few ms a start).
-constexpr int kFitnessStride = 2;
+/// The fitness is measured on every this-many-th source point (about a millisecond a start).
+constexpr int kFitnessStride = 4;
+/// The coarse pass uses every this-many-th source point (the precise pass all of them).
+constexpr int kCoarseStride = 4;
 
 /// PCL's GICP with its covariance estimate callable on its own, so that each cloud's covariances
 /// are computed once and handed back.
@@ -157,22 +161,18 @@ const MaskWeightedRefinement::Cloud& MaskWeightedRefinement::sourcePoints() {
 }
 
 std::vector<float> MaskWeightedRefinement::maskWeights(const Mask& mask) {
-  const Cloud& points = sourcePoints();
-  std::vector<float> w(points.size(), 1.0f);
+  const pwclo::Points& points = prepared(source_, "source").geometry->points();
+  std::vector<float> w(std::size_t(points.rows()), 1.0f);
   if (mask.empty()) return w;
-  Mask::Ptr m(new Mask(mask));
-  pcl::search::KdTree<pcl::PointXYZI> tree;
-  tree.setInputCloud(m);
+  pwclo::Points mask_points(Eigen::Index(mask.size()), 3);
+  for (std::size_t i = 0; i < mask.size(); ++i) mask_points.row(Eigen::Index(i)) = mask[i].getVector3fMap().transpose();
+  const geo::KdTree tree(std::move(mask_points));
   const float uniform = float(mask.size());  // M * w = 1 for a uniform softmax over the M points
-  const float r2 = float(options_.mask_radius_m * options_.mask_radius_m);
-  pcl::Indices index(1);
-  std::vector<float> d2(1);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    pcl::PointXYZI q;
-    q.getVector3fMap() = points[i].getVector3fMap();
-    if (tree.nearestKSearch(q, 1, index, d2) == 1 && d2[0] <= r2) {
-      w[i] = std::clamp(uniform * (*m)[std::size_t(index[0])].intensity, 0.0f, 1.0f);
-    }
+  const float radius = float(options_.mask_radius_m);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    float d2 = 0.f;
+    const int j = tree.nearest(&points(i, 0), radius, d2);
+    if (j >= 0) w[std::size_t(i)] = std::clamp(uniform * mask[std::size_t(j)].intensity, 0.0f, 1.0f);
   }
   return w;
 }
@@ -186,39 +186,51 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   Prepared& src = prepared(source_, "source");
   Prepared& tgt = prepared(target_, "target");
   const std::vector<float> w = maskWeights(mask);
-  std::vector<Eigen::Matrix4f> starts{initial};
-  for (const Eigen::Matrix4f& s : other_starts) {
-    if (!options_.other_starts || !s.allFinite()) continue;
-    if (std::none_of(starts.begin(), starts.end(), [&](const Eigen::Matrix4f& k) { return sameStart(k, s); }))
-      starts.push_back(s);
+  // The starts, by the caller's numbering (0: initial), without repeats of one basin.
+  std::vector<std::size_t> starts{0};
+  auto start = [&](std::size_t k) { return k == 0 ? initial : other_starts[k - 1]; };
+  for (std::size_t k = 1; options_.other_starts && k <= other_starts.size(); ++k) {
+    if (!start(k).allFinite()) continue;
+    if (std::none_of(starts.begin(), starts.end(), [&](std::size_t i) { return sameStart(start(i), start(k)); }))
+      starts.push_back(k);
   }
+  const bool coarse = options_.coarse_max_correspondence_m > options_.max_correspondence_m;
+  // Each start through the coarse pass (or the precise one when there is none), judged by fitness;
+  // the best goes on to the precise pass.
   Result best;
   best.transform = initial;
   best.fitness = std::numeric_limits<double>::infinity();
-  std::vector<double> fitness(other_starts.size() + 1, std::numeric_limits<double>::infinity());
-  for (std::size_t k = 0; k < starts.size(); ++k) {
-    Result r = fromStart(starts[k], src, tgt, w);
+  best.start_fitness.assign(other_starts.size() + 1, std::numeric_limits<double>::infinity());
+  for (std::size_t k : starts) {
+    Result r = coarse ? pass(start(k), options_.coarse_max_correspondence_m, kCoarseStride, src, tgt, w)
+                      : pass(start(k), options_.max_correspondence_m, 1, src, tgt, w);
     if (!r.valid) continue;
     r.fitness = geo::truncatedFitness(*src.geometry, *tgt.geometry, w, r.transform.cast<double>(),
                                       options_.max_correspondence_m, kFitnessStride);
-    // Report the fitness under the caller's numbering (a skipped duplicate start keeps infinity).
-    std::size_t caller = 0;
-    for (std::size_t i = 0; i < other_starts.size() && k > 0; ++i) {
-      if (other_starts[i] == starts[k]) {
-        caller = i + 1;
-        break;
-      }
+    r.start = int(k);
+    best.start_fitness[k] = r.fitness;
+    if (!best.valid || r.fitness < best.fitness) {
+      r.start_fitness = std::move(best.start_fitness);
+      best = std::move(r);
     }
-    fitness[caller] = r.fitness;
-    r.start = int(caller);
-    if (!best.valid || r.fitness < best.fitness) best = r;
   }
-  best.start_fitness = fitness;
+  if (!best.valid || !coarse) return best;
+  // The precise pass from the winner; its answer stands when valid, the coarse one's otherwise.
+  const Result fine = pass(best.transform, options_.max_correspondence_m, 1, src, tgt, w);
+  best.iterations += fine.iterations;
+  best.correspondences = fine.correspondences;
+  if (fine.valid) {
+    best.transform = fine.transform;
+    best.fitness = geo::truncatedFitness(*src.geometry, *tgt.geometry, w, best.transform.cast<double>(),
+                                         options_.max_correspondence_m, kFitnessStride);
+  }
   return best;
 }
 
-MaskWeightedRefinement::Result MaskWeightedRefinement::fromStart(const Eigen::Matrix4f& start, Prepared& src,
-                                                                 Prepared& tgt, const std::vector<float>& w) {
+MaskWeightedRefinement::Result MaskWeightedRefinement::pass(const Eigen::Matrix4f& start, double distance,
+                                                            int source_stride, Prepared& src, Prepared& tgt,
+                                                            const std::vector<float>& w) {
+  if (options_.method == Refinement::kPclGICP) return pclGicp(start, distance, src, tgt, w);
   geo::AlignmentOptions a;
   a.residual = residualOf(options_.method);
   a.max_iterations = options_.max_iterations;
@@ -227,38 +239,15 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::fromStart(const Eigen::Ma
   a.epsilon_translation_m = options_.epsilon_translation_m;
   a.epsilon_rotation_rad = options_.epsilon_rotation_rad;
   a.threads = options_.threads;
-  auto pass = [&](const pwclo::SE3& from, double distance) {
-    if (options_.method == Refinement::kPclGICP) {
-      const Result p = pclGicp(from.cast<float>(), distance, src, tgt, w);
-      geo::AlignmentResult g;
-      g.transform = p.transform.cast<double>();
-      g.iterations = p.iterations;
-      g.valid = p.valid;
-      return g;
-    }
-    a.max_correspondence_m = distance;
-    a.voxel_m = 2.0 * distance;  // VGICP: a point pairs with the mean of its voxel, within about this
-    return geo::alignScans(*src.geometry, *tgt.geometry, w, from, a);
-  };
-  const pwclo::SE3 s = start.cast<double>();
-  geo::AlignmentResult fine;
-  int iterations = 0;
-  bool coarse_valid = false;
-  pwclo::SE3 coarse_transform = s;
-  if (options_.coarse_max_correspondence_m > options_.max_correspondence_m) {
-    const geo::AlignmentResult coarse = pass(s, options_.coarse_max_correspondence_m);
-    iterations += coarse.iterations;
-    coarse_valid = coarse.valid;
-    if (coarse.valid) coarse_transform = coarse.transform;
-  }
-  fine = pass(coarse_transform, options_.max_correspondence_m);
-  iterations += fine.iterations;
+  a.source_stride = source_stride;
+  a.max_correspondence_m = distance;
+  a.voxel_m = 2.0 * distance;  // VGICP: a point pairs with the mean of its voxel, within about this
+  const geo::AlignmentResult g = geo::alignScans(*src.geometry, *tgt.geometry, w, start.cast<double>(), a);
   Result r;
-  r.iterations = iterations;
-  r.correspondences = fine.correspondences;
-  r.valid = fine.valid || coarse_valid;
-  r.transform = (fine.valid ? fine.transform : coarse_transform).cast<float>();
-  if (!r.valid) r.transform = start;
+  r.iterations = g.iterations;
+  r.correspondences = g.correspondences;
+  r.valid = g.valid;
+  r.transform = g.valid ? Eigen::Matrix4f(g.transform.cast<float>()) : start;
   return r;
 }
 

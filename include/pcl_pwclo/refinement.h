@@ -9,10 +9,10 @@
 // swap(): in scan-to-scan odometry every scan is prepared once.
 //
 // Starts: the network's estimate and any others the caller gives (the align() guess, constant
-// velocity in odometry). Each is refined (a coarse pass, then the precise one), and the result
-// with the lowest truncated fitness wins (geometric::truncatedFitness over the precise pass's
-// pairing distance, mask-weighted): a network estimate far off loses to a good guess and the other
-// way round. Result::start says which won.
+// velocity in odometry). Each goes through the coarse pass (wide pairs, every 4th source point),
+// the result with the lowest truncated fitness wins (geometric::truncatedFitness over the precise
+// pass's pairing distance, mask-weighted) and goes on to the precise pass: a network estimate far
+// off loses to a good guess and the other way round. Result::start says which won.
 //
 // The mask's weights reach the residuals by this rule (mask_radius_m, maskWeights()): a source
 // point takes the weight w of its nearest mask point, as M * w (M mask points: 1 is the uniform
@@ -122,8 +122,9 @@ class MaskWeightedRefinement {
   /// kPclGICP: one pass of PCL's GICP with pairs up to max_correspondence_m.
   Result pclGicp(const Eigen::Matrix4f& start, double max_correspondence_m, Prepared& src, Prepared& tgt,
                  const std::vector<float>& w);
-  /// Both passes from one start.
-  Result fromStart(const Eigen::Matrix4f& start, Prepared& src, Prepared& tgt, const std::vector<float>& w);
+  /// One pass with pairs up to `distance`, on every source_stride-th source point.
+  Result pass(const Eigen::Matrix4f& start, double distance, int source_stride, Prepared& src, Prepared& tgt,
+              const std::vector<float>& w);
 
   RefinementOptions options_;
   std::unique_ptr<Prepared> source_, target_;

@@ -29,10 +29,12 @@ ScanGeometry::ScanGeometry(const Points& raw, const GeometryOptions& options, st
 }
 
 const VoxelDistributions& ScanGeometry::voxels(double voxel_m) const {
-  if (!voxels_ || voxels_->voxelSize() != voxel_m) {
-    voxels_ = std::make_unique<VoxelDistributions>(points(), covariances_, voxel_m);
+  if (voxels_[0] && voxels_[0]->voxelSize() == voxel_m) return *voxels_[0];
+  std::swap(voxels_[0], voxels_[1]);
+  if (!voxels_[0] || voxels_[0]->voxelSize() != voxel_m) {
+    voxels_[0] = std::make_unique<VoxelDistributions>(points(), covariances_, voxel_m);
   }
-  return *voxels_;
+  return *voxels_[0];
 }
 
 }  // namespace pwclo::geometric

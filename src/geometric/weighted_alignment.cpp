@@ -46,7 +46,8 @@ void linearise(const ScanGeometry& src, const ScanGeometry& tgt, const std::vect
   const float max_d = float(o.max_correspondence_m);
   const VoxelDistributions* voxels = o.residual == Residual::kVoxelGICP ? &tgt.voxels(o.voxel_m) : nullptr;
   s.lengths.reserve(end - begin);
-  for (std::size_t i = begin; i < end; ++i) {
+  const std::size_t stride = std::size_t(o.source_stride);
+  for (std::size_t i = (begin + stride - 1) / stride * stride; i < end; i += stride) {
     const double wi = w.empty() ? 1.0 : double(w[i]);
     if (wi <= 0.0) continue;
     const Eigen::Vector3d q = R * P.row(Eigen::Index(i)).transpose().cast<double>() + t;
@@ -189,6 +190,7 @@ void validate(const AlignmentOptions& o) {
     fail("the degeneracy ratio must be in [0, 1) (0: off), got " + std::to_string(o.degeneracy_ratio));
   if (!(o.epsilon_translation_m >= 0) || !(o.epsilon_rotation_rad >= 0)) fail("the epsilons must be >= 0");
   if (o.threads < 1) fail("the threads must be at least 1, got " + std::to_string(o.threads));
+  if (o.source_stride < 1) fail("the source stride must be at least 1, got " + std::to_string(o.source_stride));
 }
 
 AlignmentResult alignScans(const ScanGeometry& source, const ScanGeometry& target, const std::vector<float>& weights,

@@ -35,8 +35,9 @@ class ScanGeometry {
   const KdTree& tree() const { return tree_; }
   const Covariances& covariances() const { return covariances_; }
   const Normals& normals() const { return normals_; }
-  /// The voxel distributions of edge voxel_m, built on the first call for that size (not
-  /// thread-safe: prepare before sharing a ScanGeometry between threads).
+  /// The voxel distributions of edge voxel_m, built on the first call for that size and kept
+  /// (the last two sizes: a coarse and a precise pass); not thread-safe: call it before sharing a
+  /// ScanGeometry between threads.
   const VoxelDistributions& voxels(double voxel_m) const;
 
  private:
@@ -44,7 +45,7 @@ class ScanGeometry {
   KdTree tree_;
   Covariances covariances_;
   Normals normals_;
-  mutable std::unique_ptr<VoxelDistributions> voxels_;
+  mutable std::unique_ptr<VoxelDistributions> voxels_[2];  // [0] the last used
 };
 
 }  // namespace pwclo::geometric

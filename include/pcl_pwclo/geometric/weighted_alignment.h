@@ -56,6 +56,7 @@ struct AlignmentOptions {
   double epsilon_rotation_rad = 1e-5;   ///< ... and turns less than this
   std::size_t min_correspondences = 30;  ///< fewer pairs in an iteration: not valid
   int threads = 1;                       ///< >= 1
+  int source_stride = 1;                 ///< use every n-th source point (>= 1; a coarse pass: 4)
 };
 
 /// Throws pwclo::Error naming the option when one is out of range.
