@@ -37,7 +37,7 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 struct Row {
   std::string name;
-  std::vector<double> ms, t_cm, r_deg;
+  std::vector<double> ms, t_cm, r_deg, iterations;
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
       ref.setSource(cloud);
       const auto r = ref.refine(networkLikeStart(truth[j]).cast<float>(), {}, {truth[j - 1].cast<float>()});
       record(row, msSince(t0), r.transform.cast<double>(), truth[j]);
+      row.iterations.push_back(r.iterations);
       ref.swap();
     }
     rows.push_back(row);
@@ -155,10 +156,12 @@ int main(int argc, char** argv) {
       rows.push_back(row);
     }
   }
-  std::printf("\n%-30s %10s %10s %12s %12s\n", "method", "ms median", "ms p90", "t cm median", "r deg median");
+  std::printf("\n%-30s %10s %10s %12s %12s %11s\n", "method", "ms median", "ms p90", "t cm median", "r deg median",
+              "iterations");
   for (const Row& r : rows) {
-    std::printf("%-30s %10.1f %10.1f %12.2f %12.3f\n", r.name.c_str(), quantile(r.ms, 0.5), quantile(r.ms, 0.9),
-                quantile(r.t_cm, 0.5), quantile(r.r_deg, 0.5));
+    std::printf("%-30s %10.1f %10.1f %12.2f %12.3f %11s\n", r.name.c_str(), quantile(r.ms, 0.5), quantile(r.ms, 0.9),
+                quantile(r.t_cm, 0.5), quantile(r.r_deg, 0.5),
+                r.iterations.empty() ? "" : std::to_string(int(quantile(r.iterations, 0.5))).c_str());
   }
   auto median = [&](const std::string& name) {
     for (const Row& r : rows)

@@ -11,7 +11,7 @@
 // (setSourceWeights: each residual's squared cost times its point's weight); a Geman-McClure
 // kernel with an adaptive scale; an optional degeneracy-aware step; threads for the sums.
 // PCL's options mean what they mean in PCL: setMaxCorrespondenceDistance (GICP, point-to-plane:
-// the pairing distance; voxelised GICP: voxels of twice it), setMaximumIterations,
+// the pairing distance; voxelised GICP: the voxels' edge), setMaximumIterations,
 // setTransformationEpsilon (translation, m) and setTransformationRotationEpsilon (as a rotation
 // angle's cosine, PCL's convention). getFitnessScore() is PCL's (mean squared nearest-neighbour
 // distance of the aligned source); hasConverged() is false when too few pairs were found.
@@ -97,6 +97,8 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
     }
     weights_ = std::move(weights);
   }
+  /// Gauss-Newton iterations of the last align.
+  int getNumIterations() const { return nr_iterations_; }
   /// Clouds prepared since construction (the caches at work; for tests).
   std::size_t getPrepareCount() const { return prepare_count_; }
 
@@ -106,7 +108,7 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
     o.residual = residual_;
     o.max_iterations = max_iterations_;
     o.max_correspondence_m = corr_dist_threshold_;
-    o.voxel_m = 2.0 * corr_dist_threshold_;
+    o.voxel_m = corr_dist_threshold_;
     o.kernel = kernel_;
     o.degeneracy_ratio = degeneracy_ratio_;
     o.epsilon_translation_m = transformation_epsilon_;
