@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The accurate mode's comparison: the default registration (network + this project's mask-weighted
-# voxelised GICP from two starts) against the network alone, the network with PCL's GICP as the
+# GICP from two starts; its voxelised GICP beside it) against the network alone, the network with PCL's GICP as the
 # refinement, and PCL's tuned GICP, point-to-plane ICP and NDT, on new synthetic sequences
 # (urban, country, highway; validation seeds 1201-1203 for choices, held-out seeds 1301-1303) and,
 # where ../shared/data/real exists, on the real sets (measured only: never trained or tuned on).
@@ -26,7 +26,7 @@ done
 # PCL's GICP from the network's estimate alone, 50 iterations a pass.
 rows=(
   "default|--method pwclo"
-  "default-ground|--method pwclo --ground-alignment"
+  "vgicp|--method pwclo --refine vgicp"
   "network-ground|--method pwclo --refine none --ground-alignment"
   "pcl-refine-ground|--method pwclo --ground-alignment --refine pcl-gicp --refine-iterations 50 --refine-single-start --guess identity"
   "gicp|--method gicp"

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "pcl_pwclo/geometric/scan_geometry.h"
 #include "pcl_pwclo/geometric/weighted_alignment.h"
@@ -183,8 +184,19 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   none.transform = initial;
   none.valid = true;
   if (options_.method == Refinement::kNone) return none;
-  Prepared& src = prepared(source_, "source");
-  Prepared& tgt = prepared(target_, "target");
+  if (!source_) prepared(source_, "source");  // throws: no cloud
+  if (!target_) prepared(target_, "target");
+  Result failed;
+  failed.transform = initial;
+  try {
+    prepared(source_, "source");
+    prepared(target_, "target");
+  } catch (const pwclo::Error& e) {
+    failed.failure = e.what();
+    return failed;
+  }
+  Prepared& src = *source_;
+  Prepared& tgt = *target_;
   const std::vector<float> w = maskWeights(mask);
   // The starts, by the caller's numbering (0: initial), without repeats of one basin.
   std::vector<std::size_t> starts{0};
@@ -204,7 +216,10 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   for (std::size_t k : starts) {
     Result r = coarse ? pass(start(k), options_.coarse_max_correspondence_m, kCoarseStride, src, tgt, w)
                       : pass(start(k), options_.max_correspondence_m, 1, src, tgt, w);
-    if (!r.valid) continue;
+    if (!r.valid) {
+      if (!best.valid) best.correspondences = std::max(best.correspondences, r.correspondences);
+      continue;
+    }
     r.fitness = geo::truncatedFitness(*src.geometry, *tgt.geometry, w, r.transform.cast<double>(),
                                       options_.max_correspondence_m, kFitnessStride);
     r.start = int(k);
@@ -214,6 +229,7 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
       best = std::move(r);
     }
   }
+  if (!best.valid) best.failure = "too few correspondences (" + std::to_string(best.correspondences) + ") from every start";
   if (!best.valid || !coarse) return best;
   // The precise pass from the winner; its answer stands when valid, the coarse one's otherwise.
   const Result fine = pass(best.transform, options_.max_correspondence_m, 1, src, tgt, w);

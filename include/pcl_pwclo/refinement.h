@@ -1,5 +1,5 @@
 // Learned plus geometric: this project's own registration (geometric/weighted_alignment.h:
-// voxelised GICP, GICP or point-to-plane, Gauss-Newton on SE(3) with a robust kernel) after the
+// GICP (the default), voxelised GICP or point-to-plane, Gauss-Newton on SE(3) with a robust kernel) after the
 // network, with each source point weighted by the network's embedding mask (paper Sec. 3.4, Eqs.
 // 6-11: the mask's weights are low on points that do not fit the rigid motion, moving objects above
 // all, so those points pull less here too), from several starts.
@@ -38,8 +38,8 @@ namespace pcl_pwclo {
 enum class Refinement {
   kNone,          ///< the paper's network alone (a setting)
   kPointToPlane,  ///< point-to-plane (Chen and Medioni)
-  kGICP,          ///< generalized ICP (Segal et al.), nearest-neighbour pairs
-  kVoxelGICP,     ///< voxelised GICP (Koide et al.): the target's voxel distributions, no search (default)
+  kGICP,          ///< generalized ICP (Segal et al.), nearest-neighbour pairs (default)
+  kVoxelGICP,     ///< voxelised GICP (Koide et al.): the target's voxel distributions, no search (faster)
   /// PCL's GICP with the source covariances divided by the mask weights (PCL's GICP takes
   /// covariances, not weights), from the same starts: the comparison this project's own is measured by
   kPclGICP,
@@ -51,7 +51,7 @@ std::string refinementName(Refinement r);
 Refinement parseRefinement(const std::string& name);
 
 struct RefinementOptions {
-  Refinement method = Refinement::kVoxelGICP;  ///< the default of PWCLORegistration and pwclo_odometry
+  Refinement method = Refinement::kGICP;  ///< the default of PWCLORegistration and pwclo_odometry
   int max_iterations = 30;            ///< Gauss-Newton iterations at most, per pass (>= 1)
   double voxel_m = 0.25;              ///< voxel downsampling of both clouds
   double max_correspondence_m = 0.5;  ///< the precise pass's pairing distance (VGICP: voxels of twice it)
@@ -103,11 +103,13 @@ class MaskWeightedRefinement {
     int start = 0;                    ///< which start won: 0 the first (the network's), 1.. the others
     double fitness = 0.0;             ///< its truncated fitness (m^2; lower is better)
     std::vector<double> start_fitness;  ///< every start's, after refining (infinity: not valid)
+    std::string failure;                ///< why it is not valid (empty when valid)
   };
   /// Refines `initial` (source -> target) and each of `other_starts` with options().method (kNone
   /// returns `initial`), the source points weighted by `mask` (points in the source's frame,
   /// weights in intensity; an empty mask weighs every point 1), and returns the best by fitness.
-  /// Throws pwclo::Error when a cloud is missing.
+  /// Throws pwclo::Error when a cloud is missing; a cloud that cannot be prepared (coordinates
+  /// beyond the voxel grid's range) gives a result that is not valid, with the reason in `failure`.
   Result refine(const Eigen::Matrix4f& initial, const Mask& mask, const std::vector<Eigen::Matrix4f>& other_starts = {});
 
   /// The downsampled source (prepared on demand) and its weights from `mask` by the rule above.

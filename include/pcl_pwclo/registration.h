@@ -12,7 +12,7 @@
 // N = 8192 points sampled (seeded), as in the paper. Inference lives in a non-templated core
 // behind a pointer: no torch header reaches here.
 //
-// By default the network's estimate is refined by this project's mask-weighted voxelised GICP
+// By default the network's estimate is refined by this project's mask-weighted GICP
 // (refinement.h; Refinement::kNone gives the paper's network alone), from two starts: the
 // network's estimate and the align() guess (the identity when none is given); the start whose
 // refined result fits better wins (getRefinementStart()). The network itself then runs on the
@@ -124,8 +124,8 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   }
   bool getMirrorAveraging() const { return core_->options().mirror_average; }
   MirrorPart getMirrorPart() const { return core_->options().mirror_part; }
-  /// The geometric refinement after the network (refinement.h): Refinement::kVoxelGICP (the
-  /// default), kGICP, kPointToPlane or kNone (the paper's network alone), with at most
+  /// The geometric refinement after the network (refinement.h): Refinement::kGICP (the default),
+  /// kVoxelGICP (faster), kPointToPlane, kPclGICP or kNone (the paper's network alone), with at most
   /// `max_iterations` (>= 1) iterations a pass; the other settings keep their values
   /// (RefinementOptions' defaults at first). Throws pwclo::Error for max_iterations < 1.
   void setRefinement(Refinement r, int max_iterations = RefinementOptions().max_iterations);

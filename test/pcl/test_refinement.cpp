@@ -134,7 +134,7 @@ TEST(Refinement, NamesAndBadOptions) {
   bad([](RefinementOptions& o) { o.degeneracy_ratio = 1.5; }, "degeneracy ratio must be in [0, 1)");
   bad([](RefinementOptions& o) { o.threads = 0; }, "threads must be at least 1, got 0");
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
-  EXPECT_EQ(reg.getRefinementOptions().method, Refinement::kVoxelGICP) << "the default is the accurate mode";
+  EXPECT_EQ(reg.getRefinementOptions().method, Refinement::kGICP) << "the default is the accurate mode";
   EXPECT_PWCLO_ERROR(reg.setRefinement(Refinement::kGICP, 0), "iterations must be at least 1");
   MaskWeightedRefinement alone;
   alone.setOptions(optionsFor(Refinement::kPointToPlane));

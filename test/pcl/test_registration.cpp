@@ -57,6 +57,7 @@ template <typename PointT>
 void configure(PWCLORegistration<PointT, PointT>& reg) {
   reg.setModelPath(modelFile());
   reg.setGroundRemoval(false);  // the test clouds are inside the crop and above no ground
+  reg.setRefinement(Refinement::kNone);  // these are the network's contracts (test_refinement: the default's)
 }
 
 SE3 smallMotion() {

@@ -59,9 +59,12 @@ class RegistrationModel : public ::testing::Test {
   static Cloud::Ptr scan(int i) {
     return loadCloudXYZ(pwclo::kittiScanPath(dir_->file("synth"), "00", std::size_t(i)));
   }
-  static SE3 align(const Cloud::Ptr& source, const Cloud::Ptr& target) {
-    PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;  // the shipped model, the paper's defaults
+  /// The shipped model with the registration's defaults (the refinement after the network), or the
+  /// network alone.
+  static SE3 align(const Cloud::Ptr& source, const Cloud::Ptr& target, bool network_alone = false) {
+    PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
     reg.setNumThreads(2);
+    if (network_alone) reg.setRefinement(Refinement::kNone);
     reg.setInputSource(source);
     reg.setInputTarget(target);
     Cloud out;
@@ -141,8 +144,8 @@ TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredE
   Cloud::Ptr source_m(new Cloud), target_m(new Cloud);
   pcl::transformPointCloud(*source, *source_m, M);
   pcl::transformPointCloud(*target, *target_m, M);
-  const SE3 direct = align(source, target);
-  const SE3 mirrored = align(source_m, target_m);
+  const SE3 direct = align(source, target, true);
+  const SE3 mirrored = align(source_m, target_m, true);
   SE3 Md = SE3::Identity();
   Md(1, 1) = -1.0;
   const SE3 back = Md * mirrored * Md;
@@ -155,6 +158,7 @@ TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredE
 
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
   reg.setNumThreads(2);
+  reg.setRefinement(pcl_pwclo::Refinement::kNone);  // the network's own midpoint
   reg.setMirrorAveraging(true);
   EXPECT_TRUE(reg.getMirrorAveraging());
   reg.setInputSource(source);
@@ -297,7 +301,8 @@ TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
 // no point lies under the cut, so no pair is aligned. The summary keeps every line however long
 // the parameters line is (a model path of 300 characters, mirror averaging, a refinement).
 // --mirror-average-rotation is named in the parameters and excludes --mirror-average. PWCLO-Net's
-// guess is the identity unless --guess says otherwise (pwclo_tools::defaultGuess).
+// guess is constant velocity (the refinement's second start), the identity with --refine none
+// (pwclo_tools::defaultGuess).
 TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned) {
   const std::string long_dir = dir_->file(std::string(150, 'm') + "/" + std::string(150, 'n'));
   std::filesystem::create_directories(long_dir);
@@ -319,9 +324,11 @@ TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned
   ASSERT_EQ(run("--ground-alignment --mirror-average --refine gicp", summary, err), 0) << err;
   EXPECT_NE(summary.find("pairs 3\n"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\npeak_rss_mib "), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\nguess identity\n"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\nguess constant-velocity\n"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\nground_aligned_pairs 3\nground_not_aligned_pairs 0\n"), std::string::npos) << summary;
   EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+  ASSERT_EQ(run("--refine none", summary, err), 0) << err;
+  EXPECT_NE(summary.find("\nguess identity\n"), std::string::npos) << summary;
 
   ASSERT_EQ(run("--ground-alignment --sensor-height 9", summary, err), 0) << err;
   EXPECT_NE(summary.find("\nground_aligned_pairs 0\nground_not_aligned_pairs 3\n"), std::string::npos) << summary;

@@ -235,9 +235,9 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
       refinement_start_fitness_ = refined.start_fitness;
     } else {
       PCL_WARN(
-          "[pcl_pwclo::%s::computeTransformation] the %s refinement found too few correspondences (%zu); "
-          "returning the network's estimate\n",
-          reg_name_.c_str(), refinementName(refinement_.options().method).c_str(), refined.correspondences);
+          "[pcl_pwclo::%s::computeTransformation] the %s refinement gave up: %s; returning the network's "
+          "estimate\n",
+          reg_name_.c_str(), refinementName(refinement_.options().method).c_str(), refined.failure.c_str());
     }
   }
   // output = final * source, every other field kept.

@@ -89,7 +89,7 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "--voxel, --max-correspondence, ... override single values of either set. pwclo: PWCLO-Net through "
       "PWCLORegistration with swap reuse\n"
       "(each scan encoded once), the shipped model unless --model is given, followed by this project's\n"
-      "mask-weighted voxelised GICP (--refine vgicp, the default; gicp and point-to-plane the other\n"
+      "mask-weighted GICP (--refine gicp, the default; vgicp, faster, and point-to-plane the other\n"
       "residuals; none: the network alone) on voxel-downsampled clouds, each source point weighted by\n"
       "the network's embedding mask (moving points pull less), from the network's estimate and from the\n"
       "guess, the better fit kept.\n\n"
@@ -180,7 +180,7 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
          "docs/model-card.md, \"Mirror-averaged rotation\")")
       ->excludes(mirror);
   app.add_option("--refine", a.refine_name,
-                 "pwclo: geometric refinement after the network: vgicp (default) | gicp | point-to-plane | none "
+                 "pwclo: geometric refinement after the network: gicp (default) | vgicp (faster) | point-to-plane | none "
                  "(the network alone) | pcl-gicp (PCL's GICP, mask-scaled covariances: for comparison)")
       ->check(CLI::IsMember({"none", "point-to-plane", "gicp", "vgicp", "pcl-gicp"}));
   app.add_option("--refine-iterations", a.refine.max_iterations,
