@@ -1,4 +1,6 @@
-// The network's result as the initial guess of pcl::GeneralizedIterativeClosestPoint.
+// The network's result as the initial guess of pcl::GeneralizedIterativeClosestPoint (the network
+// alone, Refinement::kNone, then PCL's GICP by hand; PWCLORegistration's default already refines
+// with this project's own GICP).
 //   refine_with_gicp SOURCE TARGET [MODEL]
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/registration/gicp.h>
@@ -21,6 +23,7 @@ int main(int argc, char** argv) {
     // 1. PWCLO-Net: a coarse, robust estimate.
     pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> net;
     if (argc > 3) net.setModelPath(argv[3]);
+    net.setRefinement(pcl_pwclo::Refinement::kNone);
     net.setInputSource(source);
     net.setInputTarget(target);
     Cloud tmp;
