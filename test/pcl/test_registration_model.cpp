@@ -193,6 +193,7 @@ TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredE
   // MirrorPart::kRotation: the same rotation midpoint, the direct run's translation.
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> rot;
   rot.setNumThreads(2);
+  rot.setRefinement(Refinement::kNone);
   rot.setMirrorAveraging(true, MirrorPart::kRotation);
   EXPECT_EQ(rot.getMirrorPart(), MirrorPart::kRotation);
   rot.setInputSource(source);
