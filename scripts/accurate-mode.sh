@@ -3,7 +3,7 @@
 # GICP from two starts; its voxelised GICP beside it) against the network alone, the network with PCL's GICP as the
 # refinement, and PCL's tuned GICP, point-to-plane ICP and NDT, on new synthetic sequences
 # (urban, country, highway; validation seeds 1201-1203 for choices, held-out seeds 1301-1303) and,
-# where ../shared/data/real exists, on the real sets (measured only: never trained or tuned on).
+# where PWCLO_REAL_DATA names a KITTI-layout root of real scans, on them (measured only: never trained or tuned on).
 # Usage: scripts/accurate-mode.sh [--split validation|test|real|all] [--frames N] [--out DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 build=${PWCLO_BUILD_DIR:-build}
-real=${PWCLO_REAL_DATA:-../shared/data/real}
+real=${PWCLO_REAL_DATA:-}  # a KITTI-layout folder of real scans with reference poses (measured only)
 for tool in pwclo_synth pwclo_odometry pwclo_eval; do
   [ -x "$build/$tool" ] || { echo "accurate-mode.sh: $build/$tool missing: build first (scripts/test.sh)" >&2; exit 1; }
 done
@@ -67,8 +67,8 @@ case "$split" in validation|all) synthetic validation 1201 ;; esac
 case "$split" in test|all) synthetic test 1301 ;; esac
 case "$split" in
   real|all)
-    if [ ! -d "$real/sequences" ]; then
-      echo "accurate-mode.sh: no real sets at $real (PWCLO_REAL_DATA): skipped"
+    if [ -z "$real" ] || [ ! -d "$real/sequences" ]; then
+      echo "accurate-mode.sh: no real sets (set PWCLO_REAL_DATA to their KITTI-layout root): skipped"
     else
       for s in 00 01 02; do
         run_rows "$real" "$s" "real" > /dev/null
