@@ -18,9 +18,10 @@ namespace pcl_pwclo {
 namespace geo = pwclo::geometric;
 namespace {
 
-/// Starts closer than this to an earlier one are not refined again (the same basin).
-constexpr double kSameStartTranslationM = 0.02;
-constexpr double kSameStartRotationRad = 0.1 * M_PI / 180.0;
+/// Starts closer than this to an earlier one are not refined again: well inside the coarse pass's
+/// basin (its pairs reach 1 m), both lead to the same answer.
+constexpr double kSameStartTranslationM = 0.25;
+constexpr double kSameStartRotationRad = 1.0 * M_PI / 180.0;
 /// The fitness is measured on every this-many-th source point (about a millisecond a start).
 constexpr int kFitnessStride = 4;
 /// The coarse pass uses every this-many-th source point (the precise pass all of them).
@@ -96,6 +97,9 @@ void validate(const RefinementOptions& o) {
   if (!(o.degeneracy_ratio >= 0 && o.degeneracy_ratio < 1))
     fail("the degeneracy ratio must be in [0, 1) (0: off), got " + std::to_string(o.degeneracy_ratio));
   if (o.threads < 1) fail("the threads must be at least 1, got " + std::to_string(o.threads));
+  if (!(o.covariance_cell_m >= 0) || !std::isfinite(o.covariance_cell_m))
+    fail("the covariance cell must be >= 0 m (0: neighbours), got " + std::to_string(o.covariance_cell_m));
+  if (o.precise_stride < 1) fail("the precise pass's stride must be at least 1, got " + std::to_string(o.precise_stride));
 }
 
 /// One cloud and what the refinement has computed for it so far.
@@ -112,7 +116,8 @@ MaskWeightedRefinement::~MaskWeightedRefinement() = default;
 
 void MaskWeightedRefinement::setOptions(const RefinementOptions& o) {
   validate(o);
-  const bool geometry_changed = o.voxel_m != options_.voxel_m || o.neighbours != options_.neighbours;
+  const bool geometry_changed = o.voxel_m != options_.voxel_m || o.neighbours != options_.neighbours ||
+                                o.covariance_cell_m != options_.covariance_cell_m;
   options_ = o;
   if (!geometry_changed) return;
   for (auto* slot : {&source_, &target_}) {
@@ -148,7 +153,7 @@ MaskWeightedRefinement::Prepared& MaskWeightedRefinement::prepared(std::unique_p
   if (p.geometry) return p;
   pwclo::Points raw(Eigen::Index(p.raw->size()), 3);
   for (std::size_t i = 0; i < p.raw->size(); ++i) raw.row(Eigen::Index(i)) = (*p.raw)[i].getVector3fMap().transpose();
-  p.geometry = std::make_unique<geo::ScanGeometry>(raw, geo::GeometryOptions{options_.voxel_m, options_.neighbours});
+  p.geometry = std::make_unique<geo::ScanGeometry>(raw, geo::GeometryOptions{options_.voxel_m, options_.neighbours, options_.covariance_cell_m});
   p.points.reset(new Cloud);
   const pwclo::Points& pts = p.geometry->points();
   p.points->resize(std::size_t(pts.rows()));
@@ -215,7 +220,7 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   best.start_fitness.assign(other_starts.size() + 1, std::numeric_limits<double>::infinity());
   for (std::size_t k : starts) {
     Result r = coarse ? pass(start(k), options_.coarse_max_correspondence_m, kCoarseStride, src, tgt, w)
-                      : pass(start(k), options_.max_correspondence_m, 1, src, tgt, w);
+                      : pass(start(k), options_.max_correspondence_m, options_.precise_stride, src, tgt, w);
     if (!r.valid) {
       if (!best.valid) best.correspondences = std::max(best.correspondences, r.correspondences);
       continue;
@@ -232,7 +237,7 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   if (!best.valid) best.failure = "too few correspondences (" + std::to_string(best.correspondences) + ") from every start";
   if (!best.valid || !coarse) return best;
   // The precise pass from the winner; its answer stands when valid, the coarse one's otherwise.
-  const Result fine = pass(best.transform, options_.max_correspondence_m, 1, src, tgt, w);
+  const Result fine = pass(best.transform, options_.max_correspondence_m, options_.precise_stride, src, tgt, w);
   best.iterations += fine.iterations;
   best.correspondences = fine.correspondences;
   if (fine.valid) {

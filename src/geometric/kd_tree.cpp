@@ -45,14 +45,15 @@ int KdTree::nearest(const float* q, float max_distance, float& d2) const {
   return int(i);
 }
 
-void KdTree::knn(const float* q, int k, std::vector<std::uint32_t>& index, std::vector<float>& d2) const {
+void KdTree::knn(const float* q, int k, std::vector<std::uint32_t>& index, std::vector<float>& d2,
+                 float epsilon) const {
   const std::size_t n = std::min<std::size_t>(std::size_t(std::max(k, 0)), size());
   index.resize(n);
   d2.resize(n);
   if (n == 0) return;
   nanoflann::KNNResultSet<float, std::uint32_t> result(n);
   result.init(index.data(), d2.data());
-  index_->tree.findNeighbors(result, q, nanoflann::SearchParams());
+  index_->tree.findNeighbors(result, q, nanoflann::SearchParams(32, epsilon));
   index.resize(result.size());
   d2.resize(result.size());
 }

@@ -14,6 +14,9 @@ void validate(const GeometryOptions& o) {
   if (o.neighbours < 3)
     throw pwclo::Error("geometric registration: the neighbours of a covariance must be at least 3, got " +
                        std::to_string(o.neighbours));
+  if (!(o.covariance_cell_m >= 0) || !std::isfinite(o.covariance_cell_m))
+    throw pwclo::Error("geometric registration: the covariance cell must be >= 0 m (0: neighbours), got " +
+                       std::to_string(o.covariance_cell_m));
 }
 
 namespace {
@@ -25,7 +28,11 @@ Points checkedDownsample(const Points& raw, const GeometryOptions& o, std::vecto
 
 ScanGeometry::ScanGeometry(const Points& raw, const GeometryOptions& options, std::vector<std::uint32_t>* voxel_of)
     : options_(options), tree_(checkedDownsample(raw, options, voxel_of)) {
-  estimateCovariances(tree_, options_.neighbours, covariances_, normals_);
+  if (options_.covariance_cell_m > 0) {
+    estimateCovariancesFromCells(raw, tree_, options_.covariance_cell_m, options_.neighbours, covariances_, normals_);
+  } else {
+    estimateCovariances(tree_, options_.neighbours, covariances_, normals_);
+  }
 }
 
 const VoxelDistributions& ScanGeometry::voxels(double voxel_m) const {

@@ -120,6 +120,7 @@ TEST(GeometricAlignment, NamesAndBadOptions) {
   bad([](geo::AlignmentOptions& o) { o.kernel_scale_floor_m = 0; }, "scale floor must be > 0 m");
   bad([](geo::AlignmentOptions& o) { o.degeneracy_ratio = 1; }, "degeneracy ratio must be in [0, 1)");
   bad([](geo::AlignmentOptions& o) { o.threads = 0; }, "threads must be at least 1, got 0");
+  bad([](geo::AlignmentOptions& o) { o.source_stride = 0; }, "source stride must be at least 1, got 0");
   EXPECT_PWCLO_ERROR(geo::validate(geo::GeometryOptions{0.0, 10}), "voxel size must be > 0 m, got 0");
   EXPECT_PWCLO_ERROR(geo::validate(geo::GeometryOptions{0.2, 2}), "at least 3, got 2");
   EXPECT_PWCLO_ERROR(geo::voxelDownsample(room(), -1), "voxel size must be > 0 m");
@@ -157,6 +158,34 @@ TEST(GeometricAlignment, CovariancesArePlaneRegularised) {
   EXPECT_LT(c[i](2, 2), 0.01) << "thin along the normal (measured 0.0028: the 5 mm noise tilts the patch)";
   EXPECT_NEAR(c[i].trace(), 2.0 + geo::kPlaneEpsilon, 1e-9) << "eigenvalues 1, 1, epsilon";
   EXPECT_NEAR(c[i].determinant(), geo::kPlaneEpsilon, 1e-9);
+}
+
+TEST(GeometricAlignment, CellCovariancesMatchTheNeighboursOnPlanesAndFallBackWhereSparse) {
+  const Points raw = room();
+  const geo::KdTree tree(geo::voxelDownsample(raw, 0.2));
+  geo::Covariances knn, cells;
+  geo::Normals knn_n, cell_n;
+  geo::estimateCovariances(tree, 10, knn, knn_n);
+  geo::estimateCovariancesFromCells(raw, tree, 0.6, 10, cells, cell_n);
+  ASSERT_EQ(cells.size(), tree.size());
+  // On the floor far from the walls both see the same plane: the same normal up to sign.
+  const float q[3] = {1.f, 1.f, 0.f};
+  float d2 = 0.f;
+  const std::size_t i = std::size_t(tree.nearest(q, 0.2f, d2));
+  EXPECT_GT(std::abs(cell_n[i].dot(knn_n[i])), 0.99);
+  EXPECT_NEAR(cells[i].trace(), 2.0 + geo::kPlaneEpsilon, 1e-9);
+  // A lone point far away has no dense cell: it takes its neighbours' covariance, as estimateCovariances.
+  Points sparse(raw.rows() + 1, 3);
+  sparse << raw, Eigen::RowVector3f(40.f, 40.f, 1.f);
+  const geo::KdTree tree2(geo::voxelDownsample(sparse, 0.2));
+  geo::Covariances a, b;
+  geo::Normals an, bn;
+  geo::estimateCovariances(tree2, 10, a, an);
+  geo::estimateCovariancesFromCells(sparse, tree2, 0.6, 10, b, bn);
+  const std::size_t lone = tree2.size() - 1;  // the last voxel: the lone point's
+  EXPECT_TRUE(a[lone].isApprox(b[lone])) << a[lone] << "\n" << b[lone];
+  EXPECT_PWCLO_ERROR(geo::estimateCovariancesFromCells(raw, tree, 0.0, 10, b, bn), "cell must be > 0 m");
+  EXPECT_PWCLO_ERROR(geo::validate(geo::GeometryOptions{0.2, 10, -1.0}), "covariance cell must be >= 0 m");
 }
 
 TEST(GeometricAlignment, EachResidualRecoversAKnownMotionOfARoom) {

@@ -133,6 +133,8 @@ TEST(Refinement, NamesAndBadOptions) {
       "coarse maximum correspondence distance must be >= 0 m");
   bad([](RefinementOptions& o) { o.degeneracy_ratio = 1.5; }, "degeneracy ratio must be in [0, 1)");
   bad([](RefinementOptions& o) { o.threads = 0; }, "threads must be at least 1, got 0");
+  bad([](RefinementOptions& o) { o.covariance_cell_m = -1; }, "covariance cell must be >= 0 m");
+  bad([](RefinementOptions& o) { o.precise_stride = 0; }, "precise pass's stride must be at least 1, got 0");
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
   EXPECT_EQ(reg.getRefinementOptions().method, Refinement::kGICP) << "the default is the accurate mode";
   EXPECT_PWCLO_ERROR(reg.setRefinement(Refinement::kGICP, 0), "iterations must be at least 1");
@@ -347,6 +349,36 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
       EXPECT_LT(e[1].t_m, 0.5 * e[0].t_m) << name << ": zeroing the truck must bring the result toward the truth";
     EXPECT_LT(e[1].t_m, 0.01) << name;
   }
+}
+
+// Several starts (refinement.h): a network that is far off (random weights) loses to a good guess,
+// and a good network estimate wins against a guess far off; getRefinementStart() says which won.
+TEST(Refinement, TheBetterStartWins) {
+  const std::vector<SE3> poses = urbanWorld().lidarPoses();
+  const SE3 truth = pwclo::relative(poses[1], poses[2]);
+  PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+  reg.setModelPath(smallModel());  // random weights: its estimate is not the motion
+  reg.setInputSource(urbanScan(2));
+  reg.setInputTarget(urbanScan(1));
+  Cloud out;
+  reg.align(out, perturbed(truth).cast<float>());  // the guess: 0.15 m and 0.5 deg off
+  ASSERT_TRUE(reg.hasConverged());
+  const PoseError from_guess = poseError(reg.getFinalTransformation().cast<double>(), truth);
+  report("random network, good guess", from_guess);
+  EXPECT_EQ(reg.getRefinementStart(), 1) << "the guess's start fits better";
+  ASSERT_EQ(reg.getRefinementStartFitness().size(), 2u);
+  EXPECT_LT(reg.getRefinementStartFitness()[1], reg.getRefinementStartFitness()[0]);
+  EXPECT_LT(from_guess.t_m, consecutiveTolerance(Refinement::kGICP).t_m);
+  // The shipped model against a guess 3 m off: the network's start wins.
+  PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> shipped;
+  shipped.setNumThreads(2);
+  shipped.setInputSource(urbanScan(2));
+  shipped.setInputTarget(urbanScan(1));
+  shipped.align(out, (truth * pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(3.0, 1.0, 0.0))).cast<float>());
+  EXPECT_EQ(shipped.getRefinementStart(), 0);
+  const PoseError from_network = poseError(shipped.getFinalTransformation().cast<double>(), truth);
+  report("shipped network, guess 3 m off", from_network);
+  EXPECT_LT(from_network.t_m, consecutiveTolerance(Refinement::kGICP).t_m);
 }
 
 // With the refinement off the registration is the network alone, to the bit: the same numbers as

@@ -24,8 +24,11 @@ class KdTree {
   /// The nearest point to q: its index, or -1 when the cloud is empty or it lies farther than
   /// max_distance (squared distance in `d2`).
   int nearest(const float* q, float max_distance, float& d2) const;
-  /// The k nearest points to q, ascending distance (fewer when the cloud is smaller).
-  void knn(const float* q, int k, std::vector<std::uint32_t>& index, std::vector<float>& d2) const;
+  /// The k nearest points to q, ascending distance (fewer when the cloud is smaller). With
+  /// epsilon > 0 approximate: each found distance within (1 + epsilon) of the true k-th (nanoflann's
+  /// eps; faster).
+  void knn(const float* q, int k, std::vector<std::uint32_t>& index, std::vector<float>& d2,
+           float epsilon = 0.f) const;
 
  private:
   struct Index;

@@ -18,6 +18,9 @@ namespace pwclo::geometric {
 struct GeometryOptions {
   double voxel_m = 0.25;  ///< voxel downsampling of the cloud (> 0)
   int neighbours = 10;    ///< k of each point's covariance and normal (>= 3)
+  /// > 0: the covariances from the raw points in cells of this edge (estimateCovariancesFromCells,
+  /// k neighbours where a cell is sparse); 0: from the k nearest neighbours everywhere
+  double covariance_cell_m = 0.0;
 };
 
 /// Throws pwclo::Error naming the option when one is out of range.

@@ -203,6 +203,15 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
                  "pwclo --refine: neighbours of each point's normal (point-to-plane) or covariance (GICP)")
       ->capture_default_str()
       ->check(CLI::Range(3, 1000));
+  app.add_option("--refine-covariance-cell", a.refine.covariance_cell_m,
+                 "pwclo --refine: covariances from the raw points in cells of this edge in metres, neighbours "
+                 "only where a cell is sparse (0: neighbours everywhere)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--refine-stride", a.refine.precise_stride,
+                 "pwclo --refine: the precise pass uses every n-th source point")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   app.add_option_function<std::string>(
          "--refine-kernel", [&a](const std::string& k) { a.refine.kernel = pwclo::geometric::parseRobustKernel(k); },
          "pwclo --refine: robust kernel: geman-mcclure (default, adaptive scale) | none")
