@@ -28,7 +28,7 @@ rows=(
   "default|--method pwclo"
   "vgicp|--method pwclo --refine vgicp"
   "network-ground|--method pwclo --refine none --ground-alignment"
-  "pcl-refine-ground|--method pwclo --ground-alignment --refine pcl-gicp --refine-iterations 50 --refine-single-start --guess identity"
+  "pcl-refine-ground|--method pwclo --ground-alignment --refine pcl-gicp --refine-iterations 50 --refine-starts network --guess identity"
   "gicp|--method gicp"
   "icp_plane|--method icp_plane"
   "ndt|--method ndt"

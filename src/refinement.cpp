@@ -80,6 +80,25 @@ Refinement parseRefinement(const std::string& name) {
   throw pwclo::Error("unknown refinement '" + name + "'; choose none, point-to-plane, gicp, vgicp or pcl-gicp");
 }
 
+std::string startsName(RefinementOptions::Starts s) {
+  switch (s) {
+    case RefinementOptions::Starts::kNetwork:
+      return "network";
+    case RefinementOptions::Starts::kOthers:
+      return "guess";
+    default:
+      return "all";
+  }
+}
+
+RefinementOptions::Starts parseStarts(const std::string& name) {
+  using S = RefinementOptions::Starts;
+  for (S s : {S::kAll, S::kNetwork, S::kOthers}) {
+    if (name == startsName(s)) return s;
+  }
+  throw pwclo::Error("unknown refinement starts '" + name + "'; choose all, network or guess");
+}
+
 void validate(const RefinementOptions& o) {
   auto fail = [](const std::string& what) { throw pwclo::Error("refinement: " + what); };
   if (o.max_iterations < 1) fail("the iterations must be at least 1, got " + std::to_string(o.max_iterations));
@@ -204,9 +223,11 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   Prepared& tgt = *target_;
   const std::vector<float> w = maskWeights(mask);
   // The starts, by the caller's numbering (0: initial), without repeats of one basin.
-  std::vector<std::size_t> starts{0};
+  using Starts = RefinementOptions::Starts;
+  std::vector<std::size_t> starts;
+  if (options_.starts != Starts::kOthers || other_starts.empty()) starts.push_back(0);
   auto start = [&](std::size_t k) { return k == 0 ? initial : other_starts[k - 1]; };
-  for (std::size_t k = 1; options_.other_starts && k <= other_starts.size(); ++k) {
+  for (std::size_t k = 1; options_.starts != Starts::kNetwork && k <= other_starts.size(); ++k) {
     if (!start(k).allFinite()) continue;
     if (std::none_of(starts.begin(), starts.end(), [&](std::size_t i) { return sameStart(start(i), start(k)); }))
       starts.push_back(k);

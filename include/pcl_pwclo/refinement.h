@@ -71,8 +71,16 @@ struct RefinementOptions {
   /// > 0: keep the update out of directions the residuals hardly constrain (weighted_alignment.h)
   double degeneracy_ratio = 0.0;
   int threads = 1;  ///< threads of the residual sums (>= 1; 1: the sequential result)
-  bool other_starts = true;  ///< false: refine the network's estimate alone (the other starts are ignored)
+  /// Which starts are refined: all (the default), the network's estimate alone, or the others
+  /// alone (the guess; the network's estimate when there are none). For measuring what each gives.
+  enum class Starts { kAll, kNetwork, kOthers };
+  Starts starts = Starts::kAll;
 };
+
+/// "all", "network", "guess".
+std::string startsName(RefinementOptions::Starts s);
+/// The inverse of startsName; throws pwclo::Error naming the value and the choices.
+RefinementOptions::Starts parseStarts(const std::string& name);
 
 /// Throws pwclo::Error naming the option when one is out of range.
 void validate(const RefinementOptions& o);

@@ -134,6 +134,9 @@ TEST(Refinement, NamesAndBadOptions) {
   bad([](RefinementOptions& o) { o.degeneracy_ratio = 1.5; }, "degeneracy ratio must be in [0, 1)");
   bad([](RefinementOptions& o) { o.threads = 0; }, "threads must be at least 1, got 0");
   bad([](RefinementOptions& o) { o.covariance_cell_m = -1; }, "covariance cell must be >= 0 m");
+  using S = RefinementOptions::Starts;
+  for (S st : {S::kAll, S::kNetwork, S::kOthers}) EXPECT_EQ(parseStarts(startsName(st)), st);
+  EXPECT_PWCLO_ERROR(parseStarts("both"), "unknown refinement starts 'both'; choose all, network or guess");
   bad([](RefinementOptions& o) { o.precise_stride = 0; }, "precise pass's stride must be at least 1, got 0");
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
   EXPECT_EQ(reg.getRefinementOptions().method, Refinement::kGICP) << "the default is the accurate mode";
@@ -369,6 +372,13 @@ TEST(Refinement, TheBetterStartWins) {
   ASSERT_EQ(reg.getRefinementStartFitness().size(), 2u);
   EXPECT_LT(reg.getRefinementStartFitness()[1], reg.getRefinementStartFitness()[0]);
   EXPECT_LT(from_guess.t_m, consecutiveTolerance(Refinement::kGICP).t_m);
+  // The network's start alone (RefinementOptions::Starts::kNetwork) stays off.
+  RefinementOptions network_only = reg.getRefinementOptions();
+  network_only.starts = RefinementOptions::Starts::kNetwork;
+  reg.setRefinementOptions(network_only);
+  reg.align(out, perturbed(truth).cast<float>());
+  EXPECT_EQ(reg.getRefinementStart(), 0);
+  EXPECT_GT(poseError(reg.getFinalTransformation().cast<double>(), truth).t_m, 10 * from_guess.t_m);
   // The shipped model against a guess 3 m off: the network's start wins.
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> shipped;
   shipped.setNumThreads(2);

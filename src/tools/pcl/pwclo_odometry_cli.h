@@ -213,7 +213,11 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   app.add_option_function<std::string>(
-         "--refine-kernel", [&a](const std::string& k) { a.refine.kernel = pwclo::geometric::parseRobustKernel(k); },
+         "--refine-kernel",
+         [&a](const std::string& k) {  // checked below: "none" or "geman-mcclure" (robustKernelName)
+           a.refine.kernel =
+               k == "none" ? pwclo::geometric::RobustKernel::kNone : pwclo::geometric::RobustKernel::kGemanMcClure;
+         },
          "pwclo --refine: robust kernel: geman-mcclure (default, adaptive scale) | none")
       ->check(CLI::IsMember({"none", "geman-mcclure"}));
   app.add_option("--refine-degeneracy", a.refine.degeneracy_ratio,
@@ -221,9 +225,15 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
                  "largest (0: off; the start stands there)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.999));
-  app.add_flag_callback(
-      "--refine-single-start", [&a] { a.refine.other_starts = false; },
-      "pwclo --refine: refine the network's estimate alone (not also from the guess)");
+  app.add_option_function<std::string>(
+         "--refine-starts",
+         [&a](const std::string& s) {  // checked below (pcl_pwclo::startsName)
+           using S = pcl_pwclo::RefinementOptions::Starts;
+           a.refine.starts = s == "network" ? S::kNetwork : s == "guess" ? S::kOthers : S::kAll;
+         },
+         "pwclo --refine: the starts refined: all (default: the network's estimate and the guess, the better "
+         "kept) | network | guess")
+      ->check(CLI::IsMember({"all", "network", "guess"}));
   app.add_option("--refine-threads", a.refine.threads, "pwclo --refine: threads of the residual sums")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
