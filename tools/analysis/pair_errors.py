@@ -3,6 +3,10 @@
 sequences where the KITTI segment metric says little (scripts/accurate-mode.sh).
 
 Usage: pair_errors.py GT.txt RESULT.txt [RESULT.txt ...]   (KITTI 3x4 poses, one frame a line)
+       pair_errors.py --against-best TOL_CM TOL_DEG GT.txt RESULT.txt A.txt B.txt
+
+The second form counts the pairs where RESULT is worse than the better of A and B (per pair, in
+translation or rotation) by more than the tolerances, and prints the largest such excess.
 
 For each result: the median and p90 over the pairs (i-1 -> i) of the translation error [cm] and
 rotation error [deg] of the relative pose, and the end drift: the distance between the last
@@ -34,7 +38,32 @@ def evaluate(gt, est):
     return quantile(t_err, 0.5), quantile(t_err, 0.9), quantile(r_err, 0.5), quantile(r_err, 0.9), 100.0 * end / path
 
 
+def pair_errors(gt, est):
+    out = []
+    for i in range(1, min(len(gt), len(est))):
+        e = kp.mul(kp.inv(kp.relative(gt, i)), kp.relative(est, i))
+        tr = e[0][0] + e[1][1] + e[2][2]
+        out.append((100.0 * math.sqrt(sum(e[k][3] ** 2 for k in range(3))),
+                    math.degrees(math.acos(max(-1.0, min(1.0, (tr - 1) / 2))))))
+    return out
+
+
+def against_best(tol_cm, tol_deg, gt_path, result, a, b):
+    gt = kp.load(gt_path)
+    r, ea, eb = (pair_errors(gt, kp.load(p)) for p in (result, a, b))
+    worse, worst_t, worst_r = 0, 0.0, 0.0
+    for (rt, rr), (at, ar), (bt, br) in zip(r, ea, eb):
+        dt, dr = rt - min(at, bt), rr - min(ar, br)
+        worst_t, worst_r = max(worst_t, dt), max(worst_r, dr)
+        worse += dt > tol_cm or dr > tol_deg
+    print("%s: %d of %d pairs worse than the better of %s and %s by more than %.2f cm / %.3f deg "
+          "(largest excess %.2f cm, %.3f deg)" % (result, worse, len(r), a, b, tol_cm, tol_deg, worst_t, worst_r))
+
+
 def main():
+    if len(sys.argv) == 8 and sys.argv[1] == "--against-best":
+        against_best(float(sys.argv[2]), float(sys.argv[3]), *sys.argv[4:8])
+        return
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     gt = kp.load(sys.argv[1])
