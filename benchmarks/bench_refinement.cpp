@@ -124,8 +124,7 @@ int main(int argc, char** argv) {
   }
   for (const char* name : {"gicp", "icp_plane"}) {
     Row row{std::string("pcl ") + (std::string(name) == "gicp" ? "gicp" : "point-to-plane"), {}, {}, {}};
-    auto method =
-        pcl_pwclo::makeBaseline(name, pcl_pwclo::baselineOptions(name, pcl_pwclo::BaselineParams::kTuned));
+    auto method = pcl_pwclo::makeBaseline(name, pcl_pwclo::baselineOptions(name, pcl_pwclo::BaselineParams::kTuned));
     pcl_pwclo::FrameTiming timing;
     bool converged = false;
     method->next(scans[0], SE3::Identity(), timing, converged);

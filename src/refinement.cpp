@@ -118,14 +118,15 @@ void validate(const RefinementOptions& o) {
   if (o.threads < 1) fail("the threads must be at least 1, got " + std::to_string(o.threads));
   if (!(o.covariance_cell_m >= 0) || !std::isfinite(o.covariance_cell_m))
     fail("the covariance cell must be >= 0 m (0: neighbours), got " + std::to_string(o.covariance_cell_m));
-  if (o.precise_stride < 1) fail("the precise pass's stride must be at least 1, got " + std::to_string(o.precise_stride));
+  if (o.precise_stride < 1)
+    fail("the precise pass's stride must be at least 1, got " + std::to_string(o.precise_stride));
 }
 
 /// One cloud and what the refinement has computed for it so far.
 struct MaskWeightedRefinement::Prepared {
   Cloud::ConstPtr raw;
-  std::unique_ptr<geo::ScanGeometry> geometry;  // downsampled points, tree, covariances, voxels
-  Cloud::Ptr points;                            // the downsampled points as a PCL cloud (sourcePoints)
+  std::unique_ptr<geo::ScanGeometry> geometry;       // downsampled points, tree, covariances, voxels
+  Cloud::Ptr points;                                 // the downsampled points as a PCL cloud (sourcePoints)
   pcl::search::KdTree<pcl::PointXYZ>::Ptr pcl_tree;  // kPclGICP: PCL's tree and covariances
   CovarianceGicp::MatricesVectorPtr pcl_covariances;
 };
@@ -172,7 +173,8 @@ MaskWeightedRefinement::Prepared& MaskWeightedRefinement::prepared(std::unique_p
   if (p.geometry) return p;
   pwclo::Points raw(Eigen::Index(p.raw->size()), 3);
   for (std::size_t i = 0; i < p.raw->size(); ++i) raw.row(Eigen::Index(i)) = (*p.raw)[i].getVector3fMap().transpose();
-  p.geometry = std::make_unique<geo::ScanGeometry>(raw, geo::GeometryOptions{options_.voxel_m, options_.neighbours, options_.covariance_cell_m});
+  p.geometry = std::make_unique<geo::ScanGeometry>(
+      raw, geo::GeometryOptions{options_.voxel_m, options_.neighbours, options_.covariance_cell_m});
   p.points.reset(new Cloud);
   const pwclo::Points& pts = p.geometry->points();
   p.points->resize(std::size_t(pts.rows()));
@@ -255,7 +257,8 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
       best = std::move(r);
     }
   }
-  if (!best.valid) best.failure = "too few correspondences (" + std::to_string(best.correspondences) + ") from every start";
+  if (!best.valid)
+    best.failure = "too few correspondences (" + std::to_string(best.correspondences) + ") from every start";
   if (!best.valid || !coarse) return best;
   // The precise pass from the winner; its answer stands when valid, the coarse one's otherwise.
   const Result fine = pass(best.transform, options_.max_correspondence_m, options_.precise_stride, src, tgt, w);

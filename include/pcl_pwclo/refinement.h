@@ -52,18 +52,18 @@ Refinement parseRefinement(const std::string& name);
 
 struct RefinementOptions {
   Refinement method = Refinement::kGICP;  ///< the default of PWCLORegistration and pwclo_odometry
-  int max_iterations = 30;            ///< Gauss-Newton iterations at most, per pass (>= 1)
-  double voxel_m = 0.25;              ///< voxel downsampling of both clouds
-  double max_correspondence_m = 0.5;  ///< the precise pass's pairing distance (VGICP: voxels of twice it)
+  int max_iterations = 30;                ///< Gauss-Newton iterations at most, per pass (>= 1)
+  double voxel_m = 0.25;                  ///< voxel downsampling of both clouds
+  double max_correspondence_m = 0.5;      ///< the precise pass's pairing distance (VGICP: voxels of twice it)
   /// Coarse to fine (0 or <= max_correspondence_m: one pass): when larger, a first pass with pairs
   /// up to this distance (a wide basin for a start that is far off), then the precise pass from its
   /// result. The first pass's answer stands when the second is not valid.
   double coarse_max_correspondence_m = 1.0;
-  int neighbours = 10;                  ///< k of the covariances and normals
+  int neighbours = 10;  ///< k of the covariances and normals
   /// > 0: covariances from the raw points in cubic cells of this edge, k neighbours only where a
   /// cell is sparse (faster; geometric::estimateCovariancesFromCells); 0: k neighbours everywhere
   double covariance_cell_m = 0.0;
-  int precise_stride = 1;  ///< the precise pass uses every n-th source point (>= 1)
+  int precise_stride = 1;               ///< the precise pass uses every n-th source point (>= 1)
   double epsilon_translation_m = 1e-4;  ///< stop when an iteration moves less than this ...
   double epsilon_rotation_rad = 1e-5;   ///< ... and turns less than this
   double mask_radius_m = 1.0;           ///< see the header comment: farther from every mask point, weight 1
@@ -110,10 +110,10 @@ class MaskWeightedRefinement {
   struct Result {
     Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();  ///< maps the raw source into the target
     int iterations = 0;                                       ///< of the winning start, both passes
-    bool valid = false;               ///< finite, and enough correspondences every iteration
-    std::size_t correspondences = 0;  ///< pairs of the last iteration
-    int start = 0;                    ///< which start won: 0 the first (the network's), 1.. the others
-    double fitness = 0.0;             ///< its truncated fitness (m^2; lower is better)
+    bool valid = false;                                       ///< finite, and enough correspondences every iteration
+    std::size_t correspondences = 0;                          ///< pairs of the last iteration
+    int start = 0;                      ///< which start won: 0 the first (the network's), 1.. the others
+    double fitness = 0.0;               ///< its truncated fitness (m^2; lower is better)
     std::vector<double> start_fitness;  ///< every start's, after refining (infinity: not valid)
     std::string failure;                ///< why it is not valid (empty when valid)
   };
@@ -122,7 +122,8 @@ class MaskWeightedRefinement {
   /// weights in intensity; an empty mask weighs every point 1), and returns the best by fitness.
   /// Throws pwclo::Error when a cloud is missing; a cloud that cannot be prepared (coordinates
   /// beyond the voxel grid's range) gives a result that is not valid, with the reason in `failure`.
-  Result refine(const Eigen::Matrix4f& initial, const Mask& mask, const std::vector<Eigen::Matrix4f>& other_starts = {});
+  Result refine(const Eigen::Matrix4f& initial, const Mask& mask,
+                const std::vector<Eigen::Matrix4f>& other_starts = {});
 
   /// The downsampled source (prepared on demand) and its weights from `mask` by the rule above.
   const Cloud& sourcePoints();

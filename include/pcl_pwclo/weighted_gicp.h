@@ -119,9 +119,8 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
     std::vector<std::uint32_t> voxel_of;
     if (!source_) source_ = prepare(*input_, &voxel_of);
     if (!target_geometry_) target_geometry_ = prepare(*target_, nullptr);
-    const pwclo::geometric::AlignmentResult r =
-        pwclo::geometric::alignScans(*source_, *target_geometry_, downsampledWeights(voxel_of),
-                                     guess.template cast<double>(), o);
+    const pwclo::geometric::AlignmentResult r = pwclo::geometric::alignScans(
+        *source_, *target_geometry_, downsampledWeights(voxel_of), guess.template cast<double>(), o);
     nr_iterations_ = r.iterations;
     converged_ = r.valid;
     final_transformation_ = r.valid ? Matrix4(r.transform.template cast<Scalar>()) : guess;

@@ -62,8 +62,8 @@ void estimateCovariances(const KdTree& tree, int k, Covariances& covariances, No
   }
 }
 
-void estimateCovariancesFromCells(const Points& raw, const KdTree& tree, double cell_m, int k,
-                                  Covariances& covariances, Normals& normals) {
+void estimateCovariancesFromCells(const Points& raw, const KdTree& tree, double cell_m, int k, Covariances& covariances,
+                                  Normals& normals) {
   checkNeighbours(k);
   if (!(cell_m > 0) || !std::isfinite(cell_m))
     throw pwclo::Error("covariances: the cell must be > 0 m, got " + std::to_string(cell_m));

@@ -18,8 +18,9 @@ struct CloudAdaptor {
 }  // namespace
 
 struct KdTree::Index {
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor, float, std::uint32_t>,
-                                                   CloudAdaptor, 3, std::uint32_t>;
+  using Tree =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor, float, std::uint32_t>,
+                                          CloudAdaptor, 3, std::uint32_t>;
   Points pts;
   CloudAdaptor cloud{&pts};
   Tree tree;

@@ -28,8 +28,9 @@ inline std::uint64_t packVoxelKey(const Eigen::Vector3i& v) {
 inline std::uint64_t voxelKey(const Eigen::Vector3f& p, double inv_voxel, const char* what, double voxel_m) {
   for (int a = 0; a < 3; ++a) {
     if (std::abs(double(p[a]) * inv_voxel) >= double(kVoxelIndexLimit)) {
-      throw pwclo::Error(std::string(what) + ": a point at " + std::to_string(p[a]) + " m is more than 2^20 voxels of " +
-                         std::to_string(voxel_m) + " m from the origin; use a larger voxel or crop the cloud");
+      throw pwclo::Error(std::string(what) + ": a point at " + std::to_string(p[a]) +
+                         " m is more than 2^20 voxels of " + std::to_string(voxel_m) +
+                         " m from the origin; use a larger voxel or crop the cloud");
     }
   }
   return packVoxelKey(voxelIndex(p, inv_voxel));

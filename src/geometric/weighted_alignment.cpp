@@ -203,10 +203,10 @@ AlignmentResult alignScans(const ScanGeometry& source, const ScanGeometry& targe
   AlignmentResult r;
   r.transform = initial;
   // The first iteration's adaptive scale: the pairing distance (hardly any down-weighting).
-  double scale = o.kernel_scale_m > 0 ? o.kernel_scale_m
-                                      : std::max(o.kernel_scale_floor_m, o.residual == Residual::kVoxelGICP
-                                                                             ? o.voxel_m
-                                                                             : o.max_correspondence_m);
+  double scale =
+      o.kernel_scale_m > 0
+          ? o.kernel_scale_m
+          : std::max(o.kernel_scale_floor_m, o.residual == Residual::kVoxelGICP ? o.voxel_m : o.max_correspondence_m);
   for (r.iterations = 1; r.iterations <= o.max_iterations; ++r.iterations) {
     Sums s = lineariseAll(source, target, weights, r.transform, o, scale);
     r.correspondences = s.pairs;

@@ -18,6 +18,7 @@
 #include "pcl_pwclo/geometric/weighted_alignment.h"
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/geometry.h"
+#include "pose_error.h"
 #include "synth/world.h"
 #include "synth_world.h"
 #include "test_util.h"
@@ -30,16 +31,9 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-struct PoseError {
-  double t_m, r_deg;
-};
-PoseError poseError(const SE3& estimate, const SE3& truth) {
-  const SE3 e = pwclo::inverse(truth) * estimate;
-  return {e.topRightCorner<3, 1>().norm(), pwclo::rotationAngle(e) * kRadToDeg};
-}
-void report(const std::string& what, const PoseError& e) {
-  std::printf("[ measured ] %-52s %.5f m  %.5f deg\n", what.c_str(), e.t_m, e.r_deg);
-}
+using pwclo_test::poseError;
+using pwclo_test::PoseError;
+using pwclo_test::report;
 
 SE3 motion(double yaw_deg, double tx, double ty, double tz) {
   return pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3(0.1, -0.2, 1.0).normalized(), yaw_deg / kRadToDeg),
@@ -290,7 +284,8 @@ TEST(GeometricAlignment, FractionalWeightsMultiplyEachSquaredResidual) {
     double by_hand = 0.0;
     std::size_t pairs = 0;
     for (std::size_t i = 0; i < src.size(); ++i) {
-      const Eigen::Vector3d q = R * src.points().row(Eigen::Index(i)).transpose().cast<double>() + T.topRightCorner<3, 1>();
+      const Eigen::Vector3d q =
+          R * src.points().row(Eigen::Index(i)).transpose().cast<double>() + T.topRightCorner<3, 1>();
       // The nearest target point by brute force (an independent search).
       double best = INFINITY;
       std::size_t j = 0;
@@ -318,7 +313,8 @@ TEST(GeometricAlignment, TheDegeneracyAwareStepKeepsTheStartAlongACorridor) {
   const geo::ScanGeometry tgt(corridor(), kGeometry);
   const SE3 truth = motion(0.0, 0.0, 0.15, 0.05);
   const geo::ScanGeometry src(transformed(corridor(), pwclo::inverse(truth)), kGeometry);
-  const SE3 start = pwclo::makeSE3(pwclo::Mat3(pwclo::Mat3::Identity()), pwclo::Vec3(0.3, 0.0, 0.0));  // 0.3 m off along x
+  const SE3 start =
+      pwclo::makeSE3(pwclo::Mat3(pwclo::Mat3::Identity()), pwclo::Vec3(0.3, 0.0, 0.0));  // 0.3 m off along x
   for (geo::Residual r : {geo::Residual::kGICP, geo::Residual::kPointToPlane}) {
     geo::AlignmentOptions o = optionsFor(r);
     o.degeneracy_ratio = 0.01;

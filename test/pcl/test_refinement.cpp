@@ -22,6 +22,7 @@
 #include "pcl_pwclo/registration.h"
 #include "pcl_pwclo/util/geometry.h"
 #include "pcl_pwclo/util/random.h"
+#include "pose_error.h"
 #include "synth/world.h"
 #include "test_util.h"
 
@@ -35,16 +36,9 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-struct PoseError {
-  double t_m, r_deg;
-};
-PoseError poseError(const SE3& estimate, const SE3& truth) {
-  const SE3 e = pwclo::inverse(truth) * estimate;
-  return {e.topRightCorner<3, 1>().norm(), pwclo::rotationAngle(e) * kRadToDeg};
-}
-void report(const std::string& what, const PoseError& e) {
-  std::printf("[ measured ] %-44s %.4f m  %.4f deg\n", what.c_str(), e.t_m, e.r_deg);
-}
+using pwclo_test::poseError;
+using pwclo_test::PoseError;
+using pwclo_test::report;
 
 /// What the network gets wrong, roughly: 0.15 m and 0.5 degrees (about 4x the shipped model's p95
 /// per-pair error, docs/model-card.md), applied to the truth.
@@ -114,7 +108,8 @@ TEST(Refinement, NamesAndBadOptions) {
   for (Refinement r : {Refinement::kNone, Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
     EXPECT_EQ(parseRefinement(refinementName(r)), r);
   }
-  EXPECT_PWCLO_ERROR(parseRefinement("icp"), "unknown refinement 'icp'; choose none, point-to-plane, gicp, vgicp or pcl-gicp");
+  EXPECT_PWCLO_ERROR(parseRefinement("icp"),
+                     "unknown refinement 'icp'; choose none, point-to-plane, gicp, vgicp or pcl-gicp");
   auto bad = [](auto change, const char* message) {
     RefinementOptions o;
     change(o);
@@ -478,7 +473,8 @@ TEST(Refinement, TheShippedModelPlusRefinementOnConsecutiveScans) {
     const SE3 truth = pwclo::relative(poses[j - 1], poses[j]);
     PoseError e[4];
     int k = 0;
-    for (Refinement method : {Refinement::kNone, Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
+    for (Refinement method :
+         {Refinement::kNone, Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
       PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
       reg.setNumThreads(2);
       reg.setRefinement(method, 10);

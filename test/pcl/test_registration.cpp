@@ -56,7 +56,7 @@ typename pcl::PointCloud<PointT>::Ptr streetCloud(std::uint64_t seed, int n = 30
 template <typename PointT>
 void configure(PWCLORegistration<PointT, PointT>& reg) {
   reg.setModelPath(modelFile());
-  reg.setGroundRemoval(false);  // the test clouds are inside the crop and above no ground
+  reg.setGroundRemoval(false);           // the test clouds are inside the crop and above no ground
   reg.setRefinement(Refinement::kNone);  // these are the network's contracts (test_refinement: the default's)
 }
 

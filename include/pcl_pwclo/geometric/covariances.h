@@ -29,8 +29,8 @@ void estimateCovariances(const KdTree& tree, int k, Covariances& covariances, No
 /// cell), where the cell holds at least kMinCellPoints raw points; elsewhere (the sparse far field)
 /// that of its k nearest neighbours. Throws pwclo::Error for k < 3 or a cell that is not > 0.
 constexpr int kMinCellPoints = 6;
-void estimateCovariancesFromCells(const Points& raw, const KdTree& tree, double cell_m, int k,
-                                  Covariances& covariances, Normals& normals);
+void estimateCovariancesFromCells(const Points& raw, const KdTree& tree, double cell_m, int k, Covariances& covariances,
+                                  Normals& normals);
 
 /// The plane regularisation of one sample covariance (eigenvalues -> 1, 1, kPlaneEpsilon); the
 /// normal, the eigenvector of the smallest eigenvalue, in `normal` when given.

@@ -27,8 +27,7 @@ class KdTree {
   /// The k nearest points to q, ascending distance (fewer when the cloud is smaller). With
   /// epsilon > 0 approximate: each found distance within (1 + epsilon) of the true k-th (nanoflann's
   /// eps; faster).
-  void knn(const float* q, int k, std::vector<std::uint32_t>& index, std::vector<float>& d2,
-           float epsilon = 0.f) const;
+  void knn(const float* q, int k, std::vector<std::uint32_t>& index, std::vector<float>& d2, float epsilon = 0.f) const;
 
  private:
   struct Index;

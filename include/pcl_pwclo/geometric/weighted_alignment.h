@@ -49,11 +49,11 @@ struct AlignmentOptions {
   double max_correspondence_m = 1.0;  ///< GICP, point-to-plane: farther nearest points are not paired
   double voxel_m = 1.0;               ///< voxelised GICP: the target voxels' edge
   RobustKernel kernel = RobustKernel::kGemanMcClure;
-  double kernel_scale_m = 0.0;        ///< > 0: a fixed scale; 0: adaptive (robust_kernel.h)
-  double kernel_scale_floor_m = 0.1;  ///< the adaptive scale's floor (> 0)
-  double degeneracy_ratio = 0.0;      ///< 0: off; else see the header comment (< 1)
-  double epsilon_translation_m = 1e-4;  ///< stop when an increment moves less than this ...
-  double epsilon_rotation_rad = 1e-5;   ///< ... and turns less than this
+  double kernel_scale_m = 0.0;           ///< > 0: a fixed scale; 0: adaptive (robust_kernel.h)
+  double kernel_scale_floor_m = 0.1;     ///< the adaptive scale's floor (> 0)
+  double degeneracy_ratio = 0.0;         ///< 0: off; else see the header comment (< 1)
+  double epsilon_translation_m = 1e-4;   ///< stop when an increment moves less than this ...
+  double epsilon_rotation_rad = 1e-5;    ///< ... and turns less than this
   std::size_t min_correspondences = 30;  ///< fewer pairs in an iteration: not valid
   int threads = 1;                       ///< >= 1
   int source_stride = 1;                 ///< use every n-th source point (>= 1; a coarse pass: 4)

@@ -32,8 +32,8 @@ int main(int argc, char** argv) {
 
   return pwclo_tools::runTool("pwclo_odometry", [&]() -> int {
     if (!refine_name.empty()) refine.method = pcl_pwclo::parseRefinement(refine_name);
-    const std::string guess_name = guess_given.empty() ? pwclo_tools::defaultGuess(method_name, refine.method)
-                                                       : guess_given;
+    const std::string guess_name =
+        guess_given.empty() ? pwclo_tools::defaultGuess(method_name, refine.method) : guess_given;
     if (sensor_height_m > 0.0) {
       net.preprocess.remove_ground = true;
       net.preprocess.ground_z_m = pcl_pwclo::groundCutForSensorHeight(sensor_height_m);

@@ -179,9 +179,10 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
          "twice the network's time; PWCLORegistration::setMirrorAveraging(true, MirrorPart::kRotation); "
          "docs/model-card.md, \"Mirror-averaged rotation\")")
       ->excludes(mirror);
-  app.add_option("--refine", a.refine_name,
-                 "pwclo: geometric refinement after the network: gicp (default) | vgicp (faster) | point-to-plane | none "
-                 "(the network alone) | pcl-gicp (PCL's GICP, mask-scaled covariances: for comparison)")
+  app.add_option(
+         "--refine", a.refine_name,
+         "pwclo: geometric refinement after the network: gicp (default) | vgicp (faster) | point-to-plane | none "
+         "(the network alone) | pcl-gicp (PCL's GICP, mask-scaled covariances: for comparison)")
       ->check(CLI::IsMember({"none", "point-to-plane", "gicp", "vgicp", "pcl-gicp"}));
   app.add_option("--refine-iterations", a.refine.max_iterations,
                  "pwclo --refine: Gauss-Newton iterations at most, per pass")
