@@ -3,12 +3,11 @@
 #include <pcl/registration/gicp.h>
 #include <pcl/search/kdtree.h>
 
-#include <utility>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "pcl_pwclo/geometric/scan_geometry.h"
 #include "pcl_pwclo/geometric/weighted_alignment.h"
@@ -125,10 +124,10 @@ void validate(const RefinementOptions& o) {
 /// One cloud and what the refinement has computed for it so far.
 struct MaskWeightedRefinement::Prepared {
   Cloud::ConstPtr raw;
-  std::unique_ptr<geo::ScanGeometry> geometry;       // downsampled points, tree, covariances, voxels
-  Cloud::Ptr points;                                 // the downsampled points as a PCL cloud (sourcePoints)
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr pcl_tree;  // kPclGICP: PCL's tree and covariances
-  CovarianceGicp::MatricesVectorPtr pcl_covariances;
+  std::unique_ptr<geo::ScanGeometry> geometry = nullptr;  // downsampled points, tree, covariances, voxels
+  Cloud::Ptr points = nullptr;  // the downsampled points as a PCL cloud, made on demand (pclPoints)
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr pcl_tree = nullptr;  // kPclGICP: PCL's tree and covariances
+  CovarianceGicp::MatricesVectorPtr pcl_covariances = nullptr;
 };
 
 MaskWeightedRefinement::MaskWeightedRefinement() = default;
@@ -141,15 +140,15 @@ void MaskWeightedRefinement::setOptions(const RefinementOptions& o) {
   options_ = o;
   if (!geometry_changed) return;
   for (auto* slot : {&source_, &target_}) {
-    if (*slot) **slot = Prepared{(*slot)->raw, nullptr, nullptr, nullptr, nullptr};
+    if (*slot) **slot = Prepared{(*slot)->raw};
   }
 }
 
 void MaskWeightedRefinement::setSource(Cloud::ConstPtr raw) {
-  source_ = raw ? std::make_unique<Prepared>(Prepared{raw, nullptr, nullptr, nullptr, nullptr}) : nullptr;
+  source_ = raw ? std::make_unique<Prepared>(Prepared{raw}) : nullptr;
 }
 void MaskWeightedRefinement::setTarget(Cloud::ConstPtr raw) {
-  target_ = raw ? std::make_unique<Prepared>(Prepared{raw, nullptr, nullptr, nullptr, nullptr}) : nullptr;
+  target_ = raw ? std::make_unique<Prepared>(Prepared{raw}) : nullptr;
 }
 bool MaskWeightedRefinement::hasSource() const {
   return source_ != nullptr;
@@ -167,24 +166,33 @@ void MaskWeightedRefinement::swap() {
   std::swap(source_, target_);
 }
 
-MaskWeightedRefinement::Prepared& MaskWeightedRefinement::prepared(std::unique_ptr<Prepared>& slot, const char* which) {
+void MaskWeightedRefinement::requireCloud(const std::unique_ptr<Prepared>& slot, const char* which) {
   if (!slot) throw pwclo::Error(std::string("refinement: no ") + which + " cloud; set it before refining");
+}
+
+MaskWeightedRefinement::Prepared& MaskWeightedRefinement::prepared(std::unique_ptr<Prepared>& slot, const char* which) {
+  requireCloud(slot, which);
   Prepared& p = *slot;
   if (p.geometry) return p;
   pwclo::Points raw(Eigen::Index(p.raw->size()), 3);
   for (std::size_t i = 0; i < p.raw->size(); ++i) raw.row(Eigen::Index(i)) = (*p.raw)[i].getVector3fMap().transpose();
   p.geometry = std::make_unique<geo::ScanGeometry>(
       raw, geo::GeometryOptions{options_.voxel_m, options_.neighbours, options_.covariance_cell_m});
-  p.points.reset(new Cloud);
-  const pwclo::Points& pts = p.geometry->points();
-  p.points->resize(std::size_t(pts.rows()));
-  for (Eigen::Index i = 0; i < pts.rows(); ++i) (*p.points)[std::size_t(i)].getVector3fMap() = pts.row(i).transpose();
   ++prepare_count_;
   return p;
 }
 
+const MaskWeightedRefinement::Cloud::Ptr& MaskWeightedRefinement::pclPoints(Prepared& p) {
+  if (p.points) return p.points;
+  const pwclo::Points& pts = p.geometry->points();
+  p.points.reset(new Cloud);
+  p.points->resize(std::size_t(pts.rows()));
+  for (Eigen::Index i = 0; i < pts.rows(); ++i) (*p.points)[std::size_t(i)].getVector3fMap() = pts.row(i).transpose();
+  return p.points;
+}
+
 const MaskWeightedRefinement::Cloud& MaskWeightedRefinement::sourcePoints() {
-  return *prepared(source_, "source").points;
+  return *pclPoints(prepared(source_, "source"));
 }
 
 std::vector<float> MaskWeightedRefinement::maskWeights(const Mask& mask) {
@@ -210,11 +218,11 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   none.transform = initial;
   none.valid = true;
   if (options_.method == Refinement::kNone) return none;
-  if (!source_) prepared(source_, "source");  // throws: no cloud
-  if (!target_) prepared(target_, "target");
+  requireCloud(source_, "source");
+  requireCloud(target_, "target");
   Result failed;
   failed.transform = initial;
-  try {
+  try {  // a cloud beyond the voxel grid's range: the refinement gives up, the network's estimate stands
     prepared(source_, "source");
     prepared(target_, "target");
   } catch (const pwclo::Error& e) {
@@ -306,19 +314,19 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::pclGicp(const Eigen::Matr
   Result r;
   r.transform = start;
   for (Prepared* p : {&src, &tgt}) {
-    if (p->points->size() < std::size_t(std::max(30, options_.neighbours))) return r;
+    if (pclPoints(*p)->size() < std::size_t(std::max(30, options_.neighbours))) return r;
     if (p->pcl_covariances) continue;
     p->pcl_tree.reset(new pcl::search::KdTree<pcl::PointXYZ>);
-    p->pcl_tree->setInputCloud(p->points);
+    p->pcl_tree->setInputCloud(pclPoints(*p));
     p->pcl_covariances.reset(new CovarianceGicp::MatricesVector);
-    reg.computeCovariances<pcl::PointXYZ>(p->points, p->pcl_tree, *p->pcl_covariances);
+    reg.computeCovariances<pcl::PointXYZ>(pclPoints(*p), p->pcl_tree, *p->pcl_covariances);
   }
   auto scaled = std::make_shared<CovarianceGicp::MatricesVector>(*src.pcl_covariances);
   for (std::size_t i = 0; i < scaled->size(); ++i) (*scaled)[i] /= double(std::max(w[i], kMinWeight));
-  reg.setInputSource(src.points);
+  reg.setInputSource(pclPoints(src));
   reg.setSourceCovariances(scaled);
   reg.setSearchMethodSource(src.pcl_tree, true);
-  reg.setInputTarget(tgt.points);
+  reg.setInputTarget(pclPoints(tgt));
   reg.setTargetCovariances(tgt.pcl_covariances);
   reg.setSearchMethodTarget(tgt.pcl_tree, true);
   reg.setMaxCorrespondenceDistance(max_correspondence_m);

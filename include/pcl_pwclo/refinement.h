@@ -133,7 +133,11 @@ class MaskWeightedRefinement {
 
  private:
   struct Prepared;
+  /// Throws pwclo::Error naming `which` when the slot holds no cloud.
+  static void requireCloud(const std::unique_ptr<Prepared>& slot, const char* which);
   Prepared& prepared(std::unique_ptr<Prepared>& slot, const char* which);
+  /// The prepared cloud's downsampled points as a PCL cloud (sourcePoints, kPclGICP), made once.
+  static const Cloud::Ptr& pclPoints(Prepared& p);
   /// kPclGICP: one pass of PCL's GICP with pairs up to max_correspondence_m.
   Result pclGicp(const Eigen::Matrix4f& start, double max_correspondence_m, Prepared& src, Prepared& tgt,
                  const std::vector<float>& w);

@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "pcl_pwclo/geometric/scan_geometry.h"
-#include "pcl_pwclo/geometric/voxel_downsample.h"
+#include "pcl_pwclo/geometric/voxel_downsample.h"  // kNoVoxel
 #include "pcl_pwclo/geometric/weighted_alignment.h"
 #include "pcl_pwclo/util/error.h"
 
@@ -116,11 +116,10 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
                                  ? std::acos(transformation_rotation_epsilon_)
                                  : 0.0;
     o.threads = threads_;
-    std::vector<std::uint32_t> voxel_of;
-    if (!source_) source_ = prepare(*input_, &voxel_of);
-    if (!target_geometry_) target_geometry_ = prepare(*target_, nullptr);
+    if (!source_) source_ = prepare(*input_);
+    if (!target_geometry_) target_geometry_ = prepare(*target_);
     const pwclo::geometric::AlignmentResult r = pwclo::geometric::alignScans(
-        *source_, *target_geometry_, downsampledWeights(voxel_of), guess.template cast<double>(), o);
+        source_->geometry, target_geometry_->geometry, downsampledWeights(), guess.template cast<double>(), o);
     nr_iterations_ = r.iterations;
     converged_ = r.valid;
     final_transformation_ = r.valid ? Matrix4(r.transform.template cast<Scalar>()) : guess;
@@ -143,31 +142,35 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
   using Base::transformation_rotation_epsilon_;
 
  private:
-  using Geometry = std::shared_ptr<const pwclo::geometric::ScanGeometry>;
+  /// One cloud prepared, with each of its points' row in the downsampled cloud (for the weights).
+  struct Prepared {
+    std::vector<std::uint32_t> voxel_of;
+    pwclo::geometric::ScanGeometry geometry;
+  };
+  using Geometry = std::shared_ptr<const Prepared>;
 
   template <typename PointT>
-  Geometry prepare(const pcl::PointCloud<PointT>& cloud, std::vector<std::uint32_t>* voxel_of) {
+  Geometry prepare(const pcl::PointCloud<PointT>& cloud) {
     pwclo::Points pts(Eigen::Index(cloud.size()), 3);
     for (std::size_t i = 0; i < cloud.size(); ++i) pts.row(Eigen::Index(i)) << cloud[i].x, cloud[i].y, cloud[i].z;
     ++prepare_count_;
-    return std::make_shared<const pwclo::geometric::ScanGeometry>(pts, geometry_, voxel_of);
+    std::vector<std::uint32_t> voxel_of;
+    pwclo::geometric::ScanGeometry geometry(pts, geometry_, &voxel_of);
+    return std::make_shared<const Prepared>(Prepared{std::move(voxel_of), std::move(geometry)});
   }
-  std::vector<float> downsampledWeights(std::vector<std::uint32_t>& voxel_of) {
+  /// The mean of each downsampled source point's input weights (empty: all 1).
+  std::vector<float> downsampledWeights() const {
     if (weights_.empty()) return {};
-    if (voxel_of.empty()) {  // prepared earlier: redo the assignment
-      pwclo::Points pts(Eigen::Index(input_->size()), 3);
-      for (std::size_t i = 0; i < input_->size(); ++i)
-        pts.row(Eigen::Index(i)) << (*input_)[i].x, (*input_)[i].y, (*input_)[i].z;
-      pwclo::geometric::voxelDownsample(pts, geometry_.voxel_m, &voxel_of);
-    }
-    std::vector<double> sum(source_->size(), 0.0), count(source_->size(), 0.0);
+    const std::vector<std::uint32_t>& voxel_of = source_->voxel_of;
+    const std::size_t n = source_->geometry.size();
+    std::vector<double> sum(n, 0.0), count(n, 0.0);
     for (std::size_t i = 0; i < voxel_of.size(); ++i) {
       if (voxel_of[i] == pwclo::geometric::kNoVoxel) continue;
       sum[voxel_of[i]] += double(std::clamp(weights_[i], 0.0f, 1.0f));
       count[voxel_of[i]] += 1.0;
     }
-    std::vector<float> w(source_->size(), 1.0f);
-    for (std::size_t v = 0; v < w.size(); ++v) w[v] = count[v] > 0 ? float(sum[v] / count[v]) : 1.0f;
+    std::vector<float> w(n, 1.0f);
+    for (std::size_t v = 0; v < n; ++v) w[v] = count[v] > 0 ? float(sum[v] / count[v]) : 1.0f;
     return w;
   }
   void setGeometry(const pwclo::geometric::GeometryOptions& g) {
