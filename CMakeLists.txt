@@ -49,7 +49,7 @@ endif()
 #   pcl_pwclo   src/*.cpp (registration, refinement, registration_core), src/{io,odometry}  (PCL)
 # so that a program that never touches the network does not load libtorch (1-2 s of start-up per
 # process): executables link with --as-needed.
-# The layout rule (README, "Layout"): the public header include/pcl_pwclo/P.h is implemented in
+# The layout rule (docs/building.md, "Layout"): the public header include/pcl_pwclo/P.h is implemented in
 # src/P.cpp; a header of src/ is internal to its library (beside its source, never installed), and
 # the tests and benchmarks reach it through src/ on their include path.
 # A new module is a new file, not a CMake edit.
@@ -178,7 +178,7 @@ foreach(header ${PWCLO_HEADERS})
   file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/${header} torch_includes REGEX "^#include [<\"](torch|ATen|c10)/")
   if(torch_includes)
     message(FATAL_ERROR "include/${header} includes libtorch (${torch_includes}): a public header "
-      "must not; move it beside its source under src/ (README, \"Layout\")")
+      "must not; move it beside its source under src/ (docs/building.md, \"Layout\")")
   endif()
   file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/${header} pcl_includes REGEX "^#include [<\"]pcl/")
   if(pcl_includes AND NOT PWCLO_WITH_PCL)
