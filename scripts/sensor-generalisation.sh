@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The generalisation table of docs/model-card.md (issue 15): a model trained on a mixture of sensors
-# with one sensor held out, evaluated on that held-out sensor and on the sensors it was trained on,
+# The generalisation table of docs/experiments.md ("A mixture of sensors"): a model trained on a
+# mixture of sensors with one sensor held out, evaluated on that held-out sensor and on the sensors it was trained on,
 # beside a second model (e.g. the shipped single-sensor one) and PCL's GICP and NDT. Generates the
 # held-out test sequences (seeds 901-912, used nowhere else) into DATA_ROOT where missing, runs
 # pwclo_odometry (identity guess, 1 thread) and pwclo_eval, and writes the table as Markdown and
@@ -29,7 +29,7 @@ usage() {
   cat <<EOF
 Usage: scripts/sensor-generalisation.sh [OPTIONS] DATA_ROOT OUT_DIR MODEL [MODEL2]
 
-The generalisation table of issue 15 / docs/model-card.md. MODEL is the model trained on the
+The generalisation table of docs/experiments.md ("A mixture of sensors"). MODEL is the model trained on the
 mixture of sensors with the held-out sensor left out (PWCLO_MIXTURE_HOLDOUT, docs/synthetic-data.md);
 MODEL2 (optional) a model to show beside it, e.g. the shipped single-sensor (HDL-64E) model
 models/pwclo_default.pwclo. Either may be written NAME=FILE to name its column (default names:

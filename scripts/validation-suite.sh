@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Measures a model on the validation data of every preset, as the shipping rules of
-# docs/model-card.md ("The mirrored run's next stretch, judged over every preset") read it:
+# docs/model-card.md ("Validation and the selection rule") read it:
 # urban 06 (segments 10..80 m) and the 60-frame validation sequences of seeds 701-709 (urban
 # 701/704/707, country 702/705/708, highway 703/706/709; segments 10, 20, 30 m), each with and
 # without the ground alignment and the mean of point-sampling seeds 1 and 2, plus the embedding mask's

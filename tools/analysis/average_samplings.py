@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Averages several odometry results of one sequence pair by pair (docs/model-card.md, "The level
+"""Averages several odometry results of one sequence pair by pair (docs/experiments.md, "The level
 ground cut": do the errors of different point samplings cancel?). Usage:
 average_samplings.py GT_POSES.txt OUT.txt RESULT.txt RESULT.txt [...]
 

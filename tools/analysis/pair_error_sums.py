@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""How one-pair rotation errors add up (docs/model-card.md, "Pitch and roll from the data's own
+"""How one-pair rotation errors add up (docs/experiments.md, "Pitch and roll from the data's own
 motion"). Usage: pair_error_sums.py PAIRS.csv [PAIRS.csv ...] (pwclo_eval's pairs.csv, one method)
 
 Per axis of the signed one-pair rotation error: mean, standard deviation, the standard deviation

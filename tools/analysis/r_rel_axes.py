@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Splits the KITTI r_rel of one result into its axes (docs/model-card.md, "Pitch and roll from the
+"""Splits the KITTI r_rel of one result into its axes (docs/experiments.md, "Pitch and roll from the
 data's own motion"). Usage: r_rel_axes.py GT_POSES.txt RESULT.txt
 
 For every record of the metric as pwclo_eval computes it for --lengths 10,...,80 (start every 10

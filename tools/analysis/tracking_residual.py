@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""How much of the one-pair rotation error is under-tracking (docs/model-card.md, "The level
+"""How much of the one-pair rotation error is under-tracking (docs/experiments.md, "The level
 ground cut"). Usage: tracking_residual.py GT_POSES.txt RESULT.txt
 
 Per axis of the one-pair rotation vector (KITTI camera frame: x pitch, y yaw, z roll; degrees):
