@@ -8,7 +8,7 @@
 // figures; not a timed test. Run it once per thread count (libtorch's pool is process-wide). With
 // --ops, S more steps run under libtorch's profiler and the operators with the most self time are
 // printed: what share of a step the matrix products (aten::mm) take, and so how far any change to
-// the rest could go (docs/model-card.md, "Training throughput against the filing code's best").
+// the rest could go (docs/experiments.md, "Training throughput and memory").
 //
 //   bench_train_step [--threads T] [--points 2048,8192] [--batch 1,4,8] [--steps S] [--dataset ROOT] [--ops]
 #include <torch/csrc/autograd/profiler_legacy.h>

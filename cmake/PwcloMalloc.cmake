@@ -5,8 +5,8 @@
 # into the libraries: an allocator is the program's choice, docs/network.md "Training notes").
 # Why: a training step allocates and frees the same buffers every step; tcmalloc keeps freed
 # buffers of every size for reuse, where glibc hands those above its largest mmap threshold
-# (32 MiB) back to the kernel. Measured (about 4 % for two-rank training): docs/model-card.md,
-# "Training throughput against the filing code's best". Off under the sanitizers (they bring their own allocator) and with
+# (32 MiB) back to the kernel. Measured (about 4 % for two-rank training): docs/experiments.md,
+# "Training throughput and memory". Off under the sanitizers (they bring their own allocator) and with
 # -DPWCLO_WITH_TCMALLOC=OFF; without the package the build goes on with glibc's malloc.
 
 add_library(pwclo_malloc INTERFACE)

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Where learning wins, measured (issue 14, item 3; docs/benchmarks.md, "Where learning wins"):
+# Where learning wins, measured (docs/benchmarks.md, "Where learning wins"):
 # every method (PCL's four with their tuned parameter sets, PWCLO-Net alone, with the ground
 # alignment, with the mirror-averaged rotation on top and with --refine gicp), the identity guess
 # for all, on held-out synthetic sequences, in three regimes:
 #   full   every scan (10 Hz)                       - (c) no initial guess at all
 #   5hz    every 2nd scan, 3.3hz every 3rd scan     - (a) lower frame rates
 #   crowd  --traffic-scale 3 (three times the moving traffic per km) - (b) crowded scenes
-# and the done-when check of issue 14 (urban seed 801 and highway seed 802, 100 frames).
+# and the check against every tuned PCL method (urban seed 801 and highway seed 802, 100 frames).
 # Each table is one scripts/benchmark.sh run. Run with --help for the options.
 set -euo pipefail
 cd "$(dirname "$0")/.."

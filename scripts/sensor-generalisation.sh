@@ -5,7 +5,7 @@
 # held-out test sequences (seeds 901-912, used nowhere else) into DATA_ROOT where missing, runs
 # pwclo_odometry (identity guess, 1 thread) and pwclo_eval, and writes the table as Markdown and
 # CSV with summary rows: the first model's mean on the held-out sensor, its mean on the others and
-# the ratio (the done-when of issue 15: within 1.5x). Run with --help for the options.
+# the ratio (the goal: within 1.5x). Run with --help for the options.
 set -euo pipefail
 caller=$PWD invocation=$*
 cd "$(dirname "$0")/.."
@@ -397,7 +397,7 @@ md=$out/generalisation.md csv=$out/generalisation.csv scsv=$out/summary.csv
     echo
   done <<<"$summary"
   echo
-  # The done-when on the overall means (as issue 15 words it), and per scene (the overall mean is
+  # The done-when on the overall means (the goal as stated), and per scene (the overall mean is
   # dominated by the scene with the larger errors, so a scene can fail under an overall pass).
   verdicts=$(awk -v m="$max_ratio" '$1 ~ /^ratio/ {
       t = $2; r = $3; ok = (t != "nan" && r != "nan" && t <= m && r <= m)
@@ -415,7 +415,7 @@ md=$out/generalisation.md csv=$out/generalisation.csv scsv=$out/summary.csv
     not-met) verdict="NOT met" ;;
     *) verdict="cannot be decided (a mean is missing)" ;;
   esac
-  echo "Done-when (issue 15): ${model_names[0]}'s t_rel and r_rel on $heldout within ${max_ratio}x of its means on" \
+  echo "Goal: ${model_names[0]}'s t_rel and r_rel on $heldout within ${max_ratio}x of its means on" \
     "the in-distribution sensors: overall t_rel ${t_ratio}x, r_rel ${r_ratio}x; per scene: $scene_text. **$verdict**."
 } >"$md"
 {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Tunes the parameters of PCL's ICP point-to-point, ICP point-to-plane, GICP and NDT on validation
-# sequences only (issue 14, item 1): a coordinate descent over a documented grid, one set per
+# sequences only: a coordinate descent over a documented grid, one set per
 # method for all presets, selected by the rule below. pcl_pwclo::tunedBaselineOptions holds the
 # result (src/odometry/pcl_baselines.cpp); docs/benchmarks.md, "Tuned baselines", shows the table.
 # Run with --help for the options.
@@ -54,7 +54,7 @@ Options:
   --with-06         also sequence 06 (urban seed 107, the training run's validation sequence)
   --refinement      also tune PWCLO-Net's refinement (pwclo-refine above); with --methods '' only it
   --methods LIST    any of PCL's methods (pwclo_odometry --list-methods: icp,icp_plane,gicp,ndt; default all)
-  --guess POLICY    identity (default: what the tables of issue 14 use) or constant-velocity
+  --guess POLICY    identity (default: what the learning-regime tables use) or constant-velocity
   --lengths LIST    segment lengths of the metric (default 10,20,30: the sequences are short)
   --step N          start-frame step of the metric (default 5)
   --lost PCT        t_rel above which a configuration has lost the track (default 20)
