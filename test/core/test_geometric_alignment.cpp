@@ -115,6 +115,7 @@ TEST(GeometricAlignment, NamesAndBadOptions) {
   bad([](geo::AlignmentOptions& o) { o.degeneracy_ratio = 1; }, "degeneracy ratio must be in [0, 1)");
   bad([](geo::AlignmentOptions& o) { o.threads = 0; }, "threads must be at least 1, got 0");
   bad([](geo::AlignmentOptions& o) { o.source_stride = 0; }, "source stride must be at least 1, got 0");
+  bad([](geo::AlignmentOptions& o) { o.reuse_motion_m = -0.01; }, "correspondence reuse motion must be >= 0 m");
   EXPECT_PWCLO_ERROR(geo::validate(geo::GeometryOptions{0.0, 10}), "voxel size must be > 0 m, got 0");
   EXPECT_PWCLO_ERROR(geo::validate(geo::GeometryOptions{0.2, 2}), "at least 3, got 2");
   EXPECT_PWCLO_ERROR(geo::voxelDownsample(room(), -1), "voxel size must be > 0 m");
@@ -154,31 +155,49 @@ TEST(GeometricAlignment, CovariancesArePlaneRegularised) {
   EXPECT_NEAR(c[i].determinant(), geo::kPlaneEpsilon, 1e-9);
 }
 
-TEST(GeometricAlignment, CellCovariancesMatchTheNeighboursOnPlanesAndFallBackWhereSparse) {
+TEST(GeometricAlignment, SharedCovariancesAreTheNeighboursOfEachCellsCentroid) {
   const Points raw = room();
   const geo::KdTree tree(geo::voxelDownsample(raw, 0.2));
-  geo::Covariances knn, cells;
-  geo::Normals knn_n, cell_n;
+  geo::Covariances knn, shared;
+  geo::Normals knn_n, shared_n;
   geo::estimateCovariances(tree, 10, knn, knn_n);
-  geo::estimateCovariancesFromCells(raw, tree, 0.6, 10, cells, cell_n);
-  ASSERT_EQ(cells.size(), tree.size());
+  geo::estimateSharedCovariances(tree, 0.6, 10, shared, shared_n);
+  ASSERT_EQ(shared.size(), tree.size());
   // On the floor far from the walls both see the same plane: the same normal up to sign.
   const float q[3] = {1.f, 1.f, 0.f};
   float d2 = 0.f;
   const std::size_t i = std::size_t(tree.nearest(q, 0.2f, d2));
-  EXPECT_GT(std::abs(cell_n[i].dot(knn_n[i])), 0.99);
-  EXPECT_NEAR(cells[i].trace(), 2.0 + geo::kPlaneEpsilon, 1e-9);
-  // A lone point far away has no dense cell: it takes its neighbours' covariance, as estimateCovariances.
-  Points sparse(raw.rows() + 1, 3);
-  sparse << raw, Eigen::RowVector3f(40.f, 40.f, 1.f);
-  const geo::KdTree tree2(geo::voxelDownsample(sparse, 0.2));
-  geo::Covariances a, b;
-  geo::Normals an, bn;
-  geo::estimateCovariances(tree2, 10, a, an);
-  geo::estimateCovariancesFromCells(sparse, tree2, 0.6, 10, b, bn);
-  const std::size_t lone = tree2.size() - 1;  // the last voxel: the lone point's
-  EXPECT_TRUE(a[lone].isApprox(b[lone])) << a[lone] << "\n" << b[lone];
-  EXPECT_PWCLO_ERROR(geo::estimateCovariancesFromCells(raw, tree, 0.0, 10, b, bn), "cell must be > 0 m");
+  EXPECT_GT(std::abs(shared_n[i].dot(knn_n[i])), 0.99);
+  EXPECT_NEAR(shared[i].trace(), 2.0 + geo::kPlaneEpsilon, 1e-9);
+  // Independently: i's cell's points by their indices, their centroid, its 10 nearest points, the
+  // sample covariance of those regularised; every point of the cell has exactly that.
+  const Points& pts = tree.points();
+  auto cellOf = [](const Eigen::RowVector3f& p) { return (p / 0.6f).array().floor().cast<int>().eval(); };
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  std::vector<std::size_t> members;
+  for (Eigen::Index j = 0; j < pts.rows(); ++j) {
+    if ((cellOf(pts.row(j)) == cellOf(pts.row(Eigen::Index(i)))).all()) {
+      members.push_back(std::size_t(j));
+      centroid += pts.row(j).transpose().cast<double>();
+    }
+  }
+  ASSERT_GE(members.size(), 2u) << "a 0.6 m cell of 0.2 m voxels on the floor";
+  const Eigen::Vector3f c = (centroid / double(members.size())).cast<float>();
+  std::vector<std::uint32_t> index;
+  std::vector<float> dist;
+  tree.knn(c.data(), 10, index, dist);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::uint32_t j : index) mean += pts.row(Eigen::Index(j)).transpose().cast<double>();
+  mean /= double(index.size());
+  Eigen::Matrix3d sample = Eigen::Matrix3d::Zero();
+  for (std::uint32_t j : index) {
+    const Eigen::Vector3d e = pts.row(Eigen::Index(j)).transpose().cast<double>() - mean;
+    sample += e * e.transpose() / double(index.size());
+  }
+  const Eigen::Matrix3d expected = geo::regularisePlane(sample);
+  for (std::size_t j : members) EXPECT_TRUE(shared[j].isApprox(expected, 1e-6)) << j << "\n" << shared[j];
+  EXPECT_PWCLO_ERROR(geo::estimateSharedCovariances(tree, 0.0, 10, shared, shared_n), "cell must be > 0 m");
+  EXPECT_PWCLO_ERROR(geo::estimateSharedCovariances(tree, 0.6, 2, shared, shared_n), "at least 3");
   EXPECT_PWCLO_ERROR(geo::validate(geo::GeometryOptions{0.2, 10, -1.0}), "covariance cell must be >= 0 m");
 }
 
@@ -198,6 +217,29 @@ TEST(GeometricAlignment, EachResidualRecoversAKnownMotionOfARoom) {
     // room's edges); about 2x the larger
     EXPECT_LT(e.t_m, r == geo::Residual::kVoxelGICP ? 0.012 : 0.001) << geo::residualName(r);
     EXPECT_LT(e.r_deg, r == geo::Residual::kVoxelGICP ? 0.02 : 0.005) << geo::residualName(r);
+  }
+}
+
+// Reuse keeps the pairs only while the increments are small: near convergence the answer is the
+// same as searching every iteration; with a bound so large that the first pairs are kept for
+// good, the pairs found at a start 0.4 m off hold the estimate short of the truth.
+TEST(GeometricAlignment, CorrespondenceReuseKeepsThePairsOnlyNearConvergence) {
+  const SE3 truth = motion(4.0, 0.4, -0.3, 0.05);
+  const geo::ScanGeometry tgt(room(1), kGeometry);
+  const geo::ScanGeometry src(transformed(room(2), pwclo::inverse(truth)), kGeometry);
+  for (geo::Residual r : {geo::Residual::kGICP, geo::Residual::kPointToPlane}) {
+    geo::AlignmentOptions o = optionsFor(r);
+    const geo::AlignmentResult search = geo::alignScans(src, tgt, {}, SE3::Identity(), o);
+    o.reuse_motion_m = 0.01;
+    const geo::AlignmentResult reuse = geo::alignScans(src, tgt, {}, SE3::Identity(), o);
+    const PoseError same = poseError(reuse.transform, search.transform);
+    // measured 0.0002 m, 0.001-0.002 deg apart: well inside the room test's precision (0.001 m, 0.005 deg)
+    EXPECT_LT(same.t_m, 0.0005) << geo::residualName(r);
+    EXPECT_LT(same.r_deg, 0.005) << geo::residualName(r);
+    o.reuse_motion_m = 1e9;
+    const PoseError kept = poseError(geo::alignScans(src, tgt, {}, SE3::Identity(), o).transform, truth);
+    // measured 0.005-0.007 m off the truth, against 0.0003 m when searching
+    EXPECT_GT(kept.t_m, 0.003) << geo::residualName(r) << ": the first pairs kept, the estimate stays short";
   }
 }
 
@@ -307,6 +349,59 @@ TEST(GeometricAlignment, FractionalWeightsMultiplyEachSquaredResidual) {
     EXPECT_EQ(a.correspondences, pairs) << geo::residualName(r);
     EXPECT_NEAR(a.cost, by_hand, 1e-6 * by_hand) << geo::residualName(r);
   }
+}
+
+TEST(GeometricAlignment, FractionalWeightsGiveTheWeightedMeanOffset) {
+  // The solved motion, not only the cost: a floor z = 0 in the target; in the source every floor
+  // point twice, at z = +5 cm with weight 0.2 and at z = -3 cm with weight 0.8; two walls (x = 8,
+  // y = -6, clear of the floor so that every normal is exact) equal in both, fixing x, y and yaw.
+  // With point-to-plane and no robust kernel the cost is sum_i w_i (z_i + t_z)^2 (+ 0 on the
+  // walls), least at t_z = -sum(w_i z_i) / sum(w_i) = +14 mm; sqrt(w) would give +3.3 mm and w^2
+  // +25.3 mm (each measured with the defect put in). The exact planes leave only the solver's
+  // convergence and float points: measured error below 1e-9 m, tolerance 1e-6 m.
+  const float z_a = 0.05f, z_b = -0.03f, w_a = 0.2f, w_b = 0.8f;
+  std::vector<Eigen::Vector3f> walls;
+  for (int i = -30; i <= 30; ++i) {
+    for (int k = 10; k <= 30; ++k) {
+      walls.emplace_back(8.f, 0.1f * float(i), 0.1f * float(k));
+      walls.emplace_back(0.1f * float(i), -6.f, 0.1f * float(k));
+    }
+  }
+  std::vector<Eigen::Vector3f> tgt_pts = walls, src_pts = walls;
+  std::vector<float> raw_w(walls.size(), 1.f);
+  for (int i = -40; i <= 40; ++i) {
+    for (int j = -40; j <= 40; ++j) {
+      const float x = 0.1f * float(i), y = 0.1f * float(j);
+      tgt_pts.emplace_back(x, y, 0.f);
+      src_pts.emplace_back(x, y, z_a);
+      raw_w.push_back(w_a);
+      src_pts.emplace_back(x, y, z_b);
+      raw_w.push_back(w_b);
+    }
+  }
+  auto rows = [](const std::vector<Eigen::Vector3f>& pts) {
+    Points out(Eigen::Index(pts.size()), 3);
+    for (std::size_t i = 0; i < pts.size(); ++i) out.row(Eigen::Index(i)) = pts[i].transpose();
+    return out;
+  };
+  const geo::GeometryOptions fine{0.01, 10};  // every point its own voxel
+  const geo::ScanGeometry tgt(rows(tgt_pts), fine);
+  std::vector<std::uint32_t> voxel_of;
+  const geo::ScanGeometry src(rows(src_pts), fine, &voxel_of);
+  ASSERT_EQ(src.size(), src_pts.size());
+  std::vector<float> w(src.size());
+  for (std::size_t i = 0; i < raw_w.size(); ++i) w[voxel_of[i]] = raw_w[i];
+  geo::AlignmentOptions o = optionsFor(geo::Residual::kPointToPlane);
+  o.kernel = geo::RobustKernel::kNone;
+  o.max_correspondence_m = 0.5;
+  const geo::AlignmentResult a = geo::alignScans(src, tgt, w, SE3::Identity(), o);
+  ASSERT_TRUE(a.valid);
+  const double expected = -(double(w_a) * z_a + double(w_b) * z_b) / (double(w_a) + double(w_b));
+  std::printf("[ measured ] t_z %.9f m, expected %.9f m, off by %.1e m\n", a.transform(2, 3), expected,
+              a.transform(2, 3) - expected);
+  EXPECT_NEAR(a.transform(2, 3), expected, 1e-6);
+  EXPECT_LT((a.transform.topRightCorner<2, 1>().norm()), 1e-6);
+  EXPECT_LT(pwclo::rotationAngle(a.transform), 1e-6);
 }
 
 TEST(GeometricAlignment, TheDegeneracyAwareStepKeepsTheStartAlongACorridor) {
