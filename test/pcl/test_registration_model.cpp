@@ -21,6 +21,8 @@
 #include "pcl_pwclo/util/file_io.h"
 #include "pcl_pwclo/util/geometry.h"
 #include "pcl_pwclo/util/model_path.h"
+#include "synth/world.h"
+#include "synth_world.h"
 #include "test_util.h"
 
 using namespace pcl_pwclo;
@@ -75,6 +77,47 @@ class RegistrationModel : public ::testing::Test {
   static pwclo_test::TempDir* dir_;
 };
 pwclo_test::TempDir* RegistrationModel::dir_ = nullptr;
+
+Cloud::Ptr toCloud(const pwclo::Scan& scan, std::size_t keep_every = 1) {
+  Cloud::Ptr c(new Cloud);
+  for (Eigen::Index i = 0; i < scan.rows(); i += Eigen::Index(keep_every)) {
+    c->push_back(pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2)));
+  }
+  return c;
+}
+
+SE3 yawStep(double step_m, double yaw_deg) {
+  return pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), yaw_deg * M_PI / 180),
+                        pwclo::Vec3(step_m, 0.0, 0.0));
+}
+
+/// A generated sequence that drives the given motions, one a frame (forward step, yaw): a KITTI
+/// pose file of them (the generator follows its path and heading; height, pitch and roll come from
+/// the road), the world that follows it, and its true relative poses.
+struct DrivenWorld {
+  std::unique_ptr<pwclo::synth::World> world;
+  std::vector<SE3> truth;  // truth[j]: scan j into scan j - 1 (truth[0] unused)
+
+  DrivenWorld(const std::string& dir, const std::string& preset, std::uint64_t seed,
+              const std::vector<std::pair<double, double>>& motions) {
+    const SE3 Tr = pwclo::kittiSequence00Calibration().Tr;
+    std::vector<SE3> cam{SE3::Identity()};
+    SE3 P = SE3::Identity();
+    for (const auto& [step, yaw] : motions) {
+      P = P * yawStep(step, yaw);
+      cam.push_back(pwclo::lidarToCamera(P, Tr));
+    }
+    const std::string file = dir + "/" + preset + std::to_string(seed) + "_trajectory.txt";
+    pwclo::writePosesKitti(file, cam);
+    pwclo::synth::WorldOptions o = pwclo_test::worldOptions(preset, cam.size(), seed);
+    o.trajectory_file = file;
+    world = std::make_unique<pwclo::synth::World>(o);
+    const std::vector<SE3> poses = world->lidarPoses();
+    truth.push_back(SE3::Identity());
+    for (std::size_t j = 1; j < poses.size(); ++j) truth.push_back(pwclo::inverse(poses[j - 1]) * poses[j]);
+  }
+  Cloud::Ptr scan(std::size_t j, std::size_t keep_every = 1) const { return toCloud(world->scan(j).scan, keep_every); }
+};
 }  // namespace
 
 TEST_F(RegistrationModel, TheShippedModelIsFound) {
@@ -347,4 +390,95 @@ TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned
       << summary;
   EXPECT_NE(run("--mirror-average --mirror-average-rotation", summary, err), 0);
   EXPECT_NE(err.find("excludes"), std::string::npos) << err;
+}
+
+// Pairs that turn and move (consecutive scans of a generated urban street driven at 1.6-2.0 m and
+// 2.5-3.5 deg a frame, both inside the training augmentation's range), the network alone
+// (Refinement::kNone): the tolerances are about 2x the errors measured here (pair 1: 0.007 m /
+// 0.146 deg, pair 2: 0.018 m / 0.124 deg, pair 3: 0.013 m / 0.052 deg), not the 4-5x of the
+// model card's p95 over mostly straight driving above.
+TEST_F(RegistrationModel, TheNetworkAloneRecoversPairsThatTurnAndMove) {
+  const DrivenWorld w(dir_->path(), "urban", 21, {{1.6, 2.5}, {1.8, -3.0}, {2.0, 3.5}});
+  for (std::size_t j = 1; j < 4; ++j) {
+    const SE3& truth = w.truth[j];
+    const PoseError moved = poseError(SE3::Identity(), truth);
+    ASSERT_GT(moved.t_m, 1.5) << j;
+    ASSERT_GT(moved.r_deg, 2.0) << j;
+    const PoseError e = poseError(align(w.scan(j), w.scan(j - 1), true), truth);
+    report("turning pair " + std::to_string(j), e);
+    EXPECT_LT(e.t_m, 0.04) << "pair " << j << " truth\n" << truth;
+    EXPECT_LT(e.r_deg, 0.3) << "pair " << j << " truth\n" << truth;
+  }
+}
+
+// Sparse clouds: every k-th point of a pair of the urban sequence, 3k-16k points in all, so that
+// after the ground cut and the crop fewer than the model's 4096 valid points are left in the
+// sparsest and the samples are topped up with replacement (a warning). The network alone (pair 2:
+// 1.07 m, 0.16 deg). Measured today: 3,018 points (topped up) 0.022 m / 0.060 deg, 8,191 (topped
+// up) 0.009 m / 0.048 deg, 16,381 0.020 m / 0.096 deg, as good as the full cloud (0.02 m): the
+// tolerances are about 2x the worst.
+TEST_F(RegistrationModel, SparseCloudsAreRegisteredThroughTheWithReplacementPath) {
+  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  const SE3 truth = seq.relativeLidar(2);
+  const Cloud::Ptr full_source = scan(2), full_target = scan(1);
+  for (const std::size_t total : {3000u, 8000u, 16000u}) {
+    const std::size_t every = full_source->size() / total;
+    Cloud::Ptr source(new Cloud), target(new Cloud);
+    for (std::size_t i = 0; i < full_source->size(); i += every) source->push_back((*full_source)[i]);
+    for (std::size_t i = 0; i < full_target->size(); i += every) target->push_back((*full_target)[i]);
+    pwclo_test::WarningCapture warnings;
+    const PoseError e = poseError(align(source, target, true), truth);
+    bool topped_up = false;
+    for (const std::string& m : warnings.messages) topped_up |= m.find("with replacement") != std::string::npos;
+    report("sparse " + std::to_string(source->size()) + (topped_up ? " (with replacement)" : ""), e);
+    if (total == 3000) EXPECT_TRUE(topped_up) << "the sparsest pair must take the with-replacement path";
+    EXPECT_LT(e.t_m, 0.05) << source->size() << " points";
+    EXPECT_LT(e.r_deg, 0.2) << source->size() << " points";
+  }
+}
+
+// A sensor mounted with its x axis backwards: both clouds turned 180 deg about z, the truth
+// accordingly (R T R^-1), so that the car drives along -x. The network alone and the default
+// (the refinement after it). Measured today, pairs 1-3: the network 0.016-0.018 m / 0.09-0.12 deg
+// (as on the forward-mounted clouds: the model does not depend on the heading), the default
+// 0.000-0.002 m / 0.010-0.022 deg. The tolerances are about 2x the network's worst, for both: the
+// refinement is being tuned (0.006-0.019 m on the fast pairs below between two of its versions),
+// and must never end farther off than the network's tolerance.
+TEST_F(RegistrationModel, ASensorMountedBackwards) {
+  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  const SE3 flip = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), M_PI), pwclo::Vec3::Zero());
+  for (int j = 1; j < 4; ++j) {
+    const SE3 truth = flip * seq.relativeLidar(std::size_t(j)) * pwclo::inverse(flip);
+    Cloud::Ptr source(new Cloud), target(new Cloud);
+    pcl::transformPointCloud(*scan(j), *source, Eigen::Matrix4f(flip.cast<float>()));
+    pcl::transformPointCloud(*scan(j - 1), *target, Eigen::Matrix4f(flip.cast<float>()));
+    const PoseError net = poseError(align(source, target, true), truth);
+    const PoseError refined = poseError(align(source, target), truth);
+    report("backwards pair " + std::to_string(j) + ", network", net);
+    report("backwards pair " + std::to_string(j) + ", default", refined);
+    EXPECT_LT(net.t_m, 0.04) << "pair " << j;
+    EXPECT_LT(net.r_deg, 0.25) << "pair " << j;
+    EXPECT_LT(refined.t_m, 0.04) << "pair " << j;
+    EXPECT_LT(refined.r_deg, 0.25) << "pair " << j;
+  }
+}
+
+// Fast motion: a highway driven at 2.5 and 3.0 m a frame (90 and 108 km/h), beyond the training
+// augmentation's ~2 m. The network alone and the default. Measured today: the network 0.018 and
+// 0.028 m / 0.038 and 0.034 deg, the default 0.005-0.019 m / 0.000-0.015 deg (two versions of the
+// refinement). The tolerances are about 2x the network's worst, for both (as above).
+TEST_F(RegistrationModel, FastMotion) {
+  const DrivenWorld w(dir_->path(), "highway", 22, {{2.5, 0.3}, {3.0, -0.5}});
+  for (std::size_t j = 1; j < 3; ++j) {
+    const SE3& truth = w.truth[j];
+    ASSERT_GT(poseError(SE3::Identity(), truth).t_m, 1.2) << j;
+    const PoseError net = poseError(align(w.scan(j), w.scan(j - 1), true), truth);
+    const PoseError refined = poseError(align(w.scan(j), w.scan(j - 1)), truth);
+    report("fast pair " + std::to_string(j) + ", network", net);
+    report("fast pair " + std::to_string(j) + ", default", refined);
+    EXPECT_LT(net.t_m, 0.06) << "pair " << j;
+    EXPECT_LT(net.r_deg, 0.08) << "pair " << j;
+    EXPECT_LT(refined.t_m, 0.06) << "pair " << j;
+    EXPECT_LT(refined.r_deg, 0.08) << "pair " << j;
+  }
 }
