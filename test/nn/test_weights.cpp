@@ -46,6 +46,29 @@ TEST(Weights, RoundTripGivesIdenticalOutputs) {
   EXPECT_TRUE(torch::equal(o1.t(), o2.t()));
 }
 
+// Format version 1 is the only one there has been, so a file of an older version (0) or a newer
+// one is refused, not read by guesswork, with an error naming the file, its version and the one
+// this build reads: directly and through PoseEstimator (what setModelPath and the tools use).
+TEST(Weights, AnOlderOrNewerFormatVersionIsRefusedNamingTheFileAndTheVersions) {
+  pwclo_test::TempDir dir;
+  PwcloNet net(ModelConfig::reduced(256));
+  saveWeights(net, dir.file("current.pwclo"));
+  const auto bytes = readAll(dir.file("current.pwclo"));
+  ASSERT_EQ(bytes.substr(0, 8), "PWCLONET");
+  ASSERT_EQ(bytes.substr(8, 4), std::string("\x01\0\0\0", 4));  // little-endian uint32 after the magic
+  EXPECT_NO_THROW(loadWeights(dir.file("current.pwclo")));
+  for (const std::uint32_t version : {0u, 7u}) {
+    auto other = bytes;
+    for (int k = 0; k < 4; ++k) other[std::size_t(8 + k)] = char((version >> (8 * k)) & 0xff);
+    const std::string path = dir.file("old_v" + std::to_string(version) + ".pwclo");
+    pwclo_test::writeText(path, other);
+    const std::string expected =
+        path + ": weight file format version " + std::to_string(version) + ", this build reads version 1";
+    EXPECT_PWCLO_ERROR(loadWeights(path), expected);
+    EXPECT_PWCLO_ERROR(pwclo::PoseEstimator{path}, expected);
+  }
+}
+
 TEST(Weights, BadFilesFailClearly) {
   pwclo_test::TempDir dir;
   PwcloNet net(ModelConfig::reduced(256));
