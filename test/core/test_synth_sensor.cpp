@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
+#include <vector>
 
 #include "synth/raycast.h"
 #include "synth_flat_world.h"
@@ -145,4 +147,76 @@ TEST(SynthSensor, ReflectanceLiesInZeroOne) {
   EXPECT_GE(out.scan.col(3).minCoeff(), 0.0f);
   EXPECT_LE(out.scan.col(3).maxCoeff(), 1.0f);
   EXPECT_GT(out.scan.col(3).maxCoeff(), 0.5f);  // the retro-reflective board is bright
+}
+
+// An independent check of the ray caster (the byte checksums of test_synth_default_bytes come from
+// the generator itself): on the flat world with two boxes (one turned by 0.4 rad), every point is
+// on its ray (the direction from the sensor through it) at the range where that ray first meets
+// the ground z = 0 or a box, computed here by the slab method, plus the range noise: N(0, 2 cm)
+// along the ray. Measured on 103,420 points (8,635 on the boxes): mean +0.018 mm (a standard error
+// is 0.062 mm), sd 2.00 cm, none beyond 5.5 sd; the bounds are the noise's (mean within 4 standard
+// errors, sd within 3 %, |error| < 5.5 sd: 4e-8 a point). The label says which surface the ray met
+// first (ground or static): all 103,420 agree.
+TEST(SynthSensor, EveryPointLiesAtTheRangeOfAnIndependentRayCast) {
+  FlatWorld world;
+  struct Box {
+    Eigen::Vector3d lo, hi;
+    double x, y, yaw;
+  };
+  const std::vector<Box> boxes = {{{-2.0, -1.0, 0.0}, {2.0, 1.0, 3.0}, 12.0, 5.0, 0.4},
+                                  {{-1.0, -3.0, 0.0}, {1.0, 3.0, 2.0}, -9.0, -4.0, 0.0}};
+  for (const Box& b : boxes) world.scene->addStatic({synth::Part::box(b.lo, b.hi, 0.5f)}, {b.x, b.y}, b.yaw, 0.0);
+  world.scene->buildIndex();
+  synth::SensorConfig cfg;
+  pwclo::Rng srng(3);
+  const synth::SensorModel sensor(cfg, srng);
+  const synth::RayCaster caster(*world.scene, sensor);
+  pwclo::Rng rng(8);
+  const synth::ScanOutput out = caster.scan(*world.ego, 0, rng);
+  const Eigen::Vector3d origin(0.0, 0.0, 1.73);  // the sensor in the world (FlatWorld: no rotation)
+  // The first hit of origin + t d on a box (slab method in the box's frame), or infinity.
+  auto boxHit = [&](const Box& b, const Eigen::Vector3d& d) {
+    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+    const Eigen::Vector3d q = origin - Eigen::Vector3d(b.x, b.y, 0.0);
+    const Eigen::Vector3d o(c * q.x() + s * q.y(), -s * q.x() + c * q.y(), q.z());
+    const Eigen::Vector3d e(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z());
+    double t0 = 0.0, t1 = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+      const double ta = (b.lo[a] - o[a]) / e[a], tb = (b.hi[a] - o[a]) / e[a];
+      t0 = std::max(t0, std::min(ta, tb));
+      t1 = std::min(t1, std::max(ta, tb));
+    }
+    return t0 <= t1 ? t0 : INFINITY;
+  };
+  const double sigma = cfg.range_noise_m;
+  std::size_t on_boxes = 0, beyond = 0, wrong_label = 0;
+  double sum = 0.0, sum2 = 0.0;
+  const Eigen::Index n = out.scan.rows();
+  ASSERT_GT(n, 30000);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = out.scan.row(i).head<3>().transpose().cast<double>();
+    const Eigen::Vector3d d = p.normalized();
+    const double ground = d.z() < 0 ? -origin.z() / d.z() : INFINITY;
+    double box = INFINITY;
+    for (const Box& b : boxes) box = std::min(box, boxHit(b, d));
+    const double expected = std::min(ground, box);
+    ASSERT_TRUE(std::isfinite(expected)) << "point " << i << " is on no surface: " << p.transpose();
+    const double err = p.norm() - expected;
+    sum += err;
+    sum2 += err * err;
+    beyond += std::abs(err) > 5.5 * sigma;
+    const bool box_first = box < ground;
+    on_boxes += box_first;
+    wrong_label += out.labels[std::size_t(i)] != (box_first ? synth::kLabelStatic : synth::kLabelGround);
+  }
+  const double mean = sum / double(n), sd = std::sqrt(sum2 / double(n) - mean * mean);
+  std::printf(
+      "[ measured ] %lld points, %zu on the boxes: range error mean %.2e m, sd %.5f m, %zu beyond 5.5 sd, "
+      "%zu labels of the other surface\n",
+      static_cast<long long>(n), on_boxes, mean, sd, beyond, wrong_label);
+  EXPECT_GT(on_boxes, 1000u);  // the boxes are seen
+  EXPECT_LT(std::abs(mean), 4.0 * sigma / std::sqrt(double(n)));
+  EXPECT_NEAR(sd, sigma, 0.03 * sigma);
+  EXPECT_EQ(beyond, 0u);
+  EXPECT_EQ(wrong_label, 0u);
 }
