@@ -390,3 +390,63 @@ TEST(DistributedTest, TwoRanksTrainValidateAndRecalibrateTogether) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("run/final.pwclo")));
   EXPECT_NE(readFileBytes(dir.file("run/config.txt")).find("sync_batchnorm=1"), std::string::npos);
 }
+
+// The synchronised result, not only the counts: two ranks of 2 pairs each (threads over c10d Gloo,
+// synchronised BatchNorm, the gradients all-reduced) train the parameters of one process on the
+// global batch of 4 (the loader gives rank r the global batches r, r + 2, ..., each sample drawn
+// from its position alone, so both see the same pairs with the same augmentation). Not to float
+// rounding: Adam's first steps move every parameter by about +-lr whatever its gradient's size,
+// so the entries whose gradients are rounding-sized (the synchronised BatchNorm sums in another
+// order; the biases before a BatchNorm, zero but for rounding) move either way. Measured after 4
+// steps: |difference| / |training's move| = 0.147 (repeatable; 1 % of the weights' moves flip),
+// and 1.07 without the gradient all-reduce (rank 0 training on its half alone): tolerance 0.3.
+TEST(DistributedTest, TwoRanksTrainTheParametersOfOneProcessOnTheWholeBatch) {
+  pwclo_test::TempDir dir;
+  writeDataset(dir.file("data"), "00", 12, 1);
+  // One start for both, from a file (--init): the ranks here are threads of one process, whose
+  // random initialisations draw from the one global generator at the same time. No dropout: its
+  // masks come from that generator too.
+  TrainOptions one = tinyOptions(dir.file("data"), dir.file("one"));
+  one.model.dropout = 0.0;
+  torch::manual_seed(5);
+  nn::saveWeights(nn::PwcloNet(one.model), dir.file("init.pwclo"));
+  one.init_model = dir.file("init.pwclo");
+  one.batch_size = 4;
+  one.max_steps = 4;
+  train(one);
+  setenv("PWCLO_DIST_FILE", dir.file("rendezvous").c_str(), 1);
+  std::vector<TrainSummary> summaries(2);
+  auto rank = [&](int r) {
+    TrainOptions o = tinyOptions(dir.file("data"), dir.file("two"));
+    o.model.dropout = 0.0;
+    o.init_model = dir.file("init.pwclo");
+    o.max_steps = 4;
+    o.rank = r;
+    o.world_size = 2;
+    o.sync_batchnorm = true;
+    summaries[std::size_t(r)] = train(o);
+  };
+  std::thread t0(rank, 0), t1(rank, 1);
+  t0.join();
+  t1.join();
+  unsetenv("PWCLO_DIST_FILE");
+  ASSERT_EQ(summaries[0].steps, 4);
+  nn::PwcloNet a = nn::loadWeights(dir.file("one/final.pwclo")), b = nn::loadWeights(dir.file("two/final.pwclo"));
+  nn::PwcloNet init = nn::loadWeights(dir.file("init.pwclo"));
+  const auto pa = a->named_parameters(), pb = b->named_parameters(), p0 = init->named_parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  double diff2 = 0.0, moved2 = 0.0, worst = 0.0;
+  for (const auto& p : pa) {
+    const torch::Tensor& q = pb[p.key()];
+    ASSERT_TRUE(p.value().sizes() == q.sizes()) << p.key();
+    diff2 += (p.value() - q).pow(2).sum().item<double>();
+    moved2 += (p.value() - p0[p.key()]).pow(2).sum().item<double>();
+    worst = std::max(worst, (p.value() - q).abs().max().item<double>());
+  }
+  const double ratio = std::sqrt(diff2 / moved2);
+  std::printf(
+      "[ measured ] two ranks vs one process after 4 steps: |difference| / |training's move| %.2e (max entry "
+      "%.2e, move %.2e)\n",
+      ratio, worst, std::sqrt(moved2));
+  EXPECT_LT(ratio, 0.3);
+}
