@@ -92,6 +92,56 @@ TEST(RegistrationConcurrent, TwoThreadsGiveTheSequentialResults) {
   }
 }
 
+// Two threads register a sequence each with objects that share one model (the same file) while a
+// third, on other objects, keeps setting model paths (that file and another): the registrations
+// are bit for bit the sequential ones, and every object setting the shared file gets the one
+// model. A lost lock in the model cache is a data race that this run shows only sometimes;
+// ThreadSanitizer shows it every time (docs/robustness.md, "Sanitizer builds").
+TEST(RegistrationConcurrent, AligningWhileAnotherThreadSetsModelPaths) {
+  std::vector<Cloud::Ptr> seq_a, seq_b;
+  for (std::uint64_t i = 0; i < 4; ++i) {
+    seq_a.push_back(street(30 + i));
+    seq_b.push_back(street(40 + i));
+  }
+  const auto ref_a = odometry(seq_a), ref_b = odometry(seq_b);
+  const std::string other = makeModel("registration_concurrent_setter.pwclo", 10);
+  RegistrationCore holder;  // the shared model, for comparison
+  holder.options().model_path = modelFile();
+  holder.loadModel();
+  std::vector<Eigen::Matrix4f> got_a, got_b;
+  std::atomic<int> running{2};
+  int sets = 0, shared = 0;
+  std::thread ta([&] {
+    got_a = odometry(seq_a);
+    --running;
+  });
+  std::thread tb([&] {
+    got_b = odometry(seq_b);
+    --running;
+  });
+  std::thread setter([&] {
+    while (running.load() > 0 || sets < 8) {
+      PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+      reg.setModelPath(sets % 2 ? other : modelFile());
+      reg.setModelPath(modelFile());
+      RegistrationCore core;
+      core.options().model_path = modelFile();
+      core.loadModel();
+      shared += core.model().get() == holder.model().get();
+      ++sets;
+    }
+  });
+  ta.join();
+  tb.join();
+  setter.join();
+  ASSERT_EQ(got_a.size(), ref_a.size());
+  ASSERT_EQ(got_b.size(), ref_b.size());
+  EXPECT_EQ(maxDiff(got_a, ref_a), 0.0);
+  EXPECT_EQ(maxDiff(got_b, ref_b), 0.0);
+  EXPECT_EQ(shared, sets);
+  EXPECT_GE(sets, 8);
+}
+
 // One load per model file: cores with the same file (another spelling of the path included)
 // share one PoseEstimator; another file is another object; 4 threads loading a fresh file at the
 // same moment all get one object.
