@@ -76,6 +76,22 @@ int main(int argc, char** argv) {
   app.add_option("--first", first, "first frame")->capture_default_str();
   app.add_option("--pairs", pairs, "pairs to register")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--model", model, "PWCLO-Net model (default: $PWCLO_MODEL or the shipped one; 'none' skips)");
+  // Settings of this project's refinement (its rows and the default align's), to time other choices.
+  pcl_pwclo::RefinementOptions defaults;
+  app.add_option("--refine-neighbours", defaults.neighbours, "neighbours of each covariance / normal")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000));
+  app.add_option("--refine-covariance-cell", defaults.covariance_cell_m,
+                 "one covariance per cell of this edge, shared by its points (m; 0: each point's own)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--refine-stride", defaults.precise_stride, "the precise pass uses every n-th source point")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--refine-reuse", defaults.reuse_motion_m,
+                 "keep the pairs after an iteration that moves a point 20 m out by less than this (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
   std::vector<pwclo::Scan> scans;
@@ -101,12 +117,16 @@ int main(int argc, char** argv) {
   std::printf("bench_refinement: %zu pairs of %s, %zu points a scan (first), 1 thread\n", scans.size() - 1,
               data.empty() ? ("a generated " + preset + " sequence").c_str() : (data + " " + sequence).c_str(),
               std::size_t(scans[0].rows()));
+  std::printf(
+      "this project's refinement: %d neighbours, covariance cell %.2f m, precise stride %d, pairs kept below %.3f m "
+      "of motion\n",
+      defaults.neighbours, defaults.covariance_cell_m, defaults.precise_stride, defaults.reuse_motion_m);
   std::vector<Row> rows;
 
   for (pcl_pwclo::Refinement m :
        {pcl_pwclo::Refinement::kVoxelGICP, pcl_pwclo::Refinement::kGICP, pcl_pwclo::Refinement::kPointToPlane}) {
     Row row{"ours " + pcl_pwclo::refinementName(m), {}, {}, {}};
-    pcl_pwclo::RefinementOptions o;
+    pcl_pwclo::RefinementOptions o = defaults;
     o.method = m;
     pcl_pwclo::MaskWeightedRefinement ref;
     ref.setOptions(o);
@@ -141,6 +161,7 @@ int main(int argc, char** argv) {
       pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
       reg.setModelPath(model_path);
       reg.setNumThreads(1);
+      reg.setRefinementOptions(defaults);
       if (!refine) reg.setRefinement(pcl_pwclo::Refinement::kNone);
       reg.setInputTarget(pcl_pwclo::toCloudXYZ(scans[0]));
       for (std::size_t j = 1; j < scans.size(); ++j) {
@@ -167,7 +188,8 @@ int main(int argc, char** argv) {
       if (r.name == name) return quantile(r.ms, 0.5);
     return 0.0;
   };
-  std::printf("\nours vgicp / pcl gicp, median time: %.3f\n", median("ours vgicp") / median("pcl gicp"));
+  std::printf("\nours gicp (the default) / pcl gicp, median time: %.3f\n", median("ours gicp") / median("pcl gicp"));
+  std::printf("ours vgicp / pcl gicp, median time: %.3f\n", median("ours vgicp") / median("pcl gicp"));
   if (median("network alone") > 0) {
     std::printf("network + default refinement / network alone, median time: %.3f\n",
                 median("network + default refinement") / median("network alone"));

@@ -119,6 +119,8 @@ void validate(const RefinementOptions& o) {
     fail("the covariance cell must be >= 0 m (0: neighbours), got " + std::to_string(o.covariance_cell_m));
   if (o.precise_stride < 1)
     fail("the precise pass's stride must be at least 1, got " + std::to_string(o.precise_stride));
+  if (!(o.reuse_motion_m >= 0) || !std::isfinite(o.reuse_motion_m))
+    fail("the correspondence reuse motion must be >= 0 m (0: off), got " + std::to_string(o.reuse_motion_m));
 }
 
 /// One cloud and what the refinement has computed for it so far.
@@ -293,6 +295,7 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::pass(const Eigen::Matrix4
   a.epsilon_rotation_rad = options_.epsilon_rotation_rad;
   a.threads = options_.threads;
   a.source_stride = source_stride;
+  a.reuse_motion_m = options_.reuse_motion_m;
   a.max_correspondence_m = distance;
   a.voxel_m = 2.0 * distance;  // VGICP: a point pairs with the mean of its voxel, within about this
   const geo::AlignmentResult g = geo::alignScans(*src.geometry, *tgt.geometry, w, start.cast<double>(), a);

@@ -60,10 +60,14 @@ struct RefinementOptions {
   /// result. The first pass's answer stands when the second is not valid.
   double coarse_max_correspondence_m = 1.0;
   int neighbours = 10;  ///< k of the covariances and normals
-  /// > 0: covariances from the raw points in cubic cells of this edge, k neighbours only where a
-  /// cell is sparse (faster; geometric::estimateCovariancesFromCells); 0: k neighbours everywhere
-  double covariance_cell_m = 0.0;
-  int precise_stride = 1;               ///< the precise pass uses every n-th source point (>= 1)
+  /// > 0: one covariance per cubic cell of this edge, from the k neighbours of the cell's centroid,
+  /// shared by the cell's points (geometric::estimateSharedCovariances: a search per cell instead
+  /// of per point); 0: each point's own k neighbours
+  double covariance_cell_m = 0.75;
+  int precise_stride = 1;  ///< the precise pass uses every n-th source point (>= 1)
+  /// Keep a pass's pairs after an iteration that moves a point 20 m out by less than this (>= 0;
+  /// 0: search every iteration; geometric::AlignmentOptions::reuse_motion_m)
+  double reuse_motion_m = 0.01;
   double epsilon_translation_m = 1e-4;  ///< stop when an iteration moves less than this ...
   double epsilon_rotation_rad = 1e-5;   ///< ... and turns less than this
   double mask_radius_m = 1.0;           ///< see the header comment: farther from every mask point, weight 1

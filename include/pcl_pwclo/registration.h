@@ -12,6 +12,11 @@
 // N = 8192 points sampled (seeded), as in the paper. Inference lives in a non-templated core
 // behind a pointer: no torch header reaches here.
 //
+// Input: the source's points are those of setIndices() when it was called (PCL's selection; the
+// target is always the whole cloud), less the non-finite ones and those nearer the sensor than
+// setMinimumRange() (1 m). The network and the refinement see the same points. align()'s output
+// is the whole source transformed, organized clouds keep their width, height and NaN holes.
+//
 // By default the network's estimate is refined by this project's mask-weighted GICP
 // (refinement.h; Refinement::kNone gives the paper's network alone), from two starts: the
 // network's estimate and the align() guess (the identity when none is given); the start whose
@@ -68,6 +73,15 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   void clearTarget();
 
   // ---- options (paper defaults) ----------------------------------------------------------------
+  /// Points nearer the sensor (the cloud frame's origin) than this are not registered (default
+  /// kDefaultMinimumRangeM; 0 keeps every finite point): the (0, 0, 0) that Ouster-style drivers
+  /// write for each beam without a return, and returns from the vehicle or the hand carrying the
+  /// sensor. Non-finite points (organized clouds' NaN holes) are never registered; align()'s
+  /// output is still every input point transformed, in the input's shape. Throws pwclo::Error
+  /// for a negative or non-finite range; align() throws one naming the cloud that keeps no point.
+  static constexpr double kDefaultMinimumRangeM = 1.0;
+  void setMinimumRange(double range_m);
+  double getMinimumRange() const { return min_range_m_; }
   /// A model file (written by pwclo_train or pwclo_model). Loaded at once: throws pwclo::Error
   /// naming the path when it is missing, truncated or not a model.
   void setModelPath(const std::string& path);
@@ -168,7 +182,9 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   void computeTransformation(PointCloudSource& output, const Matrix4& guess) override;
 
   using Base::converged_;
+  using Base::fake_indices_;
   using Base::final_transformation_;
+  using Base::indices_;
   using Base::input_;
   using Base::max_iterations_;
   using Base::nr_iterations_;
@@ -179,7 +195,15 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   using Base::transformation_;
 
  private:
+  /// The usable rows of input_ (of `indices` when given: setIndices()) to the network and the refinement.
+  void useSource(const pcl::Indices* indices);
+  void useTarget();
+
   std::unique_ptr<RegistrationCore> core_;
+  double min_range_m_ = kDefaultMinimumRangeM;
+  std::vector<int> source_rows_, target_rows_;  // the rows of input_ / target_ registered
+  bool source_indexed_ = false;                 // source_rows_ were taken from source_indices_
+  pcl::Indices source_indices_;
   std::array<Matrix4, 4> level_transforms_;
   pcl::PointCloud<pcl::PointXYZI>::Ptr mask_;
   MaskWeightedRefinement refinement_;

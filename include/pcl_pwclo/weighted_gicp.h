@@ -80,10 +80,22 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
   Residual getResidual() const { return residual_; }
   /// Voxel downsampling of both clouds (> 0 m; default 0.25) and the covariances' neighbours
   /// (>= 3; default 10); a change drops the prepared clouds. Throws pwclo::Error for a bad value.
-  void setVoxelSize(double voxel_m) { setGeometry({voxel_m, geometry_.neighbours}); }
+  void setVoxelSize(double voxel_m) { setGeometry({voxel_m, geometry_.neighbours, geometry_.covariance_cell_m}); }
   double getVoxelSize() const { return geometry_.voxel_m; }
-  void setNeighbours(int k) { setGeometry({geometry_.voxel_m, k}); }
+  void setNeighbours(int k) { setGeometry({geometry_.voxel_m, k, geometry_.covariance_cell_m}); }
   int getNeighbours() const { return geometry_.neighbours; }
+  /// > 0: one covariance per cell of this edge, shared by its points (faster; the refinement of
+  /// PWCLORegistration uses 0.75 m); 0 (default): each point's own neighbours. Drops the prepared clouds.
+  void setCovarianceCell(double cell_m) { setGeometry({geometry_.voxel_m, geometry_.neighbours, cell_m}); }
+  double getCovarianceCell() const { return geometry_.covariance_cell_m; }
+  /// Keep the pairs after an iteration that moves a point 20 m out by less than this (m; the
+  /// refinement of PWCLORegistration uses 0.01); 0 (default): search every iteration.
+  void setCorrespondenceReuse(double motion_m) {
+    pwclo::geometric::AlignmentOptions o;
+    o.reuse_motion_m = motion_m;
+    pwclo::geometric::validate(o);  // pwclo::Error naming a negative or non-finite value
+    reuse_motion_m_ = motion_m;
+  }
   void setRobustKernel(pwclo::geometric::RobustKernel k) { kernel_ = k; }
   void setDegeneracyRatio(double ratio) { degeneracy_ratio_ = ratio; }
   void setNumThreads(int threads) { threads_ = threads; }
@@ -116,6 +128,7 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
                                  ? std::acos(transformation_rotation_epsilon_)
                                  : 0.0;
     o.threads = threads_;
+    o.reuse_motion_m = reuse_motion_m_;
     if (!source_) source_ = prepare(*input_);
     if (!target_geometry_) target_geometry_ = prepare(*target_);
     const pwclo::geometric::AlignmentResult r = pwclo::geometric::alignScans(
@@ -184,6 +197,7 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
   pwclo::geometric::GeometryOptions geometry_;
   pwclo::geometric::RobustKernel kernel_ = pwclo::geometric::RobustKernel::kGemanMcClure;
   double degeneracy_ratio_ = 0.0;
+  double reuse_motion_m_ = 0.0;
   int threads_ = 1;
   std::vector<float> weights_;
   Geometry source_, target_geometry_;  // target_ is the base class's target cloud

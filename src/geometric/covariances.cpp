@@ -20,10 +20,6 @@ Eigen::Matrix3d regularisePlane(const Eigen::Matrix3d& sample, Eigen::Vector3d* 
   return V * values.asDiagonal() * V.transpose();
 }
 
-/// The neighbour search's approximation (nanoflann's eps): measured on a generated urban scan,
-/// about 0.4x the exact search's time, and the same registration errors (tests).
-constexpr float kApproximation = 0.0f;
-
 namespace {
 
 /// The plane-regularised covariance of points j in `index` of `pts`.
@@ -62,50 +58,41 @@ void estimateCovariances(const KdTree& tree, int k, Covariances& covariances, No
   }
 }
 
-void estimateCovariancesFromCells(const Points& raw, const KdTree& tree, double cell_m, int k, Covariances& covariances,
-                                  Normals& normals) {
+void estimateSharedCovariances(const KdTree& tree, double cell_m, int k, Covariances& covariances, Normals& normals) {
   checkNeighbours(k);
   if (!(cell_m > 0) || !std::isfinite(cell_m))
     throw pwclo::Error("covariances: the cell must be > 0 m, got " + std::to_string(cell_m));
-  const double inv = 1.0 / cell_m;
-  // Per cell: the sum of the points, of their outer products (relative to the cell's first point,
-  // for precision far from the origin) and their count.
-  struct Moments {
-    Eigen::Vector3d origin, sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-    double count = 0.0;
-  };
-  std::unordered_map<std::uint64_t, std::uint32_t> slot;
-  slot.reserve(std::size_t(raw.rows()) / 8 + 1);
-  std::vector<Moments> cells;
-  for (Eigen::Index i = 0; i < raw.rows(); ++i) {
-    const Eigen::Vector3f p = raw.row(i).transpose();
-    if (!p.allFinite()) continue;
-    auto [it, fresh] = slot.try_emplace(voxelKey(p, inv, "covariances", cell_m), std::uint32_t(cells.size()));
-    if (fresh) cells.push_back(Moments{p.cast<double>()});
-    Moments& c = cells[it->second];
-    const Eigen::Vector3d q = p.cast<double>() - c.origin;
-    c.sum += q;
-    c.outer += q * q.transpose();
-    c.count += 1.0;
-  }
   const Points& pts = tree.points();
   const std::size_t n = tree.size();
   covariances.assign(n, Eigen::Matrix3d::Identity());
   normals.assign(n, Eigen::Vector3d::UnitZ());
-  std::vector<std::uint32_t> index;
-  std::vector<float> d2;
+  if (n < 3) return;
+  // The cells and their points' centroids, in the order of the cells' first points.
+  const double inv = 1.0 / cell_m;
+  std::unordered_map<std::uint64_t, std::uint32_t> slot;
+  slot.reserve(n / 2 + 1);
+  std::vector<std::uint32_t> cell_of(n);
+  std::vector<Eigen::Vector4d> sums;  // x y z count
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f p = pts.row(Eigen::Index(i)).transpose();
-    const auto it = slot.find(packVoxelKey(voxelIndex(p, inv)));
-    if (it != slot.end() && cells[it->second].count >= kMinCellPoints) {
-      const Moments& c = cells[it->second];
-      const Eigen::Vector3d mean = c.sum / c.count;
-      covariances[i] = regularisePlane(c.outer / c.count - mean * mean.transpose(), &normals[i]);
-    } else if (n >= 3) {
-      tree.knn(&pts(Eigen::Index(i), 0), k, index, d2);
-      covariances[i] = neighbourhoodCovariance(pts, index, normals[i]);
-    }
+    auto [it, fresh] = slot.try_emplace(voxelKey(p, inv, "covariances", cell_m), std::uint32_t(sums.size()));
+    if (fresh) sums.emplace_back(Eigen::Vector4d::Zero());
+    sums[it->second] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+    cell_of[i] = it->second;
+  }
+  // One neighbourhood a cell, around its centroid; every point of the cell takes its result.
+  Covariances cell_covariance(sums.size());
+  Normals cell_normal(sums.size());
+  std::vector<std::uint32_t> index;
+  std::vector<float> d2;
+  for (std::size_t c = 0; c < sums.size(); ++c) {
+    const Eigen::Vector3f centre = (sums[c].head<3>() / sums[c][3]).cast<float>();
+    tree.knn(centre.data(), k, index, d2);
+    cell_covariance[c] = neighbourhoodCovariance(pts, index, cell_normal[c]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    covariances[i] = cell_covariance[cell_of[i]];
+    normals[i] = cell_normal[cell_of[i]];
   }
 }
 

@@ -2,6 +2,9 @@
 
 #include <nanoflann.hpp>
 
+#include <cmath>
+#include <limits>
+
 namespace pwclo::geometric {
 namespace {
 
@@ -41,8 +44,12 @@ int KdTree::nearest(const float* q, float max_distance, float& d2) const {
   std::uint32_t i = 0;
   nanoflann::KNNResultSet<float, std::uint32_t> result(1);
   result.init(&i, &d2);
+  // The bound as the initial worst distance prunes every branch beyond it (nanoflann adds a
+  // point only when it is nearer than the worst distance).
+  const float bound = max_distance * max_distance;
+  if (std::isfinite(bound)) d2 = std::nextafter(bound, std::numeric_limits<float>::infinity());
   index_->tree.findNeighbors(result, q, nanoflann::SearchParams());
-  if (result.size() == 0 || d2 > max_distance * max_distance) return -1;
+  if (result.size() == 0 || d2 > bound) return -1;
   return int(i);
 }
 

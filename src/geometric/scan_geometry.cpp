@@ -29,7 +29,7 @@ Points checkedDownsample(const Points& raw, const GeometryOptions& o, std::vecto
 ScanGeometry::ScanGeometry(const Points& raw, const GeometryOptions& options, std::vector<std::uint32_t>* voxel_of)
     : options_(options), tree_(checkedDownsample(raw, options, voxel_of)) {
   if (options_.covariance_cell_m > 0) {
-    estimateCovariancesFromCells(raw, tree_, options_.covariance_cell_m, options_.neighbours, covariances_, normals_);
+    estimateSharedCovariances(tree_, options_.covariance_cell_m, options_.neighbours, covariances_, normals_);
   } else {
     estimateCovariances(tree_, options_.neighbours, covariances_, normals_);
   }

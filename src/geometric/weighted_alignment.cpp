@@ -36,9 +36,15 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return S;
 }
 
+/// Each source point's target pair (-1: none), and whether the next iteration searches again.
+struct Pairs {
+  std::vector<int> target;
+  bool search = true;
+};
+
 /// The pairs and normal equations of source points [begin, end) at T.
 void linearise(const ScanGeometry& src, const ScanGeometry& tgt, const std::vector<float>& w, const SE3& T,
-               const AlignmentOptions& o, double scale, std::size_t begin, std::size_t end, Sums& s) {
+               const AlignmentOptions& o, double scale, std::size_t begin, std::size_t end, Pairs& pairs, Sums& s) {
   const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = T.topRightCorner<3, 1>();
   const Points& P = src.points();
@@ -59,8 +65,11 @@ void linearise(const ScanGeometry& src, const ScanGeometry& tgt, const std::vect
       if (j < 0) continue;
       m = voxels->mean(j);
     } else {
-      float d2 = 0.f;
-      j = tgt.tree().nearest(qf.data(), max_d, d2);
+      if (pairs.search) {
+        float d2 = 0.f;
+        pairs.target[i] = tgt.tree().nearest(qf.data(), max_d, d2);
+      }
+      j = pairs.target[i];
       if (j < 0) continue;
       m = Q.row(j).transpose().cast<double>();
     }
@@ -95,20 +104,21 @@ void linearise(const ScanGeometry& src, const ScanGeometry& tgt, const std::vect
 
 /// Sums over all source points, in `threads` fixed chunks added in order.
 Sums lineariseAll(const ScanGeometry& src, const ScanGeometry& tgt, const std::vector<float>& w, const SE3& T,
-                  const AlignmentOptions& o, double scale) {
+                  const AlignmentOptions& o, double scale, Pairs& pairs) {
   const std::size_t n = src.size();
   const int chunks = int(std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(o.threads), n)));
   std::vector<Sums> part(static_cast<std::size_t>(chunks));
   auto range = [&](int c) { return std::size_t(double(n) * c / chunks); };
   if (chunks == 1) {
-    linearise(src, tgt, w, T, o, scale, 0, n, part[0]);
+    linearise(src, tgt, w, T, o, scale, 0, n, pairs, part[0]);
   } else {
     if (o.residual == Residual::kVoxelGICP) tgt.voxels(o.voxel_m);  // built before the threads share it
     std::vector<std::thread> pool;
     for (int c = 1; c < chunks; ++c) {
-      pool.emplace_back([&, c] { linearise(src, tgt, w, T, o, scale, range(c), range(c + 1), part[std::size_t(c)]); });
+      pool.emplace_back(
+          [&, c] { linearise(src, tgt, w, T, o, scale, range(c), range(c + 1), pairs, part[std::size_t(c)]); });
     }
-    linearise(src, tgt, w, T, o, scale, 0, range(1), part[0]);
+    linearise(src, tgt, w, T, o, scale, 0, range(1), pairs, part[0]);
     for (auto& th : pool) th.join();
   }
   Sums all = std::move(part[0]);
@@ -191,6 +201,8 @@ void validate(const AlignmentOptions& o) {
   if (!(o.epsilon_translation_m >= 0) || !(o.epsilon_rotation_rad >= 0)) fail("the epsilons must be >= 0");
   if (o.threads < 1) fail("the threads must be at least 1, got " + std::to_string(o.threads));
   if (o.source_stride < 1) fail("the source stride must be at least 1, got " + std::to_string(o.source_stride));
+  if (!(o.reuse_motion_m >= 0) || !std::isfinite(o.reuse_motion_m))
+    fail("the correspondence reuse motion must be >= 0 m (0: off), got " + std::to_string(o.reuse_motion_m));
 }
 
 AlignmentResult alignScans(const ScanGeometry& source, const ScanGeometry& target, const std::vector<float>& weights,
@@ -207,14 +219,17 @@ AlignmentResult alignScans(const ScanGeometry& source, const ScanGeometry& targe
       o.kernel_scale_m > 0
           ? o.kernel_scale_m
           : std::max(o.kernel_scale_floor_m, o.residual == Residual::kVoxelGICP ? o.voxel_m : o.max_correspondence_m);
+  Pairs pairs;
+  pairs.target.assign(o.residual == Residual::kVoxelGICP ? 0 : source.size(), -1);
   for (r.iterations = 1; r.iterations <= o.max_iterations; ++r.iterations) {
-    Sums s = lineariseAll(source, target, weights, r.transform, o, scale);
+    Sums s = lineariseAll(source, target, weights, r.transform, o, scale, pairs);
     r.correspondences = s.pairs;
     r.cost = s.cost;
     if (s.pairs < o.min_correspondences) return r;  // not valid
     const Vec6 x = solveStep(s.H, s.b, o.degeneracy_ratio, r.degenerate_directions);
     if (!x.allFinite()) return r;
     r.transform = increment(x) * r.transform;
+    pairs.search = x.tail<3>().norm() + kReuseRangeM * x.head<3>().norm() >= o.reuse_motion_m;
     if (o.kernel_scale_m <= 0) scale = adaptiveScale(s.lengths, o.kernel_scale_floor_m);
     if (x.tail<3>().norm() < o.epsilon_translation_m && x.head<3>().norm() < o.epsilon_rotation_rad) {
       r.converged = true;

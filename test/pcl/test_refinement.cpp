@@ -133,6 +133,7 @@ TEST(Refinement, NamesAndBadOptions) {
   for (S st : {S::kAll, S::kNetwork, S::kOthers}) EXPECT_EQ(parseStarts(startsName(st)), st);
   EXPECT_PWCLO_ERROR(parseStarts("both"), "unknown refinement starts 'both'; choose all, network or guess");
   bad([](RefinementOptions& o) { o.precise_stride = 0; }, "precise pass's stride must be at least 1, got 0");
+  bad([](RefinementOptions& o) { o.reuse_motion_m = NAN; }, "correspondence reuse motion must be >= 0 m");
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
   EXPECT_EQ(reg.getRefinementOptions().method, Refinement::kGICP) << "the default is the accurate mode";
   EXPECT_PWCLO_ERROR(reg.setRefinement(Refinement::kGICP, 0), "iterations must be at least 1");

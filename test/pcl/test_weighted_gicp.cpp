@@ -127,6 +127,18 @@ TEST(WeightedGICP, ReusesEachCloudAcrossSwapsAndRefusesBadInput) {
   EXPECT_PWCLO_ERROR(reg.setSourceWeights(std::vector<float>(3, 1.f)), "3 weights for a source of");
   EXPECT_PWCLO_ERROR(reg.setVoxelSize(0.0), "voxel size must be > 0 m");
   EXPECT_PWCLO_ERROR(reg.setNeighbours(2), "at least 3, got 2");
+  EXPECT_PWCLO_ERROR(reg.setCovarianceCell(-1.0), "covariance cell must be >= 0 m");
+  EXPECT_PWCLO_ERROR(reg.setCorrespondenceReuse(-1.0), "correspondence reuse motion must be >= 0 m");
+  // The refinement's faster settings on the same scans: the same bound.
+  Reg fast;
+  fast.setCovarianceCell(0.75);
+  fast.setCorrespondenceReuse(0.01);
+  EXPECT_EQ(fast.getCovarianceCell(), 0.75);
+  fast.setInputTarget(scan(0));
+  fast.setInputSource(scan(1));
+  fast.align(out);
+  EXPECT_TRUE(fast.hasConverged());
+  EXPECT_LT(translationError(fast.getFinalTransformation(), truth(1)), 0.012);
   // Too few points to pair: not converged, the guess returned.
   Cloud::Ptr few(new Cloud);
   for (int i = 0; i < 5; ++i) few->push_back(pcl::PointXYZ(float(i), 0.f, 0.f));

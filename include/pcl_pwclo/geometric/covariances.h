@@ -23,14 +23,12 @@ constexpr double kPlaneEpsilon = 1e-3;
 /// identity and +z. Throws pwclo::Error for k < 3.
 void estimateCovariances(const KdTree& tree, int k, Covariances& covariances, Normals& normals);
 
-/// The same from cells instead of neighbours (faster: one pass over the raw points, no search):
-/// each point of tree.points() takes the plane-regularised covariance of the raw points in its
-/// cubic cell of edge cell_m (a multiple of the downsampling voxel keeps each voxel inside one
-/// cell), where the cell holds at least kMinCellPoints raw points; elsewhere (the sparse far field)
-/// that of its k nearest neighbours. Throws pwclo::Error for k < 3 or a cell that is not > 0.
-constexpr int kMinCellPoints = 6;
-void estimateCovariancesFromCells(const Points& raw, const KdTree& tree, double cell_m, int k, Covariances& covariances,
-                                  Normals& normals);
+/// The same, one neighbourhood per cell (faster: a search per cell instead of per point): the
+/// points of tree.points() are grouped into cubic cells of edge cell_m (a multiple of the
+/// downsampling voxel keeps each voxel inside one cell), and each cell's points take the
+/// plane-regularised covariance and normal of the k nearest points to their centroid. Throws
+/// pwclo::Error for k < 3 or a cell that is not > 0 (or too small for the cloud's extent).
+void estimateSharedCovariances(const KdTree& tree, double cell_m, int k, Covariances& covariances, Normals& normals);
 
 /// The plane regularisation of one sample covariance (eigenvalues -> 1, 1, kPlaneEpsilon); the
 /// normal, the eigenvector of the smallest eigenvalue, in `normal` when given.

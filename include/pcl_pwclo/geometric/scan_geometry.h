@@ -18,8 +18,8 @@ namespace pwclo::geometric {
 struct GeometryOptions {
   double voxel_m = 0.25;  ///< voxel downsampling of the cloud (> 0)
   int neighbours = 10;    ///< k of each point's covariance and normal (>= 3)
-  /// > 0: the covariances from the raw points in cells of this edge (estimateCovariancesFromCells,
-  /// k neighbours where a cell is sparse); 0: from the k nearest neighbours everywhere
+  /// > 0: one covariance per cubic cell of this edge, shared by the cell's points
+  /// (estimateSharedCovariances: a search per cell); 0: each point's own k nearest neighbours
   double covariance_cell_m = 0.0;
 };
 

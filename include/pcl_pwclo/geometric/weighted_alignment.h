@@ -9,6 +9,11 @@
 // mask's, paper Sec. 3.4) and by the robust kernel's IRLS weight (robust_kernel.h). Each iteration
 // finds the pairs at the current estimate, solves the 6x6 normal equations for a left increment
 // (rotation vector, translation) and applies it, until the increment is below the epsilons.
+// Correspondence reuse: after an increment that moves a point kReuseRangeM out by less than
+// reuse_motion_m, the next iteration keeps the previous pairs (their target indices) instead of
+// searching again; the residuals, covariances and Jacobians are always evaluated at the current
+// estimate. Near convergence the pairs do not change over millimetres, and the search is most of
+// an iteration's time.
 //
 // Degeneracy: with degeneracy_ratio > 0 the update is kept out of the directions in which the
 // residuals hardly constrain the motion (Zhang, Kaess and Singh, "On degeneracy of
@@ -57,7 +62,13 @@ struct AlignmentOptions {
   std::size_t min_correspondences = 30;  ///< fewer pairs in an iteration: not valid
   int threads = 1;                       ///< >= 1
   int source_stride = 1;                 ///< use every n-th source point (>= 1; a coarse pass: 4)
+  /// Keep the pairs after an increment that moves a point kReuseRangeM out by less than this
+  /// (>= 0; 0: search every iteration). GICP and point-to-plane (voxelised GICP has no search).
+  double reuse_motion_m = 0.0;
 };
+
+/// The range at which reuse_motion_m is measured: |dt| + kReuseRangeM |d theta|.
+constexpr double kReuseRangeM = 20.0;
 
 /// Throws pwclo::Error naming the option when one is out of range.
 void validate(const AlignmentOptions& o);

@@ -6,37 +6,83 @@
 #include <pcl/common/transforms.h>
 #include <pcl/point_traits.h>
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "pcl_pwclo/registration.h"
+#include "pcl_pwclo/util/error.h"
 
 namespace pcl_pwclo {
 namespace detail {
 
-/// x y z and, when the point type has one, intensity as reflectance.
+/// The rows of `cloud` the registration uses: those of `indices` (every row when null) whose
+/// point is finite and at least min_range_m from the sensor (the origin of the cloud's frame).
+/// Throws pwclo::Error naming `which` cloud for an index outside it.
 template <typename PointT>
-pwclo::Scan toScan(const pcl::PointCloud<PointT>& cloud) {
-  pwclo::Scan scan(static_cast<Eigen::Index>(cloud.size()), 4);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
+std::vector<int> usableRows(const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices, double min_range_m,
+                            const char* which) {
+  const double min2 = min_range_m * min_range_m;
+  std::vector<int> rows;
+  rows.reserve(indices ? indices->size() : cloud.size());
+  auto keep = [&](std::size_t i) {
     const PointT& p = cloud[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return;
+    if (double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z < min2) return;
+    rows.push_back(static_cast<int>(i));
+  };
+  if (indices) {
+    for (const auto i : *indices) {
+      if (i < 0 || static_cast<std::size_t>(i) >= cloud.size()) {
+        throw pwclo::Error(std::string("PWCLORegistration: index ") + std::to_string(i) +
+                           " of setIndices() is outside the " + which + " cloud of " + std::to_string(cloud.size()) +
+                           " points");
+      }
+      keep(static_cast<std::size_t>(i));
+    }
+  } else {
+    for (std::size_t i = 0; i < cloud.size(); ++i) keep(i);
+  }
+  return rows;
+}
+
+/// Throws pwclo::Error naming `which` cloud when `rows` (usableRows) is empty.
+inline void requireRows(const std::vector<int>& rows, std::size_t cloud_size, const pcl::Indices* indices,
+                        double min_range_m, const char* which) {
+  if (!rows.empty()) return;
+  throw pwclo::Error(std::string("PWCLORegistration ") + which + ": no usable point (" + std::to_string(cloud_size) +
+                     " points" +
+                     (indices ? ", " + std::to_string(indices->size()) + " of them in setIndices()" : std::string()) +
+                     "; none finite and at least " + std::to_string(min_range_m) +
+                     " m from the sensor); lower setMinimumRange() or check the cloud");
+}
+
+/// Those rows' x y z and, when the point type has one, intensity as reflectance.
+template <typename PointT>
+pwclo::Scan toScan(const pcl::PointCloud<PointT>& cloud, const std::vector<int>& rows) {
+  pwclo::Scan scan(static_cast<Eigen::Index>(rows.size()), 4);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const PointT& p = cloud[static_cast<std::size_t>(rows[k])];
     float reflectance = 0.0f;
     if constexpr (pcl::traits::has_intensity_v<PointT>) reflectance = p.intensity;
-    scan.row(static_cast<Eigen::Index>(i)) << p.x, p.y, p.z, reflectance;
+    scan.row(static_cast<Eigen::Index>(k)) << p.x, p.y, p.z, reflectance;
   }
   return scan;
 }
 
-/// The cloud as x y z for the refinement (the cloud itself when it is one already).
+/// Those rows as x y z, for the refinement.
 template <typename PointT>
-pcl::PointCloud<pcl::PointXYZ>::ConstPtr toXYZ(const typename pcl::PointCloud<PointT>::ConstPtr& cloud) {
-  if constexpr (std::is_same_v<PointT, pcl::PointXYZ>) {
-    return cloud;
-  } else {
-    pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
-    pcl::copyPointCloud(*cloud, *xyz);
-    return xyz;
+pcl::PointCloud<pcl::PointXYZ>::ConstPtr toXYZ(const pcl::PointCloud<PointT>& cloud, const std::vector<int>& rows) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
+  xyz->resize(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const PointT& p = cloud[static_cast<std::size_t>(rows[k])];
+    (*xyz)[k] = pcl::PointXYZ(p.x, p.y, p.z);
   }
+  return xyz;
 }
 
 }  // namespace detail
@@ -56,15 +102,44 @@ PWCLORegistration<PointSource, PointTarget, Scalar>::~PWCLORegistration() = defa
 template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::setInputSource(const PointCloudSourceConstPtr& cloud) {
   Base::setInputSource(cloud);
-  if (input_ == cloud && cloud && !cloud->empty()) core_->setSource(detail::toScan(*cloud));
+  if (input_ == cloud && cloud && !cloud->empty()) useSource(nullptr);
   refinement_.clearSource();  // prepared from input_ when a refinement first needs it
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::setInputTarget(const PointCloudTargetConstPtr& cloud) {
   Base::setInputTarget(cloud);
-  if (target_ == cloud && cloud && !cloud->empty()) core_->setTarget(detail::toScan(*cloud));
+  if (target_ == cloud && cloud && !cloud->empty()) useTarget();
   refinement_.clearTarget();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::useSource(const pcl::Indices* indices) {
+  source_rows_ = detail::usableRows(*input_, indices, min_range_m_, "source");
+  core_->setSource(detail::toScan(*input_, source_rows_));
+  refinement_.clearSource();
+  source_indexed_ = indices != nullptr;
+  source_indices_ = indices ? *indices : pcl::Indices();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::useTarget() {
+  target_rows_ = detail::usableRows(*target_, nullptr, min_range_m_, "target");
+  core_->setTarget(detail::toScan(*target_, target_rows_));
+  refinement_.clearTarget();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setMinimumRange(double range_m) {
+  if (!(range_m >= 0) || !std::isfinite(range_m)) {
+    throw pwclo::Error("PWCLORegistration::setMinimumRange: the range must be >= 0 m, got " + std::to_string(range_m));
+  }
+  min_range_m_ = range_m;
+  if (input_ && !input_->empty()) {
+    const pcl::Indices indices = source_indices_;
+    useSource(source_indexed_ ? &indices : nullptr);
+  }
+  if (target_ && !target_->empty()) useTarget();
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
@@ -77,6 +152,12 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::swapSourceAndTarget() 
     target_ = old_source;
     core_->swap();
     refinement_.swap();  // the refinement's downsampled clouds, trees, normals and covariances too
+    std::swap(source_rows_, target_rows_);
+    // The target is the whole cloud (setIndices() selects source points): an indexed source
+    // becomes a target of all its usable points.
+    if (source_indexed_ && target_ && !target_->empty()) useTarget();
+    source_indexed_ = false;
+    source_indices_.clear();
   }
   // The base class's kd-tree indexes the old target: rebuild it at the next align.
   source_cloud_updated_ = true;
@@ -87,14 +168,17 @@ template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::clearSource() {
   core_->clearSource();
   refinement_.clearSource();
-  if (input_) core_->setSource(detail::toScan(*input_));
+  if (input_ && !input_->empty()) {
+    const pcl::Indices indices = source_indices_;
+    useSource(source_indexed_ ? &indices : nullptr);
+  }
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::clearTarget() {
   core_->clearTarget();
   refinement_.clearTarget();
-  if (target_) core_->setTarget(detail::toScan(*target_));
+  if (target_ && !target_->empty()) useTarget();
   target_cloud_updated_ = true;
 }
 
@@ -167,6 +251,11 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
     throw std::invalid_argument(
         "PWCLORegistration::align: output must not share its buffer with the source or the target cloud");
   }
+  // setIndices() (PCL's source selection): the network and the refinement see those points only.
+  const pcl::Indices* indices = !fake_indices_ && indices_ ? indices_.get() : nullptr;
+  if ((indices != nullptr) != source_indexed_ || (indices && *indices != source_indices_)) useSource(indices);
+  detail::requireRows(source_rows_, input_->size(), indices, min_range_m_, "source");
+  detail::requireRows(target_rows_, target_->size(), nullptr, min_range_m_, "target");
   // With a refinement the guess is its second start and the network sees the raw pair (registration.h).
   const bool refining = refinement_.options().method != Refinement::kNone;
   const bool prewarp = guess_prewarp_ || !refining;
@@ -219,8 +308,8 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
   refinement_start_ = -1;
   refinement_start_fitness_.clear();
   if (r.valid && refining) {
-    if (!refinement_.hasSource()) refinement_.setSource(detail::toXYZ<PointSource>(input_));
-    if (!refinement_.hasTarget()) refinement_.setTarget(detail::toXYZ<PointTarget>(target_));
+    if (!refinement_.hasSource()) refinement_.setSource(detail::toXYZ(*input_, source_rows_));
+    if (!refinement_.hasTarget()) refinement_.setTarget(detail::toXYZ(*target_, target_rows_));
     std::vector<Eigen::Matrix4f> others;
     if (!prewarp) others.push_back(guess.template cast<float>());
     const MaskWeightedRefinement::Result refined =

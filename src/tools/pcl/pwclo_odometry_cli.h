@@ -205,14 +205,19 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       ->capture_default_str()
       ->check(CLI::Range(3, 1000));
   app.add_option("--refine-covariance-cell", a.refine.covariance_cell_m,
-                 "pwclo --refine: covariances from the raw points in cells of this edge in metres, neighbours "
-                 "only where a cell is sparse (0: neighbours everywhere)")
+                 "pwclo --refine: one covariance per cell of this edge in metres, from the neighbours of the "
+                 "cell's centroid, shared by its points (0: each point's own neighbours)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--refine-stride", a.refine.precise_stride,
                  "pwclo --refine: the precise pass uses every n-th source point")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  app.add_option("--refine-reuse", a.refine.reuse_motion_m,
+                 "pwclo --refine: keep the pairs after an iteration that moves a point 20 m out by less than this "
+                 "in metres (0: search every iteration)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option_function<std::string>(
          "--refine-kernel",
          [&a](const std::string& k) {  // checked below: "none" or "geman-mcclure" (robustKernelName)
