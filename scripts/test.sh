@@ -18,3 +18,9 @@ fi
 if [ "${PWCLO_SKIP_SANITIZE:-0}" != 1 ]; then
   scripts/sanitize-fast.sh
 fi
+# The torch-free threaded code under ThreadSanitizer (scripts/tsan-fast.sh: the geometric
+# registration's threads, the generator's writer pool). libtorch is not TSan-instrumented, so the
+# registration's concurrency tests (test_registration_concurrent) run in the suite above only.
+if [ "${PWCLO_SKIP_TSAN:-0}" != 1 ]; then
+  scripts/tsan-fast.sh
+fi

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# ThreadSanitizer build of the torch-free parts (pwclo_base, as scripts/sanitize-fast.sh) and
+# their threaded tests, each run directly: the geometric registration's threads (fixed chunks
+# summed in order) and the generator's writer pool. scripts/test.sh runs it in CI.
+# libtorch and PCL are not TSan-instrumented (libtorch's OpenMP/OpenBLAS workers synchronise
+# outside TSan's view, and PCL's io library loads OpenNI2, reported at start-up:
+# scripts/tsan.supp), so the torch-side concurrency (test/pcl/test_registration_concurrent, a
+# TSan build of about an hour) is left to the manual run in docs/robustness.md.
+# Measured: build 186 s on one core (a fresh build-tsan-core), tests 9 s; a race put into the
+# registration's chunks (two threads summing into one) is reported and fails the step.
+# Usage: scripts/tsan-fast.sh [build-dir (default build-tsan-core)]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-tsan-core}
+start=$(date +%s)
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_SANITIZE=thread -DPWCLO_WITH_PCL=OFF \
+  -DPWCLO_BUILD_EXAMPLES=OFF -DPWCLO_BUILD_BENCHMARKS=OFF -DPWCLO_USE_PCH=OFF >/dev/null
+# test binary: the tests that run threads (the rest of test/core is single-threaded; ASan covers it)
+declare -A filters=(
+  [test_geometric_alignment]='GeometricAlignment.Threads*'
+  [test_synth_sequence]='SynthSequence.SameSeedGivesIdenticalBytesOnAnyThreadCount*'
+)
+targets=("${!filters[@]}")
+cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+built=$(date +%s)
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp}
+status=0
+for name in "${targets[@]}"; do
+  if "$build/test/$name" --gtest_brief=1 --gtest_filter="${filters[$name]}" > "$build/$name.log" 2>&1 &&
+    grep -q "PASSED" "$build/$name.log"; then
+    echo "$name (${filters[$name]}): passed"
+  else
+    echo "$name: FAILED (see $build/$name.log)"; tail -30 "$build/$name.log"; status=1
+  fi
+done
+echo "tsan-fast: build $((built - start)) s, tests $(( $(date +%s) - built )) s"
+exit $status
