@@ -67,11 +67,12 @@ pwclo::SE3 matrixAfter(const std::string& text, const std::string& after) {
 }
 
 // The printed poses against the truth (pairs of 1.07 m and 0.16 deg). Measured: drop_in_icp (the
-// network and the default refinement) 0.00095 m / 0.027 deg; refine_with_gicp on pair 2, the
+// network and the default refinement) 0.001 m / 0.024-0.027 deg; refine_with_gicp on pair 2, the
 // network 0.016 m / 0.084 deg and GICP 0.0021 m / 0.000 deg; odometry (ground alignment, the
 // default refinement) drifts 0.001 m and 0.03 deg a pair (pose 3: 0.0018-0.0026 m / 0.09 deg). The
 // tolerances are about 2x (at least 1 cm where the refinement, still being tuned, decides): a
-// print of the identity (1.07 m off), of the inverse (2.1 m) or of the small model's fails them.
+// print of the identity (1.07 m off) or of the inverse (2.15 m, measured with that defect put in)
+// fails them.
 constexpr double kRefinedTolM = 0.01, kRefinedTolDeg = 0.06;   // drop_in_icp, GICP
 constexpr double kNetworkTolM = 0.035, kNetworkTolDeg = 0.17;  // the network alone
 constexpr double kDriftTolM = 0.002, kDriftTolDeg = 0.06;      // odometry, a pair
