@@ -26,6 +26,7 @@ done
 # PCL's GICP from the network's estimate alone, 50 iterations a pass.
 rows=(
   "default|--method pwclo"
+  "map|--method pwclo --map"
   "vgicp|--method pwclo --refine vgicp"
   "network-ground|--method pwclo --refine none --ground-alignment"
   "pcl-refine-ground|--method pwclo --ground-alignment --refine pcl-gicp --refine-iterations 50 --refine-starts network --guess identity"

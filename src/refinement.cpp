@@ -231,9 +231,42 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
     failed.failure = e.what();
     return failed;
   }
-  Prepared& src = *source_;
-  Prepared& tgt = *target_;
   const std::vector<float> w = maskWeights(mask);
+  return refineFromStarts(*source_, *target_->geometry, target_.get(), w, initial, other_starts);
+}
+
+MaskWeightedRefinement::Result MaskWeightedRefinement::refineAgainst(const geo::ScanGeometry& target,
+                                                                     const Eigen::Matrix4f& initial,
+                                                                     const std::vector<float>& weights,
+                                                                     const std::vector<Eigen::Matrix4f>& other_starts) {
+  Result none;
+  none.transform = initial;
+  none.valid = true;
+  if (options_.method == Refinement::kNone) return none;
+  if (options_.method == Refinement::kPclGICP) {
+    throw pwclo::Error(
+        "refinement: against a prepared target (a local map) it needs this project's registration "
+        "(gicp, vgicp or point-to-plane), not pcl-gicp");
+  }
+  Result failed;
+  failed.transform = initial;
+  try {
+    prepared(source_, "source");
+  } catch (const pwclo::Error& e) {
+    failed.failure = e.what();
+    return failed;
+  }
+  const std::vector<float> w = weights.empty() ? std::vector<float>(source_->geometry->size(), 1.0f) : weights;
+  return refineFromStarts(*source_, target, nullptr, w, initial, other_starts);
+}
+
+const geo::ScanGeometry& MaskWeightedRefinement::sourceGeometry() {
+  return *prepared(source_, "source").geometry;
+}
+
+MaskWeightedRefinement::Result MaskWeightedRefinement::refineFromStarts(
+    Prepared& src, const geo::ScanGeometry& tgt, Prepared* tgt_prepared, const std::vector<float>& w,
+    const Eigen::Matrix4f& initial, const std::vector<Eigen::Matrix4f>& other_starts) {
   // The starts, by the caller's numbering (0: initial), without repeats of one basin.
   using Starts = RefinementOptions::Starts;
   std::vector<std::size_t> starts;
@@ -252,14 +285,15 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
   best.fitness = std::numeric_limits<double>::infinity();
   best.start_fitness.assign(other_starts.size() + 1, std::numeric_limits<double>::infinity());
   for (std::size_t k : starts) {
-    Result r = coarse ? pass(start(k), options_.coarse_max_correspondence_m, kCoarseStride, src, tgt, w)
-                      : pass(start(k), options_.max_correspondence_m, options_.precise_stride, src, tgt, w);
+    Result r = coarse
+                   ? pass(start(k), options_.coarse_max_correspondence_m, kCoarseStride, src, tgt, tgt_prepared, w)
+                   : pass(start(k), options_.max_correspondence_m, options_.precise_stride, src, tgt, tgt_prepared, w);
     if (!r.valid) {
       if (!best.valid) best.correspondences = std::max(best.correspondences, r.correspondences);
       continue;
     }
-    r.fitness = geo::truncatedFitness(*src.geometry, *tgt.geometry, w, r.transform.cast<double>(),
-                                      options_.max_correspondence_m, kFitnessStride);
+    r.fitness = geo::truncatedFitness(*src.geometry, tgt, w, r.transform.cast<double>(), options_.max_correspondence_m,
+                                      kFitnessStride);
     r.start = int(k);
     best.start_fitness[k] = r.fitness;
     if (!best.valid || r.fitness < best.fitness) {
@@ -271,21 +305,23 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matri
     best.failure = "too few correspondences (" + std::to_string(best.correspondences) + ") from every start";
   if (!best.valid || !coarse) return best;
   // The precise pass from the winner; its answer stands when valid, the coarse one's otherwise.
-  const Result fine = pass(best.transform, options_.max_correspondence_m, options_.precise_stride, src, tgt, w);
+  const Result fine =
+      pass(best.transform, options_.max_correspondence_m, options_.precise_stride, src, tgt, tgt_prepared, w);
   best.iterations += fine.iterations;
   best.correspondences = fine.correspondences;
   if (fine.valid) {
     best.transform = fine.transform;
-    best.fitness = geo::truncatedFitness(*src.geometry, *tgt.geometry, w, best.transform.cast<double>(),
+    best.fitness = geo::truncatedFitness(*src.geometry, tgt, w, best.transform.cast<double>(),
                                          options_.max_correspondence_m, kFitnessStride);
   }
   return best;
 }
 
 MaskWeightedRefinement::Result MaskWeightedRefinement::pass(const Eigen::Matrix4f& start, double distance,
-                                                            int source_stride, Prepared& src, Prepared& tgt,
+                                                            int source_stride, Prepared& src,
+                                                            const geo::ScanGeometry& tgt, Prepared* tgt_prepared,
                                                             const std::vector<float>& w) {
-  if (options_.method == Refinement::kPclGICP) return pclGicp(start, distance, src, tgt, w);
+  if (options_.method == Refinement::kPclGICP) return pclGicp(start, distance, src, *tgt_prepared, w);
   geo::AlignmentOptions a;
   a.residual = residualOf(options_.method);
   a.max_iterations = options_.max_iterations;
@@ -298,7 +334,7 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::pass(const Eigen::Matrix4
   a.reuse_motion_m = options_.reuse_motion_m;
   a.max_correspondence_m = distance;
   a.voxel_m = 2.0 * distance;  // VGICP: a point pairs with the mean of its voxel, within about this
-  const geo::AlignmentResult g = geo::alignScans(*src.geometry, *tgt.geometry, w, start.cast<double>(), a);
+  const geo::AlignmentResult g = geo::alignScans(*src.geometry, tgt, w, start.cast<double>(), a);
   Result r;
   r.iterations = g.iterations;
   r.correspondences = g.correspondences;

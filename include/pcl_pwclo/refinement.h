@@ -33,6 +33,10 @@
 
 #include "pcl_pwclo/geometric/robust_kernel.h"
 
+namespace pwclo::geometric {
+class ScanGeometry;
+}  // namespace pwclo::geometric
+
 namespace pcl_pwclo {
 
 enum class Refinement {
@@ -129,9 +133,17 @@ class MaskWeightedRefinement {
   Result refine(const Eigen::Matrix4f& initial, const Mask& mask,
                 const std::vector<Eigen::Matrix4f>& other_starts = {});
 
+  /// The same from the source onto `target`, a geometry prepared elsewhere (a local map), with one
+  /// weight per downsampled source point (maskWeights; empty: all 1). Needs this project's
+  /// registration: throws pwclo::Error for Refinement::kPclGICP.
+  Result refineAgainst(const pwclo::geometric::ScanGeometry& target, const Eigen::Matrix4f& initial,
+                       const std::vector<float>& weights, const std::vector<Eigen::Matrix4f>& other_starts = {});
+
   /// The downsampled source (prepared on demand) and its weights from `mask` by the rule above.
   const Cloud& sourcePoints();
   std::vector<float> maskWeights(const Mask& mask);
+  /// What the source was prepared into (downsampled points, tree, covariances, normals).
+  const pwclo::geometric::ScanGeometry& sourceGeometry();
   /// Clouds prepared (downsampled) since construction; for the caching tests.
   std::size_t prepareCount() const { return prepare_count_; }
 
@@ -145,9 +157,14 @@ class MaskWeightedRefinement {
   /// kPclGICP: one pass of PCL's GICP with pairs up to max_correspondence_m.
   Result pclGicp(const Eigen::Matrix4f& start, double max_correspondence_m, Prepared& src, Prepared& tgt,
                  const std::vector<float>& w);
+  /// The starts through the coarse pass, the best by fitness through the precise pass, onto
+  /// `target` (`target_prepared`: the same cloud as PCL's GICP sees it, kPclGICP only).
+  Result refineFromStarts(Prepared& src, const pwclo::geometric::ScanGeometry& target, Prepared* target_prepared,
+                          const std::vector<float>& w, const Eigen::Matrix4f& initial,
+                          const std::vector<Eigen::Matrix4f>& other_starts);
   /// One pass with pairs up to `distance`, on every source_stride-th source point.
-  Result pass(const Eigen::Matrix4f& start, double distance, int source_stride, Prepared& src, Prepared& tgt,
-              const std::vector<float>& w);
+  Result pass(const Eigen::Matrix4f& start, double distance, int source_stride, Prepared& src,
+              const pwclo::geometric::ScanGeometry& target, Prepared* target_prepared, const std::vector<float>& w);
 
   RefinementOptions options_;
   std::unique_ptr<Prepared> source_, target_;

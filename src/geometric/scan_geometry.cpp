@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "pcl_pwclo/geometric/voxel_downsample.h"
 #include "pcl_pwclo/util/error.h"
@@ -32,6 +33,16 @@ ScanGeometry::ScanGeometry(const Points& raw, const GeometryOptions& options, st
     estimateSharedCovariances(tree_, options_.covariance_cell_m, options_.neighbours, covariances_, normals_);
   } else {
     estimateCovariances(tree_, options_.neighbours, covariances_, normals_);
+  }
+}
+
+ScanGeometry::ScanGeometry(Points points, Covariances covariances, Normals normals, const GeometryOptions& options)
+    : options_(options), tree_(std::move(points)), covariances_(std::move(covariances)), normals_(std::move(normals)) {
+  validate(options_);
+  if (covariances_.size() != tree_.size() || normals_.size() != tree_.size()) {
+    throw pwclo::Error("geometric registration: " + std::to_string(tree_.size()) + " points with " +
+                       std::to_string(covariances_.size()) + " covariances and " + std::to_string(normals_.size()) +
+                       " normals; give one of each per point");
   }
 }
 

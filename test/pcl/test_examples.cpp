@@ -120,6 +120,23 @@ TEST_F(Examples, OdometryWritesTheTrueTrajectoryWithTheShippedModel) {
   }
 }
 
+// The map mode's example over the same four scans: every pose within the scan-to-scan example's
+// per-pair drift tolerance times j (measured below; the map holds the first scans' points).
+TEST_F(Examples, LocalMapOdometryWritesTheTrueTrajectoryWithTheShippedModel) {
+  const std::string out = runShipped("local_map_odometry " + dir_->file("synth/sequences/00/velodyne") + " " +
+                                     dir_->file("map_shipped") + " " + shipped_);
+  EXPECT_NE(out.find("4 poses, "), std::string::npos) << out;
+  const auto poses = pwclo::readPosesKitti(dir_->file("map_shipped.txt"));
+  ASSERT_EQ(poses.size(), 4u);
+  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  for (std::size_t j = 1; j < 4; ++j) {
+    const pwclo_test::PoseError e = pwclo_test::poseError(poses[j], seq.poseLidar(j));
+    pwclo_test::report("local_map_odometry, pose " + std::to_string(j), e);
+    EXPECT_LT(e.t_m, kDriftTolM * double(j)) << j;
+    EXPECT_LT(e.r_deg, kDriftTolDeg * double(j)) << j;
+  }
+}
+
 TEST_F(Examples, OdometryWritesKittiAndTumPoses) {
   ASSERT_EQ(run("odometry " + dir_->file("synth/sequences/00/velodyne") + " " + dir_->file("odo")), 0);
   EXPECT_EQ(pwclo::readPosesKitti(dir_->file("odo.txt")).size(), 4u);

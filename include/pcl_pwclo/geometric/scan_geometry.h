@@ -31,6 +31,9 @@ class ScanGeometry {
   /// Downsamples the finite points of `raw`, builds the tree and the covariances. With `voxel_of`:
   /// each raw point's row in points() (voxelDownsample).
   ScanGeometry(const Points& raw, const GeometryOptions& options, std::vector<std::uint32_t>* voxel_of = nullptr);
+  /// Points whose covariances and normals are known already (a local map's, each computed in its
+  /// own scan): only the tree is built. Throws pwclo::Error when the counts differ.
+  ScanGeometry(Points points, Covariances covariances, Normals normals, const GeometryOptions& options);
 
   const GeometryOptions& options() const { return options_; }
   const Points& points() const { return tree_.points(); }

@@ -9,6 +9,7 @@
 
 #include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
+#include "pcl_pwclo/odometry/local_map_method.h"
 #include "pcl_pwclo/odometry/odometry_runner.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/odometry/pwclo_method.h"
@@ -26,7 +27,8 @@ int main(int argc, char** argv) {
   pwclo_tools::setupOdometryCli(app, args);
   CLI11_PARSE(app, argc, argv);
   const auto& [method_name, dataset, sequence, scans_dir, out_dir, guess_given, first, frames, stride, quiet,
-               baseline_params, base_overrides, net_, net_iterations, refine_name, refine_, sensor_height_m] = args;
+               baseline_params, base_overrides, net_, net_iterations, refine_name, refine_, sensor_height_m, map,
+               map_options, map_insert_weight] = args;
   auto net = net_;
   auto refine = refine_;
 
@@ -62,8 +64,11 @@ int main(int argc, char** argv) {
     }
     if (net.threads == 0) net.threads = static_cast<int>(std::thread::hardware_concurrency());
     net.preprocess.num_points = 0;  // the model's N
-    auto method = method_name == "pwclo" ? pcl_pwclo::makePwcloMethod(net, net_iterations, refine)
-                                         : pcl_pwclo::makeBaseline(method_name, base);
+    if (map && method_name != "pwclo")
+      throw pwclo::Error("--map registers PWCLO-Net's scans: use it with --method pwclo");
+    auto method = map                      ? pcl_pwclo::makeLocalMapMethod(net, refine, map_options, map_insert_weight)
+                  : method_name == "pwclo" ? pcl_pwclo::makePwcloMethod(net, net_iterations, refine)
+                                           : pcl_pwclo::makeBaseline(method_name, base);
     const auto guess = pcl_pwclo::parseGuessPolicy(guess_name);
     fs::create_directories(out_dir);
 

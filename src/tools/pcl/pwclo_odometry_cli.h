@@ -29,6 +29,9 @@ struct OdometryArgs {
   std::string refine_name;  ///< pwclo: the refinement after the network (parseRefinement; empty: the default)
   pcl_pwclo::RefinementOptions refine;
   double sensor_height_m = 0.0;  ///< pwclo: > 0 sets the ground removal for this mount height
+  bool map = false;              ///< pwclo: against a local map (LocalMapOdometry) instead of scan to scan
+  pwclo::geometric::LocalMapOptions map_options;
+  float map_insert_weight = 0.5f;  ///< pwclo --map: LocalMapOdometry::setInsertWeight
 };
 
 /// The guess policy when --guess is not given: constant velocity for PCL's methods, whose
@@ -213,6 +216,23 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
                  "pwclo --refine: the precise pass uses every n-th source point")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  app.add_flag("--map", a.map,
+               "pwclo: register each scan against a local map of the last scans (the network's estimate and "
+               "constant velocity as the starts, the refinement against the map; --guess is not used)");
+  app.add_option("--map-voxel", a.map_options.voxel_m, "pwclo --map: the map's voxel edge in metres")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--map-points-per-voxel", a.map_options.points_per_voxel,
+                 "pwclo --map: at most this many points a voxel")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--map-radius", a.map_options.radius_m, "pwclo --map: voxels farther from the sensor are dropped (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--map-insert-weight", a.map_insert_weight,
+                 "pwclo --map: points with a lower embedding-mask weight stay out of the map (0..1)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--refine-reuse", a.refine.reuse_motion_m,
                  "pwclo --refine: keep the pairs after an iteration that moves a point 20 m out by less than this "
                  "in metres (0: search every iteration)")

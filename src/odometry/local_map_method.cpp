@@ -1,0 +1,79 @@
+#include "pcl_pwclo/odometry/local_map_method.h"
+
+#include <chrono>
+#include <sstream>
+
+#include "pcl_pwclo/io/scan_io.h"
+#include "pcl_pwclo/local_map_odometry.h"
+#include "pcl_pwclo/util/model_path.h"
+
+namespace pcl_pwclo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class LocalMapMethod : public OdometryMethod {
+ public:
+  LocalMapMethod(const RegistrationOptions& o, const RefinementOptions& refinement,
+                 const pwclo::geometric::LocalMapOptions& map, float insert_weight)
+      : threads_(o.threads) {
+    auto& net = odometry_.network();
+    net.setModelPath(o.model_path.empty() ? pwclo::defaultModelPath() : o.model_path);
+    net.setDevice(o.device);
+    net.setNumThreads(o.threads);
+    net.setSeed(o.seed);
+    net.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
+    net.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
+    net.setLevelGroundCut(o.preprocess.level_ground_cut);
+    net.setNumPoints(o.preprocess.num_points);
+    net.setModelPath(net.getModelPath());  // load now (with the device and threads above)
+    odometry_.setRefinementOptions(refinement);
+    odometry_.setMapOptions(map);
+    odometry_.setInsertWeight(insert_weight);
+  }
+
+  std::string name() const override { return "pwclo-map"; }
+  std::string parameters() const override {
+    const RefinementOptions& r = odometry_.getRefinementOptions();
+    const pwclo::geometric::LocalMapOptions& m = odometry_.getMapOptions();
+    std::ostringstream s;
+    s << "PWCLO-Net (model " << odometry_.network().getModelPath() << ") against a local map: refinement "
+      << refinementName(r.method) << " (mask-weighted, voxel " << r.voxel_m << " m, max correspondence "
+      << r.max_correspondence_m << " m), map voxel " << m.voxel_m << " m, " << m.points_per_voxel
+      << " points a voxel, radius " << m.radius_m << " m, insertion weight " << odometry_.getInsertWeight();
+    return s.str();
+  }
+  int threads() const override { return threads_; }
+  std::string runSummary() const override {
+    return "map_not_converged_scans " + std::to_string(not_converged_) + "\nmap_points_last " +
+           std::to_string(odometry_.getMapSize()) + "\n";
+  }
+  void reset() override { odometry_.reset(); }
+
+  pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3&, FrameTiming& timing, bool& converged) override {
+    auto t0 = Clock::now();
+    const auto cloud = toCloudXYZ(scan);
+    timing.preprocess_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    t0 = Clock::now();
+    odometry_.registerScan(cloud);
+    timing.register_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    converged = odometry_.hasConverged();
+    not_converged_ += converged ? 0 : 1;
+    return odometry_.getLastMotion().cast<double>();
+  }
+
+ private:
+  LocalMapOdometry odometry_;
+  int threads_;
+  std::size_t not_converged_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<OdometryMethod> makeLocalMapMethod(const RegistrationOptions& options,
+                                                   const RefinementOptions& refinement,
+                                                   const pwclo::geometric::LocalMapOptions& map, float insert_weight) {
+  return std::make_unique<LocalMapMethod>(options, refinement, map, insert_weight);
+}
+
+}  // namespace pcl_pwclo
