@@ -10,6 +10,7 @@ option(PWCLO_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark and the co
 option(PWCLO_BUILD_EXAMPLES "Build the examples" ON)
 option(PWCLO_WITH_PCL "Build the PCL adapter (pcl_pwclo); OFF builds pwclo_core and its tools alone" ON)
 option(PWCLO_USE_PCH "Precompile the libtorch headers" ON)
+option(PWCLO_WITH_PYTHON "Build the Python module pcl_pwclo where python3-dev and pybind11-dev are found (python/)" ON)
 option(PWCLO_WITH_TCMALLOC "Link the executables with tcmalloc where found (cmake/PwcloMalloc.cmake)" ON)
 set(PWCLO_SANITIZE "" CACHE STRING "Sanitizer build: '' (none), 'address' (ASan+UBSan) or 'thread' (TSan)")
 
@@ -145,6 +146,9 @@ endif()
 
 if(PWCLO_BUILD_EXAMPLES AND PWCLO_WITH_PCL AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
+endif()
+if(PWCLO_WITH_PYTHON AND PWCLO_WITH_PCL AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
 endif()
 if(PWCLO_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
   add_subdirectory(benchmarks)

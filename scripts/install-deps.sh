@@ -21,6 +21,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and micro-benchmarks
   gnuplot-nox            # plots of pwclo_eval and the benchmarks
   python3                # the independent metric reference used to make golden test values
+  python3-dev pybind11-dev   # the Python module pcl_pwclo (python/, docs/python.md)
+  python3-numpy python3-pytest python3-matplotlib   # its arrays, its tests, the odometry example's plot
+  python3-open3d         # the Open3D example (examples/python/open3d_register.py)
   clang libclang-rt-14-dev   # libFuzzer + ASan/UBSan for the fuzz targets (scripts/fuzz.sh)
 )
 
