@@ -6,8 +6,8 @@
 // in KISS-ICP, Vizzo et al., RA-L 2023, Sec. III-D). Unlike KISS-ICP's, which keeps a voxel's
 // first points, the newest observation replaces the nearest within the spacing, or the oldest
 // when the voxel is full: a surface first seen from far away, sparse and with poor covariances, is
-// re-observed from close by as the sensor approaches (on validation: mean t_rel / r_rel
-// 0.09 / 0.09 against 0.17 / 0.04 keeping the first; the highway 0.13 % against 0.41 %).
+// re-observed from close by as the sensor approaches (on the validation highway 0.13 % t_rel
+// against 0.41 % keeping the first: docs/benchmarks.md, "The map mode").
 #pragma once
 
 #include <cstdint>
