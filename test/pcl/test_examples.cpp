@@ -76,6 +76,17 @@ pwclo::SE3 matrixAfter(const std::string& text, const std::string& after) {
 constexpr double kRefinedTolM = 0.01, kRefinedTolDeg = 0.06;   // drop_in_icp, GICP
 constexpr double kNetworkTolM = 0.035, kNetworkTolDeg = 0.17;  // the network alone
 constexpr double kDriftTolM = 0.002, kDriftTolDeg = 0.06;      // odometry, a pair
+
+/// Each pose j of `poses` against the generated truth, within the per-pair drift tolerance times j.
+void expectTrueTrajectory(const std::vector<pwclo::SE3>& poses, const std::string& synth, const std::string& what) {
+  const pwclo::KittiSequence seq(synth, "00");
+  for (std::size_t j = 1; j < poses.size(); ++j) {
+    const pwclo_test::PoseError e = pwclo_test::poseError(poses[j], seq.poseLidar(j));
+    pwclo_test::report(what + ", pose " + std::to_string(j), e);
+    EXPECT_LT(e.t_m, kDriftTolM * double(j)) << what << " " << j;
+    EXPECT_LT(e.r_deg, kDriftTolDeg * double(j)) << what << " " << j;
+  }
+}
 }  // namespace
 
 TEST_F(Examples, DropInIcpUsesTheDefaultModel) {
@@ -111,13 +122,7 @@ TEST_F(Examples, OdometryWritesTheTrueTrajectoryWithTheShippedModel) {
   const auto tum = pwclo::readPosesTum(dir_->file("odo_shipped.tum"));
   ASSERT_EQ(poses.size(), 4u);
   ASSERT_EQ(tum.size(), 4u);
-  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
-  for (std::size_t j = 1; j < 4; ++j) {
-    const pwclo_test::PoseError e = pwclo_test::poseError(poses[j], seq.poseLidar(j));
-    pwclo_test::report("odometry, pose " + std::to_string(j), e);
-    EXPECT_LT(e.t_m, kDriftTolM * double(j)) << j;
-    EXPECT_LT(e.r_deg, kDriftTolDeg * double(j)) << j;
-  }
+  expectTrueTrajectory(poses, dir_->file("synth"), "odometry");
 }
 
 // The map mode's example over the same four scans: every pose within the scan-to-scan example's
@@ -128,13 +133,7 @@ TEST_F(Examples, LocalMapOdometryWritesTheTrueTrajectoryWithTheShippedModel) {
   EXPECT_NE(out.find("4 poses, "), std::string::npos) << out;
   const auto poses = pwclo::readPosesKitti(dir_->file("map_shipped.txt"));
   ASSERT_EQ(poses.size(), 4u);
-  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
-  for (std::size_t j = 1; j < 4; ++j) {
-    const pwclo_test::PoseError e = pwclo_test::poseError(poses[j], seq.poseLidar(j));
-    pwclo_test::report("local_map_odometry, pose " + std::to_string(j), e);
-    EXPECT_LT(e.t_m, kDriftTolM * double(j)) << j;
-    EXPECT_LT(e.r_deg, kDriftTolDeg * double(j)) << j;
-  }
+  expectTrueTrajectory(poses, dir_->file("synth"), "local_map_odometry");
 }
 
 TEST_F(Examples, OdometryWritesKittiAndTumPoses) {
