@@ -10,10 +10,11 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_BUILD_TESTS=O
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 1200
 # The Python module (python/, docs/python.md) and its examples under pytest (test/python), with the
-# interpreter the module was built for; skipped, and said so, where it was not built.
+# interpreter the module was built for (no __pycache__ left in the tree); skipped, and said so, where
+# it was not built.
 if [ -f "$build/python/interpreter.txt" ] && [ -d "$build/python/pcl_pwclo" ]; then
   build_abs=$(cd "$build" && pwd)
-  PYTHONPATH="$build_abs/python" PWCLO_BUILD_DIR="$build_abs" \
+  PYTHONDONTWRITEBYTECODE=1 PYTHONPATH="$build_abs/python" PWCLO_BUILD_DIR="$build_abs" \
     "$(cat "$build/python/interpreter.txt")" -m pytest -q -p no:cacheprovider test/python
 else
   echo "test.sh: the Python module was not built (python3-dev, pybind11-dev: scripts/install-deps.sh): no pytest"
