@@ -144,15 +144,15 @@ py::array_t<double> posesArray(const std::vector<pwclo::SE3>& poses) {
   return out;
 }
 
+using TargetTree = pcl::search::KdTree<pcl::PointXYZ>;
+
 /// PCL's Registration::getFitnessScore(max_range) (pcl/registration/impl/registration.hpp, PCL
 /// 1.13): the mean squared distance of the transformed source's points to their nearest target
-/// points (pcl::search::KdTree, as its default tree_), those farther than max_range left out;
+/// points in `tree` (the target's, built by align()), those farther than max_range left out;
 /// DBL_MAX when none is left. Non-finite points are skipped (PCL's search rejects them).
-double fitnessScore(const Cloud& source, const Cloud::ConstPtr& target, const Eigen::Matrix4f& T, double max_range) {
+double fitnessScore(const Cloud& source, const TargetTree& tree, const Eigen::Matrix4f& T, double max_range) {
   Cloud moved;
   pcl::transformPointCloud(source, moved, T);
-  pcl::search::KdTree<pcl::PointXYZ> tree;
-  tree.setInputCloud(target);
   pcl::Indices index(1);
   std::vector<float> d2(1);
   double sum = 0.0;
@@ -171,7 +171,8 @@ struct Result {
   Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();
   // the fitness is computed when first read (a nearest search per source point costs several
   // times the registration): the clouds and the float transform PCL's getFitnessScore() uses
-  Cloud::ConstPtr source, target;
+  Cloud::ConstPtr source;
+  TargetTree::Ptr target_tree;  // the one align() built (pcl::Registration::initCompute), kept
   Eigen::Matrix4f transform_f = Eigen::Matrix4f::Identity();
   std::optional<double> fitness;
   bool converged = false;
@@ -222,7 +223,12 @@ class Registration {
       reg_.setInputSource(src);
       reg_.setInputTarget(tgt);
       Cloud aligned;
+      // a tree of its own for each pair, so that the result keeps the one align() builds for
+      // getFitnessScore() (the next pair's would rebuild a shared one in place)
+      auto tree = pcl::make_shared<TargetTree>();
+      reg_.setSearchMethodTarget(tree);
       reg_.align(aligned, G);
+      r.target_tree = tree;
       r.transform_f = reg_.getFinalTransformation();
       r.transform = r.transform_f.cast<double>();
       r.converged = reg_.hasConverged();
@@ -245,7 +251,6 @@ class Registration {
       w(i) = mask[static_cast<std::size_t>(4 * i + 3)];
     }
     r.source = src;
-    r.target = tgt;
     return r;
   }
 
@@ -473,7 +478,7 @@ PYBIND11_MODULE(_pcl_pwclo, m) {
           [](Result& r) {
             if (!r.fitness) {
               py::gil_scoped_release release;
-              r.fitness = fitnessScore(*r.source, r.target, r.transform_f, std::numeric_limits<double>::max());
+              r.fitness = fitnessScore(*r.source, *r.target_tree, r.transform_f, std::numeric_limits<double>::max());
             }
             return *r.fitness;
           },
@@ -484,7 +489,7 @@ PYBIND11_MODULE(_pcl_pwclo, m) {
           "fitness_score",
           [](const Result& r, double max_range) {
             py::gil_scoped_release release;
-            return fitnessScore(*r.source, r.target, r.transform_f, max_range);
+            return fitnessScore(*r.source, *r.target_tree, r.transform_f, max_range);
           },
           py::arg("max_range") = std::numeric_limits<double>::max(),
           "PCL's getFitnessScore(max_range): pairs farther than max_range (squared distance, m^2, as PCL "
