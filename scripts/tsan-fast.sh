@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # ThreadSanitizer build of the torch-free parts (pwclo_base, as scripts/sanitize-fast.sh) and
 # their threaded tests, each run directly: the geometric registration's threads (fixed chunks
-# summed in order) and the generator's writer pool. scripts/test.sh runs it in CI.
+# summed in order), the generator's writer pool and the registration's model cache (one model per
+# file shared between threads: util/shared_cache.h). scripts/test.sh runs it in CI.
 # libtorch and PCL are not TSan-instrumented (libtorch's OpenMP/OpenBLAS workers synchronise
 # outside TSan's view, and PCL's io library loads OpenNI2, reported at start-up:
-# scripts/tsan.supp), so the torch-side concurrency (test/pcl/test_registration_concurrent, a
-# TSan build of about an hour) is left to the manual run in docs/robustness.md.
+# scripts/tsan.supp), so the rest of the torch-side concurrency (test/pcl/test_registration_concurrent,
+# a TSan build of about an hour) is left to the manual run in docs/robustness.md.
 # Measured: build 186 s on one core (a fresh build-tsan-core), tests 9 s; a race put into the
 # registration's chunks (two threads summing into one) is reported and fails the step.
 # Usage: scripts/tsan-fast.sh [build-dir (default build-tsan-core)]
@@ -19,6 +20,7 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_SANITIZE=thre
 declare -A filters=(
   [test_geometric_alignment]='GeometricAlignment.Threads*'
   [test_synth_sequence]='SynthSequence.SameSeedGivesIdenticalBytesOnAnyThreadCount*'
+  [test_shared_cache]='SharedCache.*'
 )
 targets=("${!filters[@]}")
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"

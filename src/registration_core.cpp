@@ -1,14 +1,14 @@
 #include "pcl_pwclo/registration_core.h"
 
 #include <filesystem>
-#include <map>
-#include <mutex>
 #include <optional>
+#include <utility>
 
 #include "pcl_pwclo/dataset/ground_plane.h"
 
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/model_path.h"
+#include "pcl_pwclo/util/shared_cache.h"
 
 namespace pcl_pwclo {
 
@@ -36,16 +36,11 @@ namespace {
 
 /// Models are loaded once per (file, device) and shared read-only between registration objects.
 std::shared_ptr<const pwclo::PoseEstimator> sharedModel(const std::string& path, const pwclo::EstimatorOptions& o) {
-  static std::mutex mutex;
-  static std::map<std::pair<std::string, std::string>, std::weak_ptr<const pwclo::PoseEstimator>> cache;
+  static pwclo::SharedCache<std::pair<std::string, std::string>, pwclo::PoseEstimator> cache;
   std::error_code ec;
   const std::string key_path = std::filesystem::weakly_canonical(path, ec).string();
-  const auto key = std::make_pair(ec ? path : key_path, o.device);
-  std::lock_guard<std::mutex> lock(mutex);
-  if (auto alive = cache[key].lock()) return alive;
-  auto model = std::make_shared<const pwclo::PoseEstimator>(path, o);
-  cache[key] = model;
-  return model;
+  return cache.get(std::make_pair(ec ? path : key_path, o.device),
+                   [&] { return std::make_shared<const pwclo::PoseEstimator>(path, o); });
 }
 
 bool isIdentity(const SE3& T) {
