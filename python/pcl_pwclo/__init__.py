@@ -12,6 +12,7 @@ kitti_lidar_poses) are plain NumPy. docs/python.md describes it all.
 """
 from ._pcl_pwclo import (  # noqa: F401  (the extension, python/src/module.cpp)
     Error,
+    LocalMapOdometry,
     OdometryResult,
     Registration,
     RegistrationResult,
@@ -22,6 +23,7 @@ from .kitti import kitti_lidar_poses, read_calibration_tr, read_poses, read_velo
 
 __all__ = [
     "Error",
+    "LocalMapOdometry",
     "OdometryResult",
     "Registration",
     "RegistrationResult",

@@ -3,6 +3,7 @@
 //   Registration     PWCLORegistration<PointXYZ, PointXYZ> with its options as keyword arguments;
 //                    register(source, target, guess) and scan-to-scan odometry(scans), as
 //                    src/odometry/pwclo_method.cpp and src/odometry/odometry_runner.cpp run it
+//   LocalMapOdometry pcl_pwclo::LocalMapOdometry: register_scan(scan) per scan against a local map
 //   kitti_metric     pwclo::evaluateSequence (metrics/evaluation.h) on pose arrays, with the
 //                    rotation checks pwclo_eval applies to pose files (metrics/input.h)
 //
@@ -30,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_pwclo/local_map_odometry.h"
 #include "pcl_pwclo/metrics/evaluation.h"
 #include "pcl_pwclo/metrics/input.h"
 #include "pcl_pwclo/metrics/kitti_metric.h"
@@ -465,6 +467,64 @@ py::dict kittiMetric(const py::handle& gt_obj, const py::handle& result_obj,
 
 }  // namespace
 
+/// pcl_pwclo::LocalMapOdometry with the GIL released while it registers (a mutex per object).
+class LocalMap {
+ public:
+  LocalMap(const std::optional<std::string>& model_path, int threads, double minimum_range, float insert_weight,
+           double map_voxel, int map_points_per_voxel, double map_radius) {
+    auto& net = odometry_.network();
+    if (threads > 0) net.setNumThreads(threads);
+    net.setMinimumRange(minimum_range);
+    net.setModelPath(model_path ? *model_path : pwclo::defaultModelPath());
+    odometry_.setInsertWeight(insert_weight);
+    pwclo::geometric::LocalMapOptions o;
+    o.voxel_m = map_voxel;
+    o.points_per_voxel = map_points_per_voxel;
+    o.radius_m = map_radius;
+    odometry_.setMapOptions(o);
+  }
+  py::array_t<double> registerScan(const py::handle& scan) {
+    Cloud::Ptr cloud = toCloud(scan, "scan");
+    Eigen::Matrix4d pose;
+    {
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      pose = odometry_.registerScan(cloud).cast<double>();
+    }
+    return posesArray({pose}).squeeze();
+  }
+  py::array_t<double> run(const py::iterable& scans) {
+    std::vector<pwclo::SE3> poses;
+    for (const py::handle item : scans) {
+      Cloud::Ptr cloud = toCloud(item, "scan " + std::to_string(poses.size()));
+      py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex_);
+      poses.push_back(odometry_.registerScan(cloud).cast<double>());
+    }
+    return posesArray(poses);
+  }
+  py::array_t<double> pose() const { return posesArray({odometry_.getPose().cast<double>()}).squeeze(); }
+  py::array_t<double> lastMotion() const { return posesArray({odometry_.getLastMotion().cast<double>()}).squeeze(); }
+  bool converged() const { return odometry_.hasConverged(); }
+  std::size_t mapSize() const { return odometry_.getMapSize(); }
+  py::array_t<float> map() const {
+    const auto cloud = odometry_.getMap();
+    py::array_t<float> out({static_cast<py::ssize_t>(cloud->size()), py::ssize_t(3)});
+    auto m = out.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < cloud->size(); ++i)
+      for (int c = 0; c < 3; ++c) m(static_cast<py::ssize_t>(i), c) = (*cloud)[i].data[c];
+    return out;
+  }
+  void reset() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    odometry_.reset();
+  }
+
+ private:
+  pcl_pwclo::LocalMapOdometry odometry_;
+  std::mutex mutex_;
+};
+
 PYBIND11_MODULE(_pcl_pwclo, m) {
   m.doc() = "PWCLO-Net LiDAR odometry (pcl_pwclo's PWCLORegistration) for NumPy arrays.";
   py::register_exception<pwclo::Error>(m, "Error", PyExc_RuntimeError);
@@ -586,6 +646,34 @@ guess: "auto" (constant velocity with a refinement, identity without: pwclo_odom
       .def("set_sensor_height", &Registration::setSensorHeight, py::arg("height_m"),
            "The ground removal for a sensor mounted height_m above the road.")
       .def("__repr__", &Registration::repr);
+
+  py::class_<LocalMap>(m, "LocalMapOdometry", R"doc(
+Odometry against a local map (pcl_pwclo::LocalMapOdometry, docs/usage.md): per scan, the network's
+estimate and constant velocity are the starts of the mask-weighted GICP against a map of the last
+scans; points the mask trusts (weight >= insert_weight) go into the map. No guess is needed.
+
+model_path: a .pwclo model file (None: the shipped model). threads: libtorch threads (0: leave).
+minimum_range: nearer points (m) are not registered. map_voxel, map_points_per_voxel, map_radius:
+the map's voxel edge (m), points a voxel and radius around the sensor (m).
+)doc")
+      .def(py::init<const std::optional<std::string>&, int, double, float, double, int, double>(), py::kw_only(),
+           py::arg("model_path") = py::none(), py::arg("threads") = 0,
+           py::arg("minimum_range") = Reg::kDefaultMinimumRangeM, py::arg("insert_weight") = 0.5f,
+           py::arg("map_voxel") = pwclo::geometric::LocalMapOptions().voxel_m,
+           py::arg("map_points_per_voxel") = pwclo::geometric::LocalMapOptions().points_per_voxel,
+           py::arg("map_radius") = pwclo::geometric::LocalMapOptions().radius_m)
+      .def("register_scan", &LocalMap::registerScan, py::arg("scan"),
+           "Registers the next (N, 3) / (N, 4) scan; returns its 4x4 pose in the first scan's frame.")
+      .def("run", &LocalMap::run, py::arg("scans"),
+           "register_scan over an iterable of scans; returns the (n, 4, 4) poses.")
+      .def_property_readonly("pose", &LocalMap::pose, "The last scan's 4x4 pose.")
+      .def_property_readonly("last_motion", &LocalMap::lastMotion,
+                             "The last scan's motion into the previous scan's frame (4x4).")
+      .def_property_readonly("converged", &LocalMap::converged,
+                             "Whether the last registration against the map was valid.")
+      .def_property_readonly("map_size", &LocalMap::mapSize, "Points in the map.")
+      .def("map", &LocalMap::map, "The map's points, (M, 3) float32, in the first scan's frame.")
+      .def("reset", &LocalMap::reset, "Forgets the trajectory and the map.");
 
   m.def("kitti_metric", &kittiMetric, py::arg("gt"), py::arg("result"), py::kw_only(), py::arg("lengths") = py::none(),
         py::arg("step") = 10, py::arg("precision") = "double", R"doc(
