@@ -198,6 +198,9 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// The usable rows of input_ (of `indices` when given: setIndices()) to the network and the refinement.
   void useSource(const pcl::Indices* indices);
   void useTarget();
+  /// The refinement of the network's estimate (final_transformation_) from it and, unless
+  /// `prewarp`, from `guess`; on success final_transformation_ is its result.
+  void refine(const Matrix4& guess, bool prewarp);
 
   std::unique_ptr<RegistrationCore> core_;
   double min_range_m_ = kDefaultMinimumRangeM;

@@ -303,38 +303,41 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
     p.z = pts(i, 2);
     p.intensity = i < r.estimate.mask_weights.size() ? r.estimate.mask_weights[i] : 0.0f;
   }
-  // Learned plus geometric (refinement.h): from the network's estimate and the guess, mask-weighted.
   refinement_iterations_ = 0;
   refinement_start_ = -1;
   refinement_start_fitness_.clear();
-  if (r.valid && refining) {
-    if (!refinement_.hasSource()) refinement_.setSource(detail::toXYZ(*input_, source_rows_));
-    if (!refinement_.hasTarget()) refinement_.setTarget(detail::toXYZ(*target_, target_rows_));
-    std::vector<Eigen::Matrix4f> others;
-    if (!prewarp) others.push_back(guess.template cast<float>());
-    const MaskWeightedRefinement::Result refined =
-        refinement_.refine(final_transformation_.template cast<float>(), *mask_, others);
-    if (refined.valid) {
-      // The last increment is the refinement's correction: final = correction * network's.
-      const Matrix4 network = final_transformation_;
-      final_transformation_ = refined.transform.template cast<Scalar>();
-      transformation_ = final_transformation_ * network.inverse();
-      refinement_iterations_ = refined.iterations;
-      refinement_start_ = refined.start;
-      refinement_start_fitness_ = refined.start_fitness;
-    } else {
-      PCL_WARN(
-          "[pcl_pwclo::%s::computeTransformation] the %s refinement gave up: %s; returning the network's "
-          "estimate\n",
-          reg_name_.c_str(), refinementName(refinement_.options().method).c_str(), refined.failure.c_str());
-    }
-  }
+  if (r.valid && refining) refine(guess, prewarp);
   // output = final * source, every other field kept.
   if constexpr (pcl::traits::has_normal_v<PointSource>) {
     pcl::transformPointCloudWithNormals(*input_, output, final_transformation_);
   } else {
     pcl::transformPointCloud(*input_, output, final_transformation_);
   }
+}
+
+// Learned plus geometric (refinement.h): from the network's estimate and the guess, mask-weighted.
+template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::refine(const Matrix4& guess, bool prewarp) {
+  if (!refinement_.hasSource()) refinement_.setSource(detail::toXYZ(*input_, source_rows_));
+  if (!refinement_.hasTarget()) refinement_.setTarget(detail::toXYZ(*target_, target_rows_));
+  std::vector<Eigen::Matrix4f> others;
+  if (!prewarp) others.push_back(guess.template cast<float>());
+  const MaskWeightedRefinement::Result refined =
+      refinement_.refine(final_transformation_.template cast<float>(), *mask_, others);
+  if (!refined.valid) {
+    PCL_WARN(
+        "[pcl_pwclo::%s::computeTransformation] the %s refinement gave up: %s; returning the network's "
+        "estimate\n",
+        reg_name_.c_str(), refinementName(refinement_.options().method).c_str(), refined.failure.c_str());
+    return;
+  }
+  // The last increment is the refinement's correction: final = correction * network's.
+  const Matrix4 network = final_transformation_;
+  final_transformation_ = refined.transform.template cast<Scalar>();
+  transformation_ = final_transformation_ * network.inverse();
+  refinement_iterations_ = refined.iterations;
+  refinement_start_ = refined.start;
+  refinement_start_fitness_ = refined.start_fitness;
 }
 
 }  // namespace pcl_pwclo

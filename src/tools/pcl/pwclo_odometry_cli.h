@@ -65,7 +65,6 @@ inline pcl_pwclo::BaselineOptions baselineOptionsFor(const OdometryArgs& a, cons
   return o;
 }
 
-/// Describes the tool in `app` and binds every option to a field of `a`.
 /// Every --method: "pwclo" (PWCLO-Net), then PCL's baselines (pcl_pwclo::baselineNames()).
 inline std::vector<std::string> methodNames() {
   std::vector<std::string> names{"pwclo"};
@@ -73,7 +72,8 @@ inline std::vector<std::string> methodNames() {
   return names;
 }
 
-inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
+/// --help's description: what the tool writes, the methods, examples.
+inline void addOdometryDescription(CLI::App& app) {
   app.description(
       "pwclo_odometry - scan-to-scan LiDAR odometry over a sequence.\n\n"
       "Registers every scan j against scan j-1 (T maps scan j into scan j-1; P_j = P_{j-1} T) with\n"
@@ -95,7 +95,8 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "mask-weighted GICP (--refine gicp, the default; vgicp, faster, and point-to-plane the other\n"
       "residuals; none: the network alone) on voxel-downsampled clouds, each source point weighted by\n"
       "the network's embedding mask (moving points pull less), from the network's estimate and from the\n"
-      "guess, the better fit kept.\n\n"
+      "guess, the better fit kept. pwclo --map: each scan against a local map of the last scans instead\n"
+      "(LocalMapOdometry; the network's estimate and constant velocity as the starts).\n\n"
       "Examples:\n"
       "  pwclo_odometry --method gicp --dataset /data/kitti --sequence 07 --out results/gicp\n"
       "  pwclo_odometry --method icp --scans my_scans/ --out results/icp --guess constant-velocity\n"
@@ -104,6 +105,10 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
       "  pwclo_odometry --method pwclo --stride 2 --dataset /data/kitti --sequence 07 --out results/pwclo_5hz\n"
       "  pwclo_odometry --method pwclo --refine point-to-plane --dataset /data/kitti --sequence 07 --out "
       "results/pwclo_p2pl\n");
+}
+
+/// The method and the data: --method, --dataset / --scans, --out, --guess, the frames.
+inline void addInputOptions(CLI::App& app, OdometryArgs& a) {
   // The method names come from one place (pcl_pwclo::baselineNames() and "pwclo"); the scripts ask
   // `pwclo_odometry --list-methods` for them.
   std::string names;
@@ -136,6 +141,10 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
                  "written are those of the scans used, so evaluate with pwclo_eval --gt-stride N")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t(1), std::size_t(1000000)));
+}
+
+/// PCL methods: the parameter set and the single values over it.
+inline void addBaselineOptions(CLI::App& app, OdometryArgs& a) {
   app.add_option(
          "--baseline-params", a.baseline_params,
          "PCL methods: tuned (one parameter set per method, tuned on validation data) | shared (one set for all)")
@@ -153,6 +162,10 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   addBaselineOverride(app, a, "--ndt-step", &BO::ndt_step_m, "NDT: line-search step in metres");
   addBaselineOverride(app, a, "--ndt-iterations", &BO::ndt_max_iterations, "NDT: maximum iterations");
   addBaselineOverride(app, a, "--ndt-epsilon", &BO::ndt_epsilon, "NDT: transformation epsilon (convergence)");
+}
+
+/// pwclo: the network (model, device, threads, iterations, seed, ground options).
+inline void addNetworkOptions(CLI::App& app, OdometryArgs& a) {
   app.add_option("--model", a.net.model_path, "pwclo: model file (default: the shipped model)");
   app.add_option("--device", a.net.device, "pwclo: cpu | cuda | cuda:N")->capture_default_str();
   app.add_option("--threads", a.net.threads, "pwclo: libtorch threads (0: all cores)")->capture_default_str();
@@ -182,6 +195,15 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
          "twice the network's time; PWCLORegistration::setMirrorAveraging(true, MirrorPart::kRotation); "
          "docs/model-card.md, \"Mirror-averaged rotation\")")
       ->excludes(mirror);
+  app.add_option("--sensor-height", a.sensor_height_m,
+                 "pwclo: the sensor's height above the road in metres; drops what lies less than 0.55 m above the "
+                 "road (PWCLORegistration::setSensorHeight; 0: the default cut at z < -1.18 m, KITTI's 1.73 m mount)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
+}
+
+/// pwclo: the geometric refinement after the network (--refine and its settings).
+inline void addRefinementOptions(CLI::App& app, OdometryArgs& a) {
   app.add_option(
          "--refine", a.refine_name,
          "pwclo: geometric refinement after the network: gicp (default) | vgicp (faster) | point-to-plane | none "
@@ -216,23 +238,6 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
                  "pwclo --refine: the precise pass uses every n-th source point")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  app.add_flag("--map", a.map,
-               "pwclo: register each scan against a local map of the last scans (the network's estimate and "
-               "constant velocity as the starts, the refinement against the map; --guess is not used)");
-  app.add_option("--map-voxel", a.map_options.voxel_m, "pwclo --map: the map's voxel edge in metres")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--map-points-per-voxel", a.map_options.points_per_voxel,
-                 "pwclo --map: at most this many points a voxel")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  app.add_option("--map-radius", a.map_options.radius_m, "pwclo --map: voxels farther from the sensor are dropped (m)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--map-insert-weight", a.map_insert_weight,
-                 "pwclo --map: points with a lower embedding-mask weight stay out of the map (0..1)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--refine-reuse", a.refine.reuse_motion_m,
                  "pwclo --refine: keep the pairs after an iteration that moves a point 20 m out by less than this "
                  "in metres (0: search every iteration)")
@@ -263,11 +268,37 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   app.add_option("--refine-threads", a.refine.threads, "pwclo --refine: threads of the residual sums")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
-  app.add_option("--sensor-height", a.sensor_height_m,
-                 "pwclo: the sensor's height above the road in metres; drops what lies less than 0.55 m above the "
-                 "road (PWCLORegistration::setSensorHeight; 0: the default cut at z < -1.18 m, KITTI's 1.73 m mount)")
+}
+
+/// pwclo --map: odometry against a local map and the map's settings.
+inline void addMapOptions(CLI::App& app, OdometryArgs& a) {
+  app.add_flag("--map", a.map,
+               "pwclo: register each scan against a local map of the last scans (the network's estimate and "
+               "constant velocity as the starts, the refinement against the map; --guess is not used)");
+  app.add_option("--map-voxel", a.map_options.voxel_m, "pwclo --map: the map's voxel edge in metres")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(CLI::PositiveNumber);
+  app.add_option("--map-points-per-voxel", a.map_options.points_per_voxel,
+                 "pwclo --map: at most this many points a voxel")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--map-radius", a.map_options.radius_m, "pwclo --map: voxels farther from the sensor are dropped (m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--map-insert-weight", a.map_insert_weight,
+                 "pwclo --map: points with a lower embedding-mask weight stay out of the map (0..1)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+}
+
+/// Describes the tool in `app` and binds every option to a field of `a`.
+inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
+  addOdometryDescription(app);
+  addInputOptions(app, a);
+  addBaselineOptions(app, a);
+  addNetworkOptions(app, a);
+  addRefinementOptions(app, a);
+  addMapOptions(app, a);
   app.add_flag("--quiet", a.quiet, "no progress lines");
 }
 
