@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pcl_pwclo/geometric/local_map.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/refinement.h"
 #include "pcl_pwclo/registration_core.h"
