@@ -5,7 +5,7 @@
 #include <optional>
 #include <utility>
 
-#include "pcl_pwclo/synth/labels.h"
+#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/geometry.h"
 
@@ -83,7 +83,7 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   if (motion_labels_) {
     std::vector<std::uint32_t> labels;
     try {
-      labels = synth::readLabels(synth::labelPath(root_, names_[s], j), std::size_t(scan1.rows()));
+      labels = readLabels(labelPath(root_, names_[s], j), std::size_t(scan1.rows()));
     } catch (const Error& e) {
       throw Error(std::string(e.what()) +
                   " (the mask supervision, --mask-supervision, needs pwclo_synth's "
@@ -91,7 +91,7 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
     }
     out.moving1.resize(pre1.indices.size());
     for (std::size_t i = 0; i < pre1.indices.size(); ++i)
-      out.moving1[i] = synth::isMovingLabel(labels[pre1.indices[i]]) ? 1.0f : 0.0f;
+      out.moving1[i] = isMovingLabel(labels[pre1.indices[i]]) ? 1.0f : 0.0f;
   }
   out.pc2 = preprocess(seq.scan(prev), preprocess_of_[s], rng, seq.scanPath(prev)).points;
   out.T_gt = seq.relativeLidar(j);

@@ -7,7 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "pcl_pwclo/synth/labels.h"
+#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/util/geometry.h"
 #include "synth/drive_plan.h"
 #include "synth/ground.h"

@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "pcl_pwclo/dataset/kitti.h"
-#include "pcl_pwclo/synth/labels.h"
+#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/file_io.h"
 #include "pcl_pwclo/util/progress.h"

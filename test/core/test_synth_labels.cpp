@@ -1,11 +1,11 @@
 // pwclo_synth's per-point labels: round trip and bad files.
 #include <gtest/gtest.h>
 
-#include "pcl_pwclo/synth/labels.h"
+#include "pcl_pwclo/dataset/labels.h"
 #include "test_util.h"
 
-using pwclo::synth::readLabels;
-using pwclo::synth::writeLabels;
+using pwclo::readLabels;
+using pwclo::writeLabels;
 
 TEST(SynthLabels, RoundTripAndPath) {
   pwclo_test::TempDir dir;
@@ -13,10 +13,10 @@ TEST(SynthLabels, RoundTripAndPath) {
   writeLabels(dir.file("a.label"), labels);
   EXPECT_EQ(readLabels(dir.file("a.label")), labels);
   EXPECT_EQ(readLabels(dir.file("a.label"), 5), labels);
-  EXPECT_EQ(pwclo::synth::labelPath("/d", "07", 12), "/d/sequences/07/labels/000012.label");
-  EXPECT_TRUE(pwclo::synth::isMovingLabel(100));
-  EXPECT_FALSE(pwclo::synth::isMovingLabel(1));
-  EXPECT_FALSE(pwclo::synth::isMovingLabel(0));
+  EXPECT_EQ(pwclo::labelPath("/d", "07", 12), "/d/sequences/07/labels/000012.label");
+  EXPECT_TRUE(pwclo::isMovingLabel(100));
+  EXPECT_FALSE(pwclo::isMovingLabel(1));
+  EXPECT_FALSE(pwclo::isMovingLabel(0));
 }
 
 TEST(SynthLabels, BadFilesNameThePathAndTheProblem) {

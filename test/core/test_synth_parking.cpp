@@ -40,7 +40,7 @@ std::pair<double, double> typicalRanges(const synth::World& world) {
     std::vector<double> all, objects;
     for (Eigen::Index k = 0; k < out.scan.rows(); ++k) {
       all.push_back(out.scan.row(k).head<3>().norm());
-      if (out.labels[static_cast<std::size_t>(k)] != synth::kLabelGround) objects.push_back(all.back());
+      if (out.labels[static_cast<std::size_t>(k)] != pwclo::kLabelGround) objects.push_back(all.back());
     }
     all_medians.push_back(median(all));
     object_medians.push_back(median(objects));
@@ -100,8 +100,8 @@ TEST(SynthParking, RowsOfPerpendicularCarsPillarsAndWalkingPedestrians) {
   for (std::size_t i = 0; i < world.frames(); i += 20) {
     const synth::ScanOutput out = world.scan(i);
     for (std::uint32_t label : out.labels) {
-      if (label < synth::kLabelMovingFirst) continue;
-      const synth::Body& body = scene.bodies()[scene.movingBodies()[label - synth::kLabelMovingFirst]];
+      if (label < pwclo::kLabelMovingFirst) continue;
+      const synth::Body& body = scene.bodies()[scene.movingBodies()[label - pwclo::kLabelMovingFirst]];
       if (extent(scene, body).z() < 2.0 && extent(scene, body).x() < 0.4) ++pedestrian_points;
     }
   }

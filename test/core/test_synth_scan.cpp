@@ -70,7 +70,7 @@ TEST(SynthScan, GroundPointsLieOnTheGroundSurface) {
     std::size_t n = 0, near_sensor = 0;
     double near_sum = 0.0;
     for (Eigen::Index k = 0; k < out.scan.rows(); ++k) {
-      if (out.labels[static_cast<std::size_t>(k)] != synth::kLabelGround) continue;
+      if (out.labels[static_cast<std::size_t>(k)] != pwclo::kLabelGround) continue;
       const Vec3 p = point(out.scan, k);
       const Vec3 w = T.block<3, 3>(0, 0) * p + T.block<3, 1>(0, 3);
       // Range noise (sigma 2 cm along the ray) moves a point at most ~1 cm vertically (sigma).
@@ -113,7 +113,7 @@ TEST(SynthScan, LabelsMarkExactlyThePointsOnMovingObjects) {
         std::uint32_t label = 0;
         const bool hit = world.caster().castMovingOnly(o, d, time, t, label);
         const std::uint32_t got = out.labels[static_cast<std::size_t>(k)];
-        if (got >= synth::kLabelMovingFirst) {
+        if (got >= pwclo::kLabelMovingFirst) {
           ++moving_points;
           ASSERT_TRUE(hit) << "frame " << i << " point " << k;
           EXPECT_EQ(label, got);
@@ -134,7 +134,7 @@ TEST(SynthScan, NoMovingObjectsMeansNoMovingLabels) {
   const synth::World world(o);
   EXPECT_TRUE(world.scene().movingBodies().empty());
   const synth::ScanOutput out = world.scan(2);
-  for (std::uint32_t l : out.labels) EXPECT_LT(l, synth::kLabelMovingFirst);
+  for (std::uint32_t l : out.labels) EXPECT_LT(l, pwclo::kLabelMovingFirst);
 }
 
 TEST(SynthScan, RollingShutterCompensatesTheEgoMotionForStaticGeometry) {
@@ -161,7 +161,7 @@ TEST(SynthScan, RollingShutterCompensatesTheEgoMotionForStaticGeometry) {
   std::vector<double> nearest;
   for (Eigen::Index k = 0; k < b.scan.rows(); k += 5) {
     const Vec3 p = point(b.scan, k);
-    if (b.labels[static_cast<std::size_t>(k)] == synth::kLabelGround || p.norm() > 40.0) continue;
+    if (b.labels[static_cast<std::size_t>(k)] == pwclo::kLabelGround || p.norm() > 40.0) continue;
     double best = 0.2;
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
@@ -191,7 +191,7 @@ TEST(SynthScan, RollingShutterLeavesMovingObjectsSmeared) {
     const Vec3 o_frame = T.block<3, 1>(0, 3);
     const double time = static_cast<double>(i) * world.ego().period();
     for (Eigen::Index k = 0; k < out.scan.rows(); ++k) {
-      if (out.labels[static_cast<std::size_t>(k)] < synth::kLabelMovingFirst) continue;
+      if (out.labels[static_cast<std::size_t>(k)] < pwclo::kLabelMovingFirst) continue;
       ++moving;
       // Where is the object at the frame time along this point's line of sight?
       const Vec3 w = T.block<3, 3>(0, 0) * point(out.scan, k) + o_frame;

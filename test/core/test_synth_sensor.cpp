@@ -90,7 +90,7 @@ TEST(SynthSensor, FlatGroundLiesAtMinus173WithinTheNoise) {
   ASSERT_GT(out.scan.rows(), 30000);
   double sum = 0.0, worst = 0.0;
   for (Eigen::Index i = 0; i < out.scan.rows(); ++i) {
-    EXPECT_EQ(out.labels[static_cast<std::size_t>(i)], synth::kLabelGround);
+    EXPECT_EQ(out.labels[static_cast<std::size_t>(i)], pwclo::kLabelGround);
     const double z = out.scan(i, 2);
     // Noise is along the ray; its vertical part is at most 2 cm * sin(24.8 deg) ~ 0.84 cm (sigma).
     sum += z + 1.73;
@@ -207,7 +207,7 @@ TEST(SynthSensor, EveryPointLiesAtTheRangeOfAnIndependentRayCast) {
     beyond += std::abs(err) > 5.5 * sigma;
     const bool box_first = box < ground;
     on_boxes += box_first;
-    wrong_label += out.labels[std::size_t(i)] != (box_first ? synth::kLabelStatic : synth::kLabelGround);
+    wrong_label += out.labels[std::size_t(i)] != (box_first ? pwclo::kLabelStatic : pwclo::kLabelGround);
   }
   const double mean = sum / double(n), sd = std::sqrt(sum2 / double(n) - mean * mean);
   std::printf(

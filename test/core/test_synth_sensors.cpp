@@ -92,7 +92,7 @@ Eigen::Vector3d groundPlane(const synth::ScanOutput& out, double r0, double r1, 
   Eigen::Vector3d Atz = Eigen::Vector3d::Zero();
   std::size_t n = 0;
   for (Eigen::Index i = 0; i < out.scan.rows(); ++i) {
-    if (out.labels[static_cast<std::size_t>(i)] != synth::kLabelGround) continue;
+    if (out.labels[static_cast<std::size_t>(i)] != pwclo::kLabelGround) continue;
     const double r = std::hypot(out.scan(i, 0), out.scan(i, 1));
     if (r < r0 || r > r1) continue;
     const Eigen::Vector3d row(out.scan(i, 0), out.scan(i, 1), 1.0);
@@ -236,7 +236,7 @@ TEST(SynthSensors, MountPitchTiltsTheSensorAndThePosesAreTheTiltedSensors) {
     const SE3 T = wt.ego().frame(i);
     std::size_t n = 0;
     for (Eigen::Index k = 0; k < out.scan.rows(); ++k) {
-      if (out.labels[static_cast<std::size_t>(k)] != synth::kLabelGround) continue;
+      if (out.labels[static_cast<std::size_t>(k)] != pwclo::kLabelGround) continue;
       const Vec3 w = T.block<3, 3>(0, 0) * Vec3(out.scan(k, 0), out.scan(k, 1), out.scan(k, 2)) + T.block<3, 1>(0, 3);
       // 3 cm range noise: at most ~2.6 cm vertically (sigma) on the steepest beams.
       ASSERT_LT(std::abs(w.z() - wt.ground().height(w.x(), w.y())), 0.15) << "frame " << i << " point " << k;

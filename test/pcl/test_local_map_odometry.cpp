@@ -2,10 +2,10 @@
 // in a static world, what the embedding mask marks as moving kept out of the map, and bad options.
 #include <gtest/gtest.h>
 
+#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/geometric/kd_tree.h"
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/local_map_odometry.h"
-#include "pcl_pwclo/synth/labels.h"
 #include "pcl_pwclo/util/error.h"
 #include "synth_world.h"
 #include "test_util.h"
@@ -70,7 +70,7 @@ TEST(LocalMapOdometry, TheMaskKeepsMovingObjectsOutOfTheMap) {
     std::vector<Eigen::Vector3f> moving;
     for (std::size_t j = 0; j < d.scans.size(); ++j) {
       for (Eigen::Index i = 0; i < d.scans[j].scan.rows(); ++i) {
-        if (!pwclo::synth::isMovingLabel(d.scans[j].labels[std::size_t(i)])) continue;
+        if (!pwclo::isMovingLabel(d.scans[j].labels[std::size_t(i)])) continue;
         moving.push_back((d.poses[j] * d.scans[j].scan.row(i).head<3>().transpose().cast<double>().homogeneous())
                              .head<3>()
                              .cast<float>());

@@ -13,8 +13,8 @@
 
 #include "nn/weights_io.h"
 #include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/dataset/preprocess.h"
-#include "pcl_pwclo/synth/labels.h"
 #include "pcl_pwclo/train/trainer.h"
 #include "pcl_pwclo/util/file_io.h"
 #include "test_util.h"
@@ -191,8 +191,8 @@ void writeWallLabels(const std::string& root, const std::string& seq) {
     const Scan scan = s.scan(j);
     std::vector<std::uint32_t> labels(std::size_t(scan.rows()), 0u);
     for (Eigen::Index i = 0; i < scan.rows(); ++i)
-      if (scan(i, 1) > 5.0f) labels[std::size_t(i)] = synth::kLabelMovingFirst;
-    synth::writeLabels(synth::labelPath(root, seq, j), labels);
+      if (scan(i, 1) > 5.0f) labels[std::size_t(i)] = kLabelMovingFirst;
+    writeLabels(labelPath(root, seq, j), labels);
   }
 }
 

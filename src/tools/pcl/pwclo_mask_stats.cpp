@@ -14,7 +14,7 @@
 #include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/metrics/input.h"
 #include "pcl_pwclo/registration_core.h"
-#include "pcl_pwclo/synth/labels.h"
+#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/file_io.h"
 #include "pcl_pwclo/util/progress.h"
@@ -75,7 +75,7 @@ SequenceStats measureSequence(const std::string& root, const std::string& sequen
   pwclo::Progress bar("mask " + sequence, n - 1, "pairs", progress);
   for (std::size_t j = 0; j < n; ++j) {
     const pwclo::Scan scan = seq.scan(j);
-    const auto labels = pwclo::synth::readLabels(pwclo::synth::labelPath(root, sequence, j), std::size_t(scan.rows()));
+    const auto labels = pwclo::readLabels(pwclo::labelPath(root, sequence, j), std::size_t(scan.rows()));
     if (j == 0) {
       core.setTarget(scan);
       continue;
@@ -95,8 +95,8 @@ SequenceStats measureSequence(const std::string& root, const std::string& sequen
         ++stats.unmatched;
         continue;
       }
-      ClassSum& cls = pwclo::synth::isMovingLabel(it->second)    ? stats.moving
-                      : it->second == pwclo::synth::kLabelGround ? stats.ground
+      ClassSum& cls = pwclo::isMovingLabel(it->second)    ? stats.moving
+                      : it->second == pwclo::kLabelGround ? stats.ground
                                                                  : stats.fixed;
       cls.weight += double(w[i]) * scale;
       ++cls.points;

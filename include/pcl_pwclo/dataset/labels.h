@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace pwclo::synth {
+namespace pwclo {
 
 /// Per-point labels written to labels/NNNNNN.label (uint32).
 enum Label : std::uint32_t {
@@ -27,4 +27,4 @@ inline bool isMovingLabel(std::uint32_t label) {
   return label >= kLabelMovingFirst;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pwclo

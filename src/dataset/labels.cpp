@@ -1,4 +1,4 @@
-#include "pcl_pwclo/synth/labels.h"
+#include "pcl_pwclo/dataset/labels.h"
 
 #include <cstdio>
 #include <cstring>
@@ -7,7 +7,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/file_io.h"
 
-namespace pwclo::synth {
+namespace pwclo {
 
 void writeLabels(const std::string& path, const std::vector<std::uint32_t>& labels) {
   static_assert(sizeof(std::uint32_t) == 4, "labels are uint32");
@@ -39,4 +39,4 @@ std::string labelPath(const std::string& root, const std::string& sequence, std:
   return (std::filesystem::path(root) / "sequences" / sequence / "labels" / name).string();
 }
 
-}  // namespace pwclo::synth
+}  // namespace pwclo
