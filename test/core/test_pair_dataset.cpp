@@ -4,9 +4,9 @@
 #include <fstream>
 #include <set>
 
+#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/dataset/pair_loader.h"
 #include "pcl_pwclo/metrics/input.h"
-#include "pcl_pwclo/dataset/labels.h"
 #include "test_util.h"
 #include "world_dataset.h"
 
@@ -212,8 +212,7 @@ void writeLabelsByX(const std::string& root, const std::string& seq, std::size_t
   for (std::size_t j = 0; j < frames; ++j) {
     const Scan scan = s.scan(j);
     std::vector<std::uint32_t> labels(std::size_t(scan.rows()));
-    for (Eigen::Index i = 0; i < scan.rows(); ++i)
-      labels[std::size_t(i)] = scan(i, 0) > 10.0f ? kLabelMovingFirst : 0u;
+    for (Eigen::Index i = 0; i < scan.rows(); ++i) labels[std::size_t(i)] = scan(i, 0) > 10.0f ? kLabelMovingFirst : 0u;
     writeLabels(labelPath(root, seq, j), labels);
   }
 }
