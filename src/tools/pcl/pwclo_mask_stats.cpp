@@ -12,9 +12,9 @@
 #include <unordered_map>
 
 #include "pcl_pwclo/dataset/kitti.h"
+#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/metrics/input.h"
 #include "pcl_pwclo/registration_core.h"
-#include "pcl_pwclo/dataset/labels.h"
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/file_io.h"
 #include "pcl_pwclo/util/progress.h"
@@ -97,7 +97,7 @@ SequenceStats measureSequence(const std::string& root, const std::string& sequen
       }
       ClassSum& cls = pwclo::isMovingLabel(it->second)    ? stats.moving
                       : it->second == pwclo::kLabelGround ? stats.ground
-                                                                 : stats.fixed;
+                                                          : stats.fixed;
       cls.weight += double(w[i]) * scale;
       ++cls.points;
     }
