@@ -2,11 +2,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cmath>
 #include <string>
-#include <unordered_map>
 
-#include "geometric/voxel_key.h"
-
+#include "pcl_pwclo/geometric/voxel_downsample.h"
 #include "pcl_pwclo/util/error.h"
 
 namespace pwclo::geometric {
@@ -67,28 +66,18 @@ void estimateSharedCovariances(const KdTree& tree, double cell_m, int k, Covaria
   covariances.assign(n, Eigen::Matrix3d::Identity());
   normals.assign(n, Eigen::Vector3d::UnitZ());
   if (n < 3) return;
-  // The cells and their points' centroids, in the order of the cells' first points.
-  const double inv = 1.0 / cell_m;
-  std::unordered_map<std::uint64_t, std::uint32_t> slot;
-  slot.reserve(n / 2 + 1);
-  std::vector<std::uint32_t> cell_of(n);
-  std::vector<Eigen::Vector4d> sums;  // x y z count
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3f p = pts.row(Eigen::Index(i)).transpose();
-    auto [it, fresh] = slot.try_emplace(voxelKey(p, inv, "covariances", cell_m), std::uint32_t(sums.size()));
-    if (fresh) sums.emplace_back(Eigen::Vector4d::Zero());
-    sums[it->second] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
-    cell_of[i] = it->second;
-  }
+  // The cells: their points' centroids (the cells' order that of their first points) and each
+  // point's cell, as the voxel downsampling of the points by the cell gives them.
+  std::vector<std::uint32_t> cell_of;
+  const Points centres = voxelDownsample(pts, cell_m, &cell_of);
   // One neighbourhood a cell, around its centroid; every point of the cell takes its result.
-  Covariances cell_covariance(sums.size());
-  Normals cell_normal(sums.size());
+  Covariances cell_covariance(std::size_t(centres.rows()));
+  Normals cell_normal(std::size_t(centres.rows()));
   std::vector<std::uint32_t> index;
   std::vector<float> d2;
-  for (std::size_t c = 0; c < sums.size(); ++c) {
-    const Eigen::Vector3f centre = (sums[c].head<3>() / sums[c][3]).cast<float>();
-    tree.knn(centre.data(), k, index, d2);
-    cell_covariance[c] = neighbourhoodCovariance(pts, index, cell_normal[c]);
+  for (Eigen::Index c = 0; c < centres.rows(); ++c) {
+    tree.knn(&centres(c, 0), k, index, d2);
+    cell_covariance[std::size_t(c)] = neighbourhoodCovariance(pts, index, cell_normal[std::size_t(c)]);
   }
   for (std::size_t i = 0; i < n; ++i) {
     covariances[i] = cell_covariance[cell_of[i]];
