@@ -214,50 +214,52 @@ std::vector<float> MaskWeightedRefinement::maskWeights(const Mask& mask) {
   return w;
 }
 
+namespace {
+
+/// `initial` returned as it is: valid without a refinement (kNone), not valid with `failure`.
+MaskWeightedRefinement::Result unrefined(const Eigen::Matrix4f& initial, std::string failure = {}) {
+  MaskWeightedRefinement::Result r;
+  r.transform = initial;
+  r.valid = failure.empty();
+  r.failure = std::move(failure);
+  return r;
+}
+
+}  // namespace
+
+std::string MaskWeightedRefinement::prepareOrFailure(std::unique_ptr<Prepared>& slot, const char* which) {
+  try {  // a cloud beyond the voxel grid's range: the refinement gives up, the network's estimate stands
+    prepared(slot, which);
+    return {};
+  } catch (const pwclo::Error& e) {
+    return e.what();
+  }
+}
+
 MaskWeightedRefinement::Result MaskWeightedRefinement::refine(const Eigen::Matrix4f& initial, const Mask& mask,
                                                               const std::vector<Eigen::Matrix4f>& other_starts) {
-  Result none;
-  none.transform = initial;
-  none.valid = true;
-  if (options_.method == Refinement::kNone) return none;
+  if (options_.method == Refinement::kNone) return unrefined(initial);
   requireCloud(source_, "source");
   requireCloud(target_, "target");
-  Result failed;
-  failed.transform = initial;
-  try {  // a cloud beyond the voxel grid's range: the refinement gives up, the network's estimate stands
-    prepared(source_, "source");
-    prepared(target_, "target");
-  } catch (const pwclo::Error& e) {
-    failed.failure = e.what();
-    return failed;
+  for (auto [slot, which] : {std::pair{&source_, "source"}, std::pair{&target_, "target"}}) {
+    if (std::string failure = prepareOrFailure(*slot, which); !failure.empty()) return unrefined(initial, failure);
   }
-  const std::vector<float> w = maskWeights(mask);
-  return refineFromStarts(*source_, *target_->geometry, target_.get(), w, initial, other_starts);
+  return refineFromStarts(*source_, *target_->geometry, target_.get(), maskWeights(mask), initial, other_starts);
 }
 
 MaskWeightedRefinement::Result MaskWeightedRefinement::refineAgainst(const geo::ScanGeometry& target,
                                                                      const Eigen::Matrix4f& initial,
                                                                      const std::vector<float>& weights,
                                                                      const std::vector<Eigen::Matrix4f>& other_starts) {
-  Result none;
-  none.transform = initial;
-  none.valid = true;
-  if (options_.method == Refinement::kNone) return none;
+  if (options_.method == Refinement::kNone) return unrefined(initial);
   if (options_.method == Refinement::kPclGICP) {
     throw pwclo::Error(
         "refinement: against a prepared target (a local map) it needs this project's registration "
         "(gicp, vgicp or point-to-plane), not pcl-gicp");
   }
-  Result failed;
-  failed.transform = initial;
-  try {
-    prepared(source_, "source");
-  } catch (const pwclo::Error& e) {
-    failed.failure = e.what();
-    return failed;
-  }
-  const std::vector<float> w = weights.empty() ? std::vector<float>(source_->geometry->size(), 1.0f) : weights;
-  return refineFromStarts(*source_, target, nullptr, w, initial, other_starts);
+  if (std::string failure = prepareOrFailure(source_, "source"); !failure.empty()) return unrefined(initial, failure);
+  // Empty weights are all 1 to the solver and the fitness (kPclGICP, which indexes them, is refused above).
+  return refineFromStarts(*source_, target, nullptr, weights, initial, other_starts);
 }
 
 const geo::ScanGeometry& MaskWeightedRefinement::sourceGeometry() {

@@ -152,6 +152,8 @@ class MaskWeightedRefinement {
   /// Throws pwclo::Error naming `which` when the slot holds no cloud.
   static void requireCloud(const std::unique_ptr<Prepared>& slot, const char* which);
   Prepared& prepared(std::unique_ptr<Prepared>& slot, const char* which);
+  /// prepared(), with a cloud that cannot be prepared reported by its reason (empty: prepared).
+  std::string prepareOrFailure(std::unique_ptr<Prepared>& slot, const char* which);
   /// The prepared cloud's downsampled points as a PCL cloud (sourcePoints, kPclGICP), made once.
   static const Cloud::Ptr& pclPoints(Prepared& p);
   /// kPclGICP: one pass of PCL's GICP with pairs up to max_correspondence_m.
