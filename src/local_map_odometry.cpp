@@ -1,31 +1,15 @@
 #include "pcl_pwclo/local_map_odometry.h"
 
-#include <cmath>
 #include <string>
 #include <vector>
 
+#include "pcl_pwclo/impl/input_points.hpp"
 #include "pcl_pwclo/util/error.h"
 
 namespace pcl_pwclo {
-namespace {
-
-/// The finite points of `scan` at least min_range_m from the sensor (as PWCLORegistration takes them).
-LocalMapOdometry::Cloud::Ptr usable(const LocalMapOdometry::Cloud& scan, double min_range_m) {
-  LocalMapOdometry::Cloud::Ptr out(new LocalMapOdometry::Cloud);
-  out->reserve(scan.size());
-  const float min2 = float(min_range_m * min_range_m);
-  for (const auto& p : scan) {
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && p.getVector3fMap().squaredNorm() >= min2)
-      out->push_back(p);
-  }
-  return out;
-}
-
-}  // namespace
 
 LocalMapOdometry::LocalMapOdometry() {
-  network_.setRefinement(Refinement::kNone);
-  refinement_.setOptions(RefinementOptions{});
+  network_.setRefinement(Refinement::kNone);  // the map's refinement is refinement_
 }
 LocalMapOdometry::~LocalMapOdometry() = default;
 
@@ -58,14 +42,12 @@ void LocalMapOdometry::reset() {
 
 Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
   if (!scan || scan->empty()) throw pwclo::Error("LocalMapOdometry::registerScan: the scan is empty");
-  const Cloud::Ptr points = usable(*scan, network_.getMinimumRange());
-  refinement_.setSource(points);
-  if (!has_previous_) {
+  // The points the network's registration takes (finite, beyond its minimum range).
+  refinement_.setSource(detail::toXYZ(*scan, detail::usableRows(*scan, nullptr, network_.getMinimumRange(), "scan")));
+  if (!has_previous_) {  // the pose, motion and start are still reset()'s
     network_.setInputTarget(scan);
     map_.insert(refinement_.sourceGeometry(), pwclo::SE3::Identity());
     has_previous_ = converged_ = true;
-    start_ = -1;
-    pose_ = motion_ = pwclo::SE3::Identity();
     return getPose();
   }
   // The network on the raw pair (docs/benchmarks.md: the shipped model is not trained on pre-warped pairs).
