@@ -5,7 +5,7 @@
 
 #include "pcl_pwclo/io/scan_io.h"
 #include "pcl_pwclo/local_map_odometry.h"
-#include "pcl_pwclo/util/model_path.h"
+#include "pcl_pwclo/odometry/pwclo_method.h"
 
 namespace pcl_pwclo {
 namespace {
@@ -17,16 +17,7 @@ class LocalMapMethod : public OdometryMethod {
   LocalMapMethod(const RegistrationOptions& o, const RefinementOptions& refinement,
                  const pwclo::geometric::LocalMapOptions& map, float insert_weight)
       : threads_(o.threads) {
-    auto& net = odometry_.network();
-    net.setModelPath(o.model_path.empty() ? pwclo::defaultModelPath() : o.model_path);
-    net.setDevice(o.device);
-    net.setNumThreads(o.threads);
-    net.setSeed(o.seed);
-    net.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
-    net.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
-    net.setLevelGroundCut(o.preprocess.level_ground_cut);
-    net.setNumPoints(o.preprocess.num_points);
-    net.setModelPath(net.getModelPath());  // load now (with the device and threads above)
+    configureNetwork(odometry_.network(), o);
     odometry_.setRefinementOptions(refinement);
     odometry_.setMapOptions(map);
     odometry_.setInsertWeight(insert_weight);

@@ -17,19 +17,11 @@ class PwcloOdometry : public OdometryMethod {
  public:
   PwcloOdometry(const RegistrationOptions& o, int iterations, const RefinementOptions& refinement)
       : options_(o), iterations_(iterations) {
-    reg_.setModelPath(o.model_path.empty() ? pwclo::defaultModelPath() : o.model_path);
-    reg_.setDevice(o.device);
-    reg_.setNumThreads(o.threads);
-    reg_.setSeed(o.seed);
+    configureNetwork(reg_, o);
     reg_.setMirrorAveraging(o.mirror_average, o.mirror_part);
-    reg_.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
-    reg_.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
-    reg_.setLevelGroundCut(o.preprocess.level_ground_cut);
     reg_.setGroundAlignment(o.ground_alignment);
-    reg_.setNumPoints(o.preprocess.num_points);
     reg_.setMaximumIterations(iterations);
     reg_.setRefinementOptions(refinement);
-    reg_.setModelPath(reg_.getModelPath());  // load now (with the device and threads above)
   }
 
   std::string name() const override { return "pwclo"; }
@@ -104,6 +96,18 @@ class PwcloOdometry : public OdometryMethod {
 };
 
 }  // namespace
+
+void configureNetwork(PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>& reg, const RegistrationOptions& o) {
+  reg.setModelPath(o.model_path.empty() ? pwclo::defaultModelPath() : o.model_path);
+  reg.setDevice(o.device);
+  reg.setNumThreads(o.threads);
+  reg.setSeed(o.seed);
+  reg.setCrop(o.preprocess.crop_x_m, o.preprocess.crop_y_m);
+  reg.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
+  reg.setLevelGroundCut(o.preprocess.level_ground_cut);
+  reg.setNumPoints(o.preprocess.num_points);
+  reg.setModelPath(reg.getModelPath());  // load now (with the device and threads above)
+}
 
 std::unique_ptr<OdometryMethod> makePwcloMethod(const RegistrationOptions& options, int iterations,
                                                 const RefinementOptions& refinement) {
