@@ -12,10 +12,9 @@
 # Usage: scripts/tsan-fast.sh [build-dir (default build-tsan-core)]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/lib/sanitized-core.sh
 build=${1:-build-tsan-core}
 start=$(date +%s)
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_SANITIZE=thread -DPWCLO_WITH_PCL=OFF \
-  -DPWCLO_BUILD_EXAMPLES=OFF -DPWCLO_BUILD_BENCHMARKS=OFF -DPWCLO_USE_PCH=OFF >/dev/null
 # test binary: the tests that run threads (the rest of test/core is single-threaded; ASan covers it)
 declare -A filters=(
   [test_geometric_alignment]='GeometricAlignment.Threads*'
@@ -23,17 +22,12 @@ declare -A filters=(
   [test_shared_cache]='SharedCache.*'
 )
 targets=("${!filters[@]}")
-cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+pwclo_sanitized_core_build "$build" thread "${targets[@]}"
 built=$(date +%s)
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp}
 status=0
 for name in "${targets[@]}"; do
-  if "$build/test/$name" --gtest_brief=1 --gtest_filter="${filters[$name]}" > "$build/$name.log" 2>&1 &&
-    grep -q "PASSED" "$build/$name.log"; then
-    echo "$name (${filters[$name]}): passed"
-  else
-    echo "$name: FAILED (see $build/$name.log)"; tail -30 "$build/$name.log"; status=1
-  fi
+  pwclo_sanitized_core_test "$build" "$name" "${filters[$name]}" || status=1
 done
 echo "tsan-fast: build $((built - start)) s, tests $(( $(date +%s) - built )) s"
 exit $status
