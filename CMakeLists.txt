@@ -8,7 +8,7 @@ project(pcl_pwclo VERSION 0.1.0 LANGUAGES C CXX)
 option(PWCLO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PWCLO_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark and the comparison)" OFF)
 option(PWCLO_BUILD_EXAMPLES "Build the examples" ON)
-option(PWCLO_WITH_PCL "Build the PCL adapter (pcl_pwclo); OFF builds pwclo_core and its tools alone" ON)
+option(PWCLO_WITH_PCL "Build the PCL adapter (pcl_pwclo); OFF builds pwclo_net and its tools alone" ON)
 option(PWCLO_USE_PCH "Precompile the libtorch headers" ON)
 option(PWCLO_WITH_PYTHON "Build the Python module pcl_pwclo where python3-dev and pybind11-dev are found (python/)" ON)
 option(PWCLO_WITH_TCMALLOC "Link the executables with tcmalloc where found (cmake/PwcloMalloc.cmake)" ON)
@@ -46,7 +46,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # The libraries, one per dependency set, each a list of folders under src/ (the parts):
 #   pwclo_base  src/{util,dataset,metrics,synth,geometric}   (no torch, no PCL)
-#   pwclo_core  src/{nn,train}  (libtorch PRIVATE) and pwclo_base PUBLIC
+#   pwclo_net  src/{nn,train}  (libtorch PRIVATE) and pwclo_base PUBLIC
 #   pcl_pwclo   src/*.cpp (registration, refinement, registration_core), src/{io,odometry}  (PCL)
 # so that a program that never touches the network does not load libtorch (1-2 s of start-up per
 # process): executables link with --as-needed.
@@ -82,28 +82,28 @@ target_compile_definitions(pwclo_base PRIVATE
   PWCLO_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/pcl_pwclo")
 set_target_properties(pwclo_base PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
-add_library(pwclo_core SHARED ${PWCLO_NET_SOURCES})
-add_library(pcl_pwclo::pwclo_core ALIAS pwclo_core)
-target_link_libraries(pwclo_core PUBLIC pwclo_base PRIVATE pwclo::torch nanoflann::nanoflann)
-target_include_directories(pwclo_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(pwclo_core PRIVATE
+add_library(pwclo_net SHARED ${PWCLO_NET_SOURCES})
+add_library(pcl_pwclo::pwclo_net ALIAS pwclo_net)
+target_link_libraries(pwclo_net PUBLIC pwclo_base PRIVATE pwclo::torch nanoflann::nanoflann)
+target_include_directories(pwclo_net PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(pwclo_net PRIVATE
   PWCLO_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PWCLO_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/pcl_pwclo")
 if(PWCLO_TORCH_HAS_CUDA)
-  target_compile_definitions(pwclo_core PRIVATE PWCLO_WITH_CUDA=1)
+  target_compile_definitions(pwclo_net PRIVATE PWCLO_WITH_CUDA=1)
 endif()
 # c10d's Gloo process group (distributed training on the CPU): Debian's libtorch needs libgloo and
 # USE_C10D_GLOO; an upstream libtorch bundles Gloo.
 find_library(PWCLO_GLOO_LIBRARY gloo)
 if(PWCLO_GLOO_LIBRARY OR Torch_FOUND AND EXISTS "${TORCH_INSTALL_PREFIX}/include/gloo")
-  target_compile_definitions(pwclo_core PRIVATE PWCLO_WITH_GLOO=1 USE_C10D_GLOO=1)
+  target_compile_definitions(pwclo_net PRIVATE PWCLO_WITH_GLOO=1 USE_C10D_GLOO=1)
   if(PWCLO_GLOO_LIBRARY)
-    target_link_libraries(pwclo_core PRIVATE ${PWCLO_GLOO_LIBRARY})
+    target_link_libraries(pwclo_net PRIVATE ${PWCLO_GLOO_LIBRARY})
   endif()
   message(STATUS "distributed training: c10d Gloo")
 endif()
-pwclo_use_torch_pch(pwclo_core)
-set_target_properties(pwclo_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+pwclo_use_torch_pch(pwclo_net)
+set_target_properties(pwclo_net PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 # ---------------------------------------------------------------------------------------------
 # pcl_pwclo: the PCL adapter (registration, PCD/PLY input, baselines)
@@ -119,13 +119,13 @@ if(PWCLO_WITH_PCL)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     ${PCL_INCLUDE_DIRS})
   target_include_directories(pcl_pwclo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(pcl_pwclo PUBLIC pwclo_core ${PCL_LIBRARIES})
+  target_link_libraries(pcl_pwclo PUBLIC pwclo_net ${PCL_LIBRARIES})
   target_compile_definitions(pcl_pwclo PUBLIC ${PCL_DEFINITIONS})
   set_target_properties(pcl_pwclo PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# Command-line tools: src/tools/core/<name>.cpp (no PCL) and src/tools/pcl/<name>.cpp (PCL).
+# Command-line tools: src/tools/net/<name>.cpp (no PCL) and src/tools/pcl/<name>.cpp (PCL).
 # Each file is one executable named after it.
 # ---------------------------------------------------------------------------------------------
 function(pwclo_add_tools dir)
@@ -139,7 +139,7 @@ function(pwclo_add_tools dir)
     install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endforeach()
 endfunction()
-pwclo_add_tools(core pwclo_core)
+pwclo_add_tools(net pwclo_net)
 if(PWCLO_WITH_PCL)
   pwclo_add_tools(pcl pcl_pwclo)
 endif()
@@ -159,9 +159,9 @@ if(PWCLO_BUILD_TESTS)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# Install and package config: find_package(pcl_pwclo) -> pcl_pwclo::pcl_pwclo, pcl_pwclo::pwclo_core
+# Install and package config: find_package(pcl_pwclo) -> pcl_pwclo::pcl_pwclo, pcl_pwclo::pwclo_net
 # ---------------------------------------------------------------------------------------------
-set(PWCLO_EXPORT_TARGETS pwclo_base pwclo_core)
+set(PWCLO_EXPORT_TARGETS pwclo_base pwclo_net)
 if(PWCLO_WITH_PCL)
   list(APPEND PWCLO_EXPORT_TARGETS pcl_pwclo)
 endif()
@@ -173,7 +173,7 @@ install(TARGETS ${PWCLO_EXPORT_TARGETS} EXPORT pcl_pwcloTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The installed headers: everything under include/ (the public API; the libtorch modules are
-# internal to pwclo_core and live in src/nn and src/train). A public header must compile with what
+# internal to pwclo_net and live in src/nn and src/train). A public header must compile with what
 # find_package(pcl_pwclo) gives a downstream project (Eigen, and PCL for the adapter), so one that
 # includes libtorch is a configuration error (test/package compiles each installed header alone).
 file(GLOB_RECURSE PWCLO_HEADERS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include CONFIGURE_DEPENDS

@@ -1,14 +1,14 @@
 # Benchmarks (-DPWCLO_BUILD_BENCHMARKS=ON): figures, never timed tests.
 #   bench_pwclo_forward   the full network's forward split by stage, FPS and kNN alone, FLOP rate
 add_executable(bench_pwclo_forward bench_pwclo_forward.cpp)
-target_link_libraries(bench_pwclo_forward PRIVATE pwclo_core pwclo::torch pwclo::malloc)
+target_link_libraries(bench_pwclo_forward PRIVATE pwclo_net pwclo::torch pwclo::malloc)
 target_include_directories(bench_pwclo_forward PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the internal nn/ headers
 pwclo_use_torch_pch(bench_pwclo_forward)
 set_source_files_properties(bench_pwclo_forward.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS OFF)
 
 #   bench_train_step      one training step split into forward stages, loss, backward, Adam; the loader
 add_executable(bench_train_step bench_train_step.cpp)
-target_link_libraries(bench_train_step PRIVATE pwclo_core pwclo::torch pwclo::malloc)
+target_link_libraries(bench_train_step PRIVATE pwclo_net pwclo::torch pwclo::malloc)
 target_include_directories(bench_train_step PRIVATE ${PROJECT_SOURCE_DIR}/src)
 pwclo_use_torch_pch(bench_train_step)
 set_source_files_properties(bench_train_step.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS OFF)

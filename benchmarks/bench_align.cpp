@@ -35,14 +35,14 @@ struct Pair {
 const Pair& pair() {
   static const Pair p = [] {
     std::string root = std::getenv("PWCLO_BENCH_DATA") ? std::getenv("PWCLO_BENCH_DATA") : "/tmp/pwclo_bench_data";
-    if (!std::filesystem::exists(pwclo::kittiScanPath(root, "00", 1))) {
+    if (!std::filesystem::exists(pcl_pwclo::kittiScanPath(root, "00", 1))) {
       const std::string cmd =
           std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --out " + root + " --frames 2 --seed 7 --quiet --overwrite";
       if (std::system(cmd.c_str()) != 0) std::abort();
     }
     Pair q;
-    q.target = pcl_pwclo::loadCloudXYZ(pwclo::kittiScanPath(root, "00", 0));
-    q.source = pcl_pwclo::loadCloudXYZ(pwclo::kittiScanPath(root, "00", 1));
+    q.target = pcl_pwclo::loadCloudXYZ(pcl_pwclo::kittiScanPath(root, "00", 0));
+    q.source = pcl_pwclo::loadCloudXYZ(pcl_pwclo::kittiScanPath(root, "00", 1));
     pcl::VoxelGrid<pcl::PointXYZ> grid;
     grid.setLeafSize(0.25f, 0.25f, 0.25f);
     q.source_ds.reset(new Cloud);

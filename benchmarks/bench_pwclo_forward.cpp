@@ -16,11 +16,11 @@
 #include "nn/ops.h"
 #include "nn/pwclo_net.h"
 #include "pcl_pwclo/nn/pose_estimator.h"
-#include "pcl_pwclo/util/blas_kernels.h"
 #include "pcl_pwclo/util/clock.h"
+#include "util/blas_kernels.h"
 
-using namespace pwclo::nn;
-using pwclo::nowMs;
+using namespace pcl_pwclo::nn;
+using pcl_pwclo::nowMs;
 
 namespace {
 torch::Tensor scan(int n, int seed) {
@@ -58,14 +58,14 @@ int main(int argc, char** argv) {
     }
   }
   if (threads > 0) torch::set_num_threads(threads);
-  if (!malloc_default) pwclo::tuneAllocatorForInference();
+  if (!malloc_default) pcl_pwclo::tuneAllocatorForInference();
   const torch::Device dev(device);
   std::printf("PWCLO-Net forward benchmark: mode %s, N = 8192, batch 1, %d torch threads, device %s, %s\n",
               mode.c_str(), torch::get_num_threads(), device.c_str(),
               plain ? "plain layers" : "split first layers + folded BN");
   std::printf("allocator: %s\n", malloc_default ? "glibc defaults" : "tuneAllocatorForInference()");
   std::printf("BLAS: OpenBLAS core %s\n",
-              pwclo::openblasCoreName().empty() ? "- (not OpenBLAS)" : pwclo::openblasCoreName().c_str());
+              pcl_pwclo::openblasCoreName().empty() ? "- (not OpenBLAS)" : pcl_pwclo::openblasCoreName().c_str());
   torch::NoGradGuard ng;
 
   auto median = [](std::vector<double> v) {

@@ -32,7 +32,7 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using pwclo::SE3;
+using pcl_pwclo::SE3;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 struct Row {
@@ -47,10 +47,10 @@ double quantile(std::vector<double> v, double q) {
 }
 
 void record(Row& row, double ms, const SE3& estimate, const SE3& truth) {
-  const SE3 e = pwclo::inverse(truth) * estimate;
+  const SE3 e = pcl_pwclo::inverse(truth) * estimate;
   row.ms.push_back(ms);
   row.t_cm.push_back(100.0 * e.topRightCorner<3, 1>().norm());
-  row.r_deg.push_back(pwclo::rotationAngle(e) * 180.0 / M_PI);
+  row.r_deg.push_back(pcl_pwclo::rotationAngle(e) * 180.0 / M_PI);
 }
 
 double msSince(Clock::time_point t0) {
@@ -59,8 +59,9 @@ double msSince(Clock::time_point t0) {
 
 /// The network's error, roughly: 0.12 m and 0.5 deg (about 4x the shipped model's p95).
 SE3 networkLikeStart(const SE3& truth) {
-  return truth * pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3(0.3, 0.2, 1.0).normalized(), 0.5 * M_PI / 180),
-                                pwclo::Vec3(0.09, -0.07, 0.03));
+  return truth *
+         pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3(0.3, 0.2, 1.0).normalized(), 0.5 * M_PI / 180),
+                            pcl_pwclo::Vec3(0.09, -0.07, 0.03));
 }
 
 }  // namespace
@@ -94,21 +95,21 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
 
-  std::vector<pwclo::Scan> scans;
+  std::vector<pcl_pwclo::Scan> scans;
   std::vector<SE3> truth;  // truth[j]: scan j into scan j-1
   if (data.empty()) {
-    pwclo::synth::WorldOptions o;
+    pcl_pwclo::synth::WorldOptions o;
     o.preset = preset;
     o.frames = pairs + 1;
     o.seed = 9001;
-    const pwclo::synth::World world(o);
+    const pcl_pwclo::synth::World world(o);
     const auto poses = world.lidarPoses();
     for (std::size_t j = 0; j <= pairs; ++j) {
       scans.push_back(world.scan(j).scan);
-      truth.push_back(j ? SE3(pwclo::inverse(poses[j - 1]) * poses[j]) : SE3(SE3::Identity()));
+      truth.push_back(j ? SE3(pcl_pwclo::inverse(poses[j - 1]) * poses[j]) : SE3(SE3::Identity()));
     }
   } else {
-    const pwclo::KittiSequence seq(data, sequence);
+    const pcl_pwclo::KittiSequence seq(data, sequence);
     for (std::size_t j = first; j <= first + pairs && j < seq.size(); ++j) {
       scans.push_back(seq.scan(j));
       truth.push_back(j > first ? seq.relativeLidar(j) : SE3(SE3::Identity()));
@@ -154,7 +155,7 @@ int main(int argc, char** argv) {
     }
     rows.push_back(row);
   }
-  const std::string model_path = !model.empty() ? model : pwclo::defaultModelPath();
+  const std::string model_path = !model.empty() ? model : pcl_pwclo::defaultModelPath();
   if (model != "none") {
     for (bool refine : {false, true}) {
       Row row{refine ? "network + default refinement" : "network alone", {}, {}, {}};

@@ -25,11 +25,11 @@
 #include "nn/pwclo_net.h"
 #include "pcl_pwclo/dataset/pair_loader.h"
 #include "pcl_pwclo/nn/pose_estimator.h"
-#include "pcl_pwclo/util/blas_kernels.h"
 #include "pcl_pwclo/util/clock.h"
+#include "util/blas_kernels.h"
 
-using namespace pwclo::nn;
-using pwclo::nowMs;
+using namespace pcl_pwclo::nn;
+using pcl_pwclo::nowMs;
 
 namespace {
 torch::Tensor scans(int64_t b, int64_t n, int seed) {
@@ -105,12 +105,12 @@ StepTimes measure(int64_t n, int64_t batch, int steps) {
 }
 
 double loaderMsPerBatch(const std::string& root, int64_t n, int64_t batch, int batches) {
-  pwclo::PreprocessOptions pre;
+  pcl_pwclo::PreprocessOptions pre;
   pre.num_points = int(n);
-  pwclo::PairDataset data(root, {"00"}, pre);
-  pwclo::PairLoaderOptions lo;
+  pcl_pwclo::PairDataset data(root, {"00"}, pre);
+  pcl_pwclo::PairLoaderOptions lo;
   lo.batch_size = std::size_t(batch);
-  pwclo::PairLoader loader(data, lo);
+  pcl_pwclo::PairLoader loader(data, lo);
   loader.next();  // the workers' start
   const double t0 = nowMs();
   for (int i = 0; i < batches; ++i) loader.next();
@@ -187,13 +187,13 @@ int main(int argc, char** argv) {
     }
   }
   if (threads > 0) torch::set_num_threads(threads);
-  pwclo::tuneAllocatorForInference();  // as pwclo_train
+  pcl_pwclo::tuneAllocatorForInference();  // as pwclo_train
   std::printf(
       "PWCLO-Net training step: paper mode scaled to N, train mode, Adam, %d torch threads, %d measured steps "
       "after one warm-up (ms per step, medians would need more steps: run twice and compare)\n",
       torch::get_num_threads(), steps);
   std::printf("BLAS: OpenBLAS core %s\n",
-              pwclo::openblasCoreName().empty() ? "- (not OpenBLAS)" : pwclo::openblasCoreName().c_str());
+              pcl_pwclo::openblasCoreName().empty() ? "- (not OpenBLAS)" : pcl_pwclo::openblasCoreName().c_str());
   for (const int64_t n : parseList(points)) {
     for (const int64_t b : parseList(batches)) {
       const StepTimes t = measure(n, b, steps);

@@ -1,4 +1,4 @@
-# libtorch for pwclo_core.
+# libtorch for pwclo_net.
 #
 # Provides the interface target `pwclo::torch` and the function `pwclo_use_torch_pch(target)`.
 # Looks for an upstream/Debian TorchConfig.cmake first (give -DTorch_DIR=... for a CUDA libtorch

@@ -1,1 +1,1 @@
-// Placeholder source of pwclo_core while src/nn and src/train are empty.
+// Placeholder source of pwclo_net while src/nn and src/train are empty.

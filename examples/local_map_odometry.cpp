@@ -17,12 +17,12 @@ int main(int argc, char** argv) {
     const auto folder = pcl_pwclo::makeScanFolder(argv[1]);
     pcl_pwclo::LocalMapOdometry odometry;
     if (argc > 3) odometry.network().setModelPath(argv[3]);
-    std::vector<pwclo::SE3> poses;
+    std::vector<pcl_pwclo::SE3> poses;
     for (std::size_t j = 0; j < folder->size(); ++j) {
       const Eigen::Matrix4f pose = odometry.registerScan(pcl_pwclo::toCloudXYZ(folder->scan(j)));
       poses.push_back(pose.cast<double>());
     }
-    pwclo::writePosesKitti(std::string(argv[2]) + ".txt", poses);
+    pcl_pwclo::writePosesKitti(std::string(argv[2]) + ".txt", poses);
     std::cout << poses.size() << " poses, " << odometry.getMapSize() << " map points -> " << argv[2] << ".txt\n";
     return 0;
   } catch (const std::exception& e) {

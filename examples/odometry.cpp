@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     // Recommended for a ground vehicle: pitch, roll and height from the road planes (no road: the
     // network's, with a PCL_WARN).
     reg.setGroundAlignment(true);
-    std::vector<pwclo::SE3> poses{pwclo::SE3::Identity()};
+    std::vector<pcl_pwclo::SE3> poses{pcl_pwclo::SE3::Identity()};
     std::vector<double> times{0.0};
     for (std::size_t j = 0; j < folder->size(); ++j) {
       Cloud::Ptr cloud = pcl_pwclo::toCloudXYZ(folder->scan(j));
@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
       times.push_back(0.1 * double(j));
       reg.swapSourceAndTarget();  // scan j (already encoded) is the next target
     }
-    pwclo::writePosesKitti(std::string(argv[2]) + ".txt", poses);
-    pwclo::writePosesTum(std::string(argv[2]) + ".tum", poses, times);
+    pcl_pwclo::writePosesKitti(std::string(argv[2]) + ".txt", poses);
+    pcl_pwclo::writePosesTum(std::string(argv[2]) + ".tum", poses, times);
     std::cout << poses.size() << " poses, " << reg.getEncodeCount() << " clouds encoded -> " << argv[2]
               << ".txt/.tum\n";
     return 0;

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     // Scan-to-map.
     pcl::registration::MetaRegistration<Point> meta;
     meta.setRegistration(make());
-    std::vector<pwclo::SE3> poses_incremental, poses_meta;
+    std::vector<pcl_pwclo::SE3> poses_incremental, poses_meta;
     for (std::size_t j = 0; j < frames; ++j) {
       const Cloud::Ptr cloud = pcl_pwclo::toCloudXYZ(folder->scan(j));
       if (!incremental.registerCloud(cloud)) throw std::runtime_error("scan " + std::to_string(j) + ": not registered");
@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
       poses_incremental.push_back(incremental.getAbsoluteTransform().cast<double>());
       poses_meta.push_back(meta.getAbsoluteTransform().cast<double>());
     }
-    pwclo::writePosesKitti(std::string(argv[2]) + "_incremental.txt", poses_incremental);
-    pwclo::writePosesKitti(std::string(argv[2]) + "_meta.txt", poses_meta);
+    pcl_pwclo::writePosesKitti(std::string(argv[2]) + "_incremental.txt", poses_incremental);
+    pcl_pwclo::writePosesKitti(std::string(argv[2]) + "_meta.txt", poses_meta);
     std::cout << frames << " scans: " << argv[2] << "_incremental.txt (IncrementalRegistration), " << argv[2]
               << "_meta.txt (MetaRegistration, map of " << meta.getMetaCloud()->size() << " points)\n";
     return 0;

@@ -52,7 +52,7 @@ foreach(src ${targets})
   elseif(name MATCHES "^fuzz_cli_")
     # The tools' command lines (src/tools/*/<tool>_cli.h), parsed in process.
     # (pwclo_odometry's options hold pcl_baselines.h's BaselineOptions: PCL's headers, no PCL code.)
-    target_include_directories(${name} PRIVATE ${ROOT}/src/tools/core ${ROOT}/src/tools/pcl ${PCL_INCLUDE_DIRS})
+    target_include_directories(${name} PRIVATE ${ROOT}/src/tools/net ${ROOT}/src/tools/pcl ${PCL_INCLUDE_DIRS})
     target_compile_definitions(${name} PRIVATE ${PCL_DEFINITIONS})
     target_link_libraries(${name} PRIVATE CLI11::CLI11)
   endif()

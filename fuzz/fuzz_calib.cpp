@@ -5,6 +5,6 @@
 #include "pcl_pwclo/dataset/kitti.h"
 
 PWCLO_FUZZ_TARGET({
-  const auto calib = pwclo::parseCalibration(input, "calib.txt");
+  const auto calib = pcl_pwclo::parseCalibration(input, "calib.txt");
   if (!calib.Tr.allFinite()) std::abort();
 })

@@ -24,8 +24,8 @@ PWCLO_FUZZ_TARGET({
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   CLI::App app;
-  pwclo_tools::OdometryArgs parsed;
-  pwclo_tools::setupOdometryCli(app, parsed);
+  pcl_pwclo::tools::OdometryArgs parsed;
+  pcl_pwclo::tools::setupOdometryCli(app, parsed);
   try {
     app.parse(static_cast<int>(argv.size()), argv.data());
   } catch (const CLI::ParseError&) {

@@ -1,4 +1,4 @@
-// Shared by the fuzz targets: the contract is "a result or a pwclo::Error, nothing else".
+// Shared by the fuzz targets: the contract is "a result or a pcl_pwclo::Error, nothing else".
 #pragma once
 
 #include <cstddef>
@@ -8,14 +8,14 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/logging.h"
 
-#define PWCLO_FUZZ_TARGET(body)                                                         \
-  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {   \
-    static const bool quiet = (pwclo::setWarningSink([](const std::string&) {}), true); \
-    (void)quiet;                                                                        \
-    const std::string input(reinterpret_cast<const char*>(data), size);                 \
-    try {                                                                               \
-      body;                                                                             \
-    } catch (const pwclo::Error&) {                                                     \
-    }                                                                                   \
-    return 0;                                                                           \
+#define PWCLO_FUZZ_TARGET(body)                                                             \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {       \
+    static const bool quiet = (pcl_pwclo::setWarningSink([](const std::string&) {}), true); \
+    (void)quiet;                                                                            \
+    const std::string input(reinterpret_cast<const char*>(data), size);                     \
+    try {                                                                                   \
+      body;                                                                                 \
+    } catch (const pcl_pwclo::Error&) {                                                     \
+    }                                                                                       \
+    return 0;                                                                               \
   }

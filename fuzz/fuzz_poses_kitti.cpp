@@ -5,7 +5,7 @@
 #include "pcl_pwclo/dataset/kitti.h"
 
 PWCLO_FUZZ_TARGET({
-  const auto poses = pwclo::parsePosesKitti(input, "fuzz.txt");
+  const auto poses = pcl_pwclo::parsePosesKitti(input, "fuzz.txt");
   for (const auto& P : poses)
     if (!P.allFinite()) std::abort();  // the parser promises finite poses
 })

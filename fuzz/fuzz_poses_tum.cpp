@@ -6,6 +6,6 @@
 
 PWCLO_FUZZ_TARGET({
   std::vector<double> times;
-  const auto poses = pwclo::parsePosesTum(input, "fuzz.tum", &times);
+  const auto poses = pcl_pwclo::parsePosesTum(input, "fuzz.tum", &times);
   if (poses.size() != times.size()) std::abort();
 })

@@ -2,4 +2,4 @@
 #include "fuzz_common.h"
 #include "pcl_pwclo/dataset/kitti.h"
 
-PWCLO_FUZZ_TARGET({ pwclo::parseTimes(input, "times.txt"); })
+PWCLO_FUZZ_TARGET({ pcl_pwclo::parseTimes(input, "times.txt"); })

@@ -5,6 +5,6 @@
 #include "pcl_pwclo/dataset/kitti.h"
 
 PWCLO_FUZZ_TARGET({
-  const auto scan = pwclo::parseVelodyneBin(input, "scan.bin");
+  const auto scan = pcl_pwclo::parseVelodyneBin(input, "scan.bin");
   if (static_cast<std::size_t>(scan.rows()) * 16 != input.size()) std::abort();
 })

@@ -1,5 +1,5 @@
 // The header of a model weight file (magic, format version, ModelConfig text; weights_format.h):
-// a config or a pwclo::Error. Every accepted config passes validate() again and round-trips
+// a config or a pcl_pwclo::Error. Every accepted config passes validate() again and round-trips
 // through serialize() (the loader compares configs by their text).
 #include <cstdlib>
 
@@ -7,10 +7,10 @@
 #include "pcl_pwclo/nn/weights_format.h"
 
 PWCLO_FUZZ_TARGET({
-  pwclo::nn::WeightsReader reader(input, "model.pwclo");
-  const auto config = pwclo::nn::parseWeightsHeader(reader);
+  pcl_pwclo::nn::WeightsReader reader(input, "model.pwclo");
+  const auto config = pcl_pwclo::nn::parseWeightsHeader(reader);
   config.validate();
   if (reader.offset() > input.size()) std::abort();
-  const auto again = pwclo::nn::ModelConfig::deserialize(config.serialize(), "round trip");
+  const auto again = pcl_pwclo::nn::ModelConfig::deserialize(config.serialize(), "round trip");
   if (again.serialize() != config.serialize()) std::abort();
 })

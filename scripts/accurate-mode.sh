@@ -76,7 +76,7 @@ case "$split" in
         files=()
         for row in "${rows[@]}"; do files+=("$out/real/results/${row%%|*}/$s.txt"); done
         echo "real $s:"
-        python3 tools/analysis/pair_errors.py "$real/poses/$s.txt" "${files[@]}"
+        python3 analysis/pair_errors.py "$real/poses/$s.txt" "${files[@]}"
       done | tee "$out/real/pairs.txt"
     fi ;;
 esac

@@ -4,8 +4,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 jobs=$(nproc)
-# Every document the code and docs cite is in the repository (docs/, tools/reference/).
+# Every document the code and docs cite is in the repository (docs/, analysis/reference/).
 scripts/check-doc-citations.sh
+# No room (folder) of the library includes one that includes it back (docs/where-things-are.md).
+scripts/check-rooms.py
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPWCLO_BUILD_TESTS=ON -DPWCLO_BUILD_EXAMPLES=ON -DPWCLO_WITH_PCL=ON
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" -j "$jobs" --output-on-failure --timeout 1200

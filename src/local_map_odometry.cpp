@@ -15,20 +15,20 @@ LocalMapOdometry::~LocalMapOdometry() = default;
 
 void LocalMapOdometry::setRefinementOptions(const RefinementOptions& o) {
   if (o.method == Refinement::kPclGICP) {
-    throw pwclo::Error(
+    throw pcl_pwclo::Error(
         "LocalMapOdometry: the registration against the map needs this project's gicp, vgicp or "
         "point-to-plane, not pcl-gicp");
   }
   refinement_.setOptions(o);
 }
 
-void LocalMapOdometry::setMapOptions(const pwclo::geometric::LocalMapOptions& o) {
-  map_ = pwclo::geometric::LocalMap(o);
+void LocalMapOdometry::setMapOptions(const pcl_pwclo::geometric::LocalMapOptions& o) {
+  map_ = pcl_pwclo::geometric::LocalMap(o);
 }
 
 void LocalMapOdometry::setInsertWeight(float w) {
   if (!(w >= 0.0f && w <= 1.0f))
-    throw pwclo::Error("LocalMapOdometry: the insertion weight must be in [0, 1], got " + std::to_string(w));
+    throw pcl_pwclo::Error("LocalMapOdometry: the insertion weight must be in [0, 1], got " + std::to_string(w));
   insert_weight_ = w;
 }
 
@@ -37,16 +37,16 @@ void LocalMapOdometry::reset() {
   has_previous_ = false;
   converged_ = false;
   start_ = -1;
-  pose_ = motion_ = pwclo::SE3::Identity();
+  pose_ = motion_ = pcl_pwclo::SE3::Identity();
 }
 
 Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
-  if (!scan || scan->empty()) throw pwclo::Error("LocalMapOdometry::registerScan: the scan is empty");
+  if (!scan || scan->empty()) throw pcl_pwclo::Error("LocalMapOdometry::registerScan: the scan is empty");
   // The points the network's registration takes (finite, beyond its minimum range).
   refinement_.setSource(detail::toXYZ(*scan, detail::usableRows(*scan, nullptr, network_.getMinimumRange(), "scan")));
   if (!has_previous_) {  // the pose, motion and start are still reset()'s
     network_.setInputTarget(scan);
-    map_.insert(refinement_.sourceGeometry(), pwclo::SE3::Identity());
+    map_.insert(refinement_.sourceGeometry(), pcl_pwclo::SE3::Identity());
     has_previous_ = converged_ = true;
     return getPose();
   }
@@ -54,16 +54,16 @@ Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
   network_.setInputSource(scan);
   Cloud aligned;
   network_.align(aligned);
-  const pwclo::SE3 net =
-      network_.hasConverged() ? pwclo::SE3(network_.getFinalTransformation().cast<double>()) : motion_;
+  const pcl_pwclo::SE3 net =
+      network_.hasConverged() ? pcl_pwclo::SE3(network_.getFinalTransformation().cast<double>()) : motion_;
   const std::vector<float> weights = refinement_.maskWeights(*network_.getEmbeddingMask());
-  const pwclo::SE3 from_network = pose_ * net, from_velocity = pose_ * motion_;
+  const pcl_pwclo::SE3 from_network = pose_ * net, from_velocity = pose_ * motion_;
   const MaskWeightedRefinement::Result r = refinement_.refineAgainst(
       map_.geometry(), from_network.cast<float>(), weights, {Eigen::Matrix4f(from_velocity.cast<float>())});
   converged_ = r.valid;
   start_ = r.valid ? r.start : -1;
-  const pwclo::SE3 pose = r.valid ? pwclo::SE3(r.transform.cast<double>()) : from_network;
-  motion_ = pwclo::inverse(pose_) * pose;
+  const pcl_pwclo::SE3 pose = r.valid ? pcl_pwclo::SE3(r.transform.cast<double>()) : from_network;
+  motion_ = pcl_pwclo::inverse(pose_) * pose;
   pose_ = pose;
   map_.insert(refinement_.sourceGeometry(), pose_, weights, insert_weight_);
   network_.swapSourceAndTarget();  // this scan, encoded once, is the next pair's target
@@ -73,7 +73,7 @@ Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
 LocalMapOdometry::Cloud::Ptr LocalMapOdometry::getMap() const {
   Cloud::Ptr cloud(new Cloud);
   if (map_.empty()) return cloud;
-  const pwclo::Points& pts = map_.geometry().points();
+  const pcl_pwclo::Points& pts = map_.geometry().points();
   cloud->resize(std::size_t(pts.rows()));
   for (Eigen::Index i = 0; i < pts.rows(); ++i) (*cloud)[std::size_t(i)].getVector3fMap() = pts.row(i).transpose();
   return cloud;

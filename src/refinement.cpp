@@ -14,7 +14,7 @@
 #include "pcl_pwclo/util/error.h"
 
 namespace pcl_pwclo {
-namespace geo = pwclo::geometric;
+namespace geo = pcl_pwclo::geometric;
 namespace {
 
 /// Starts closer than this to an earlier one are not refined again: well inside the coarse pass's
@@ -38,8 +38,9 @@ class CovarianceGicp : public pcl::GeneralizedIterativeClosestPoint<pcl::PointXY
 constexpr float kMinWeight = 1e-3f;
 
 bool sameStart(const Eigen::Matrix4f& a, const Eigen::Matrix4f& b) {
-  const pwclo::SE3 d = pwclo::inverse(a.cast<double>()) * b.cast<double>();
-  return d.topRightCorner<3, 1>().norm() < kSameStartTranslationM && pwclo::rotationAngle(d) < kSameStartRotationRad;
+  const pcl_pwclo::SE3 d = pcl_pwclo::inverse(a.cast<double>()) * b.cast<double>();
+  return d.topRightCorner<3, 1>().norm() < kSameStartTranslationM &&
+         pcl_pwclo::rotationAngle(d) < kSameStartRotationRad;
 }
 
 geo::Residual residualOf(Refinement r) {
@@ -76,7 +77,7 @@ Refinement parseRefinement(const std::string& name) {
                        Refinement::kPclGICP}) {
     if (name == refinementName(r)) return r;
   }
-  throw pwclo::Error("unknown refinement '" + name + "'; choose none, point-to-plane, gicp, vgicp or pcl-gicp");
+  throw pcl_pwclo::Error("unknown refinement '" + name + "'; choose none, point-to-plane, gicp, vgicp or pcl-gicp");
 }
 
 std::string startsName(RefinementOptions::Starts s) {
@@ -95,11 +96,11 @@ RefinementOptions::Starts parseStarts(const std::string& name) {
   for (S s : {S::kAll, S::kNetwork, S::kOthers}) {
     if (name == startsName(s)) return s;
   }
-  throw pwclo::Error("unknown refinement starts '" + name + "'; choose all, network or guess");
+  throw pcl_pwclo::Error("unknown refinement starts '" + name + "'; choose all, network or guess");
 }
 
 void validate(const RefinementOptions& o) {
-  auto fail = [](const std::string& what) { throw pwclo::Error("refinement: " + what); };
+  auto fail = [](const std::string& what) { throw pcl_pwclo::Error("refinement: " + what); };
   if (o.max_iterations < 1) fail("the iterations must be at least 1, got " + std::to_string(o.max_iterations));
   if (!(o.voxel_m > 0) || !std::isfinite(o.voxel_m))
     fail("the voxel size must be > 0 m, got " + std::to_string(o.voxel_m));
@@ -169,14 +170,14 @@ void MaskWeightedRefinement::swap() {
 }
 
 void MaskWeightedRefinement::requireCloud(const std::unique_ptr<Prepared>& slot, const char* which) {
-  if (!slot) throw pwclo::Error(std::string("refinement: no ") + which + " cloud; set it before refining");
+  if (!slot) throw pcl_pwclo::Error(std::string("refinement: no ") + which + " cloud; set it before refining");
 }
 
 MaskWeightedRefinement::Prepared& MaskWeightedRefinement::prepared(std::unique_ptr<Prepared>& slot, const char* which) {
   requireCloud(slot, which);
   Prepared& p = *slot;
   if (p.geometry) return p;
-  pwclo::Points raw(Eigen::Index(p.raw->size()), 3);
+  pcl_pwclo::Points raw(Eigen::Index(p.raw->size()), 3);
   for (std::size_t i = 0; i < p.raw->size(); ++i) raw.row(Eigen::Index(i)) = (*p.raw)[i].getVector3fMap().transpose();
   p.geometry = std::make_unique<geo::ScanGeometry>(
       raw, geo::GeometryOptions{options_.voxel_m, options_.neighbours, options_.covariance_cell_m});
@@ -186,7 +187,7 @@ MaskWeightedRefinement::Prepared& MaskWeightedRefinement::prepared(std::unique_p
 
 const MaskWeightedRefinement::Cloud::Ptr& MaskWeightedRefinement::pclPoints(Prepared& p) {
   if (p.points) return p.points;
-  const pwclo::Points& pts = p.geometry->points();
+  const pcl_pwclo::Points& pts = p.geometry->points();
   p.points.reset(new Cloud);
   p.points->resize(std::size_t(pts.rows()));
   for (Eigen::Index i = 0; i < pts.rows(); ++i) (*p.points)[std::size_t(i)].getVector3fMap() = pts.row(i).transpose();
@@ -198,10 +199,10 @@ const MaskWeightedRefinement::Cloud& MaskWeightedRefinement::sourcePoints() {
 }
 
 std::vector<float> MaskWeightedRefinement::maskWeights(const Mask& mask) {
-  const pwclo::Points& points = prepared(source_, "source").geometry->points();
+  const pcl_pwclo::Points& points = prepared(source_, "source").geometry->points();
   std::vector<float> w(std::size_t(points.rows()), 1.0f);
   if (mask.empty()) return w;
-  pwclo::Points mask_points(Eigen::Index(mask.size()), 3);
+  pcl_pwclo::Points mask_points(Eigen::Index(mask.size()), 3);
   for (std::size_t i = 0; i < mask.size(); ++i) mask_points.row(Eigen::Index(i)) = mask[i].getVector3fMap().transpose();
   const geo::KdTree tree(std::move(mask_points));
   const float uniform = float(mask.size());  // M * w = 1 for a uniform softmax over the M points
@@ -231,7 +232,7 @@ std::string MaskWeightedRefinement::prepareOrFailure(std::unique_ptr<Prepared>& 
   try {  // a cloud beyond the voxel grid's range: the refinement gives up, the network's estimate stands
     prepared(slot, which);
     return {};
-  } catch (const pwclo::Error& e) {
+  } catch (const pcl_pwclo::Error& e) {
     return e.what();
   }
 }
@@ -253,7 +254,7 @@ MaskWeightedRefinement::Result MaskWeightedRefinement::refineAgainst(const geo::
                                                                      const std::vector<Eigen::Matrix4f>& other_starts) {
   if (options_.method == Refinement::kNone) return unrefined(initial);
   if (options_.method == Refinement::kPclGICP) {
-    throw pwclo::Error(
+    throw pcl_pwclo::Error(
         "refinement: against a prepared target (a local map) it needs this project's registration "
         "(gicp, vgicp or point-to-plane), not pcl-gicp");
   }

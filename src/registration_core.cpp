@@ -15,32 +15,33 @@ namespace pcl_pwclo {
 double groundCutForSensorHeight(double height_m) {
   constexpr double kClearanceM = 0.55;  // KITTI: the cut at -1.18 m for the sensor 1.73 m up
   if (!(height_m > 0.0 && height_m <= 10.0))
-    throw pwclo::Error(
+    throw pcl_pwclo::Error(
         "sensor height " + std::to_string(height_m) +
         " m: give the sensor's height above the road in metres, more than 0 and at most 10 (KITTI: 1.73)");
   return kClearanceM - height_m;
 }
 
-using pwclo::SE3;
+using pcl_pwclo::SE3;
 
 struct RegistrationCore::Slot {
-  pwclo::Scan raw;
+  pcl_pwclo::Scan raw;
   bool sampled = false;
-  pwclo::Points samples;                     // preprocessed, in the cloud's own frame
-  pwclo::EncodedCloud encoded;               // pyramid of `samples` (unwarped), when computed
-  pwclo::EncodedCloud encoded_mirrored;      // pyramid of `samples` mirrored (y -> -y), when computed
-  std::optional<pwclo::GroundPlane> ground;  // the road plane of `raw` (ground_alignment), when fitted
+  pcl_pwclo::Points samples;                     // preprocessed, in the cloud's own frame
+  pcl_pwclo::EncodedCloud encoded;               // pyramid of `samples` (unwarped), when computed
+  pcl_pwclo::EncodedCloud encoded_mirrored;      // pyramid of `samples` mirrored (y -> -y), when computed
+  std::optional<pcl_pwclo::GroundPlane> ground;  // the road plane of `raw` (ground_alignment), when fitted
 };
 
 namespace {
 
 /// Models are loaded once per (file, device) and shared read-only between registration objects.
-std::shared_ptr<const pwclo::PoseEstimator> sharedModel(const std::string& path, const pwclo::EstimatorOptions& o) {
-  static pwclo::SharedCache<std::pair<std::string, std::string>, pwclo::PoseEstimator> cache;
+std::shared_ptr<const pcl_pwclo::PoseEstimator> sharedModel(const std::string& path,
+                                                            const pcl_pwclo::EstimatorOptions& o) {
+  static pcl_pwclo::SharedCache<std::pair<std::string, std::string>, pcl_pwclo::PoseEstimator> cache;
   std::error_code ec;
   const std::string key_path = std::filesystem::weakly_canonical(path, ec).string();
   return cache.get(std::make_pair(ec ? path : key_path, o.device),
-                   [&] { return std::make_shared<const pwclo::PoseEstimator>(path, o); });
+                   [&] { return std::make_shared<const pcl_pwclo::PoseEstimator>(path, o); });
 }
 
 bool isIdentity(const SE3& T) {
@@ -50,14 +51,15 @@ bool isIdentity(const SE3& T) {
 /// The midpoint of `direct` and `mirrored` brought back (mirrorY): the whole pose, or (kRotation)
 /// the rotation only, the translation `direct`'s.
 SE3 mirrorMidpoint(const SE3& direct, const SE3& mirrored, MirrorPart part) {
-  SE3 mid = pwclo::interpolatePose(direct, pwclo::mirrorY(mirrored), 0.5);
+  SE3 mid = pcl_pwclo::interpolatePose(direct, pcl_pwclo::mirrorY(mirrored), 0.5);
   if (part == MirrorPart::kRotation) mid.topRightCorner<3, 1>() = direct.topRightCorner<3, 1>();
   return mid;
 }
 
 /// The direct estimate averaged with the mirrored one (RegistrationOptions::mirror_average): the
 /// output transform and each level's; the mask and the raw outputs stay the direct run's.
-pwclo::PoseEstimate mirrorAveraged(pwclo::PoseEstimate direct, const pwclo::PoseEstimate& mirrored, MirrorPart part) {
+pcl_pwclo::PoseEstimate mirrorAveraged(pcl_pwclo::PoseEstimate direct, const pcl_pwclo::PoseEstimate& mirrored,
+                                       MirrorPart part) {
   direct.transform = mirrorMidpoint(direct.transform, mirrored.transform, part);
   for (std::size_t l = 0; l < direct.level_transforms.size(); ++l)
     if (direct.has_level[l])
@@ -74,9 +76,9 @@ void RegistrationCore::loadModel() {
   if (model_) return;
   // Before the cache: a cached model would skip the estimator's own setting (setNumThreads(n)
   // then held only for the first object of a model).
-  if (options_.threads > 0) pwclo::setInferenceThreads(options_.threads);
-  const std::string path = options_.model_path.empty() ? pwclo::defaultModelPath() : options_.model_path;
-  pwclo::EstimatorOptions o;
+  if (options_.threads > 0) pcl_pwclo::setInferenceThreads(options_.threads);
+  const std::string path = options_.model_path.empty() ? pcl_pwclo::defaultModelPath() : options_.model_path;
+  pcl_pwclo::EstimatorOptions o;
   o.device = options_.device;
   o.threads = options_.threads;
   model_ = sharedModel(path, o);
@@ -86,16 +88,16 @@ void RegistrationCore::invalidate() {
   model_.reset();
   for (Slot* s : {source_.get(), target_.get()}) {
     s->sampled = false;
-    s->encoded = pwclo::EncodedCloud();
-    s->encoded_mirrored = pwclo::EncodedCloud();
+    s->encoded = pcl_pwclo::EncodedCloud();
+    s->encoded_mirrored = pcl_pwclo::EncodedCloud();
     s->ground.reset();
   }
 }
 
-void RegistrationCore::setSource(pwclo::Scan scan) {
+void RegistrationCore::setSource(pcl_pwclo::Scan scan) {
   *source_ = Slot{std::move(scan)};
 }
-void RegistrationCore::setTarget(pwclo::Scan scan) {
+void RegistrationCore::setTarget(pcl_pwclo::Scan scan) {
   *target_ = Slot{std::move(scan)};
 }
 void RegistrationCore::clearSource() {
@@ -120,48 +122,48 @@ bool RegistrationCore::levelGroundCutInEffect() {
 
 void RegistrationCore::sample(Slot& slot, const char* which) {
   if (slot.sampled) return;
-  pwclo::PreprocessOptions p = options_.preprocess;
+  pcl_pwclo::PreprocessOptions p = options_.preprocess;
   const int n = modelNumPoints();
   p.level_ground_cut = levelGroundCutInEffect();
   if (p.num_points == 0) p.num_points = n;
   if (p.num_points != n) {
-    throw pwclo::Error("PWCLORegistration: " + std::to_string(p.num_points) + " points requested, but the model " +
-                       "takes N = " + std::to_string(n) +
-                       "; use setNumPoints(0) (the model's N) or a model trained for it");
+    throw pcl_pwclo::Error("PWCLORegistration: " + std::to_string(p.num_points) + " points requested, but the model " +
+                           "takes N = " + std::to_string(n) +
+                           "; use setNumPoints(0) (the model's N) or a model trained for it");
   }
   // The same seed for every cloud: a cloud's sample does not depend on what was registered before.
-  pwclo::Rng rng(options_.seed);
-  slot.samples = pwclo::preprocess(slot.raw, p, rng, std::string("PWCLORegistration ") + which).points;
+  pcl_pwclo::Rng rng(options_.seed);
+  slot.samples = pcl_pwclo::preprocess(slot.raw, p, rng, std::string("PWCLORegistration ") + which).points;
   slot.sampled = true;
 }
 
-const pwclo::EncodedCloud& RegistrationCore::encodedUnwarped(Slot& slot, const char* which, bool mirrored) {
+const pcl_pwclo::EncodedCloud& RegistrationCore::encodedUnwarped(Slot& slot, const char* which, bool mirrored) {
   sample(slot, which);
-  pwclo::EncodedCloud& encoded = mirrored ? slot.encoded_mirrored : slot.encoded;
+  pcl_pwclo::EncodedCloud& encoded = mirrored ? slot.encoded_mirrored : slot.encoded;
   if (encoded.empty()) {
-    encoded = model_->encode(mirrored ? pwclo::mirroredY(slot.samples) : slot.samples);
+    encoded = model_->encode(mirrored ? pcl_pwclo::mirroredY(slot.samples) : slot.samples);
     ++encode_count_;
   }
   return encoded;
 }
 
-pwclo::PoseEstimate RegistrationCore::estimateOnce(const SE3& prewarp, bool mirrored) {
-  const pwclo::EncodedCloud& target = encodedUnwarped(*target_, "target", mirrored);
+pcl_pwclo::PoseEstimate RegistrationCore::estimateOnce(const SE3& prewarp, bool mirrored) {
+  const pcl_pwclo::EncodedCloud& target = encodedUnwarped(*target_, "target", mirrored);
   if (isIdentity(prewarp)) return model_->estimate(encodedUnwarped(*source_, "source", mirrored), target);
   // Pre-warp the sampled source by the current estimate and encode it (not cached: it depends on
   // the guess). Mirrored: the mirrored source by the mirrored pre-warp.
-  pwclo::Points warped = mirrored ? pwclo::mirroredY(source_->samples) : source_->samples;
-  pwclo::transformPoints(warped, mirrored ? pwclo::mirrorY(prewarp) : prewarp);
+  pcl_pwclo::Points warped = mirrored ? pcl_pwclo::mirroredY(source_->samples) : source_->samples;
+  pcl_pwclo::transformPoints(warped, mirrored ? pcl_pwclo::mirrorY(prewarp) : prewarp);
   ++encode_count_;
   return model_->estimate(model_->encode(warped), target);
 }
 
-const pwclo::Points& RegistrationCore::sourceSamples() {
+const pcl_pwclo::Points& RegistrationCore::sourceSamples() {
   sample(*source_, "source");
   return source_->samples;
 }
 
-const pwclo::Points& RegistrationCore::targetSamples() {
+const pcl_pwclo::Points& RegistrationCore::targetSamples() {
   sample(*target_, "target");
   return target_->samples;
 }
@@ -169,8 +171,8 @@ const pwclo::Points& RegistrationCore::targetSamples() {
 RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iterations) {
   loadModel();
   if (iterations < 1)
-    throw pwclo::Error("PWCLORegistration: the number of iterations must be at least 1, got " +
-                       std::to_string(iterations));
+    throw pcl_pwclo::Error("PWCLORegistration: the number of iterations must be at least 1, got " +
+                           std::to_string(iterations));
   sample(*target_, "target");
   sample(*source_, "source");
   Result r;
@@ -186,14 +188,14 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
   }
   if (options_.ground_alignment) {
     for (Slot* s : {source_.get(), target_.get()})
-      if (!s->ground) s->ground = pwclo::fitGroundPlane(s->raw, options_.preprocess);
+      if (!s->ground) s->ground = pcl_pwclo::fitGroundPlane(s->raw, options_.preprocess);
     r.source_ground = *source_->ground;
     r.target_ground = *target_->ground;
-    current = pwclo::alignToGround(current, r.source_ground, r.target_ground);
+    current = pcl_pwclo::alignToGround(current, r.source_ground, r.target_ground);
   }
   r.final_transform = current;
   const auto R = r.final_transform.topLeftCorner<3, 3>();
-  r.valid = r.final_transform.allFinite() && pwclo::orthonormalityError(R) < 1e-6;
+  r.valid = r.final_transform.allFinite() && pcl_pwclo::orthonormalityError(R) < 1e-6;
   return r;
 }
 

@@ -1,6 +1,6 @@
 # One GoogleTest executable per test file, named after it:
-#   test/core/*.cpp   pwclo_base only (no torch: scripts/sanitize-fast.sh builds them without it)
-#   test/nn/*.cpp, test/train/*.cpp   pwclo_core + libtorch
+#   test/base/*.cpp   pwclo_base only (no torch: scripts/sanitize-fast.sh builds them without it)
+#   test/nn/*.cpp, test/train/*.cpp   pwclo_net + libtorch
 #   test/pcl/*.cpp    pcl_pwclo (PCL)
 # so a new suite is a new file, not a CMake edit.
 find_package(GTest REQUIRED)
@@ -28,9 +28,9 @@ function(pwclo_add_tests dir)
   endforeach()
 endfunction()
 
-pwclo_add_tests(core pwclo_base)
-pwclo_add_tests(nn pwclo_core pwclo::torch)
-pwclo_add_tests(train pwclo_core pwclo::torch)
+pwclo_add_tests(base pwclo_base)
+pwclo_add_tests(nn pwclo_net pwclo::torch)
+pwclo_add_tests(train pwclo_net pwclo::torch)
 if(PWCLO_WITH_PCL)
   pwclo_add_tests(pcl pcl_pwclo)
 endif()

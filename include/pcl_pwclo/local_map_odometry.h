@@ -39,18 +39,18 @@ class LocalMapOdometry {
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>& network() { return network_; }
   const PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>& network() const { return network_; }
   /// The registration against the map (RefinementOptions; method kNone: the network alone).
-  /// Throws pwclo::Error for a bad value or Refinement::kPclGICP.
+  /// Throws pcl_pwclo::Error for a bad value or Refinement::kPclGICP.
   void setRefinementOptions(const RefinementOptions& o);
   const RefinementOptions& getRefinementOptions() const { return refinement_.options(); }
-  /// The map (geometric::LocalMapOptions); clears it. Throws pwclo::Error for a bad value.
-  void setMapOptions(const pwclo::geometric::LocalMapOptions& o);
-  const pwclo::geometric::LocalMapOptions& getMapOptions() const { return map_.options(); }
+  /// The map (geometric::LocalMapOptions); clears it. Throws pcl_pwclo::Error for a bad value.
+  void setMapOptions(const pcl_pwclo::geometric::LocalMapOptions& o);
+  const pcl_pwclo::geometric::LocalMapOptions& getMapOptions() const { return map_.options(); }
   /// Points with a mask weight below this stay out of the map (in [0, 1]; default 0.5).
   void setInsertWeight(float w);
   float getInsertWeight() const { return insert_weight_; }
 
   /// Registers the next scan (sensor frame); returns its pose in the first scan's frame (the
-  /// identity for the first). Throws pwclo::Error as PWCLORegistration::align does.
+  /// identity for the first). Throws pcl_pwclo::Error as PWCLORegistration::align does.
   Eigen::Matrix4f registerScan(const Cloud::ConstPtr& scan);
   Eigen::Matrix4f getPose() const { return pose_.cast<float>(); }
   /// The last scan's motion: maps it into the previous scan's frame (PCL's direction).
@@ -69,11 +69,11 @@ class LocalMapOdometry {
  private:
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> network_;
   MaskWeightedRefinement refinement_;
-  pwclo::geometric::LocalMap map_;
+  pcl_pwclo::geometric::LocalMap map_;
   float insert_weight_ = 0.5f;
   bool has_previous_ = false, converged_ = false;
   int start_ = -1;
-  pwclo::SE3 pose_ = pwclo::SE3::Identity(), motion_ = pwclo::SE3::Identity();
+  pcl_pwclo::SE3 pose_ = pcl_pwclo::SE3::Identity(), motion_ = pcl_pwclo::SE3::Identity();
 };
 
 }  // namespace pcl_pwclo

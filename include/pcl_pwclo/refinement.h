@@ -33,9 +33,9 @@
 
 #include "pcl_pwclo/geometric/robust_kernel.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 class ScanGeometry;
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric
 
 namespace pcl_pwclo {
 
@@ -51,7 +51,7 @@ enum class Refinement {
 
 /// "none", "point-to-plane", "gicp", "vgicp", "pcl-gicp".
 std::string refinementName(Refinement r);
-/// The inverse of refinementName; throws pwclo::Error naming the value and the choices.
+/// The inverse of refinementName; throws pcl_pwclo::Error naming the value and the choices.
 Refinement parseRefinement(const std::string& name);
 
 struct RefinementOptions {
@@ -75,7 +75,7 @@ struct RefinementOptions {
   double epsilon_translation_m = 1e-4;  ///< stop when an iteration moves less than this ...
   double epsilon_rotation_rad = 1e-5;   ///< ... and turns less than this
   double mask_radius_m = 1.0;           ///< see the header comment: farther from every mask point, weight 1
-  pwclo::geometric::RobustKernel kernel = pwclo::geometric::RobustKernel::kGemanMcClure;  ///< adaptive scale
+  pcl_pwclo::geometric::RobustKernel kernel = pcl_pwclo::geometric::RobustKernel::kGemanMcClure;  ///< adaptive scale
   /// > 0: keep the update out of directions the residuals hardly constrain (weighted_alignment.h)
   double degeneracy_ratio = 0.0;
   int threads = 1;  ///< threads of the residual sums (>= 1; 1: the sequential result)
@@ -87,10 +87,10 @@ struct RefinementOptions {
 
 /// "all", "network", "guess".
 std::string startsName(RefinementOptions::Starts s);
-/// The inverse of startsName; throws pwclo::Error naming the value and the choices.
+/// The inverse of startsName; throws pcl_pwclo::Error naming the value and the choices.
 RefinementOptions::Starts parseStarts(const std::string& name);
 
-/// Throws pwclo::Error naming the option when one is out of range.
+/// Throws pcl_pwclo::Error naming the option when one is out of range.
 void validate(const RefinementOptions& o);
 
 class MaskWeightedRefinement {
@@ -128,28 +128,28 @@ class MaskWeightedRefinement {
   /// Refines `initial` (source -> target) and each of `other_starts` with options().method (kNone
   /// returns `initial`), the source points weighted by `mask` (points in the source's frame,
   /// weights in intensity; an empty mask weighs every point 1), and returns the best by fitness.
-  /// Throws pwclo::Error when a cloud is missing; a cloud that cannot be prepared (coordinates
+  /// Throws pcl_pwclo::Error when a cloud is missing; a cloud that cannot be prepared (coordinates
   /// beyond the voxel grid's range) gives a result that is not valid, with the reason in `failure`.
   Result refine(const Eigen::Matrix4f& initial, const Mask& mask,
                 const std::vector<Eigen::Matrix4f>& other_starts = {});
 
   /// The same from the source onto `target`, a geometry prepared elsewhere (a local map), with one
   /// weight per downsampled source point (maskWeights; empty: all 1). Needs this project's
-  /// registration: throws pwclo::Error for Refinement::kPclGICP.
-  Result refineAgainst(const pwclo::geometric::ScanGeometry& target, const Eigen::Matrix4f& initial,
+  /// registration: throws pcl_pwclo::Error for Refinement::kPclGICP.
+  Result refineAgainst(const pcl_pwclo::geometric::ScanGeometry& target, const Eigen::Matrix4f& initial,
                        const std::vector<float>& weights, const std::vector<Eigen::Matrix4f>& other_starts = {});
 
   /// The downsampled source (prepared on demand) and its weights from `mask` by the rule above.
   const Cloud& sourcePoints();
   std::vector<float> maskWeights(const Mask& mask);
   /// What the source was prepared into (downsampled points, tree, covariances, normals).
-  const pwclo::geometric::ScanGeometry& sourceGeometry();
+  const pcl_pwclo::geometric::ScanGeometry& sourceGeometry();
   /// Clouds prepared (downsampled) since construction; for the caching tests.
   std::size_t prepareCount() const { return prepare_count_; }
 
  private:
   struct Prepared;
-  /// Throws pwclo::Error naming `which` when the slot holds no cloud.
+  /// Throws pcl_pwclo::Error naming `which` when the slot holds no cloud.
   static void requireCloud(const std::unique_ptr<Prepared>& slot, const char* which);
   Prepared& prepared(std::unique_ptr<Prepared>& slot, const char* which);
   /// prepared(), with a cloud that cannot be prepared reported by its reason (empty: prepared).
@@ -161,12 +161,12 @@ class MaskWeightedRefinement {
                  const std::vector<float>& w);
   /// The starts through the coarse pass, the best by fitness through the precise pass, onto
   /// `target` (`target_prepared`: the same cloud as PCL's GICP sees it, kPclGICP only).
-  Result refineFromStarts(Prepared& src, const pwclo::geometric::ScanGeometry& target, Prepared* target_prepared,
+  Result refineFromStarts(Prepared& src, const pcl_pwclo::geometric::ScanGeometry& target, Prepared* target_prepared,
                           const std::vector<float>& w, const Eigen::Matrix4f& initial,
                           const std::vector<Eigen::Matrix4f>& other_starts);
   /// One pass with pairs up to `distance`, on every source_stride-th source point.
   Result pass(const Eigen::Matrix4f& start, double distance, int source_stride, Prepared& src,
-              const pwclo::geometric::ScanGeometry& target, Prepared* target_prepared, const std::vector<float>& w);
+              const pcl_pwclo::geometric::ScanGeometry& target, Prepared* target_prepared, const std::vector<float>& w);
 
   RefinementOptions options_;
   std::unique_ptr<Prepared> source_, target_;

@@ -57,7 +57,7 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   using Ptr = pcl::shared_ptr<PWCLORegistration<PointSource, PointTarget, Scalar>>;
   using ConstPtr = pcl::shared_ptr<const PWCLORegistration<PointSource, PointTarget, Scalar>>;
 
-  /// Uses the shipped default model (found on first use; see pwclo::defaultModelPath()).
+  /// Uses the shipped default model (found on first use; see pcl_pwclo::defaultModelPath()).
   PWCLORegistration();
   ~PWCLORegistration() override;
 
@@ -77,12 +77,12 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// kDefaultMinimumRangeM; 0 keeps every finite point): the (0, 0, 0) that Ouster-style drivers
   /// write for each beam without a return, and returns from the vehicle or the hand carrying the
   /// sensor. Non-finite points (organized clouds' NaN holes) are never registered; align()'s
-  /// output is still every input point transformed, in the input's shape. Throws pwclo::Error
+  /// output is still every input point transformed, in the input's shape. Throws pcl_pwclo::Error
   /// for a negative or non-finite range; align() throws one naming the cloud that keeps no point.
   static constexpr double kDefaultMinimumRangeM = 1.0;
   void setMinimumRange(double range_m);
   double getMinimumRange() const { return min_range_m_; }
-  /// A model file (written by pwclo_train or pwclo_model). Loaded at once: throws pwclo::Error
+  /// A model file (written by pwclo_train or pwclo_model). Loaded at once: throws pcl_pwclo::Error
   /// naming the path when it is missing, truncated or not a model.
   void setModelPath(const std::string& path);
   const std::string& getModelPath() const { return core_->options().model_path; }
@@ -99,25 +99,25 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   void setGroundRemoval(bool enabled, double ground_z_m = -1.18);
   /// The ground removal for a sensor mounted `height_m` above the road: drop what lies less than
   /// 0.55 m above the road, as the default does for KITTI's HDL-64E at 1.73 m (z < 0.55 - height_m;
-  /// pwclo_synth --mount-height). Throws pwclo::Error unless 0 < height_m <= 10.
+  /// pwclo_synth --mount-height). Throws pcl_pwclo::Error unless 0 < height_m <= 10.
   void setSensorHeight(double height_m) { setGroundRemoval(true, groundCutForSensorHeight(height_m)); }
   /// Level ground cut (default off; not in the paper): tilt the ground-removal plane parallel to the
   /// road plane fitted to each cloud (PreprocessOptions::level_ground_cut; docs/network.md, "Level
   /// ground cut").
   void setLevelGroundCut(bool enabled);
   /// Whether the cut is applied: set here, or recorded in the model (a model trained with the cut
-  /// is always run with it; pwclo::nn::ModelConfig::level_ground_cut). Loads the model.
+  /// is always run with it; pcl_pwclo::nn::ModelConfig::level_ground_cut). Loads the model.
   bool getLevelGroundCut() const { return core_->levelGroundCutInEffect(); }
   /// Pitch, roll and height from the road (default off; not in the paper): turn the final
   /// transform by the smallest rotation that brings the source's fitted road normal onto the
   /// target's and set its translation along that normal from the two roads' heights
-  /// (RegistrationOptions::ground_alignment, pwclo::alignToGround; docs/network.md, "Pitch, roll
+  /// (RegistrationOptions::ground_alignment, pcl_pwclo::alignToGround; docs/network.md, "Pitch, roll
   /// and height from the road"). The network's yaw and translation along the road are kept.
   void setGroundAlignment(bool enabled) { core_->options().ground_alignment = enabled; }
   bool getGroundAlignment() const { return core_->options().ground_alignment; }
   /// Whether the last align() took pitch, roll and height from the road: the option on and a road
-  /// plane fitted in both clouds. When a fit is refused (fewer than pwclo::kGroundMinInliers road
-  /// points, or tilted above pwclo::kGroundMaxTiltDeg) a PCL_WARN says so and the network's
+  /// plane fitted in both clouds. When a fit is refused (fewer than pcl_pwclo::kGroundMinInliers road
+  /// points, or tilted above pcl_pwclo::kGroundMaxTiltDeg) a PCL_WARN says so and the network's
   /// estimate stands.
   bool getGroundAligned() const { return ground_aligned_; }
   /// Seed of the point sampling (default 1): the same seed gives the same result.
@@ -141,9 +141,9 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// The geometric refinement after the network (refinement.h): Refinement::kGICP (the default),
   /// kVoxelGICP (faster), kPointToPlane, kPclGICP or kNone (the paper's network alone), with at most
   /// `max_iterations` (>= 1) iterations a pass; the other settings keep their values
-  /// (RefinementOptions' defaults at first). Throws pwclo::Error for max_iterations < 1.
+  /// (RefinementOptions' defaults at first). Throws pcl_pwclo::Error for max_iterations < 1.
   void setRefinement(Refinement r, int max_iterations = RefinementOptions().max_iterations);
-  /// Every setting of the refinement at once (validated: pwclo::Error naming a bad value).
+  /// Every setting of the refinement at once (validated: pcl_pwclo::Error naming a bad value).
   void setRefinementOptions(const RefinementOptions& o) { refinement_.setOptions(o); }
   const RefinementOptions& getRefinementOptions() const { return refinement_.options(); }
   /// Whether align()'s guess pre-warps the network's source (final = R * G) even with a refinement

@@ -21,13 +21,13 @@ enum class MirrorPart {
 
 /// Options of the registration, with the paper's defaults.
 struct RegistrationOptions {
-  std::string model_path;               ///< empty: the shipped default model (pwclo::defaultModelPath)
-  std::string device = "cpu";           ///< "cpu", "cuda", "cuda:N"
-  int threads = 0;                      ///< > 0: libtorch intra-op threads (process-wide); 0: leave as is
-  std::uint64_t seed = 1;               ///< sampling seed: the same seed gives the same result
-  pwclo::PreprocessOptions preprocess;  ///< crop, ground removal, N (0 = the model's N)
+  std::string model_path;                   ///< empty: the shipped default model (pcl_pwclo::defaultModelPath)
+  std::string device = "cpu";               ///< "cpu", "cuda", "cuda:N"
+  int threads = 0;                          ///< > 0: libtorch intra-op threads (process-wide); 0: leave as is
+  std::uint64_t seed = 1;                   ///< sampling seed: the same seed gives the same result
+  pcl_pwclo::PreprocessOptions preprocess;  ///< crop, ground removal, N (0 = the model's N)
   /// Not in the paper: also run the network on the pair mirrored across the sensor's x-z plane
-  /// (y -> -y) and take the midpoint of the two estimates (pwclo::interpolatePose at 1/2), which cancels the
+  /// (y -> -y) and take the midpoint of the two estimates (pcl_pwclo::interpolatePose at 1/2), which cancels the
   /// part of the network's error that is not mirror-symmetric (docs/network.md, "Mirror
   /// averaging"); twice the network's time.
   bool mirror_average = false;
@@ -35,14 +35,14 @@ struct RegistrationOptions {
   /// highway's speed, docs/model-card.md, "Mirror-averaged rotation").
   MirrorPart mirror_part = MirrorPart::kPose;
   /// Not in the paper: pitch, roll and height from the road planes fitted to the two clouds
-  /// (pwclo::alignToGround; docs/network.md, "Pitch, roll and height from the road"), applied to
+  /// (pcl_pwclo::alignToGround; docs/network.md, "Pitch, roll and height from the road"), applied to
   /// the final transform; the network's yaw and translation along the road kept.
   bool ground_alignment = false;
 };
 
 /// The ground-removal cut (PreprocessOptions::ground_z_m) for a sensor mounted `height_m` above
 /// the road: 0.55 - height_m, i.e. drop what lies less than 0.55 m above the road, as the default
-/// -1.18 m does for KITTI's HDL-64E at 1.73 m. Throws pwclo::Error unless 0 < height_m <= 10.
+/// -1.18 m does for KITTI's HDL-64E at 1.73 m. Throws pcl_pwclo::Error unless 0 < height_m <= 10.
 double groundCutForSensorHeight(double height_m);
 
 class RegistrationCore {
@@ -53,30 +53,30 @@ class RegistrationCore {
   RegistrationOptions& options() { return options_; }
   const RegistrationOptions& options() const { return options_; }
   /// Loads (or fetches from the process-wide cache) the model of options().model_path; throws
-  /// pwclo::Error naming the path when it is missing or corrupt. Called lazily by align().
+  /// pcl_pwclo::Error naming the path when it is missing or corrupt. Called lazily by align().
   void loadModel();
   /// The loaded model (null before loadModel()). Cores with the same model file (however the path
   /// is spelt) and device hold the same object: one load per process, shared read-only.
-  const std::shared_ptr<const pwclo::PoseEstimator>& model() const { return model_; }
+  const std::shared_ptr<const pcl_pwclo::PoseEstimator>& model() const { return model_; }
   /// Drops the model and every cache (after changing the model, device or preprocessing options).
   void invalidate();
 
-  void setSource(pwclo::Scan scan);
-  void setTarget(pwclo::Scan scan);
+  void setSource(pcl_pwclo::Scan scan);
+  void setTarget(pcl_pwclo::Scan scan);
   void clearSource();
   void clearTarget();
   /// Exchanges source and target with their caches (scan-to-scan odometry encodes each scan once).
   void swap();
 
   struct Result {
-    pwclo::SE3 final_transform;  ///< R_k ... R_1 G: maps the raw source into the target
-    pwclo::SE3 last_increment;   ///< R_k
+    pcl_pwclo::SE3 final_transform;  ///< R_k ... R_1 G: maps the raw source into the target
+    pcl_pwclo::SE3 last_increment;   ///< R_k
     int iterations = 0;
-    bool valid = false;            ///< finite, proper rotation
-    pwclo::PoseEstimate estimate;  ///< the last network output
-    pwclo::SE3 last_prewarp;       ///< the transform applied to the source before the last run
+    bool valid = false;                ///< finite, proper rotation
+    pcl_pwclo::PoseEstimate estimate;  ///< the last network output
+    pcl_pwclo::SE3 last_prewarp;       ///< the transform applied to the source before the last run
     /// ground_alignment: the two road fits (unfitted without the option).
-    pwclo::GroundPlane source_ground, target_ground;
+    pcl_pwclo::GroundPlane source_ground, target_ground;
     /// Whether the ground alignment was applied: both road planes fitted; false without the option
     /// or when a fit was refused (the network's pitch, roll and height then stand).
     bool groundAligned() const { return source_ground.fitted && target_ground.fitted; }
@@ -84,11 +84,11 @@ class RegistrationCore {
   /// Runs the network `iterations` times, each on the source re-warped by the current estimate,
   /// starting from `guess` (docs/design.md, "Frames and conventions": the guess pre-warps the
   /// source; final = R * G).
-  Result align(const pwclo::SE3& guess, int iterations);
+  Result align(const pcl_pwclo::SE3& guess, int iterations);
 
   /// Sampled points of the source (in its own frame) and target, for tests and the mask getter.
-  const pwclo::Points& sourceSamples();
-  const pwclo::Points& targetSamples();
+  const pcl_pwclo::Points& sourceSamples();
+  const pcl_pwclo::Points& targetSamples();
   /// How many times a cloud was encoded since construction (tests check the caches with it).
   std::size_t encodeCount() const { return encode_count_; }
   int modelNumPoints();
@@ -99,13 +99,13 @@ class RegistrationCore {
  private:
   struct Slot;
   void sample(Slot& slot, const char* which);
-  const pwclo::EncodedCloud& encodedUnwarped(Slot& slot, const char* which, bool mirrored);
+  const pcl_pwclo::EncodedCloud& encodedUnwarped(Slot& slot, const char* which, bool mirrored);
   /// One network run on the source pre-warped by `prewarp` (mirrored: both clouds mirrored, the
   /// pre-warp too; the estimate is returned in the mirrored frame).
-  pwclo::PoseEstimate estimateOnce(const pwclo::SE3& prewarp, bool mirrored);
+  pcl_pwclo::PoseEstimate estimateOnce(const pcl_pwclo::SE3& prewarp, bool mirrored);
 
   RegistrationOptions options_;
-  std::shared_ptr<const pwclo::PoseEstimator> model_;
+  std::shared_ptr<const pcl_pwclo::PoseEstimator> model_;
   std::unique_ptr<Slot> source_, target_;
   std::size_t encode_count_ = 0;
 };

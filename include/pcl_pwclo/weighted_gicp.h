@@ -48,7 +48,7 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
   using typename Base::PointCloudSourceConstPtr;
   using typename Base::PointCloudTargetConstPtr;
   using Ptr = pcl::shared_ptr<WeightedGICP>;
-  using Residual = pwclo::geometric::Residual;
+  using Residual = pcl_pwclo::geometric::Residual;
 
   WeightedGICP() {
     reg_name_ = "WeightedGICP";
@@ -79,7 +79,7 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
   void setResidual(Residual r) { residual_ = r; }
   Residual getResidual() const { return residual_; }
   /// Voxel downsampling of both clouds (> 0 m; default 0.25) and the covariances' neighbours
-  /// (>= 3; default 10); a change drops the prepared clouds. Throws pwclo::Error for a bad value.
+  /// (>= 3; default 10); a change drops the prepared clouds. Throws pcl_pwclo::Error for a bad value.
   void setVoxelSize(double voxel_m) { setGeometry({voxel_m, geometry_.neighbours, geometry_.covariance_cell_m}); }
   double getVoxelSize() const { return geometry_.voxel_m; }
   void setNeighbours(int k) { setGeometry({geometry_.voxel_m, k, geometry_.covariance_cell_m}); }
@@ -91,21 +91,21 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
   /// Keep the pairs after an iteration that moves a point 20 m out by less than this (m; the
   /// refinement of PWCLORegistration uses 0.01); 0 (default): search every iteration.
   void setCorrespondenceReuse(double motion_m) {
-    pwclo::geometric::AlignmentOptions o;
+    pcl_pwclo::geometric::AlignmentOptions o;
     o.reuse_motion_m = motion_m;
-    pwclo::geometric::validate(o);  // pwclo::Error naming a negative or non-finite value
+    pcl_pwclo::geometric::validate(o);  // pcl_pwclo::Error naming a negative or non-finite value
     reuse_motion_m_ = motion_m;
   }
-  void setRobustKernel(pwclo::geometric::RobustKernel k) { kernel_ = k; }
+  void setRobustKernel(pcl_pwclo::geometric::RobustKernel k) { kernel_ = k; }
   void setDegeneracyRatio(double ratio) { degeneracy_ratio_ = ratio; }
   void setNumThreads(int threads) { threads_ = threads; }
   /// One weight in [0, 1] per point of the source cloud set last (the mean of its points' weights
-  /// goes to each downsampled point); empty: all 1. Throws pwclo::Error for a count that does not match.
+  /// goes to each downsampled point); empty: all 1. Throws pcl_pwclo::Error for a count that does not match.
   void setSourceWeights(std::vector<float> weights) {
     if (!weights.empty() && (!input_ || weights.size() != input_->size())) {
-      throw pwclo::Error("WeightedGICP::setSourceWeights: " + std::to_string(weights.size()) +
-                         " weights for a source of " + std::to_string(input_ ? input_->size() : 0) +
-                         " points; set the source first and give one weight per point");
+      throw pcl_pwclo::Error("WeightedGICP::setSourceWeights: " + std::to_string(weights.size()) +
+                             " weights for a source of " + std::to_string(input_ ? input_->size() : 0) +
+                             " points; set the source first and give one weight per point");
     }
     weights_ = std::move(weights);
   }
@@ -116,7 +116,7 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
 
  protected:
   void computeTransformation(PointCloudSource& output, const Matrix4& guess) override {
-    pwclo::geometric::AlignmentOptions o;
+    pcl_pwclo::geometric::AlignmentOptions o;
     o.residual = residual_;
     o.max_iterations = max_iterations_;
     o.max_correspondence_m = corr_dist_threshold_;
@@ -131,7 +131,7 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
     o.reuse_motion_m = reuse_motion_m_;
     if (!source_) source_ = prepare(*input_);
     if (!target_geometry_) target_geometry_ = prepare(*target_);
-    const pwclo::geometric::AlignmentResult r = pwclo::geometric::alignScans(
+    const pcl_pwclo::geometric::AlignmentResult r = pcl_pwclo::geometric::alignScans(
         source_->geometry, target_geometry_->geometry, downsampledWeights(), guess.template cast<double>(), o);
     nr_iterations_ = r.iterations;
     converged_ = r.valid;
@@ -158,17 +158,17 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
   /// One cloud prepared, with each of its points' row in the downsampled cloud (for the weights).
   struct Prepared {
     std::vector<std::uint32_t> voxel_of;
-    pwclo::geometric::ScanGeometry geometry;
+    pcl_pwclo::geometric::ScanGeometry geometry;
   };
   using Geometry = std::shared_ptr<const Prepared>;
 
   template <typename PointT>
   Geometry prepare(const pcl::PointCloud<PointT>& cloud) {
-    pwclo::Points pts(Eigen::Index(cloud.size()), 3);
+    pcl_pwclo::Points pts(Eigen::Index(cloud.size()), 3);
     for (std::size_t i = 0; i < cloud.size(); ++i) pts.row(Eigen::Index(i)) << cloud[i].x, cloud[i].y, cloud[i].z;
     ++prepare_count_;
     std::vector<std::uint32_t> voxel_of;
-    pwclo::geometric::ScanGeometry geometry(pts, geometry_, &voxel_of);
+    pcl_pwclo::geometric::ScanGeometry geometry(pts, geometry_, &voxel_of);
     return std::make_shared<const Prepared>(Prepared{std::move(voxel_of), std::move(geometry)});
   }
   /// The mean of each downsampled source point's input weights (empty: all 1).
@@ -178,7 +178,7 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
     const std::size_t n = source_->geometry.size();
     std::vector<double> sum(n, 0.0), count(n, 0.0);
     for (std::size_t i = 0; i < voxel_of.size(); ++i) {
-      if (voxel_of[i] == pwclo::geometric::kNoVoxel) continue;
+      if (voxel_of[i] == pcl_pwclo::geometric::kNoVoxel) continue;
       sum[voxel_of[i]] += double(std::clamp(weights_[i], 0.0f, 1.0f));
       count[voxel_of[i]] += 1.0;
     }
@@ -186,16 +186,16 @@ class WeightedGICP : public pcl::Registration<PointSource, PointTarget, Scalar> 
     for (std::size_t v = 0; v < n; ++v) w[v] = count[v] > 0 ? float(sum[v] / count[v]) : 1.0f;
     return w;
   }
-  void setGeometry(const pwclo::geometric::GeometryOptions& g) {
-    pwclo::geometric::validate(g);
+  void setGeometry(const pcl_pwclo::geometric::GeometryOptions& g) {
+    pcl_pwclo::geometric::validate(g);
     geometry_ = g;
     source_.reset();
     target_geometry_.reset();
   }
 
   Residual residual_ = Residual::kVoxelGICP;
-  pwclo::geometric::GeometryOptions geometry_;
-  pwclo::geometric::RobustKernel kernel_ = pwclo::geometric::RobustKernel::kGemanMcClure;
+  pcl_pwclo::geometric::GeometryOptions geometry_;
+  pcl_pwclo::geometric::RobustKernel kernel_ = pcl_pwclo::geometric::RobustKernel::kGemanMcClure;
   double degeneracy_ratio_ = 0.0;
   double reuse_motion_m_ = 0.0;
   int threads_ = 1;

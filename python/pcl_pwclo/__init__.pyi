@@ -8,7 +8,7 @@ _Points = npt.NDArray[Union[np.float32, np.float64]]  # (N, 3) or (N, 4): x y z 
 _Poses = npt.ArrayLike  # (n, 4, 4), (n, 3, 4) or (n, 12)
 
 class Error(RuntimeError):
-    """pwclo::Error from the C++ library (bad input or option), with its message."""
+    """pcl_pwclo::Error from the C++ library (bad input or option), with its message."""
 
 class RegistrationResult:
     @property

@@ -4,7 +4,7 @@
 //                    register(source, target, guess) and scan-to-scan odometry(scans), as
 //                    src/odometry/pwclo_method.cpp and src/odometry/odometry_runner.cpp run it
 //   LocalMapOdometry pcl_pwclo::LocalMapOdometry: register_scan(scan) per scan against a local map
-//   kitti_metric     pwclo::evaluateSequence (metrics/evaluation.h) on pose arrays, with the
+//   kitti_metric     pcl_pwclo::evaluateSequence (metrics/evaluation.h) on pose arrays, with the
 //                    rotation checks pwclo_eval applies to pose files (metrics/input.h)
 //
 // Arrays: (N, 3) or (N, 4) float32 / float64 rows x y z [intensity], any strides: each row is read
@@ -114,7 +114,7 @@ Eigen::Matrix4d toTransform(const py::handle& obj, const std::string& name) {
 }
 
 /// Poses as (n, 4, 4), (n, 3, 4) or (n, 12) rows (KITTI's row-major [R|t]).
-std::vector<pwclo::SE3> toPoses(const py::handle& obj, const std::string& name) {
+std::vector<pcl_pwclo::SE3> toPoses(const py::handle& obj, const std::string& name) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) throw py::type_error(name + ": expected an array of poses");
   const bool rows12 = a.ndim() == 2 && a.shape(1) == 12;
@@ -124,7 +124,7 @@ std::vector<pwclo::SE3> toPoses(const py::handle& obj, const std::string& name) 
   }
   const std::size_t n = static_cast<std::size_t>(a.shape(0));
   if (n == 0) throw py::value_error(name + ": no pose");
-  std::vector<pwclo::SE3> poses(n, pwclo::SE3::Identity());
+  std::vector<pcl_pwclo::SE3> poses(n, pcl_pwclo::SE3::Identity());
   const double* d = a.data();
   const std::size_t per = rows12 ? 12 : static_cast<std::size_t>(a.shape(1) * 4);
   for (std::size_t i = 0; i < n; ++i)
@@ -137,7 +137,7 @@ std::vector<pwclo::SE3> toPoses(const py::handle& obj, const std::string& name) 
   return poses;
 }
 
-py::array_t<double> posesArray(const std::vector<pwclo::SE3>& poses) {
+py::array_t<double> posesArray(const std::vector<pcl_pwclo::SE3>& poses) {
   py::array_t<double> out({static_cast<py::ssize_t>(poses.size()), py::ssize_t(4), py::ssize_t(4)});
   auto m = out.mutable_unchecked<3>();
   for (std::size_t i = 0; i < poses.size(); ++i)
@@ -209,7 +209,7 @@ class Registration {
     reg_.setGuessPrewarp(guess_prewarp);
     // Loaded now (with the device and threads above), as pwclo_method.cpp does: a bad path fails here
     // and the first register() does not pay the load.
-    reg_.setModelPath(model_path ? *model_path : pwclo::defaultModelPath());
+    reg_.setModelPath(model_path ? *model_path : pcl_pwclo::defaultModelPath());
   }
 
   Result registerPair(const py::handle& source, const py::handle& target, const py::handle& guess) {
@@ -270,15 +270,15 @@ class Registration {
       py::gil_scoped_release release;
       lock.lock();
     }
-    std::vector<pwclo::SE3> poses, relatives;
+    std::vector<pcl_pwclo::SE3> poses, relatives;
     std::vector<char> converged;
     std::vector<double> register_ms;
-    pwclo::SE3 last = pwclo::SE3::Identity();
+    pcl_pwclo::SE3 last = pcl_pwclo::SE3::Identity();
     for (const py::handle item : scans) {
       const std::size_t j = poses.size();
       Cloud::Ptr cloud = toCloud(item, "scan " + std::to_string(j));
-      const pwclo::SE3 g = constant_velocity ? last : pwclo::SE3::Identity();
-      pwclo::SE3 T = pwclo::SE3::Identity();
+      const pcl_pwclo::SE3 g = constant_velocity ? last : pcl_pwclo::SE3::Identity();
+      pcl_pwclo::SE3 T = pcl_pwclo::SE3::Identity();
       bool ok = true;
       double ms = 0.0;
       {
@@ -298,11 +298,11 @@ class Registration {
             T = g;
             ok = false;
           }
-          T = pwclo::orthonormalize(T);
+          T = pcl_pwclo::orthonormalize(T);
         }
       }
       relatives.push_back(T);
-      poses.push_back(j == 0 ? pwclo::SE3::Identity() : pwclo::SE3(poses.back() * T));
+      poses.push_back(j == 0 ? pcl_pwclo::SE3::Identity() : pcl_pwclo::SE3(poses.back() * T));
       converged.push_back(ok);
       register_ms.push_back(ms);
       if (j > 0) last = T;
@@ -422,31 +422,31 @@ class Registration {
 py::dict kittiMetric(const py::handle& gt_obj, const py::handle& result_obj,
                      const std::optional<std::vector<double>>& lengths, std::size_t step,
                      const std::string& precision) {
-  pwclo::MetricOptions options;
+  pcl_pwclo::MetricOptions options;
   if (lengths) options.lengths_m = *lengths;
   options.step_frames = step;
   if (precision == "double") {
-    options.precision = pwclo::MetricPrecision::kDouble;
+    options.precision = pcl_pwclo::MetricPrecision::kDouble;
   } else if (precision == "devkit-float32") {
-    options.precision = pwclo::MetricPrecision::kDevkitFloat32;
+    options.precision = pcl_pwclo::MetricPrecision::kDevkitFloat32;
   } else {
     throw py::value_error("precision '" + precision + "' is not one of double, devkit-float32");
   }
   options.validate();
   // As evaluateFolders (metrics/evaluation.h) treats pose files: near rotations orthonormalised,
   // used as given in devkit precision, far ones rejected.
-  pwclo::OrthonormalityPolicy policy;
-  policy.orthonormalise = options.precision == pwclo::MetricPrecision::kDouble;
-  std::vector<pwclo::SE3> gt = pwclo::checkRotations(toPoses(gt_obj, "gt"), "gt", policy);
-  std::vector<pwclo::SE3> result = pwclo::checkRotations(toPoses(result_obj, "result"), "result", policy);
+  pcl_pwclo::OrthonormalityPolicy policy;
+  policy.orthonormalise = options.precision == pcl_pwclo::MetricPrecision::kDouble;
+  std::vector<pcl_pwclo::SE3> gt = pcl_pwclo::checkRotations(toPoses(gt_obj, "gt"), "gt", policy);
+  std::vector<pcl_pwclo::SE3> result = pcl_pwclo::checkRotations(toPoses(result_obj, "result"), "result", policy);
   if (gt.size() != result.size()) {
     throw py::value_error("gt has " + std::to_string(gt.size()) + " poses and result " + std::to_string(result.size()) +
                           ": the metric needs one result pose per frame");
   }
-  pwclo::SequenceEvaluation ev;
+  pcl_pwclo::SequenceEvaluation ev;
   {
     py::gil_scoped_release release;
-    ev = pwclo::evaluateSequence("00", gt, result, options);
+    ev = pcl_pwclo::evaluateSequence("00", gt, result, options);
   }
   py::dict out;
   out["t_rel_pct"] = ev.mean.hasValue() ? ev.mean.t_rel_pct : std::nan("");
@@ -457,7 +457,7 @@ py::dict kittiMetric(const py::handle& gt_obj, const py::handle& result_obj,
   out["frames"] = ev.frames;
   py::dict per_length;
   for (std::size_t i = 0; i < options.lengths_m.size() && i < ev.per_length.size(); ++i) {
-    const pwclo::ErrorMean& m = ev.per_length[i];
+    const pcl_pwclo::ErrorMean& m = ev.per_length[i];
     per_length[py::float_(options.lengths_m[i])] = py::make_tuple(
         m.hasValue() ? m.t_rel_pct : std::nan(""), m.hasValue() ? m.r_rel_deg_per_100m : std::nan(""), m.records);
   }
@@ -475,9 +475,9 @@ class LocalMap {
     auto& net = odometry_.network();
     if (threads > 0) net.setNumThreads(threads);
     net.setMinimumRange(minimum_range);
-    net.setModelPath(model_path ? *model_path : pwclo::defaultModelPath());
+    net.setModelPath(model_path ? *model_path : pcl_pwclo::defaultModelPath());
     odometry_.setInsertWeight(insert_weight);
-    pwclo::geometric::LocalMapOptions o;
+    pcl_pwclo::geometric::LocalMapOptions o;
     o.voxel_m = map_voxel;
     o.points_per_voxel = map_points_per_voxel;
     o.radius_m = map_radius;
@@ -494,7 +494,7 @@ class LocalMap {
     return posesArray({pose}).squeeze();
   }
   py::array_t<double> run(const py::iterable& scans) {
-    std::vector<pwclo::SE3> poses;
+    std::vector<pcl_pwclo::SE3> poses;
     for (const py::handle item : scans) {
       Cloud::Ptr cloud = toCloud(item, "scan " + std::to_string(poses.size()));
       py::gil_scoped_release release;
@@ -525,10 +525,15 @@ class LocalMap {
   std::mutex mutex_;
 };
 
-PYBIND11_MODULE(_pcl_pwclo, m) {
-  m.doc() = "PWCLO-Net LiDAR odometry (pcl_pwclo's PWCLORegistration) for NumPy arrays.";
-  py::register_exception<pwclo::Error>(m, "Error", PyExc_RuntimeError);
+namespace {
 
+/// The exception pcl_pwclo::Error as pcl_pwclo.Error (a RuntimeError).
+void bindErrors(py::module_& m) {
+  py::register_exception<pcl_pwclo::Error>(m, "Error", PyExc_RuntimeError);
+}
+
+/// RegistrationResult: what Registration.register() returns.
+void bindRegistrationResult(py::module_& m) {
   py::class_<Result>(m, "RegistrationResult", "The result of Registration.register().")
       .def_property_readonly(
           "transform", [](const Result& r) { return Eigen::Matrix4d(r.transform); },
@@ -578,7 +583,10 @@ PYBIND11_MODULE(_pcl_pwclo, m) {
           << "], mask_points=" << r.mask_points.shape(0) << ")";
         return s.str();
       });
+}
 
+/// OdometryResult: what Registration.odometry() returns.
+void bindOdometryResult(py::module_& m) {
   py::class_<OdometryResult>(m, "OdometryResult", "The result of Registration.odometry().")
       .def_readonly("poses", &OdometryResult::poses,
                     "(n, 4, 4) float64: pose j of each scan in scan 0's frame (poses[0] is the identity).")
@@ -586,8 +594,32 @@ PYBIND11_MODULE(_pcl_pwclo, m) {
                     "(n, 4, 4) float64: the motion T_j mapping scan j into scan j-1 (relatives[0] is the identity).")
       .def_readonly("converged", &OdometryResult::converged, "(n,) bool: hasConverged() of each pair.")
       .def_readonly("register_ms", &OdometryResult::register_ms, "(n,) float64: the time of each pair's align().");
+}
 
-  py::class_<Registration>(m, "Registration", R"doc(
+/// Registration's options as properties, set_sensor_height and __repr__.
+void bindRegistrationOptions(py::class_<Registration>& cls) {
+  cls.def_property("model_path", &Registration::modelPath, &Registration::setModelPath)
+      .def_property("num_points", &Registration::numPoints, &Registration::setNumPoints)
+      .def_property("ground_alignment", &Registration::groundAlignment, &Registration::setGroundAlignment)
+      .def_property("refinement", &Registration::refinement, &Registration::setRefinement)
+      .def_property("refinement_iterations", &Registration::refinementIterations,
+                    &Registration::setRefinementIterations)
+      .def_property("seed", &Registration::seed, &Registration::setSeed)
+      .def_property("threads", &Registration::threads, &Registration::setThreads)
+      .def_property("minimum_range", &Registration::minimumRange, &Registration::setMinimumRange)
+      .def_property("device", &Registration::device, &Registration::setDevice)
+      .def_property("max_iterations", &Registration::maxIterations, &Registration::setMaxIterations)
+      .def_property("guess_prewarp", &Registration::guessPrewarp, &Registration::setGuessPrewarp)
+      .def_property_readonly("ground_cut", &Registration::groundCut,
+                             "The ground removal's z cut (m, sensor frame); set through sensor_height.")
+      .def("set_sensor_height", &Registration::setSensorHeight, py::arg("height_m"),
+           "The ground removal for a sensor mounted height_m above the road.")
+      .def("__repr__", &Registration::repr);
+}
+
+/// Registration: the constructor, register(), odometry() and _time_align(); then its options.
+void bindRegistration(py::module_& m) {
+  py::class_<Registration> cls(m, "Registration", R"doc(
 PWCLO-Net registration (pcl_pwclo::PWCLORegistration), the options as in registration.h.
 
 model_path: a .pwclo model file (None: the shipped default model). Loaded at once.
@@ -602,14 +634,14 @@ device: "cpu", "cuda" or "cuda:N".
 sensor_height: the ground removal for a sensor this high (m) above the road (None: KITTI's 1.73 m).
 max_iterations: network runs per pair.
 guess_prewarp: the guess pre-warps the network's source even with a refinement.
-)doc")
-      .def(py::init<const std::optional<std::string>&, int, bool, const std::string&, int, std::uint64_t, int, double,
-                    const std::string&, std::optional<double>, int, bool>(),
-           py::kw_only(), py::arg("model_path") = py::none(), py::arg("num_points") = 0,
-           py::arg("ground_alignment") = false, py::arg("refinement") = "gicp",
-           py::arg("refinement_iterations") = pcl_pwclo::RefinementOptions().max_iterations, py::arg("seed") = 1,
-           py::arg("threads") = 0, py::arg("minimum_range") = Reg::kDefaultMinimumRangeM, py::arg("device") = "cpu",
-           py::arg("sensor_height") = py::none(), py::arg("max_iterations") = 1, py::arg("guess_prewarp") = false)
+)doc");
+  cls.def(py::init<const std::optional<std::string>&, int, bool, const std::string&, int, std::uint64_t, int, double,
+                   const std::string&, std::optional<double>, int, bool>(),
+          py::kw_only(), py::arg("model_path") = py::none(), py::arg("num_points") = 0,
+          py::arg("ground_alignment") = false, py::arg("refinement") = "gicp",
+          py::arg("refinement_iterations") = pcl_pwclo::RefinementOptions().max_iterations, py::arg("seed") = 1,
+          py::arg("threads") = 0, py::arg("minimum_range") = Reg::kDefaultMinimumRangeM, py::arg("device") = "cpu",
+          py::arg("sensor_height") = py::none(), py::arg("max_iterations") = 1, py::arg("guess_prewarp") = false)
       .def("register", &Registration::registerPair, py::arg("source"), py::arg("target"), py::arg("guess") = py::none(),
            R"doc(
 Registers source (the new scan) onto target (the previous one).
@@ -628,25 +660,12 @@ guess: "auto" (constant velocity with a refinement, identity without: pwclo_odom
 )doc")
       .def("_time_align", &Registration::timeAlign, py::arg("source"), py::arg("target"), py::arg("repeats") = 1,
            py::arg("compute_fitness") = true,
-           "Milliseconds of each C++ run of what register() runs, timed in C++ (the overhead benchmark).")
-      .def_property("model_path", &Registration::modelPath, &Registration::setModelPath)
-      .def_property("num_points", &Registration::numPoints, &Registration::setNumPoints)
-      .def_property("ground_alignment", &Registration::groundAlignment, &Registration::setGroundAlignment)
-      .def_property("refinement", &Registration::refinement, &Registration::setRefinement)
-      .def_property("refinement_iterations", &Registration::refinementIterations,
-                    &Registration::setRefinementIterations)
-      .def_property("seed", &Registration::seed, &Registration::setSeed)
-      .def_property("threads", &Registration::threads, &Registration::setThreads)
-      .def_property("minimum_range", &Registration::minimumRange, &Registration::setMinimumRange)
-      .def_property("device", &Registration::device, &Registration::setDevice)
-      .def_property("max_iterations", &Registration::maxIterations, &Registration::setMaxIterations)
-      .def_property("guess_prewarp", &Registration::guessPrewarp, &Registration::setGuessPrewarp)
-      .def_property_readonly("ground_cut", &Registration::groundCut,
-                             "The ground removal's z cut (m, sensor frame); set through sensor_height.")
-      .def("set_sensor_height", &Registration::setSensorHeight, py::arg("height_m"),
-           "The ground removal for a sensor mounted height_m above the road.")
-      .def("__repr__", &Registration::repr);
+           "Milliseconds of each C++ run of what register() runs, timed in C++ (the overhead benchmark).");
+  bindRegistrationOptions(cls);
+}
 
+/// LocalMapOdometry.
+void bindLocalMapOdometry(py::module_& m) {
   py::class_<LocalMap>(m, "LocalMapOdometry", R"doc(
 Odometry against a local map (pcl_pwclo::LocalMapOdometry, docs/usage.md): per scan, the network's
 estimate and constant velocity are the starts of the mask-weighted GICP against a map of the last
@@ -659,9 +678,9 @@ the map's voxel edge (m), points a voxel and radius around the sensor (m).
       .def(py::init<const std::optional<std::string>&, int, double, float, double, int, double>(), py::kw_only(),
            py::arg("model_path") = py::none(), py::arg("threads") = 0,
            py::arg("minimum_range") = Reg::kDefaultMinimumRangeM, py::arg("insert_weight") = 0.5f,
-           py::arg("map_voxel") = pwclo::geometric::LocalMapOptions().voxel_m,
-           py::arg("map_points_per_voxel") = pwclo::geometric::LocalMapOptions().points_per_voxel,
-           py::arg("map_radius") = pwclo::geometric::LocalMapOptions().radius_m)
+           py::arg("map_voxel") = pcl_pwclo::geometric::LocalMapOptions().voxel_m,
+           py::arg("map_points_per_voxel") = pcl_pwclo::geometric::LocalMapOptions().points_per_voxel,
+           py::arg("map_radius") = pcl_pwclo::geometric::LocalMapOptions().radius_m)
       .def("register_scan", &LocalMap::registerScan, py::arg("scan"),
            "Registers the next (N, 3) / (N, 4) scan; returns its 4x4 pose in the first scan's frame.")
       .def("run", &LocalMap::run, py::arg("scans"),
@@ -674,7 +693,10 @@ the map's voxel edge (m), points a voxel and radius around the sensor (m).
       .def_property_readonly("map_size", &LocalMap::mapSize, "Points in the map.")
       .def("map", &LocalMap::map, "The map's points, (M, 3) float32, in the first scan's frame.")
       .def("reset", &LocalMap::reset, "Forgets the trajectory and the map.");
+}
 
+/// kitti_metric().
+void bindMetrics(py::module_& m) {
   m.def("kitti_metric", &kittiMetric, py::arg("gt"), py::arg("result"), py::kw_only(), py::arg("lengths") = py::none(),
         py::arg("step") = 10, py::arg("precision") = "double", R"doc(
 The KITTI odometry metric of one sequence, as pwclo_eval computes it (metrics/kitti_metric.h).
@@ -685,6 +707,23 @@ step: the start-frame step; precision: "double" or "devkit-float32".
 Returns a dict: t_rel_pct (%), r_rel_deg_per_100m, records, ate_m, path_length_m, frames and
 per_length {L: (t_rel_pct, r_rel_deg_per_100m, records)}. No record gives NaN, never 0.
 )doc");
-  m.def("default_model_path", &pwclo::defaultModelPath,
+}
+
+/// default_model_path().
+void bindModelPath(py::module_& m) {
+  m.def("default_model_path", &pcl_pwclo::defaultModelPath,
         "The shipped model's path ($PWCLO_MODEL, the source tree's models/, or the prefix's share/pcl_pwclo/models).");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_pcl_pwclo, m) {
+  m.doc() = "PWCLO-Net LiDAR odometry (pcl_pwclo's PWCLORegistration) for NumPy arrays.";
+  bindErrors(m);
+  bindRegistrationResult(m);  // before Registration, whose register() returns it
+  bindOdometryResult(m);      // before Registration, whose odometry() returns it
+  bindRegistration(m);
+  bindLocalMapOdometry(m);
+  bindMetrics(m);
+  bindModelPath(m);
 }

@@ -5,7 +5,7 @@
 #include "pcl_pwclo/dataset/preprocess.h"
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 namespace {
 /// One least-squares plane z = a x + b y + c over the candidates (those within kGroundInlierM of
@@ -68,4 +68,4 @@ GroundPlane fitGroundPlane(const Scan& scan, const PreprocessOptions& o) {
   return p;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

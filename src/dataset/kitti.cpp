@@ -9,7 +9,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/file_io.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace fs = std::filesystem;
 
 namespace {
@@ -385,4 +385,4 @@ SE3 KittiSequence::relativeLidar(std::size_t i) const {
   return relative(poseLidar(i - 1), poseLidar(i));
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -7,7 +7,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/file_io.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 void writeLabels(const std::string& path, const std::vector<std::uint32_t>& labels) {
   static_assert(sizeof(std::uint32_t) == 4, "labels are uint32");
@@ -39,4 +39,4 @@ std::string labelPath(const std::string& root, const std::string& sequence, std:
   return (std::filesystem::path(root) / "sequences" / sequence / "labels" / name).string();
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -9,7 +9,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace {
 constexpr double kKittiSensorHeightM = 1.73;  // the mount the default ground cut (-1.18 m) is for
 
@@ -113,4 +113,4 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   return out;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -4,7 +4,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 std::vector<std::size_t> PairLoader::epochOrder(std::size_t n, std::uint64_t seed, std::size_t epoch, bool shuffle) {
   std::vector<std::size_t> order(n);
@@ -113,4 +113,4 @@ std::vector<PairSample> PairLoader::next() {
   return out;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

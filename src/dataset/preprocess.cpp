@@ -8,7 +8,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/logging.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 std::vector<std::uint32_t> validPointIndices(const Scan& scan, const PreprocessOptions& o) {
   std::vector<std::uint32_t> valid;
@@ -125,4 +125,4 @@ SE3 augmentPair(Points& pc1, const SE3& T_gt, const SE3& T_aug) {
   return T_gt * inverse(T_aug);
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

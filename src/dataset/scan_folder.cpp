@@ -6,7 +6,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace fs = std::filesystem;
 
 ScanFolder::ScanFolder(const std::string& folder, std::vector<std::string> extensions, ScanReader reader)
@@ -41,4 +41,4 @@ std::string ScanFolder::scanPath(std::size_t i) const {
   return paths_[i];
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

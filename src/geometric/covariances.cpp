@@ -8,7 +8,7 @@
 #include "pcl_pwclo/geometric/voxel_downsample.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 Eigen::Matrix3d regularisePlane(const Eigen::Matrix3d& sample, Eigen::Vector3d* normal) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
@@ -37,7 +37,7 @@ Eigen::Matrix3d neighbourhoodCovariance(const Points& pts, const std::vector<std
 }
 
 void checkNeighbours(int k) {
-  if (k < 3) throw pwclo::Error("covariances: the neighbours must be at least 3, got " + std::to_string(k));
+  if (k < 3) throw pcl_pwclo::Error("covariances: the neighbours must be at least 3, got " + std::to_string(k));
 }
 
 }  // namespace
@@ -60,7 +60,7 @@ void estimateCovariances(const KdTree& tree, int k, Covariances& covariances, No
 void estimateSharedCovariances(const KdTree& tree, double cell_m, int k, Covariances& covariances, Normals& normals) {
   checkNeighbours(k);
   if (!(cell_m > 0) || !std::isfinite(cell_m))
-    throw pwclo::Error("covariances: the cell must be > 0 m, got " + std::to_string(cell_m));
+    throw pcl_pwclo::Error("covariances: the cell must be > 0 m, got " + std::to_string(cell_m));
   const Points& pts = tree.points();
   const std::size_t n = tree.size();
   covariances.assign(n, Eigen::Matrix3d::Identity());
@@ -85,4 +85,4 @@ void estimateSharedCovariances(const KdTree& tree, double cell_m, int k, Covaria
   }
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 namespace {
 
 struct CloudAdaptor {
@@ -66,4 +66,4 @@ void KdTree::knn(const float* q, int k, std::vector<std::uint32_t>& index, std::
   d2.resize(result.size());
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

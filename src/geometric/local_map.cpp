@@ -6,10 +6,10 @@
 #include "geometric/voxel_key.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 void validate(const LocalMapOptions& o) {
-  auto fail = [](const std::string& what) { throw pwclo::Error("local map: " + what); };
+  auto fail = [](const std::string& what) { throw pcl_pwclo::Error("local map: " + what); };
   if (!(o.voxel_m > 0) || !std::isfinite(o.voxel_m)) fail("the voxel must be > 0 m, got " + std::to_string(o.voxel_m));
   if (o.points_per_voxel < 1)
     fail("the points per voxel must be at least 1, got " + std::to_string(o.points_per_voxel));
@@ -35,8 +35,8 @@ void LocalMap::clear() {
 
 void LocalMap::insert(const ScanGeometry& scan, const SE3& pose, const std::vector<float>& weights, float min_weight) {
   if (!weights.empty() && weights.size() != scan.size()) {
-    throw pwclo::Error("local map: " + std::to_string(weights.size()) + " weights for a scan of " +
-                       std::to_string(scan.size()) + " points; give one per point or none");
+    throw pcl_pwclo::Error("local map: " + std::to_string(weights.size()) + " weights for a scan of " +
+                           std::to_string(scan.size()) + " points; give one per point or none");
   }
   const Eigen::Matrix3d R = pose.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = pose.topRightCorner<3, 1>();
@@ -77,7 +77,7 @@ void LocalMap::insert(const ScanGeometry& scan, const SE3& pose, const std::vect
 
 const ScanGeometry& LocalMap::geometry() const {
   if (geometry_) return *geometry_;
-  if (size_ == 0) throw pwclo::Error("local map: the map is empty; insert a scan first");
+  if (size_ == 0) throw pcl_pwclo::Error("local map: the map is empty; insert a scan first");
   Points points(Eigen::Index(size_), 3);
   Covariances covariances;
   Normals normals;
@@ -96,4 +96,4 @@ const ScanGeometry& LocalMap::geometry() const {
   return *geometry_;
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

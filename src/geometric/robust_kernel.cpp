@@ -2,7 +2,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 std::string robustKernelName(RobustKernel k) {
   return k == RobustKernel::kGemanMcClure ? "geman-mcclure" : "none";
@@ -12,7 +12,7 @@ RobustKernel parseRobustKernel(const std::string& name) {
   for (RobustKernel k : {RobustKernel::kNone, RobustKernel::kGemanMcClure}) {
     if (name == robustKernelName(k)) return k;
   }
-  throw pwclo::Error("unknown robust kernel '" + name + "'; choose none or geman-mcclure");
+  throw pcl_pwclo::Error("unknown robust kernel '" + name + "'; choose none or geman-mcclure");
 }
 
 double adaptiveScale(std::vector<double>& residuals, double floor) {
@@ -22,4 +22,4 @@ double adaptiveScale(std::vector<double>& residuals, double floor) {
   return std::max(floor, 3.0 * 1.4826 * *mid);
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

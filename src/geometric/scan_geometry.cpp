@@ -7,17 +7,17 @@
 #include "pcl_pwclo/geometric/voxel_downsample.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 void validate(const GeometryOptions& o) {
   if (!(o.voxel_m > 0) || !std::isfinite(o.voxel_m))
-    throw pwclo::Error("geometric registration: the voxel size must be > 0 m, got " + std::to_string(o.voxel_m));
+    throw pcl_pwclo::Error("geometric registration: the voxel size must be > 0 m, got " + std::to_string(o.voxel_m));
   if (o.neighbours < 3)
-    throw pwclo::Error("geometric registration: the neighbours of a covariance must be at least 3, got " +
-                       std::to_string(o.neighbours));
+    throw pcl_pwclo::Error("geometric registration: the neighbours of a covariance must be at least 3, got " +
+                           std::to_string(o.neighbours));
   if (!(o.covariance_cell_m >= 0) || !std::isfinite(o.covariance_cell_m))
-    throw pwclo::Error("geometric registration: the covariance cell must be >= 0 m (0: neighbours), got " +
-                       std::to_string(o.covariance_cell_m));
+    throw pcl_pwclo::Error("geometric registration: the covariance cell must be >= 0 m (0: neighbours), got " +
+                           std::to_string(o.covariance_cell_m));
 }
 
 namespace {
@@ -40,9 +40,9 @@ ScanGeometry::ScanGeometry(Points points, Covariances covariances, Normals norma
     : options_(options), tree_(std::move(points)), covariances_(std::move(covariances)), normals_(std::move(normals)) {
   validate(options_);
   if (covariances_.size() != tree_.size() || normals_.size() != tree_.size()) {
-    throw pwclo::Error("geometric registration: " + std::to_string(tree_.size()) + " points with " +
-                       std::to_string(covariances_.size()) + " covariances and " + std::to_string(normals_.size()) +
-                       " normals; give one of each per point");
+    throw pcl_pwclo::Error("geometric registration: " + std::to_string(tree_.size()) + " points with " +
+                           std::to_string(covariances_.size()) + " covariances and " + std::to_string(normals_.size()) +
+                           " normals; give one of each per point");
   }
 }
 
@@ -55,4 +55,4 @@ const VoxelDistributions& ScanGeometry::voxels(double voxel_m) const {
   return *voxels_[0];
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

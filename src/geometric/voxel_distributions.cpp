@@ -6,12 +6,12 @@
 #include "geometric/voxel_key.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 VoxelDistributions::VoxelDistributions(const Points& points, const Covariances& covariances, double voxel_m)
     : voxel_m_(voxel_m), inv_(1.0 / voxel_m) {
   if (!(voxel_m > 0) || !std::isfinite(voxel_m))
-    throw pwclo::Error("voxelised GICP: the voxel size must be > 0 m, got " + std::to_string(voxel_m));
+    throw pcl_pwclo::Error("voxelised GICP: the voxel size must be > 0 m, got " + std::to_string(voxel_m));
   std::vector<double> counts;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     const Eigen::Vector3f p = points.row(i).transpose();
@@ -39,4 +39,4 @@ int VoxelDistributions::find(const Eigen::Vector3f& q) const {
   return it == slot_.end() ? -1 : int(it->second);
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

@@ -8,11 +8,11 @@
 #include "geometric/voxel_key.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 Points voxelDownsample(const Points& points, double voxel_m, std::vector<std::uint32_t>* voxel_of) {
   if (!(voxel_m > 0) || !std::isfinite(voxel_m))
-    throw pwclo::Error("voxel downsampling: the voxel size must be > 0 m, got " + std::to_string(voxel_m));
+    throw pcl_pwclo::Error("voxel downsampling: the voxel size must be > 0 m, got " + std::to_string(voxel_m));
   const double inv = 1.0 / voxel_m;
   std::unordered_map<std::uint64_t, std::uint32_t> slot;
   slot.reserve(std::size_t(points.rows()) / 2 + 1);
@@ -34,4 +34,4 @@ Points voxelDownsample(const Points& points, double voxel_m, std::vector<std::ui
   return out;
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

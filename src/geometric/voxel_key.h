@@ -9,7 +9,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 /// Voxel indices beyond +-2^20 do not fit the key: a cloud that wide for its voxel is refused.
 constexpr std::int64_t kVoxelIndexLimit = std::int64_t(1) << 20;
@@ -24,16 +24,16 @@ inline std::uint64_t packVoxelKey(const Eigen::Vector3i& v) {
   return part(v.x()) | (part(v.y()) << 21) | (part(v.z()) << 42);
 }
 
-/// The key of p's voxel; throws pwclo::Error (naming `what` and the voxel) when p is too far out.
+/// The key of p's voxel; throws pcl_pwclo::Error (naming `what` and the voxel) when p is too far out.
 inline std::uint64_t voxelKey(const Eigen::Vector3f& p, double inv_voxel, const char* what, double voxel_m) {
   for (int a = 0; a < 3; ++a) {
     if (std::abs(double(p[a]) * inv_voxel) >= double(kVoxelIndexLimit)) {
-      throw pwclo::Error(std::string(what) + ": a point at " + std::to_string(p[a]) +
-                         " m is more than 2^20 voxels of " + std::to_string(voxel_m) +
-                         " m from the origin; use a larger voxel or crop the cloud");
+      throw pcl_pwclo::Error(std::string(what) + ": a point at " + std::to_string(p[a]) +
+                             " m is more than 2^20 voxels of " + std::to_string(voxel_m) +
+                             " m from the origin; use a larger voxel or crop the cloud");
     }
   }
   return packVoxelKey(voxelIndex(p, inv_voxel));
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

@@ -11,7 +11,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 namespace {
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
@@ -182,11 +182,11 @@ Residual parseResidual(const std::string& name) {
   for (Residual r : {Residual::kGICP, Residual::kVoxelGICP, Residual::kPointToPlane}) {
     if (name == residualName(r)) return r;
   }
-  throw pwclo::Error("unknown residual '" + name + "'; choose gicp, vgicp or point-to-plane");
+  throw pcl_pwclo::Error("unknown residual '" + name + "'; choose gicp, vgicp or point-to-plane");
 }
 
 void validate(const AlignmentOptions& o) {
-  auto fail = [](const std::string& what) { throw pwclo::Error("geometric registration: " + what); };
+  auto fail = [](const std::string& what) { throw pcl_pwclo::Error("geometric registration: " + what); };
   auto positive = [](double v) { return v > 0 && std::isfinite(v); };
   if (o.max_iterations < 1) fail("the iterations must be at least 1, got " + std::to_string(o.max_iterations));
   if (!positive(o.max_correspondence_m))
@@ -209,8 +209,8 @@ AlignmentResult alignScans(const ScanGeometry& source, const ScanGeometry& targe
                            const SE3& initial, const AlignmentOptions& o) {
   validate(o);
   if (!weights.empty() && weights.size() != source.size()) {
-    throw pwclo::Error("geometric registration: " + std::to_string(weights.size()) + " weights for " +
-                       std::to_string(source.size()) + " source points; give one per point or none");
+    throw pcl_pwclo::Error("geometric registration: " + std::to_string(weights.size()) + " weights for " +
+                           std::to_string(source.size()) + " source points; give one per point or none");
   }
   AlignmentResult r;
   r.transform = initial;
@@ -260,4 +260,4 @@ double truncatedFitness(const ScanGeometry& source, const ScanGeometry& target, 
   return total > 0 ? sum / total : cap;
 }
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

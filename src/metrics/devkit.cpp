@@ -17,7 +17,7 @@
 #pragma GCC optimize("fp-contract=off")
 #endif
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 SE3 devkitInverse(const SE3& M) {
   constexpr int n = 4;
@@ -99,4 +99,4 @@ SegmentError devkitSegmentError(const SE3& gt_first, const SE3& gt_last, const S
   return e;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <utility>
 
 #include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/logging.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace fs = std::filesystem;
 
 namespace {
@@ -63,14 +64,12 @@ void computeAverages(MethodEvaluation& method, const MetricOptions& options) {
   for (double L : options.lengths_m) method.pooled_per_length.push_back(meanOfLength(all, L, options.precision));
 }
 
-Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::string>& result_dirs,
-                           std::vector<std::string> sequences, const MetricOptions& options,
-                           const OrthonormalityPolicy& policy) {
-  options.validate();
-  if (result_dirs.empty()) throw Error("no result folder given; pass --result-dir DIR (DIR holds NN.txt)");
-  Evaluation ev;
-  ev.options = options;
-  ev.gt_dir = groundTruthPoseDir(gt_root);
+namespace {
+
+using Poses = std::vector<SE3>;
+
+/// Every result folder exists.
+void checkResultFolders(const std::vector<std::string>& result_dirs) {
   std::error_code ec;
   for (const std::string& dir : result_dirs) {
     if (!fs::is_directory(dir, ec)) {
@@ -79,6 +78,11 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
                   "KITTI pose file per sequence)");
     }
   }
+}
+
+/// The sequences to evaluate: those given, or else those of the first result folder.
+std::vector<std::string> sequencesToEvaluate(const std::vector<std::string>& result_dirs,
+                                             std::vector<std::string> sequences) {
   if (sequences.empty()) {
     sequences = sequencesInFolder(result_dirs.front());
     if (sequences.empty()) {
@@ -87,27 +91,36 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
                   "pose file per sequence (07.txt ...) or choose the sequences with --sequences");
     }
   }
-  ev.sequences = sequences;
-  // The devkit evaluates the numbers of the files as they are (metrics/devkit.h).
-  OrthonormalityPolicy read_policy = policy;
-  if (options.precision == MetricPrecision::kDevkitFloat32) read_policy.orthonormalise = false;
+  return sequences;
+}
 
-  // Read and check everything first, so that a bad file stops the run before any output.
-  std::vector<std::vector<SE3>> gt;
+/// The ground-truth poses of each sequence (every gt_stride-th one).
+std::vector<Poses> readGroundTruth(const std::string& gt_dir, const std::vector<std::string>& sequences,
+                                   const MetricOptions& options, const OrthonormalityPolicy& read_policy) {
+  std::error_code ec;
+  std::vector<Poses> gt;
   for (const std::string& seq : sequences) {
-    const std::string path = poseFile(ev.gt_dir, seq);
+    const std::string path = poseFile(gt_dir, seq);
     if (!fs::exists(path, ec)) {
       throw Error(path + ": no ground truth for sequence " + seq +
                   " (KITTI has ground truth for 00-10 only); choose other --sequences");
     }
     gt.push_back(readPosesForEvaluation(path, read_policy));
     if (options.gt_stride > 1) {  // every gt_stride-th pose, as pwclo_odometry --stride reads the scans
-      std::vector<SE3> kept;
+      Poses kept;
       for (std::size_t i = 0; i < gt.back().size(); i += options.gt_stride) kept.push_back(gt.back()[i]);
       gt.back() = std::move(kept);
     }
   }
-  std::vector<std::vector<std::vector<SE3>>> results(result_dirs.size());
+  return gt;
+}
+
+/// The result poses of each method and sequence, each as many as the ground truth's.
+std::vector<std::vector<Poses>> readResults(const std::vector<std::string>& result_dirs,
+                                            const std::vector<std::string>& sequences, const std::string& gt_dir,
+                                            const std::vector<Poses>& gt, const OrthonormalityPolicy& read_policy) {
+  std::error_code ec;
+  std::vector<std::vector<Poses>> results(result_dirs.size());
   for (std::size_t m = 0; m < result_dirs.size(); ++m) {
     for (std::size_t k = 0; k < sequences.size(); ++k) {
       const std::string path = poseFile(result_dirs[m], sequences[k]);
@@ -116,38 +129,75 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
                     sequences[k] + "; add the file or evaluate fewer sequences with --sequences");
       }
       results[m].push_back(readPosesForEvaluation(path, read_policy));
-      requireSameFrameCount(gt[k], poseFile(ev.gt_dir, sequences[k]), results[m][k], path);
+      requireSameFrameCount(gt[k], poseFile(gt_dir, sequences[k]), results[m][k], path);
     }
   }
-  std::vector<std::optional<MethodTiming>> timings;
-  for (const std::string& dir : result_dirs) timings.push_back(readMethodTiming(dir, sequences));
+  return results;
+}
 
-  // Methods are named after their folders; two folders of the same name keep their paths instead.
+/// Methods are named after their folders; two folders of the same name keep their paths instead.
+std::vector<std::string> methodNames(const std::vector<std::string>& result_dirs) {
   std::vector<std::string> folder_names, names;
   for (const std::string& dir : result_dirs) folder_names.push_back(methodName(dir));
   for (std::size_t m = 0; m < result_dirs.size(); ++m) {
     const bool unique = std::count(folder_names.begin(), folder_names.end(), folder_names[m]) == 1;
     names.push_back(unique ? folder_names[m] : fs::path(result_dirs[m]).lexically_normal().string());
   }
+  return names;
+}
 
-  for (std::size_t m = 0; m < result_dirs.size(); ++m) {
-    MethodEvaluation method;
-    method.name = names[m];
-    method.result_dir = result_dirs[m];
-    for (std::size_t k = 0; k < sequences.size(); ++k) {
-      method.sequences.push_back(evaluateSequence(sequences[k], gt[k], results[m][k], options));
-      const SequenceEvaluation& s = method.sequences.back();
-      if (m == 0 && !s.mean.hasValue()) {
-        warn("sequence " + s.sequence + ": its ground-truth path (" + std::to_string(s.path_length_m) +
-             " m) is not longer than the shortest segment length, so it has no record: it has no "
-             "t_rel/r_rel and is left out of the means (use shorter --lengths for short sequences)");
-      }
+/// Evaluates one method's results on every sequence; warns (when `warn_empty`) of a sequence
+/// too short for any record.
+MethodEvaluation evaluateMethod(const std::string& name, const std::string& result_dir,
+                                const std::vector<std::string>& sequences, const std::vector<Poses>& gt,
+                                const std::vector<Poses>& results, const MetricOptions& options, bool warn_empty) {
+  MethodEvaluation method;
+  method.name = name;
+  method.result_dir = result_dir;
+  for (std::size_t k = 0; k < sequences.size(); ++k) {
+    method.sequences.push_back(evaluateSequence(sequences[k], gt[k], results[k], options));
+    const SequenceEvaluation& s = method.sequences.back();
+    if (warn_empty && !s.mean.hasValue()) {
+      warn("sequence " + s.sequence + ": its ground-truth path (" + std::to_string(s.path_length_m) +
+           " m) is not longer than the shortest segment length, so it has no record: it has no "
+           "t_rel/r_rel and is left out of the means (use shorter --lengths for short sequences)");
     }
-    computeAverages(method, options);
+  }
+  computeAverages(method, options);
+  return method;
+}
+
+}  // namespace
+
+Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::string>& result_dirs,
+                           std::vector<std::string> sequences, const MetricOptions& options,
+                           const OrthonormalityPolicy& policy) {
+  options.validate();
+  if (result_dirs.empty()) throw Error("no result folder given; pass --result-dir DIR (DIR holds NN.txt)");
+  Evaluation ev;
+  ev.options = options;
+  ev.gt_dir = groundTruthPoseDir(gt_root);
+  checkResultFolders(result_dirs);
+  sequences = sequencesToEvaluate(result_dirs, std::move(sequences));
+  ev.sequences = sequences;
+  // The devkit evaluates the numbers of the files as they are (metrics/devkit.h).
+  OrthonormalityPolicy read_policy = policy;
+  if (options.precision == MetricPrecision::kDevkitFloat32) read_policy.orthonormalise = false;
+
+  // Read and check everything first, so that a bad file stops the run before any output.
+  const std::vector<Poses> gt = readGroundTruth(ev.gt_dir, sequences, options, read_policy);
+  const std::vector<std::vector<Poses>> results = readResults(result_dirs, sequences, ev.gt_dir, gt, read_policy);
+  std::vector<std::optional<MethodTiming>> timings;
+  for (const std::string& dir : result_dirs) timings.push_back(readMethodTiming(dir, sequences));
+
+  const std::vector<std::string> names = methodNames(result_dirs);
+  for (std::size_t m = 0; m < result_dirs.size(); ++m) {
+    // (the warnings once, with the first method)
+    MethodEvaluation method = evaluateMethod(names[m], result_dirs[m], sequences, gt, results[m], options, m == 0);
     method.timing = std::move(timings[m]);
     ev.methods.push_back(std::move(method));
   }
   return ev;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -12,7 +12,7 @@
 #include "pcl_pwclo/util/file_io.h"
 #include "pcl_pwclo/util/logging.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace fs = std::filesystem;
 
 namespace {
@@ -157,4 +157,4 @@ std::vector<double> parseLengthList(const std::string& text) {
   return lengths;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -12,7 +12,7 @@
 #include "pcl_pwclo/metrics/devkit.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 std::string precisionName(MetricPrecision precision) {
   return precision == MetricPrecision::kDouble ? "double" : "devkit-float32";
@@ -232,4 +232,4 @@ ErrorMean meanOfSequences(const std::vector<ErrorMean>& per_sequence) {
   return m;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

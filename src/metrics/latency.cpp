@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 LatencySummary summarizeLatencies(std::vector<double> v) {
   LatencySummary s;
@@ -24,4 +24,4 @@ LatencySummary summarizeLatencies(std::vector<double> v) {
   return s;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

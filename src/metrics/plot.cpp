@@ -15,7 +15,7 @@
 #include "pcl_pwclo/util/logging.h"
 #include "pcl_pwclo/util/progress.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace fs = std::filesystem;
 
 namespace {
@@ -282,4 +282,4 @@ std::vector<std::string> writePlots(const std::string& out_dir, const Evaluation
   return pngs;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

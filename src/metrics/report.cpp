@@ -13,7 +13,7 @@
 #include "metrics/text_table.h"
 #include "pcl_pwclo/util/file_io.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 using text_table::centre;
 using text_table::fixed;
@@ -95,65 +95,78 @@ constexpr const char* kTimingNote =
     "time per frame pair = pwclo_odometry's preprocessing + registration (scans pre-loaded, not "
     "timed), over every pair of the sequences; peak memory = the largest peak RSS of the runs";
 
-}  // namespace
+constexpr std::size_t kCell = 17;  // "  t_rel   r_rel  "
 
-std::string formatTable(const Evaluation& ev) {
-  const std::size_t cell = 17;  // "  t_rel   r_rel  "
+// The width of the method-name column: the longest name, at least "Method".
+std::size_t methodNameWidth(const Evaluation& ev) {
   std::size_t name_w = std::string("Method").size();
   for (const auto& m : ev.methods) name_w = std::max(name_w, m.name.size());
+  return name_w;
+}
 
-  std::vector<std::string> groups = ev.sequences;
-  groups.push_back("Mean of seqs");
-  groups.push_back("Pooled");
-  std::ostringstream out;
+// The title of the text table: the metric, its segments, precision and units.
+void writeTableHeading(std::ostream& out, const Evaluation& ev) {
   out << "KITTI odometry metric (" << ev.options.describeLengths() << "; precision "
       << precisionName(ev.options.precision) << ")\n"
       << "Units: " << kUnits << ".\n"
       << "Mean of seqs = arithmetic mean of the per-sequence values (the paper's mean column); "
          "Pooled = mean over every record of every sequence (the devkit's stats.txt).\n\n";
+}
 
-  auto rule = [&] {
-    out << std::string(name_w + 1, '-');
-    for (std::size_t g = 0; g < groups.size(); ++g) out << "+" << std::string(cell, '-');
-    out << "\n";
-  };
+// The head of a table: the method column and `groups`, each over `columns` (`width` wide), then
+// a rule.
+void writeTableHead(std::ostream& out, std::size_t name_w, const std::vector<std::string>& groups,
+                    const std::string& columns, std::size_t width) {
   out << pad("Method", name_w + 1, true);
-  for (const auto& g : groups) out << "|" << centre(g, cell);
+  for (const auto& g : groups) out << "|" << centre(g, width);
   out << "\n" << std::string(name_w + 1, ' ');
-  for (std::size_t g = 0; g < groups.size(); ++g) out << "|" << centre("t_rel   r_rel", cell);
+  for (std::size_t g = 0; g < groups.size(); ++g) out << "|" << centre(columns, width);
+  out << "\n" << std::string(name_w + 1, '-');
+  for (std::size_t g = 0; g < groups.size(); ++g) out << "+" << std::string(width, '-');
   out << "\n";
-  rule();
-  auto pair = [&](const ErrorMean& m) {
-    return "|" + pad(fixed(m.t_rel_pct, 2), 7) + " " + pad(fixed(m.r_rel_deg_per_100m, 2), 7) + "  ";
-  };
+}
+
+// One "t_rel r_rel" cell of the main table.
+std::string meanCell(const ErrorMean& m) {
+  return "|" + pad(fixed(m.t_rel_pct, 2), 7) + " " + pad(fixed(m.r_rel_deg_per_100m, 2), 7) + "  ";
+}
+
+// The main table: t_rel / r_rel per sequence, their mean and the pooled mean, one row per method.
+void writeMeanTable(std::ostream& out, const Evaluation& ev, std::size_t name_w) {
+  std::vector<std::string> groups = ev.sequences;
+  groups.push_back("Mean of seqs");
+  groups.push_back("Pooled");
+  writeTableHead(out, name_w, groups, "t_rel   r_rel", kCell);
   for (const auto& m : ev.methods) {
     out << pad(m.name, name_w + 1, true);
-    for (const auto& s : m.sequences) out << pair(s.mean);
-    out << pair(m.mean_of_sequences) << pair(m.pooled) << "\n";
+    for (const auto& s : m.sequences) out << meanCell(s.mean);
+    out << meanCell(m.mean_of_sequences) << meanCell(m.pooled) << "\n";
   }
+}
 
-  // A per-sequence table: a title, the sequences over `columns`, then one row per method.
-  auto perSequence = [&](const std::string& title, const std::string& columns, std::size_t width,
-                         const std::function<std::string(const SequenceEvaluation&)>& cells) {
-    out << "\n" << title << "\n\n" << pad("Method", name_w + 1, true);
-    for (const auto& seq : ev.sequences) out << "|" << centre(seq, width);
-    out << "\n" << std::string(name_w + 1, ' ');
-    for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "|" << centre(columns, width);
-    out << "\n" << std::string(name_w + 1, '-');
-    for (std::size_t g = 0; g < ev.sequences.size(); ++g) out << "+" << std::string(width, '-');
+// A per-sequence table: a title, the sequences over `columns`, then one row per method.
+void writePerSequenceTable(std::ostream& out, const Evaluation& ev, std::size_t name_w, const std::string& title,
+                           const std::string& columns, std::size_t width,
+                           const std::function<std::string(const SequenceEvaluation&)>& cells) {
+  out << "\n" << title << "\n\n";
+  writeTableHead(out, name_w, ev.sequences, columns, width);
+  for (const auto& m : ev.methods) {
+    out << pad(m.name, name_w + 1, true);
+    for (const auto& s : m.sequences) out << "|" << cells(s) << "  ";
     out << "\n";
-    for (const auto& m : ev.methods) {
-      out << pad(m.name, name_w + 1, true);
-      for (const auto& s : m.sequences) out << "|" << cells(s) << "  ";
-      out << "\n";
-    }
-  };
-  perSequence(
+  }
+}
+
+// The per-sequence tables: ATE and records, one-pair error quantiles, rotation bias and tracking.
+void writeSequenceTables(std::ostream& out, const Evaluation& ev, std::size_t name_w) {
+  writePerSequenceTable(
+      out, ev, name_w,
       "ATE [m] (translation RMSE after a rigid Umeyama alignment, no scale) and the number of records per sequence",
-      "ATE   records", cell, [&](const SequenceEvaluation& s) {
+      "ATE   records", kCell, [&](const SequenceEvaluation& s) {
         return pad(fixed(s.ate_m, 2), 7) + " " + pad(std::to_string(s.records.size()), 7);
       });
-  perSequence(
+  writePerSequenceTable(
+      out, ev, name_w,
       "One-pair errors (frame i-1 -> i, the KITTI error of a one-frame segment; pairs.csv has each): median and "
       "95th percentile of the translation error [m] and the rotation error [deg]",
       "t50    t95    r50    r95", 29, [&](const SequenceEvaluation& s) {
@@ -161,7 +174,8 @@ std::string formatTable(const Evaluation& ev) {
                " " + pad(fixed(pairQuantile(s, 0.5, true), 3), 6) + " " + pad(fixed(pairQuantile(s, 0.95, true), 3), 6);
       });
 
-  perSequence(
+  writePerSequenceTable(
+      out, ev, name_w,
       "One-pair rotation bias: the mean over the pairs of the signed rotation error [deg] about the "
       "trajectory's axes (camera frame: x pitch, y yaw, z roll), estimate against ground truth; a bias adds "
       "up along the trajectory",
@@ -170,35 +184,48 @@ std::string formatTable(const Evaluation& ev) {
         return pad(fixed(b.x(), 4), 8) + " " + pad(fixed(b.y(), 4), 8) + " " + pad(fixed(b.z(), 4), 8) + " ";
       });
 
-  perSequence(
+  writePerSequenceTable(
+      out, ev, name_w,
       "One-pair rotation tracking: the least-squares slope of the estimated on the true one-pair rotation about "
       "each axis (as above; with an intercept): 1 follows the true motion, 0 ignores it",
       "x       y       z", 29, [&](const SequenceEvaluation& s) {
         const Vec3 k = rotationTrackingSlope(s.frame_errors);
         return pad(fixed(k.x(), 3), 8) + " " + pad(fixed(k.y(), 3), 8) + " " + pad(fixed(k.z(), 3), 8) + " ";
       });
+}
 
-  if (anyTiming(ev)) {
-    out << "\nTime per frame pair [ms] and peak memory [MiB] (" << kTimingNote << ")\n\n";
-    const std::size_t w = 9;
-    out << pad("Method", name_w + 1, true) << "|" << pad("median", w) << pad("p90", w) << pad("p99", w) << pad("max", w)
-        << pad("pairs", w) << "  |" << pad("peak MiB", w) << " |" << pad("threads", 8) << " | guess\n";
-    out << std::string(name_w + 1, '-') << "+" << std::string(5 * w + 2, '-') << "+" << std::string(w + 1, '-') << "+"
-        << std::string(9, '-') << "+" << std::string(19, '-') << "\n";
-    for (const auto& m : ev.methods) {
-      out << pad(m.name, name_w + 1, true) << "|";
-      if (!m.timing) {
-        out << pad("-", w) << pad("-", w) << pad("-", w) << pad("-", w) << pad("-", w) << "  |" << pad("-", w) << " |"
-            << pad("-", 8) << " | -\n";
-        continue;
-      }
-      const MethodTiming& t = *m.timing;
-      out << pad(fixed(t.pooled.median_ms, 1), w) << pad(fixed(t.pooled.p90_ms, 1), w)
-          << pad(fixed(t.pooled.p99_ms, 1), w) << pad(fixed(t.pooled.max_ms, 1), w)
-          << pad(std::to_string(t.pooled.pairs), w) << "  |" << pad(peakText(t), w) << " |"
-          << pad(threadsText(t.threads), 8) << " | " << (t.guess.empty() ? "-" : t.guess) << "\n";
+// The timing table: time per frame pair and peak memory, one row per method ("-" without timings).
+void writeTimingTable(std::ostream& out, const Evaluation& ev, std::size_t name_w) {
+  out << "\nTime per frame pair [ms] and peak memory [MiB] (" << kTimingNote << ")\n\n";
+  const std::size_t w = 9;
+  out << pad("Method", name_w + 1, true) << "|" << pad("median", w) << pad("p90", w) << pad("p99", w) << pad("max", w)
+      << pad("pairs", w) << "  |" << pad("peak MiB", w) << " |" << pad("threads", 8) << " | guess\n";
+  out << std::string(name_w + 1, '-') << "+" << std::string(5 * w + 2, '-') << "+" << std::string(w + 1, '-') << "+"
+      << std::string(9, '-') << "+" << std::string(19, '-') << "\n";
+  for (const auto& m : ev.methods) {
+    out << pad(m.name, name_w + 1, true) << "|";
+    if (!m.timing) {
+      out << pad("-", w) << pad("-", w) << pad("-", w) << pad("-", w) << pad("-", w) << "  |" << pad("-", w) << " |"
+          << pad("-", 8) << " | -\n";
+      continue;
     }
+    const MethodTiming& t = *m.timing;
+    out << pad(fixed(t.pooled.median_ms, 1), w) << pad(fixed(t.pooled.p90_ms, 1), w)
+        << pad(fixed(t.pooled.p99_ms, 1), w) << pad(fixed(t.pooled.max_ms, 1), w)
+        << pad(std::to_string(t.pooled.pairs), w) << "  |" << pad(peakText(t), w) << " |"
+        << pad(threadsText(t.threads), 8) << " | " << (t.guess.empty() ? "-" : t.guess) << "\n";
   }
+}
+
+}  // namespace
+
+std::string formatTable(const Evaluation& ev) {
+  const std::size_t name_w = methodNameWidth(ev);
+  std::ostringstream out;
+  writeTableHeading(out, ev);
+  writeMeanTable(out, ev, name_w);
+  writeSequenceTables(out, ev, name_w);
+  if (anyTiming(ev)) writeTimingTable(out, ev, name_w);
   return trimLineEnds(out.str());
 }
 
@@ -410,4 +437,4 @@ void writeReports(const std::string& out_dir, const Evaluation& ev) {
   }
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

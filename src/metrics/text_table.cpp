@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace pwclo::text_table {
+namespace pcl_pwclo::text_table {
 
 std::string fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "-";
@@ -30,4 +30,4 @@ std::string centre(const std::string& s, std::size_t width) {
   return std::string(l, ' ') + s + std::string(width - s.size() - l, ' ');
 }
 
-}  // namespace pwclo::text_table
+}  // namespace pcl_pwclo::text_table

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <string>
 
-namespace pwclo::text_table {
+namespace pcl_pwclo::text_table {
 
 /// v with `decimals` digits after the point; "-" when v is not finite (no value).
 std::string fixed(double v, int decimals);
@@ -17,4 +17,4 @@ std::string pad(const std::string& s, std::size_t width, bool left = false);
 /// s centred in `width` columns (the extra space on the right); s itself when it is wider.
 std::string centre(const std::string& s, std::size_t width);
 
-}  // namespace pwclo::text_table
+}  // namespace pcl_pwclo::text_table

@@ -9,7 +9,7 @@
 #include "pcl_pwclo/util/file_io.h"
 #include "pcl_pwclo/util/logging.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace fs = std::filesystem;
 
 namespace {
@@ -114,4 +114,4 @@ std::optional<MethodTiming> readMethodTiming(const std::string& dir, const std::
   return m;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

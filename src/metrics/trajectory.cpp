@@ -9,7 +9,7 @@
 #include "pcl_pwclo/metrics/kitti_metric.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 namespace {
 
@@ -102,4 +102,4 @@ Vec3 rotationTrackingSlope(const std::vector<FrameError>& frames) {
   return slope;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

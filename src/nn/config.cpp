@@ -9,7 +9,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 std::string modeName(Mode mode) {
   switch (mode) {
@@ -293,4 +293,4 @@ ModelConfig ModelConfig::withNumPoints(int n) const {
   return out;
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -1,9 +1,10 @@
 // Attentive cost volume, PWCLO-Net Sec. 3.3, Eqs. 2-5 (docs/spec/network-spec.md §1.3).
 #include "nn/cost_volume.h"
 
+#include "nn/fused_kernels.h"
 #include "nn/ops.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 CostVolumeImpl::CostVolumeImpl(const CostVolumeOptions& o) : options(o) {
   auto mk = [&](int64_t in, std::vector<int> w) {
@@ -43,4 +44,4 @@ torch::Tensor CostVolumeImpl::forward(const torch::Tensor& xyz1, const torch::Te
   return attentionPool(logits_p, pe, idx_p);  // Eq. 5: softmax over K
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -10,7 +10,7 @@
 
 #include "nn/mlp.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 struct CostVolumeOptions {
   explicit CostVolumeOptions(int64_t features) : features_(features) {}
@@ -39,4 +39,4 @@ struct CostVolumeImpl : torch::nn::Module {
 };
 TORCH_MODULE(CostVolume);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

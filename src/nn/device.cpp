@@ -3,10 +3,10 @@
 
 #include <torch/cuda.h>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 bool cudaAvailable() {
   return torch::cuda::is_available();
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -2,7 +2,7 @@
 // (docs/spec/network-spec.md §1.4 steps 1-2, §1.5 step 6).
 #include "nn/embedding_mask.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 torch::Tensor initialMask(SharedMlp mlp, const torch::Tensor& f1, const torch::Tensor& embedding) {
   return mlp->forward(torch::cat({f1, embedding}, -1));  // Eq. 6
@@ -23,4 +23,4 @@ torch::Tensor independentMask(SharedMlp mlp, const torch::Tensor& embedding, con
   return mlp->forward(torch::cat({embedding, f1}, -1));
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -15,7 +15,7 @@
 
 #include "nn/mlp.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// Eq. 6: mask logits [B, N, C] from PC1's features F1 [B, N, C1] and the embedding E [B, N, C].
 torch::Tensor initialMask(SharedMlp mlp, const torch::Tensor& f1, const torch::Tensor& embedding);
@@ -33,4 +33,4 @@ torch::Tensor refineMask(SharedMlp mlp, const torch::Tensor& up_mask, const torc
 /// Table 3, "independent masks": each level's mask from its own embedding and features alone.
 torch::Tensor independentMask(SharedMlp mlp, const torch::Tensor& embedding, const torch::Tensor& f1);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

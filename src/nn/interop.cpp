@@ -2,7 +2,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 torch::Device parseDevice(const std::string& name) {
   if (name == "cpu") return torch::kCPU;
@@ -28,4 +28,4 @@ SE3 poseFromTensors(const torch::Tensor& q, const torch::Tensor& t, std::int64_t
   return makeSE3(quatNormalize(qq), tt);
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

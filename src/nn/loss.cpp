@@ -4,7 +4,7 @@
 #include "nn/pose_head.h"
 #include "nn/pwclo_net.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 PwcloLossImpl::PwcloLossImpl(const PwcloLossOptions& o) : options(o) {
   s_x = register_parameter("s_x", torch::full({1}, o.s_x_init()));
@@ -33,4 +33,4 @@ LossTerms PwcloLossImpl::forward(const PwcloOutput& out, const torch::Tensor& q_
   return terms;
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

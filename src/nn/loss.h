@@ -8,7 +8,7 @@
 
 #include <array>
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 struct PwcloOutput;
 
@@ -38,4 +38,4 @@ struct PwcloLossImpl : torch::nn::Module {
 };
 TORCH_MODULE(PwcloLoss);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -4,7 +4,7 @@
 #include "nn/pwclo_net.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 torch::Tensor maskSupervisionLoss(const torch::Tensor& mask_logits, const torch::Tensor& moving) {
   if (mask_logits.dim() != 3 || moving.dim() != 2 || moving.size(0) != mask_logits.size(0) ||
@@ -33,4 +33,4 @@ torch::Tensor maskSupervisionLoss(const PwcloOutput& out, const Pyramid& pc1, co
   return total;
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

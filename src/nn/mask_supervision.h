@@ -16,7 +16,7 @@
 
 #include <array>
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 struct PwcloOutput;
 struct Pyramid;
@@ -29,4 +29,4 @@ torch::Tensor maskSupervisionLoss(const torch::Tensor& mask_logits, const torch:
 /// points, carried to each level through `pc1`'s sampling indices.
 torch::Tensor maskSupervisionLoss(const PwcloOutput& out, const Pyramid& pc1, const torch::Tensor& moving1);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

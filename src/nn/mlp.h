@@ -17,7 +17,7 @@
 
 #include "nn/sync_batchnorm.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// One part of a per-pair MLP input [B, M, K, c] (M centres, K neighbours each).
 struct PairPart {
@@ -73,6 +73,9 @@ struct SharedMlpImpl : torch::nn::Module {
   void layerWeights(size_t i, torch::Tensor& w, torch::Tensor& b) const;
   torch::Tensor finish(size_t i, torch::Tensor y);
   torch::Tensor rest(torch::Tensor h);
+  /// forward(parts, idx) with the split first layer; w, b the first layer's (folded) weights.
+  torch::Tensor splitForward(const std::vector<PairPart>& parts, const torch::Tensor& idx, const torch::Tensor& w,
+                             const torch::Tensor& b);
 };
 TORCH_MODULE(SharedMlp);
 
@@ -97,4 +100,4 @@ void setCrossRankSum(torch::nn::Module& module, const CrossRankSum& sum);
 /// docs/spec/network-spec.md §3.6).
 void setBatchNormMomentum(torch::nn::Module& module, double momentum);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

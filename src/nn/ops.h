@@ -7,7 +7,7 @@
 
 #include <torch/torch.h>
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// Farthest point sampling of `npoint` indices per batch from xyz [B, N, 3], starting at index 0:
 /// exactly the picks of the naive O(N M) algorithm (ties to the lower index). Returns int64 [B, M].
@@ -21,7 +21,7 @@ torch::Tensor farthestPointSampleDense(const torch::Tensor& xyz, int64_t npoint)
 /// The k nearest `reference` points [B, N, 3] of every `query` point [B, M, 3], by squared
 /// Euclidean distance computed as dx*dx + dy*dy + dz*dz in float; ordered by (distance, index), so
 /// ties go to the lower index. Returns int64 indices [B, M, k]; `dist2` (optional) receives the
-/// squared distances [B, M, k]. Throws pwclo::Error if k > N.
+/// squared distances [B, M, k]. Throws pcl_pwclo::Error if k > N.
 torch::Tensor knn(const torch::Tensor& query, const torch::Tensor& reference, int64_t k,
                   torch::Tensor* dist2 = nullptr);
 
@@ -31,24 +31,4 @@ torch::Tensor gatherPoints(const torch::Tensor& points, const torch::Tensor& idx
 /// points [B, N, C] at idx [B, M, K] -> [B, M, K, C] (differentiable in points).
 torch::Tensor groupPoints(const torch::Tensor& points, const torch::Tensor& idx);
 
-/// Fused inference kernels (no autograd; CPU float; used in eval mode under NoGradGuard, where
-/// they give the same values as the composed torch ops they replace):
-/// relu(source[idx] + centre + pair [+ pair_scale * pair_weight]): source [B, N, C], idx [B, M, K],
-/// centre [B, M, C] or [1, 1, C], pair [B, M, K, C] or undefined, and optionally an outer product
-/// pair_scale [B, M, K, 1] x pair_weight [C] (a one-channel pair part's product, formed on the fly)
-/// -> [B, M, K, C].
-torch::Tensor gatherAddRelu(const torch::Tensor& source, const torch::Tensor& idx, const torch::Tensor& centre,
-                            const torch::Tensor& pair, const torch::Tensor& pair_scale = {},
-                            const torch::Tensor& pair_weight = {});
-/// max over the K axis of [B, M, K, C] -> [B, M, C].
-torch::Tensor maxOverNeighbours(const torch::Tensor& x);
-/// sum_k softmax_k(logits)[b, m, k, c] * values[b, m, k, c]; values either [B, M, K, C], or
-/// [B, N, C] gathered at idx [B, M, K]. -> [B, M, C] (Eqs. 3 and 5).
-torch::Tensor attentionPool(const torch::Tensor& logits, const torch::Tensor& values, const torch::Tensor& idx = {});
-
-/// Brute-force references for the tests: the same contracts as above, O(N M) time and memory.
-torch::Tensor farthestPointSampleBruteForce(const torch::Tensor& xyz, int64_t npoint);
-torch::Tensor knnBruteForce(const torch::Tensor& query, const torch::Tensor& reference, int64_t k,
-                            torch::Tensor* dist2 = nullptr);
-
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -13,7 +13,7 @@
 #include "nn/weights_io.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 void tuneAllocatorForInference() {
 #if defined(__GLIBC__)
@@ -170,4 +170,4 @@ void PoseEstimator::save(const std::string& path) const {
   nn::saveWeights(impl_->net, path);
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

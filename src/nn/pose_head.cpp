@@ -4,7 +4,7 @@
 #include "nn/embedding_mask.h"
 #include "nn/mlp.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 PoseHeadImpl::PoseHeadImpl(const PoseHeadOptions& o) : options(o) {
   fc = register_module("fc", torch::nn::Linear(o.in_channels(), o.hidden()));
@@ -23,4 +23,4 @@ std::pair<torch::Tensor, torch::Tensor> PoseHeadImpl::forward(const torch::Tenso
   return {q, t};
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

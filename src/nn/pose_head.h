@@ -8,7 +8,7 @@
 
 #include "nn/quaternion.h"  // normalizeQuat
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 struct PoseHeadOptions {
   TORCH_ARG(int64_t, in_channels) = 64;
@@ -29,4 +29,4 @@ struct PoseHeadImpl : torch::nn::Module {
 };
 TORCH_MODULE(PoseHead);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -8,7 +8,7 @@
 #include "pcl_pwclo/util/clock.h"
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 void PwcloNetImpl::setProfile(StageTimes* times) {
   profile = times;
@@ -149,4 +149,4 @@ int64_t PwcloNetImpl::numParameters() const {
   return n;
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -21,7 +21,7 @@
 #include "nn/warp_refinement.h"
 #include "pcl_pwclo/nn/config.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// The network's outputs, indexed by level (0 = the output level, 3 = the coarse level).
 struct PwcloOutput {
@@ -60,4 +60,4 @@ struct PwcloNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(PwcloNet);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -1,7 +1,7 @@
 // The siamese point feature pyramid, PWCLO-Net Sec. 3.2 (docs/spec/network-spec.md §1.2).
 #include "nn/pyramid.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 std::array<SetConv, 4> makePyramidLevels(const ModelConfig& c) {
   std::array<SetConv, 4> levels{SetConv{nullptr}, SetConv{nullptr}, SetConv{nullptr}, SetConv{nullptr}};
@@ -35,4 +35,4 @@ std::array<torch::Tensor, 4> carryToLevels(const Pyramid& pyramid, const torch::
   return out;
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -11,7 +11,7 @@
 #include "nn/set_conv.h"
 #include "pcl_pwclo/nn/config.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// One cloud through the feature pyramid: levels l0..l3.
 struct Pyramid {
@@ -33,4 +33,4 @@ Pyramid encodePyramid(std::array<SetConv, 4> levels, const torch::Tensor& xyz);
 /// (level l: [B, n_l]), e.g. pwclo_synth's moving-object labels for the mask supervision.
 std::array<torch::Tensor, 4> carryToLevels(const Pyramid& pyramid, const torch::Tensor& per_point);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

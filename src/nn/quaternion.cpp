@@ -1,7 +1,7 @@
 // Quaternion operations on tensors (docs/spec/network-spec.md §1.4 step 5, §1.5).
 #include "nn/quaternion.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 torch::Tensor quatMultiply(const torch::Tensor& a, const torch::Tensor& b) {
   const auto aw = a.select(-1, 0), ax = a.select(-1, 1), ay = a.select(-1, 2), az = a.select(-1, 3);
@@ -27,4 +27,4 @@ torch::Tensor normalizeQuat(const torch::Tensor& q) {
   return q / (torch::sqrt(q.pow(2).sum(-1, true) + 1e-10) + 1e-10);
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -6,7 +6,7 @@
 
 #include <torch/torch.h>
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// Hamilton product a * b of w-first quaternions [..., 4].
 torch::Tensor quatMultiply(const torch::Tensor& a, const torch::Tensor& b);
@@ -17,4 +17,4 @@ torch::Tensor quatRotate(const torch::Tensor& q, const torch::Tensor& points);
 /// q / (sqrt(sum q^2 + 1e-10) + 1e-10), as the released code (docs/spec/network-spec.md §1.4 step 5).
 torch::Tensor normalizeQuat(const torch::Tensor& q);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

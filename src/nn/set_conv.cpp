@@ -1,9 +1,10 @@
 // Set conv, PWCLO-Net Sec. 3.2, Eq. 1: f_i = MAX_k MLP([x_k - x_i, f_k, f_i^c]).
 #include "nn/set_conv.h"
 
+#include "nn/fused_kernels.h"
 #include "nn/ops.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 SetConvImpl::SetConvImpl(const SetConvOptions& o) : options(o) {
   mlp = register_module(
@@ -40,4 +41,4 @@ SetConvOutput SetConvImpl::forward(const torch::Tensor& xyz, const torch::Tensor
   return {centres, maxOverNeighbours(h), centre_idx, group_idx};
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -12,7 +12,7 @@
 #include "nn/mlp.h"
 #include "pcl_pwclo/nn/config.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 struct SetConvOptions {
   SetConvOptions(int64_t npoint, int64_t k, int64_t in_features, std::vector<int> mlp)
@@ -47,4 +47,4 @@ struct SetConvImpl : torch::nn::Module {
 };
 TORCH_MODULE(SetConv);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

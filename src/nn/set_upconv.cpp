@@ -1,9 +1,10 @@
 // Set up-conv, PWCLO-Net Sec. 3.5 (docs/spec/network-spec.md §1.5 step 3).
 #include "nn/set_upconv.h"
 
+#include "nn/fused_kernels.h"
 #include "nn/ops.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 SetUpConvImpl::SetUpConvImpl(const SetUpConvOptions& o) : options(o) {
   auto mk = [&](int64_t in, std::vector<int> w) {
@@ -22,4 +23,4 @@ torch::Tensor SetUpConvImpl::forward(const torch::Tensor& fine_xyz, const torch:
   return mlp2->forward(torch::cat({pooled, fine_features}, -1));
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

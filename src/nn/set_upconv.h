@@ -10,7 +10,7 @@
 
 #include "nn/mlp.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 struct SetUpConvOptions {
   SetUpConvOptions(int64_t coarse_features, int64_t fine_features)
@@ -37,4 +37,4 @@ struct SetUpConvImpl : torch::nn::Module {
 };
 TORCH_MODULE(SetUpConv);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -1,6 +1,6 @@
 #include "nn/stage_times.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 void StageTimes::add(const std::string& name, double t) {
   for (auto& [n, v] : ms)
@@ -11,4 +11,4 @@ void StageTimes::add(const std::string& name, double t) {
   ms.emplace_back(name, t);
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

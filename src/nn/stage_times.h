@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// Milliseconds per named stage, in first-seen order (CPU timing, no device synchronisation).
 struct StageTimes {
@@ -15,4 +15,4 @@ struct StageTimes {
   void add(const std::string& name, double t);
 };
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

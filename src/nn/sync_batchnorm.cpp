@@ -5,7 +5,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 namespace {
 
 using torch::autograd::AutogradContext;
@@ -85,4 +85,4 @@ torch::Tensor syncBatchNorm(const torch::Tensor& x, torch::nn::BatchNorm1dImpl& 
   return SyncBatchNormFunction::apply(x, bn.weight, bn.bias, mean, var, bn.options.eps(), count, &sum);
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -16,7 +16,7 @@
 
 #include <functional>
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// Sums a tensor in place over the data-parallel ranks (e.g. `Distributed::allReduceSum`). Every
 /// rank must call it the same number of times in the same order.
@@ -27,4 +27,4 @@ using CrossRankSum = std::function<void(torch::Tensor&)>;
 /// must outlive the backward pass.
 torch::Tensor syncBatchNorm(const torch::Tensor& x, torch::nn::BatchNorm1dImpl& bn, const CrossRankSum& sum);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -1,3 +1,3 @@
-// Precompiled header for the libtorch translation units of pwclo_core (see cmake/PwcloTorch.cmake).
+// Precompiled header for the libtorch translation units of pwclo_net (see cmake/PwcloTorch.cmake).
 #pragma once
 #include <torch/torch.h>

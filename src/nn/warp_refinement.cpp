@@ -6,7 +6,7 @@
 #include "nn/quaternion.h"
 #include "pcl_pwclo/util/clock.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 torch::Tensor warpPoints(const torch::Tensor& points, const torch::Tensor& q, const torch::Tensor& t) {
   return quatRotate(q, points) + t.unsqueeze(1);  // Eq. 9
@@ -91,4 +91,4 @@ LevelState WarpRefinementImpl::forward(const torch::Tensor& xyz1, const torch::T
   return out;
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

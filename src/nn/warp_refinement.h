@@ -14,7 +14,7 @@
 #include "nn/stage_times.h"
 #include "pcl_pwclo/nn/config.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// Eq. 9: p' = q [0, p] q^-1 + t for points [B, N, 3], q [B, 4], t [B, 3].
 torch::Tensor warpPoints(const torch::Tensor& points, const torch::Tensor& q, const torch::Tensor& t);
@@ -45,4 +45,4 @@ struct WarpRefinementImpl : torch::nn::Module {
 };
 TORCH_MODULE(WarpRefinement);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

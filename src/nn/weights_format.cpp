@@ -8,7 +8,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 const char* WeightsReader::take(std::size_t n, const char* what) {
   if (n > b_.size() - pos_)
@@ -65,4 +65,4 @@ ModelConfig readWeightsHeader(const std::string& path, std::size_t* header_bytes
   return config;
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

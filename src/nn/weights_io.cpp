@@ -9,7 +9,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/file_io.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 namespace {
 
 template <typename T>
@@ -169,4 +169,4 @@ PwcloNet withNumPoints(const PwcloNet& from, int num_points) {
   return to;
 }
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -2,7 +2,7 @@
 // ModelConfig (text), then every named parameter and buffer (BatchNorm running statistics
 // included), and an end marker.
 // Loading checks magic, version, end marker (truncation), the config and every name and shape, and
-// throws pwclo::Error naming the path and what is wrong.
+// throws pcl_pwclo::Error naming the path and what is wrong.
 #pragma once
 
 #include <torch/torch.h>
@@ -13,7 +13,7 @@
 #include "pcl_pwclo/nn/config.h"
 #include "pcl_pwclo/nn/weights_format.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// Writes `net` (its config, parameters and buffers) to `path` atomically.
 void saveWeights(const PwcloNet& net, const std::string& path);
@@ -24,11 +24,11 @@ PwcloNet loadWeights(const std::string& path);
 /// Loads into an existing network; the file's config must equal net->config.
 void loadWeightsInto(PwcloNet& net, const std::string& path);
 /// Copies every parameter and buffer of `from` into `to` (onto `to`'s device); the two must have
-/// the same tensors by name and shape (throws pwclo::Error naming the first that differs).
+/// the same tensors by name and shape (throws pcl_pwclo::Error naming the first that differs).
 void copyWeights(const PwcloNet& from, PwcloNet& to);
 /// A network of `from`'s config at another N (ModelConfig::withNumPoints) holding a copy of its
 /// parameters and buffers: the same weights run or fine-tune at `num_points` (in `from`'s mode,
 /// train or eval, on the CPU).
 PwcloNet withNumPoints(const PwcloNet& from, int num_points);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -15,7 +15,7 @@ using Clock = std::chrono::steady_clock;
 class LocalMapMethod : public OdometryMethod {
  public:
   LocalMapMethod(const RegistrationOptions& o, const RefinementOptions& refinement,
-                 const pwclo::geometric::LocalMapOptions& map, float insert_weight)
+                 const pcl_pwclo::geometric::LocalMapOptions& map, float insert_weight)
       : threads_(o.threads) {
     configureNetwork(odometry_.network(), o);
     odometry_.setRefinementOptions(refinement);
@@ -26,7 +26,7 @@ class LocalMapMethod : public OdometryMethod {
   std::string name() const override { return "pwclo-map"; }
   std::string parameters() const override {
     const RefinementOptions& r = odometry_.getRefinementOptions();
-    const pwclo::geometric::LocalMapOptions& m = odometry_.getMapOptions();
+    const pcl_pwclo::geometric::LocalMapOptions& m = odometry_.getMapOptions();
     std::ostringstream s;
     s << "PWCLO-Net (model " << odometry_.network().getModelPath() << ") against a local map: refinement "
       << refinementName(r.method) << " (mask-weighted, voxel " << r.voxel_m << " m, max correspondence "
@@ -41,7 +41,8 @@ class LocalMapMethod : public OdometryMethod {
   }
   void reset() override { odometry_.reset(); }
 
-  pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3&, FrameTiming& timing, bool& converged) override {
+  pcl_pwclo::SE3 next(const pcl_pwclo::Scan& scan, const pcl_pwclo::SE3&, FrameTiming& timing,
+                      bool& converged) override {
     auto t0 = Clock::now();
     const auto cloud = toCloudXYZ(scan);
     timing.preprocess_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -63,7 +64,8 @@ class LocalMapMethod : public OdometryMethod {
 
 std::unique_ptr<OdometryMethod> makeLocalMapMethod(const RegistrationOptions& options,
                                                    const RefinementOptions& refinement,
-                                                   const pwclo::geometric::LocalMapOptions& map, float insert_weight) {
+                                                   const pcl_pwclo::geometric::LocalMapOptions& map,
+                                                   float insert_weight) {
   return std::make_unique<LocalMapMethod>(options, refinement, map, insert_weight);
 }
 

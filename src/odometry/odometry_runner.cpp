@@ -15,25 +15,25 @@ namespace pcl_pwclo {
 GuessPolicy parseGuessPolicy(const std::string& name) {
   if (name == "identity") return GuessPolicy::Identity;
   if (name == "constant-velocity") return GuessPolicy::ConstantVelocity;
-  throw pwclo::Error("unknown initial guess '" + name + "'; choose identity or constant-velocity");
+  throw pcl_pwclo::Error("unknown initial guess '" + name + "'; choose identity or constant-velocity");
 }
 
 std::string guessPolicyName(GuessPolicy policy) {
   return policy == GuessPolicy::Identity ? "identity" : "constant-velocity";
 }
 
-std::vector<pwclo::Scan> preloadScans(const pwclo::ScanSequence& sequence, std::size_t first, std::size_t count,
-                                      bool progress, std::size_t stride) {
-  if (stride == 0) throw pwclo::Error("stride 0: give 1 (every scan) or more (every stride-th scan)");
+std::vector<pcl_pwclo::Scan> preloadScans(const pcl_pwclo::ScanSequence& sequence, std::size_t first, std::size_t count,
+                                          bool progress, std::size_t stride) {
+  if (stride == 0) throw pcl_pwclo::Error("stride 0: give 1 (every scan) or more (every stride-th scan)");
   if (first >= sequence.size()) {
-    throw pwclo::Error("first frame " + std::to_string(first) + " is beyond the sequence's " +
-                       std::to_string(sequence.size()) + " scans");
+    throw pcl_pwclo::Error("first frame " + std::to_string(first) + " is beyond the sequence's " +
+                           std::to_string(sequence.size()) + " scans");
   }
   const std::size_t end = count == 0 ? sequence.size() : std::min(sequence.size(), first + count);
-  std::vector<pwclo::Scan> scans;
+  std::vector<pcl_pwclo::Scan> scans;
   const std::size_t n = (end - first + stride - 1) / stride;
   scans.reserve(n);
-  pwclo::Progress bar("loading scans", n, "scans", progress);
+  pcl_pwclo::Progress bar("loading scans", n, "scans", progress);
   for (std::size_t i = first; i < end; i += stride) {
     scans.push_back(sequence.scan(i));
     bar.advance();
@@ -42,26 +42,26 @@ std::vector<pwclo::Scan> preloadScans(const pwclo::ScanSequence& sequence, std::
   return scans;
 }
 
-OdometryResult runOdometry(OdometryMethod& method, const std::vector<pwclo::Scan>& scans, GuessPolicy guess,
+OdometryResult runOdometry(OdometryMethod& method, const std::vector<pcl_pwclo::Scan>& scans, GuessPolicy guess,
                            bool progress) {
   OdometryResult r;
   method.reset();
-  pwclo::Progress bar(method.name(), scans.size(), "frames", progress);
-  pwclo::SE3 last = pwclo::SE3::Identity();
+  pcl_pwclo::Progress bar(method.name(), scans.size(), "frames", progress);
+  pcl_pwclo::SE3 last = pcl_pwclo::SE3::Identity();
   for (std::size_t j = 0; j < scans.size(); ++j) {
-    const pwclo::SE3 g = guess == GuessPolicy::ConstantVelocity ? last : pwclo::SE3::Identity();
+    const pcl_pwclo::SE3 g = guess == GuessPolicy::ConstantVelocity ? last : pcl_pwclo::SE3::Identity();
     FrameTiming timing;
     bool converged = false;
-    pwclo::SE3 T = method.next(scans[j], g, timing, converged);
+    pcl_pwclo::SE3 T = method.next(scans[j], g, timing, converged);
     if (!T.allFinite()) {
-      pwclo::warn(method.name() + ": frame " + std::to_string(j) +
-                  " gave a non-finite transform; using the initial guess instead");
+      pcl_pwclo::warn(method.name() + ": frame " + std::to_string(j) +
+                      " gave a non-finite transform; using the initial guess instead");
       T = g;
       converged = false;
     }
-    T = pwclo::orthonormalize(T);
+    T = pcl_pwclo::orthonormalize(T);
     r.relatives.push_back(T);
-    r.poses.push_back(j == 0 ? pwclo::SE3::Identity() : pwclo::SE3(r.poses.back() * T));
+    r.poses.push_back(j == 0 ? pcl_pwclo::SE3::Identity() : pcl_pwclo::SE3(r.poses.back() * T));
     r.timings.push_back(timing);
     r.converged.push_back(converged);
     if (j > 0) last = T;
@@ -72,7 +72,7 @@ OdometryResult runOdometry(OdometryMethod& method, const std::vector<pwclo::Scan
 }
 
 void writeTimingsCsv(const std::string& path, const OdometryResult& result) {
-  pwclo::writeFileAtomic(path, [&](std::ostream& out) {
+  pcl_pwclo::writeFileAtomic(path, [&](std::ostream& out) {
     out << "frame,preprocess_ms,register_ms,total_ms,converged\n";
     char buf[160];
     for (std::size_t j = 0; j < result.timings.size(); ++j) {
@@ -87,7 +87,7 @@ void writeTimingsCsv(const std::string& path, const OdometryResult& result) {
 TimingSummary summarizeTimings(const std::vector<FrameTiming>& timings) {
   std::vector<double> v;
   for (std::size_t j = 1; j < timings.size(); ++j) v.push_back(timings[j].total_ms());
-  return pwclo::summarizeLatencies(std::move(v));
+  return pcl_pwclo::summarizeLatencies(std::move(v));
 }
 
 }  // namespace pcl_pwclo

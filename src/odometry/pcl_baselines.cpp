@@ -24,7 +24,7 @@ double msSince(Clock::time_point t0) {
 }
 
 /// Finite points within range, voxel-downsampled.
-pcl::PointCloud<pcl::PointXYZ>::Ptr downsample(const pwclo::Scan& scan, const BaselineOptions& o) {
+pcl::PointCloud<pcl::PointXYZ>::Ptr downsample(const pcl_pwclo::Scan& scan, const BaselineOptions& o) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr raw(new pcl::PointCloud<pcl::PointXYZ>);
   raw->reserve(static_cast<std::size_t>(scan.rows()));
   const double r2 = o.max_range_m > 0 ? o.max_range_m * o.max_range_m : INFINITY;
@@ -48,7 +48,7 @@ template <typename PointT, typename Reg>
 class PclOdometry : public OdometryMethod {
  public:
   using Cloud = pcl::PointCloud<PointT>;
-  using Prepare = std::function<typename Cloud::Ptr(const pwclo::Scan&)>;
+  using Prepare = std::function<typename Cloud::Ptr(const pcl_pwclo::Scan&)>;
 
   PclOdometry(std::string name, std::string params, std::shared_ptr<Reg> reg, Prepare prepare)
       : name_(std::move(name)), params_(std::move(params)), reg_(std::move(reg)), prepare_(std::move(prepare)) {}
@@ -57,19 +57,20 @@ class PclOdometry : public OdometryMethod {
   std::string parameters() const override { return params_; }
   void reset() override { previous_.reset(); }
 
-  pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3& guess, FrameTiming& timing, bool& converged) override {
+  pcl_pwclo::SE3 next(const pcl_pwclo::Scan& scan, const pcl_pwclo::SE3& guess, FrameTiming& timing,
+                      bool& converged) override {
     auto t0 = Clock::now();
     typename Cloud::Ptr current = prepare_(scan);
     timing.preprocess_ms = msSince(t0);
     timing.register_ms = 0.0;
     if (current->size() < 10) {
-      throw pwclo::Error(name_ + ": only " + std::to_string(current->size()) +
-                         " points after downsampling; the scan is empty or nearly so");
+      throw pcl_pwclo::Error(name_ + ": only " + std::to_string(current->size()) +
+                             " points after downsampling; the scan is empty or nearly so");
     }
     if (!previous_) {
       previous_ = current;
       converged = true;
-      return pwclo::SE3::Identity();
+      return pcl_pwclo::SE3::Identity();
     }
     t0 = Clock::now();
     reg_->setInputSource(current);
@@ -90,10 +91,10 @@ class PclOdometry : public OdometryMethod {
 };
 
 /// The error for a method name that is not one of baselineNames().
-pwclo::Error unknownMethod(const std::string& name) {
+pcl_pwclo::Error unknownMethod(const std::string& name) {
   std::string list;
   for (const auto& n : baselineNames()) list += (list.empty() ? "" : ", ") + n;
-  return pwclo::Error("unknown method '" + name + "'; choose one of " + list);
+  return pcl_pwclo::Error("unknown method '" + name + "'; choose one of " + list);
 }
 
 std::string describe(const BaselineOptions& o, const std::string& extra) {
@@ -130,7 +131,7 @@ pcl::PointCloud<pcl::PointNormal>::Ptr estimateNormals(const pcl::PointCloud<pcl
 }
 
 std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const BaselineOptions& o) {
-  auto xyz = [o](const pwclo::Scan& s) { return downsample(s, o); };
+  auto xyz = [o](const pcl_pwclo::Scan& s) { return downsample(s, o); };
   std::ostringstream common;
   common << "max correspondence " << o.max_correspondence_m << " m, max " << o.max_iterations << " iterations, epsilon "
          << o.transformation_epsilon;
@@ -144,7 +145,7 @@ std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const Base
     auto reg = std::make_shared<pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>();
     applyCorrespondenceOptions(*reg, o);
     const int k = o.normal_k;
-    auto prep = [o, k](const pwclo::Scan& s) { return estimateNormals(downsample(s, o), k); };
+    auto prep = [o, k](const pcl_pwclo::Scan& s) { return estimateNormals(downsample(s, o), k); };
     return std::make_unique<PclOdometry<pcl::PointNormal, decltype(reg)::element_type>>(
         name,
         describe(o, "point-to-plane (normals from " + std::to_string(k) + " neighbours, timed as preprocessing), " +
@@ -172,7 +173,7 @@ std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const Base
 BaselineParams parseBaselineParams(const std::string& name) {
   if (name == "shared") return BaselineParams::kShared;
   if (name == "tuned") return BaselineParams::kTuned;
-  throw pwclo::Error(
+  throw pcl_pwclo::Error(
       "--baseline-params '" + name +
       "': choose shared (one set for every method) or tuned (one set per method, tuned on validation data)");
 }

@@ -57,14 +57,16 @@ class PwcloOdometry : public OdometryMethod {
     if (not_aligned_pairs_ == 0) return {};
     return "the ground alignment found no road plane in " + std::to_string(not_aligned_pairs_) + " of " +
            std::to_string(aligned_pairs_ + not_aligned_pairs_) + " pairs (fewer than " +
-           std::to_string(pwclo::kGroundMinInliers) + " points near a plane under the ground cut, or a tilt above " +
-           std::to_string(int(pwclo::kGroundMaxTiltDeg)) +
+           std::to_string(pcl_pwclo::kGroundMinInliers) +
+           " points near a plane under the ground cut, or a tilt above " +
+           std::to_string(int(pcl_pwclo::kGroundMaxTiltDeg)) +
            " deg); their pitch, roll and height are the network's. Check --sensor-height (the ground cut) "
            "for this sensor, or leave out --ground-alignment where there is no road";
   }
   void reset() override { has_previous_ = false; }
 
-  pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3& guess, FrameTiming& timing, bool& converged) override {
+  pcl_pwclo::SE3 next(const pcl_pwclo::Scan& scan, const pcl_pwclo::SE3& guess, FrameTiming& timing,
+                      bool& converged) override {
     auto t0 = Clock::now();
     Cloud::Ptr cloud = toCloudXYZ(scan);
     timing.preprocess_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -73,7 +75,7 @@ class PwcloOdometry : public OdometryMethod {
     if (!has_previous_) {
       reg_.setInputTarget(cloud);
       has_previous_ = true;
-      return pwclo::SE3::Identity();
+      return pcl_pwclo::SE3::Identity();
     }
     t0 = Clock::now();
     reg_.setInputSource(cloud);
@@ -81,7 +83,7 @@ class PwcloOdometry : public OdometryMethod {
     reg_.align(aligned, guess.cast<float>());
     converged = reg_.hasConverged();
     if (options_.ground_alignment) ++(reg_.getGroundAligned() ? aligned_pairs_ : not_aligned_pairs_);
-    const pwclo::SE3 T = reg_.getFinalTransformation().cast<double>();
+    const pcl_pwclo::SE3 T = reg_.getFinalTransformation().cast<double>();
     reg_.swapSourceAndTarget();  // this scan, already encoded, is the next target
     timing.register_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return T;
@@ -98,7 +100,7 @@ class PwcloOdometry : public OdometryMethod {
 }  // namespace
 
 void configureNetwork(PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>& reg, const RegistrationOptions& o) {
-  reg.setModelPath(o.model_path.empty() ? pwclo::defaultModelPath() : o.model_path);
+  reg.setModelPath(o.model_path.empty() ? pcl_pwclo::defaultModelPath() : o.model_path);
   reg.setDevice(o.device);
   reg.setNumThreads(o.threads);
   reg.setSeed(o.seed);

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -98,6 +100,112 @@ std::vector<double> allowedSpeed(const CurvaturePlan& plan, const Preset& p) {
   return v;
 }
 
+/// The other arms of the crossing at each corner: the incoming street continues straight on,
+/// the outgoing street starts behind the corner.
+void addCornerStreets(Route& route, const CurvaturePlan& curv) {
+  for (const auto& [s0, s1] : curv.turns) {
+    const Vec2 a = route.main.point(s0), b = route.main.point(s1);
+    route.side_streets.emplace_back(std::vector<Vec2>{a, a + kSideStreetHalf * route.main.tangent(s0)});
+    route.side_streets.emplace_back(std::vector<Vec2>{b, b - kSideStreetHalf * route.main.tangent(s1)});
+  }
+}
+
+using Stop = std::pair<double, double>;  // (arc length, duration)
+
+/// Stops: some corners and crossings, in order along the road.
+std::vector<Stop> drawStops(const CurvaturePlan& curv, const Preset& p, Rng& rng) {
+  std::vector<Stop> stops;
+  for (double s : curv.stop_candidates) {
+    if (rng.uniform() < p.stop_probability) stops.emplace_back(s, rng.uniform(p.stop_min_s, p.stop_max_s));
+  }
+  for (double s : curv.crossings) {
+    if (rng.uniform() < 0.5 * p.stop_probability) stops.emplace_back(s - 8.0, rng.uniform(p.stop_min_s, p.stop_max_s));
+  }
+  std::sort(stops.begin(), stops.end());
+  return stops;
+}
+
+/// Lateral drift within the lane (+-0.3 m over 80-200 m).
+struct LaneDrift {
+  double amp = 0.0, len = 0.0, phase = 0.0;
+};
+
+/// Draws the drift of one drive: its amplitude, wavelength and phase.
+LaneDrift drawLaneDrift(Rng& rng) {
+  LaneDrift d;
+  d.amp = rng.uniform(0.1, 0.3);
+  d.len = rng.uniform(80.0, 200.0);
+  d.phase = rng.uniform(0.0, 2.0 * kPi);
+  return d;
+}
+
+/// The ego vehicle's state at arc length s of the main road, in its lane with the drift.
+PlanarState egoState(const Route& route, const LaneDrift& d, double s, double v, double a) {
+  const double arg = 2.0 * kPi * s / d.len + d.phase;
+  const double drift = d.amp * std::sin(arg);
+  const double drift_slope = d.amp * 2.0 * kPi / d.len * std::cos(arg);
+  PlanarState st;
+  st.xy = route.main.offsetPoint(s, route.ego_lane_offset + drift);
+  st.yaw = route.main.heading(s) + std::atan(drift_slope);
+  st.speed = v;
+  st.accel = a;
+  st.route_s = s;
+  return st;
+}
+
+/// The ego vehicle's speed along the main road, a step at a time: it keeps to the allowed speed
+/// (allowedSpeed), brakes for the next stop and waits there.
+class SpeedSimulation {
+ public:
+  SpeedSimulation(std::vector<double> v_allow, const std::vector<Stop>& stops, const Preset& p)
+      : v_allow_(std::move(v_allow)), stops_(stops), p_(p) {
+    v_ = allowed(s_);
+    while (next_stop_ < stops_.size() && stops_[next_stop_].first < s_ + 5.0) ++next_stop_;
+  }
+
+  double s() const { return s_; }
+  double v() const { return v_; }
+  double a() const { return a_; }
+
+  /// Advances by dt seconds.
+  void step(double dt) {
+    if (dwell_ > 0.0) {
+      dwell_ -= dt;
+      a_ = 0.0;
+      v_ = 0.0;
+      return;
+    }
+    // Looking a second ahead makes up for the lag of the speed controller below.
+    double target = std::min(allowed(s_), allowed(s_ + v_));
+    if (next_stop_ < stops_.size()) {
+      const double to_stop = stops_[next_stop_].first - s_;
+      if (to_stop <= 0.3) {
+        dwell_ = stops_[next_stop_].second;
+        ++next_stop_;
+        a_ = -v_ / dt;
+        v_ = 0.0;
+        return;
+      }
+      target = std::min(target, std::max(std::sqrt(1.6 * p_.decel_mps2 * (to_stop - 0.3)), 0.5));
+    }
+    a_ = std::clamp((target - v_) / 0.5, -1.3 * p_.decel_mps2, p_.accel_mps2);
+    v_ = std::max(0.0, v_ + a_ * dt);
+    s_ += v_ * dt;
+  }
+
+ private:
+  double allowed(double s) const {
+    const auto i = static_cast<std::size_t>(std::clamp(s / kDs, 0.0, double(v_allow_.size() - 1)));
+    return v_allow_[i];
+  }
+
+  const std::vector<double> v_allow_;
+  const std::vector<Stop>& stops_;
+  const Preset& p_;
+  double s_ = kRouteMargin_m, v_ = 0.0, a_ = 0.0, dwell_ = 0.0;
+  std::size_t next_stop_ = 0;
+};
+
 }  // namespace
 
 double DrivePlan::routeSAt(double time_s) const {
@@ -119,78 +227,18 @@ DrivePlan planPresetDrive(const Preset& p, std::size_t frames, double period_s, 
   plan.route.main = Lane(integratePath(curv.kappa));
   plan.route.ego_lane_offset = p.laneOffset(p.ego_lane);
   for (double s : curv.crossings) addCrossing(plan.route, s);
-  // The other arms of the crossing at each corner: the incoming street continues straight on,
-  // the outgoing street starts behind the corner.
-  if (p.environment == Environment::Urban || p.environment == Environment::Parking) {
-    for (const auto& [s0, s1] : curv.turns) {
-      const Vec2 a = plan.route.main.point(s0), b = plan.route.main.point(s1);
-      plan.route.side_streets.emplace_back(std::vector<Vec2>{a, a + kSideStreetHalf * plan.route.main.tangent(s0)});
-      plan.route.side_streets.emplace_back(std::vector<Vec2>{b, b - kSideStreetHalf * plan.route.main.tangent(s1)});
-    }
-  }
-
-  // Stops: some corners and crossings.
-  std::vector<std::pair<double, double>> stops;  // (arc length, duration)
-  for (double s : curv.stop_candidates) {
-    if (rng.uniform() < p.stop_probability) stops.emplace_back(s, rng.uniform(p.stop_min_s, p.stop_max_s));
-  }
-  for (double s : curv.crossings) {
-    if (rng.uniform() < 0.5 * p.stop_probability) stops.emplace_back(s - 8.0, rng.uniform(p.stop_min_s, p.stop_max_s));
-  }
-  std::sort(stops.begin(), stops.end());
+  if (p.environment == Environment::Urban || p.environment == Environment::Parking) addCornerStreets(plan.route, curv);
+  const std::vector<Stop> stops = drawStops(curv, p, rng);
 
   // Speed simulation from frame -1 to frame N (10 ms steps; 'period / dt' steps per frame).
-  const std::vector<double> v_allow = allowedSpeed(curv, p);
-  const auto allowed = [&](double s) {
-    const auto i = static_cast<std::size_t>(std::clamp(s / kDs, 0.0, double(v_allow.size() - 1)));
-    return v_allow[i];
-  };
+  SpeedSimulation sim(allowedSpeed(curv, p), stops, p);
   const int steps_per_frame = std::max(1, static_cast<int>(std::lround(period_s / kSimDt)));
   const double dt = period_s / steps_per_frame;
-  double s = kRouteMargin_m, v = allowed(s), a = 0.0, dwell = 0.0;
-  std::size_t next_stop = 0;
-  while (next_stop < stops.size() && stops[next_stop].first < s + 5.0) ++next_stop;
-  // Lateral drift within the lane (+-0.3 m over 80-200 m).
-  const double drift_amp = rng.uniform(0.1, 0.3), drift_len = rng.uniform(80.0, 200.0);
-  const double drift_phase = rng.uniform(0.0, 2.0 * kPi);
-  const auto record = [&] {
-    const double arg = 2.0 * kPi * s / drift_len + drift_phase;
-    const double drift = drift_amp * std::sin(arg);
-    const double drift_slope = drift_amp * 2.0 * kPi / drift_len * std::cos(arg);
-    PlanarState st;
-    st.xy = plan.route.main.offsetPoint(s, plan.route.ego_lane_offset + drift);
-    st.yaw = plan.route.main.heading(s) + std::atan(drift_slope);
-    st.speed = v;
-    st.accel = a;
-    st.route_s = s;
-    plan.states.push_back(st);
-  };
+  const LaneDrift drift = drawLaneDrift(rng);
+  const auto record = [&] { plan.states.push_back(egoState(plan.route, drift, sim.s(), sim.v(), sim.a())); };
   record();
   for (std::size_t f = 0; f <= frames; ++f) {
-    for (int k = 0; k < steps_per_frame; ++k) {
-      if (dwell > 0.0) {
-        dwell -= dt;
-        a = 0.0;
-        v = 0.0;
-        continue;
-      }
-      // Looking a second ahead makes up for the lag of the speed controller below.
-      double target = std::min(allowed(s), allowed(s + v));
-      if (next_stop < stops.size()) {
-        const double to_stop = stops[next_stop].first - s;
-        if (to_stop <= 0.3) {
-          dwell = stops[next_stop].second;
-          ++next_stop;
-          a = -v / dt;
-          v = 0.0;
-          continue;
-        }
-        target = std::min(target, std::max(std::sqrt(1.6 * p.decel_mps2 * (to_stop - 0.3)), 0.5));
-      }
-      a = std::clamp((target - v) / 0.5, -1.3 * p.decel_mps2, p.accel_mps2);
-      v = std::max(0.0, v + a * dt);
-      s += v * dt;
-    }
+    for (int k = 0; k < steps_per_frame; ++k) sim.step(dt);
     record();
   }
   return plan;
@@ -262,4 +310,4 @@ DrivePlan planDriveAlong(const std::vector<SE3>& poses, const Preset& p, double 
   return plan;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -12,7 +12,7 @@
 #include "synth/preset.h"
 #include "synth/route.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 struct PlanarState {
   Vec2 xy = Vec2::Zero();
@@ -44,4 +44,4 @@ DrivePlan planPresetDrive(const Preset& preset, std::size_t frames, double perio
 /// heading are kept exactly; the road is laid along it with the ego in the preset's lane.
 DrivePlan planDriveAlong(const std::vector<SE3>& lidar_poses, const Preset& preset, double period_s, Rng& rng);
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

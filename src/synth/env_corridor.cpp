@@ -5,7 +5,7 @@
 #include "synth/objects.h"
 #include "synth/placer.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 
 /// Smooth walls close to the road and nothing else: translation along the road is unobservable
 /// from the geometry (docs/spec/synthetic-lidar.md §3.2, the degenerate case).
@@ -15,4 +15,4 @@ void placeCorridorSide(Placer& placer, const Preset& p, int side) {
                   [] { return makeWall(10.0, 5.0, 0.4, 0.4f); });
 }
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

@@ -5,7 +5,7 @@
 #include "synth/objects.h"
 #include "synth/placer.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 
 void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
   const double L = placer.lane().length();
@@ -73,4 +73,4 @@ void placeCountrySide(Placer& placer, const Preset& p, int side, Rng& rng) {
   }
 }
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

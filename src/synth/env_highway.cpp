@@ -5,7 +5,7 @@
 #include "synth/objects.h"
 #include "synth/placer.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 
 void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
   const double L = placer.lane().length();
@@ -40,4 +40,4 @@ void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng) {
   }
 }
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

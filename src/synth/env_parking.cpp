@@ -8,7 +8,7 @@
 #include "synth/objects.h"
 #include "synth/placer.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 namespace {
 
 /// A car parked in a perpendicular bay, nose in or out, its near end `gap` beyond the aisle edge.
@@ -81,4 +81,4 @@ void placeParkingSide(Placer& placer, const Preset& p, int side, Rng& rng) {
   }
 }
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

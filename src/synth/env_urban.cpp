@@ -8,7 +8,7 @@
 #include "synth/objects.h"
 #include "synth/placer.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 
 void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
   const double L = placer.lane().length();
@@ -85,4 +85,4 @@ void placeUrbanSide(Placer& placer, const Preset& p, int side, Rng& rng) {
   }
 }
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

@@ -5,7 +5,7 @@
 #include "pcl_pwclo/util/random.h"
 #include "synth/preset.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 
 class Placer;
 
@@ -16,4 +16,4 @@ void placeHighwaySide(Placer& placer, const Preset& p, int side, Rng& rng);
 void placeCorridorSide(Placer& placer, const Preset& p, int side);
 void placeParkingSide(Placer& placer, const Preset& p, int side, Rng& rng);
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

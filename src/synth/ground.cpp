@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 Ground::Ground(const Terrain& terrain, const RoadRaster& raster, const GroundConfig& config)
     : terrain_(terrain), raster_(raster), config_(config) {
@@ -83,4 +83,4 @@ bool Ground::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doubl
   return false;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -8,7 +8,7 @@
 #include "synth/road_raster.h"
 #include "synth/terrain.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 struct GroundConfig {
   double road_half_width_m = 6.5;  ///< the curb line, from the nearest centre line
@@ -41,4 +41,4 @@ class Ground {
   double slope_bound_;
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

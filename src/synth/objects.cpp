@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 using V = Eigen::Vector3d;
 float reflect(Rng& rng, double lo, double hi) {
@@ -215,4 +215,4 @@ std::vector<Part> makeGantry(double half_width, Rng& rng) {
   return parts;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

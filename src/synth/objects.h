@@ -8,7 +8,7 @@
 #include "pcl_pwclo/util/random.h"
 #include "synth/shapes.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 /// A building whose facade is the plane y = 0 (the street at y < 0), x in [-length/2, length/2],
 /// extending to y = depth; glass windows, balconies, pilasters and a cornice on the facade.
@@ -39,4 +39,4 @@ std::vector<Part> makePillar(double side, double height, float reflectivity);
 /// A sign gantry across a road of half width `half_width` (uprights at y = +-half_width).
 std::vector<Part> makeGantry(double half_width, Rng& rng);
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -6,7 +6,7 @@
 
 #include "synth/objects.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -54,4 +54,4 @@ void fillOpenGround(Placer& placer, int side, double d0, double d1, double densi
   }
 }
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

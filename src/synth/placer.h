@@ -10,7 +10,7 @@
 #include "synth/scene.h"
 #include "synth/shapes.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 
 /// Places static bodies beside a road (the main road or a side street), keeping them off every
 /// road and off each other.
@@ -48,4 +48,4 @@ class Placer {
 /// is bare: gardens, yards, the inside of corners.
 void fillOpenGround(Placer& placer, int side, double d0, double d1, double density, double min_road, Rng& rng);
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

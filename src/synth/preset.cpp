@@ -2,7 +2,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 
 Preset urban() {
@@ -114,4 +114,4 @@ std::vector<std::string> presetNames() {
   return names;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

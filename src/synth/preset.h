@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 /// The kind of scenery placed along the road.
 enum class Environment {
@@ -63,8 +63,8 @@ struct Preset {
 /// "corridor" (1.1-1.5 m/frame between two featureless walls: degenerate along the road) or
 /// "parking" (0.15-0.3 m/frame along 6 m aisles between rows of perpendicular parked cars,
 /// pillars and walls, tight corners, pedestrians walking: most returns within a few metres).
-/// Throws pwclo::Error naming the value and the choices for any other name.
+/// Throws pcl_pwclo::Error naming the value and the choices for any other name.
 const Preset& presetByName(const std::string& name);
 std::vector<std::string> presetNames();
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

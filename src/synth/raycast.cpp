@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -328,4 +328,4 @@ bool RayCaster::castMovingOnly(const Vec3& o, const Vec3& d, double time_s, doub
   return best < std::numeric_limits<double>::infinity();
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -15,7 +15,7 @@
 #include "synth/sensor.h"
 #include "synth/trajectory.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 struct ScanOutput {
   Scan scan;                          ///< x y z reflectance in the sensor frame at the frame time
@@ -42,4 +42,4 @@ class RayCaster {
   const SensorModel& sensor_;
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

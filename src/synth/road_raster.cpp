@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
@@ -142,4 +142,4 @@ void RoadRaster::occupy(const Footprint& f) {
   });
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

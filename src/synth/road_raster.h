@@ -10,7 +10,7 @@
 
 #include "synth/route.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 /// An oriented rectangle on the ground: centre, heading, half length (along the heading) and
 /// half width.
@@ -54,4 +54,4 @@ class RoadRaster {
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -5,7 +5,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 Lane::Lane(const std::vector<Vec2>& points) {
   for (const auto& q : points) {
@@ -52,4 +52,4 @@ double Lane::heading(double s) const {
   return std::atan2(t.y(), t.x());
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

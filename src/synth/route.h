@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 using Vec2 = Eigen::Vector2d;
 
@@ -46,4 +46,4 @@ struct Route {
   double ego_lane_offset = -1.75;  ///< lateral offset of the ego lane's centre (left positive)
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

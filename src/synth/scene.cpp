@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 std::uint32_t Scene::add(const std::vector<Part>& parts, Body body) {
   body.first_part = static_cast<std::uint32_t>(parts_.size());
@@ -100,4 +100,4 @@ BodyPose Scene::pose(std::uint32_t b, double time_s) const {
   return pose;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

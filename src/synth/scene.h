@@ -13,7 +13,7 @@
 #include "synth/ground.h"
 #include "synth/shapes.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 /// How a moving body travels along a lane: arc length s(t) with lateral offset (left positive).
 struct Motion {
@@ -93,4 +93,4 @@ class Scene {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid_;
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -8,7 +8,7 @@
 #include "synth/placer.h"
 #include "synth/traffic.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const SceneOptions& options, Rng& rng) {
   // The main road first, then the side streets (which get what still fits).
@@ -44,4 +44,4 @@ void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const
   scene.buildIndex();
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

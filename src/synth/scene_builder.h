@@ -12,7 +12,7 @@
 #include "synth/road_raster.h"
 #include "synth/scene.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 struct SceneOptions {
   bool moving_objects = true;
@@ -27,4 +27,4 @@ struct SceneOptions {
 /// occupancy of what is placed. Calls scene.buildIndex().
 void populateScene(Scene& scene, RoadRaster& raster, const Preset& preset, const SceneOptions& options, Rng& rng);
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

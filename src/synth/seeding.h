@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 /// SplitMix64's finaliser: a bijective 64-bit mixer.
 inline std::uint64_t mixBits(std::uint64_t x) {
@@ -30,4 +30,4 @@ enum Stream : std::uint64_t {
   kBodyMotionStream = 7
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

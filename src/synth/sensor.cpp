@@ -6,7 +6,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
@@ -109,4 +109,4 @@ Eigen::Vector3d SensorModel::direction(int b, int k) const {
   return {cos_el_[b] * cos_az_[k], cos_el_[b] * sin_az_[k], sin_el_[b]};
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -13,12 +13,12 @@
 #include "pcl_pwclo/synth/sensor_config.h"
 #include "pcl_pwclo/util/random.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 /// The beam and column geometry of one sensor (its per-laser jitter is drawn at construction).
 class SensorModel {
  public:
-  /// Throws pwclo::Error naming the value and the allowed range for a bad configuration
+  /// Throws pcl_pwclo::Error naming the value and the allowed range for a bad configuration
   /// (azimuth steps, range limits, drop-out, elevation table, mount height or pitch).
   SensorModel(const SensorConfig& config, Rng& rng);
 
@@ -46,4 +46,4 @@ class SensorModel {
   std::vector<double> elevation_, cos_el_, sin_el_, cos_az_, sin_az_;
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

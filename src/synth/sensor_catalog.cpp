@@ -4,7 +4,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 
 /// n elevations evenly from `top` down to `bottom` degrees (for makers that give only the field
@@ -116,4 +116,4 @@ std::vector<std::string> sensorNames() {
   return names;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -2,10 +2,10 @@
 
 #include "synth/sensor.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 std::vector<double> nominalElevationsDeg(const SensorConfig& config) {
   return SensorModel::nominalElevationsDeg(config);
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -160,4 +160,4 @@ bool intersect(const Part& part, const Eigen::Vector3d& o, const Eigen::Vector3d
   return false;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 enum class ShapeKind : std::uint8_t { Box, Cylinder, Ellipsoid };
 
@@ -52,4 +52,4 @@ struct ShapeHit {
 /// t > 0. A ray starting inside a box or an ellipsoid does not hit it. Returns false on a miss.
 bool intersect(const Part& part, const Eigen::Vector3d& o, const Eigen::Vector3d& d, ShapeHit& hit);
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

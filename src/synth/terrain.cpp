@@ -5,7 +5,7 @@
 #include "pcl_pwclo/util/random.h"
 #include "synth/seeding.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 
 // Smoothstep: C1, derivative at most 1.5.
@@ -59,4 +59,4 @@ double Terrain::height(double x, double y) const {
   return h;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 struct TerrainConfig {
   double grade_max = 0.02;  ///< a constant grade of up to this slope, random direction
@@ -31,4 +31,4 @@ class Terrain {
   double gx_ = 0.0, gy_ = 0.0, slope_bound_ = 0.0;
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

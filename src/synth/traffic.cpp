@@ -9,7 +9,7 @@
 #include "synth/objects.h"
 #include "synth/route.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -87,54 +87,61 @@ void addPedestrians(Scene& scene, const Preset& p, Rng& rng) {
   }
 }
 
-}  // namespace
-
-void addTraffic(Scene& scene, const Preset& preset, double scale, Rng& rng) {
-  // The densities x scale (x 1.0 is exact: the default draws are unchanged).
+/// The preset with its densities x scale (x 1.0 is exact: the default draws are unchanged).
+Preset scaledTraffic(const Preset& preset, double scale) {
   Preset p = preset;
   for (double* per_km : {&p.oncoming_per_km, &p.same_direction_per_km, &p.cyclists_per_km, &p.pedestrians_per_km})
     *per_km *= scale;
+  return p;
+}
+
+/// The distance to the next car (or cyclist) of a stream of `per_km` a kilometre.
+double streamGap(double per_km, Rng& rng) {
+  return 15.0 + rng.uniform(0.0, 2.0 * std::max(1000.0 / per_km - 15.0, 1.0));
+}
+
+/// A car in a lane of the main road `offset` from its centre line, against its direction when
+/// `reverse`, from arc length s0 at `speed`, swaying along the lane.
+void addLaneCar(Scene& scene, double offset, bool reverse, double s0, double speed, Rng& rng) {
+  Motion m;
+  m.offset_m = offset;
+  m.reverse = reverse;
+  m.s0 = s0;
+  m.speed_mps = speed;
+  m.sway_m = rng.uniform(0.0, 3.0);
+  m.sway_omega = 2.0 * kPi / rng.uniform(10.0, 30.0);
+  m.sway_phase = rng.uniform(0.0, 2.0 * kPi);
+  scene.addMoving(makeCar(rng), m);
+}
+
+/// Oncoming lanes (against the main road's direction, at positive offsets).
+void addOncomingCars(Scene& scene, const Preset& p, Rng& rng) {
   const DrivePlan& plan = scene.plan();
   const double T = static_cast<double>(plan.frames()) * plan.period_s;
   const double s_begin = plan.states.front().route_s, s_end = plan.states.back().route_s;
-  const auto sway = [&](Motion& m) {
-    m.sway_m = rng.uniform(0.0, 3.0);
-    m.sway_omega = 2.0 * kPi / rng.uniform(10.0, 30.0);
-    m.sway_phase = rng.uniform(0.0, 2.0 * kPi);
-  };
-  const auto gap = [&](double per_km) { return 15.0 + rng.uniform(0.0, 2.0 * std::max(1000.0 / per_km - 15.0, 1.0)); };
-  // Oncoming lanes (against the main road's direction, at positive offsets).
-  if (p.oncoming_per_km > 0.0) {
-    for (int lane = 0; lane < p.lanes_per_direction; ++lane) {
-      const double v = rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps);
-      for (double s = s_begin - 100.0; s < s_end + v * T + 150.0; s += gap(p.oncoming_per_km)) {
-        Motion m;
-        m.offset_m = -p.laneOffset(lane);
-        m.reverse = true;
-        m.s0 = s;
-        m.speed_mps = v;
-        sway(m);
-        scene.addMoving(makeCar(rng), m);
-      }
-    }
+  for (int lane = 0; lane < p.lanes_per_direction; ++lane) {
+    const double v = rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps);
+    for (double s = s_begin - 100.0; s < s_end + v * T + 150.0; s += streamGap(p.oncoming_per_km, rng))
+      addLaneCar(scene, -p.laneOffset(lane), true, s, v, rng);
   }
-  // Other lanes of the ego's direction: overtaking and overtaken cars.
-  if (p.same_direction_per_km > 0.0) {
-    for (int lane = 0; lane < p.lanes_per_direction; ++lane) {
-      if (lane == p.ego_lane) continue;
-      const double v = rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps);
-      for (double s = s_begin - v * T - 200.0; s < s_end + 200.0; s += gap(p.same_direction_per_km)) {
-        Motion m;
-        m.offset_m = p.laneOffset(lane);
-        m.s0 = s;
-        m.speed_mps = v;
-        sway(m);
-        scene.addMoving(makeCar(rng), m);
-      }
-    }
+}
+
+/// Other lanes of the ego's direction: overtaking and overtaken cars.
+void addSameDirectionCars(Scene& scene, const Preset& p, Rng& rng) {
+  const DrivePlan& plan = scene.plan();
+  const double T = static_cast<double>(plan.frames()) * plan.period_s;
+  const double s_begin = plan.states.front().route_s, s_end = plan.states.back().route_s;
+  for (int lane = 0; lane < p.lanes_per_direction; ++lane) {
+    if (lane == p.ego_lane) continue;
+    const double v = rng.uniform(p.traffic_speed_min_mps, p.traffic_speed_max_mps);
+    for (double s = s_begin - v * T - 200.0; s < s_end + 200.0; s += streamGap(p.same_direction_per_km, rng))
+      addLaneCar(scene, p.laneOffset(lane), false, s, v, rng);
   }
-  // A lead car ahead in the ego lane, and in town sometimes one behind.
-  const double ego_offset = plan.route.ego_lane_offset;
+}
+
+/// A lead car ahead in the ego lane, and in town sometimes one behind.
+void addEgoLaneCars(Scene& scene, const Preset& p, Rng& rng) {
+  const double ego_offset = scene.plan().route.ego_lane_offset;
   const double min_gap = p.environment == Environment::Highway ? 25.0 : 10.0;
   if (rng.uniform() < p.lead_car_probability) {
     Motion m;
@@ -155,20 +162,27 @@ void addTraffic(Scene& scene, const Preset& preset, double scale, Rng& rng) {
     m.gap_period_m = 100.0;
     scene.addMoving(makeCar(rng), m);
   }
-  // Cyclists in the bike lanes, both directions.
-  if (p.cyclists_per_km > 0.0) {
-    const double bike = p.median_m + p.lanes_per_direction * p.lane_width_m + 0.5;
-    for (int dir : {-1, 1}) {
-      for (double s = s_begin - 60.0; s < s_end + 60.0; s += gap(0.5 * p.cyclists_per_km)) {
-        const double v = rng.uniform(4.0, 6.0), sway = rng.uniform(0.0, 1.0), period = rng.uniform(8.0, 20.0),
-                     phase = rng.uniform(0.0, 2.0 * kPi);
-        scene.addMoving(makeCyclist(rng), alongMainRoad(dir * bike, dir > 0, s, v, sway, period, phase));
-      }
+}
+
+/// Cyclists in the bike lanes, both directions.
+void addCyclists(Scene& scene, const Preset& p, Rng& rng) {
+  const DrivePlan& plan = scene.plan();
+  const double s_begin = plan.states.front().route_s, s_end = plan.states.back().route_s;
+  const double bike = p.median_m + p.lanes_per_direction * p.lane_width_m + 0.5;
+  for (int dir : {-1, 1}) {
+    for (double s = s_begin - 60.0; s < s_end + 60.0; s += streamGap(0.5 * p.cyclists_per_km, rng)) {
+      const double v = rng.uniform(4.0, 6.0), sway = rng.uniform(0.0, 1.0), period = rng.uniform(8.0, 20.0),
+                   phase = rng.uniform(0.0, 2.0 * kPi);
+      scene.addMoving(makeCyclist(rng), alongMainRoad(dir * bike, dir > 0, s, v, sway, period, phase));
     }
   }
-  // Cars crossing at side streets, a few seconds before or after the ego vehicle passes: scale
-  // chances per crossing (its whole part, plus one more with the fraction's probability; at 1 the
-  // draws are the preset's).
+}
+
+/// Cars crossing at side streets, a few seconds before or after the ego vehicle passes: scale
+/// chances per crossing (its whole part, plus one more with the fraction's probability; at 1 the
+/// draws are the preset's).
+void addCrossingCars(Scene& scene, const Preset& p, double scale, Rng& rng) {
+  const DrivePlan& plan = scene.plan();
   const int whole = static_cast<int>(scale);
   const double fraction = scale - whole;
   for (std::size_t k = 0; k < plan.route.crossing_s.size(); ++k) {
@@ -185,7 +199,18 @@ void addTraffic(Scene& scene, const Preset& preset, double scale, Rng& rng) {
                       acrossMainRoad(plan.route, k, t_cross, v, reverse, reverse ? -p.laneOffset(0) : p.laneOffset(0)));
     }
   }
+}
+
+}  // namespace
+
+void addTraffic(Scene& scene, const Preset& preset, double scale, Rng& rng) {
+  const Preset p = scaledTraffic(preset, scale);
+  if (p.oncoming_per_km > 0.0) addOncomingCars(scene, p, rng);
+  if (p.same_direction_per_km > 0.0) addSameDirectionCars(scene, p, rng);
+  addEgoLaneCars(scene, p, rng);
+  if (p.cyclists_per_km > 0.0) addCyclists(scene, p, rng);
+  addCrossingCars(scene, p, scale, rng);
   if (p.pedestrians_per_km > 0.0) addPedestrians(scene, p, rng);
 }
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

@@ -6,10 +6,10 @@
 #include "synth/preset.h"
 #include "synth/scene.h"
 
-namespace pwclo::synth::detail {
+namespace pcl_pwclo::synth::detail {
 
 /// Adds the preset's traffic along the route of the scene's plan, its densities x `scale`
 /// (SceneOptions::traffic_scale).
 void addTraffic(Scene& scene, const Preset& preset, double scale, Rng& rng);
 
-}  // namespace pwclo::synth::detail
+}  // namespace pcl_pwclo::synth::detail

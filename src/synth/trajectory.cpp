@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
@@ -62,4 +62,4 @@ EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double 
   return EgoTrajectory(std::move(world), plan.period_s);
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

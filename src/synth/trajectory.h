@@ -11,7 +11,7 @@
 #include "synth/drive_plan.h"
 #include "synth/ground.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 class EgoTrajectory {
  public:
@@ -39,4 +39,4 @@ class EgoTrajectory {
 EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng,
                             double mount_pitch_rad = 0.0, double vibration_rad = 0.0);
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -4,7 +4,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "synth/seeding.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 std::vector<SE3> readTrajectoryLidar(const std::string& path, std::size_t start, std::size_t frames) {
   const std::vector<SE3> cam = readPosesKitti(path);
@@ -94,4 +94,4 @@ std::vector<SE3> World::cameraPoses() const {
   return cam;
 }
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -13,11 +13,11 @@
 #include "synth/raycast.h"
 #include "synth/scene_builder.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 class World {
  public:
-  /// Builds the world; throws pwclo::Error for bad options (unknown preset, no frames, a
+  /// Builds the world; throws pcl_pwclo::Error for bad options (unknown preset, no frames, a
   /// malformed or too short trajectory file), naming the value and the fix.
   explicit World(const WorldOptions& options);
   ~World();
@@ -53,8 +53,8 @@ class World {
 };
 
 /// Reads a KITTI camera-frame trajectory, keeps `frames` poses from `start` (all when 0), and
-/// returns them in the LiDAR frame relative to the first kept pose. Throws pwclo::Error naming the
+/// returns them in the LiDAR frame relative to the first kept pose. Throws pcl_pwclo::Error naming the
 /// file for a malformed file or too few poses.
 std::vector<SE3> readTrajectoryLidar(const std::string& path, std::size_t start, std::size_t frames);
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

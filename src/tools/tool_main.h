@@ -1,5 +1,5 @@
-// The one entry of every command-line tool (src/tools/{core,pcl}/pwclo_*.cpp): runs the tool's
-// body and turns a pwclo::Error (bad input; its message names the file, the value and what to do)
+// The one entry of every command-line tool (src/tools/{net,pcl}/pwclo_*.cpp): runs the tool's
+// body and turns a pcl_pwclo::Error (bad input; its message names the file, the value and what to do)
 // into "NAME: error: MESSAGE" on stderr and exit status 1.
 #pragma once
 
@@ -8,17 +8,17 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo_tools {
+namespace pcl_pwclo::tools {
 
-/// body's return value, or 1 after printing a pwclo::Error (and calling on_error, if given).
+/// body's return value, or 1 after printing a pcl_pwclo::Error (and calling on_error, if given).
 inline int runTool(const char* name, const std::function<int()>& body, const std::function<void()>& on_error = {}) {
   try {
     return body();
-  } catch (const pwclo::Error& e) {
+  } catch (const pcl_pwclo::Error& e) {
     std::cerr << name << ": error: " << e.what() << std::endl;
     if (on_error) on_error();
     return 1;
   }
 }
 
-}  // namespace pwclo_tools
+}  // namespace pcl_pwclo::tools

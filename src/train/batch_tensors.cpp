@@ -4,7 +4,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 BatchTensors toTensors(const std::vector<PairSample>& batch, const torch::Device& device) {
   const auto B = static_cast<std::int64_t>(batch.size());
@@ -37,4 +37,4 @@ BatchTensors toTensors(const std::vector<PairSample>& batch, const torch::Device
   return t;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -7,7 +7,7 @@
 
 #include "pcl_pwclo/dataset/pair_dataset.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// [B, N, 3] float tensors and the [B, 4] / [B, 3] ground truth of a batch.
 struct BatchTensors {
@@ -18,4 +18,4 @@ struct BatchTensors {
 /// Copies `batch` (every sample with the same N) into tensors on `device`.
 BatchTensors toTensors(const std::vector<PairSample>& batch, const torch::Device& device);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

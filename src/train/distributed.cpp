@@ -12,7 +12,7 @@
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
 #endif
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 struct Distributed::Impl {
 #ifdef PWCLO_WITH_GLOO
@@ -146,4 +146,4 @@ CrossRankBatchNorm::~CrossRankBatchNorm() {
   if (enabled_) nn::setCrossRankSum(module_, {});
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -10,7 +10,7 @@
 
 #include <memory>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 class Distributed {
  public:
@@ -52,4 +52,4 @@ class CrossRankBatchNorm {
   bool enabled_;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

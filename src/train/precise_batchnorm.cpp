@@ -4,7 +4,7 @@
 #include "pcl_pwclo/util/progress.h"
 #include "train/batch_tensors.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace {
 
 std::vector<torch::nn::BatchNorm1dImpl*> batchNorms(torch::nn::Module& module) {
@@ -68,4 +68,4 @@ void SavedBatchNormStats::restore() {
   }
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -21,7 +21,7 @@
 #include "pcl_pwclo/dataset/pair_loader.h"
 #include "train/batch_tensors.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// Replaces the running statistics of every BatchNorm in `net` by their average over `batches`
 /// batches that `next` gives. Forward passes only, in training mode (each batch's own statistics)
@@ -47,4 +47,4 @@ class SavedBatchNormStats {
   std::vector<torch::Tensor> mean_, var_, count_;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

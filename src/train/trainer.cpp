@@ -8,7 +8,7 @@
 
 #include "train/training_run.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 double learningRateAt(const TrainOptions& o, std::int64_t samples) {
   const double lr = o.learning_rate * std::pow(o.lr_decay, std::floor(double(samples) / double(o.lr_decay_samples)));
@@ -43,4 +43,4 @@ TrainSummary train(const TrainOptions& o) {
   return run.finish();
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -22,16 +22,16 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/file_io.h"
 #include "pcl_pwclo/util/logging.h"
-#include "pcl_pwclo/util/memory.h"
 #include "train/batch_tensors.h"
 #include "train/precise_batchnorm.h"
+#include "util/memory.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace fs = std::filesystem;
 
 namespace {
 
-/// Seconds since `start_ms` (a pwclo::nowMs()).
+/// Seconds since `start_ms` (a pcl_pwclo::nowMs()).
 double secondsSince(double start_ms) {
   return (nowMs() - start_ms) / 1000.0;
 }
@@ -433,4 +433,4 @@ void TrainingRun::writeCheckpoint() {
   writeLossPlot(o_.out_dir);
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

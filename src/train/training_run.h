@@ -1,4 +1,4 @@
-// One run of pwclo::train (src/train/trainer.cpp): the state that its steps share, one method per
+// One run of pcl_pwclo::train (src/train/trainer.cpp): the state that its steps share, one method per
 // step (paper "Implementation"; docs/spec/network-spec.md §2-§3). train() tells the story:
 //
 //   TrainingRun run(options);  // options, output folder, splits, model, optimiser, resume, headers
@@ -27,14 +27,14 @@
 #include "pcl_pwclo/util/progress.h"
 #include "train/distributed.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 class TrainingRun {
  public:
   /// Everything before the first step: checks the options and the output folder, loads the
   /// splits, builds the model and the optimiser, resumes from the checkpoint (or broadcasts rank
   /// 0's weights), opens the data pipeline and writes the logs' headers and config.txt. Throws
-  /// pwclo::Error for bad input. `options` must outlive the run.
+  /// pcl_pwclo::Error for bad input. `options` must outlive the run.
   explicit TrainingRun(const TrainOptions& options);
   TrainingRun(const TrainingRun&) = delete;
   TrainingRun& operator=(const TrainingRun&) = delete;
@@ -75,7 +75,7 @@ class TrainingRun {
   void writeCheckpoint();
 
   const TrainOptions& o_;
-  double start_ms_;  ///< pwclo::nowMs() at the start, for the time limit and the wall time
+  double start_ms_;  ///< pcl_pwclo::nowMs() at the start, for the time limit and the wall time
   torch::Device device_{torch::kCPU};
   bool writer_;  ///< rank 0 writes the outputs
   std::string ckpt_path_, log_path_, val_path_;
@@ -97,4 +97,4 @@ class TrainingRun {
   bool stopped_early_ = false;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

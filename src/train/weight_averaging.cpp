@@ -6,7 +6,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "train/precise_batchnorm.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 nn::PwcloNet averageWeights(const std::vector<std::string>& model_paths) {
   if (model_paths.empty()) throw Error("weight averaging needs at least one model");
@@ -55,4 +55,4 @@ void averageModels(const std::vector<std::string>& model_paths, const std::strin
   nn::saveWeights(net, out_path);
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -18,10 +18,10 @@
 
 #include "nn/pwclo_net.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// Loads every model (all of one config: an error names the first that differs) and returns the
 /// mean of their parameters and buffers (BatchNorm running statistics included).
 nn::PwcloNet averageWeights(const std::vector<std::string>& model_paths);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

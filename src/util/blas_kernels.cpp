@@ -1,8 +1,8 @@
-#include "pcl_pwclo/util/blas_kernels.h"
+#include "util/blas_kernels.h"
 
 #include <dlfcn.h>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 std::string openblasCoreName() {
   using CoreName = char* (*)();
@@ -12,4 +12,4 @@ std::string openblasCoreName() {
   return name ? std::string(name) : std::string();
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

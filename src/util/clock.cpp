@@ -2,10 +2,10 @@
 
 #include <chrono>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 double nowMs() {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -13,7 +13,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace fs = std::filesystem;
 
 std::string readFileBytes(const std::string& path) {
@@ -122,4 +122,4 @@ std::string where(const std::string& path, std::size_t line_number) {
   return path + ":" + std::to_string(line_number);
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -8,7 +8,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 Quat quatIdentity() {
   return Quat(1.0, 0.0, 0.0, 0.0);
@@ -157,4 +157,4 @@ SE3 relative(const SE3& P_a, const SE3& P_b) {
   return P_a.inverse() * P_b;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <mutex>
 
-namespace pwclo {
+namespace pcl_pwclo {
 namespace {
 std::mutex& sinkMutex() {
   static std::mutex m;
@@ -31,4 +31,4 @@ WarningSink setWarningSink(WarningSink sink) {
   return previous;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

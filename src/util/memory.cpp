@@ -1,8 +1,8 @@
-#include "pcl_pwclo/util/memory.h"
+#include "util/memory.h"
 
 #include <sys/resource.h>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 double peakRssMiB() {
   rusage usage{};
@@ -10,4 +10,4 @@ double peakRssMiB() {
   return double(usage.ru_maxrss) / 1024.0;  // KiB on Linux
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -5,7 +5,7 @@
 
 #include "pcl_pwclo/util/error.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 std::vector<std::string> defaultModelCandidates() {
   std::vector<std::string> out;
@@ -27,4 +27,4 @@ std::string defaultModelPath() {
               "\nset PWCLO_MODEL=FILE, pass a model path (setModelPath / --model), or train one with pwclo_train");
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 std::string formatDuration(double seconds) {
   if (!(seconds >= 0.0)) seconds = 0.0;
@@ -72,4 +72,4 @@ void Progress::draw(bool final_line) {
   std::fflush(stderr);
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 std::uint64_t Rng::below(std::uint64_t n) {
   // Reject the top partial block of the 64-bit range so every residue is equally likely.
@@ -21,4 +21,4 @@ double Rng::normal() {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -4,7 +4,7 @@
 
 #include <torch/torch.h>
 
-namespace pwclo_test {
+namespace pcl_pwclo::test_util {
 
 /// [B, N, 3] float points, N(0, 1) scaled by (10, 10, 1) m, after torch::manual_seed(seed).
 inline torch::Tensor cloud(int64_t B, int64_t N, int seed) {
@@ -12,4 +12,4 @@ inline torch::Tensor cloud(int64_t B, int64_t N, int seed) {
   return torch::randn({B, N, 3}) * torch::tensor({10.f, 10.f, 1.f});
 }
 
-}  // namespace pwclo_test
+}  // namespace pcl_pwclo::test_util

@@ -7,15 +7,15 @@
 
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo_test {
+namespace pcl_pwclo::test_util {
 
 struct PoseError {
   double t_m, r_deg;  ///< translation (m) and rotation angle (deg) of truth^-1 * estimate
 };
 
-inline PoseError poseError(const pwclo::SE3& estimate, const pwclo::SE3& truth) {
-  const pwclo::SE3 e = pwclo::inverse(truth) * estimate;
-  return {e.topRightCorner<3, 1>().norm(), pwclo::rotationAngle(e) * 180.0 / M_PI};
+inline PoseError poseError(const pcl_pwclo::SE3& estimate, const pcl_pwclo::SE3& truth) {
+  const pcl_pwclo::SE3 e = pcl_pwclo::inverse(truth) * estimate;
+  return {e.topRightCorner<3, 1>().norm(), pcl_pwclo::rotationAngle(e) * 180.0 / M_PI};
 }
 
 /// Prints the error as the tests' measured figures ("[ measured ] what  t m  r deg").
@@ -23,4 +23,4 @@ inline void report(const std::string& what, const PoseError& e) {
   std::printf("[ measured ] %-52s %.5f m  %.5f deg\n", what.c_str(), e.t_m, e.r_deg);
 }
 
-}  // namespace pwclo_test
+}  // namespace pcl_pwclo::test_util

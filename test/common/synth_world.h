@@ -7,14 +7,14 @@
 
 #include "synth/world.h"
 
-namespace pwclo_test {
+namespace pcl_pwclo::test_util {
 
-inline pwclo::synth::WorldOptions worldOptions(const std::string& preset, std::size_t frames, std::uint64_t seed) {
-  pwclo::synth::WorldOptions o;
+inline pcl_pwclo::synth::WorldOptions worldOptions(const std::string& preset, std::size_t frames, std::uint64_t seed) {
+  pcl_pwclo::synth::WorldOptions o;
   o.preset = preset;
   o.frames = frames;
   o.seed = seed;
   return o;
 }
 
-}  // namespace pwclo_test
+}  // namespace pcl_pwclo::test_util

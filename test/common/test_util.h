@@ -12,7 +12,7 @@
 #include "pcl_pwclo/util/error.h"
 #include "pcl_pwclo/util/logging.h"
 
-namespace pwclo_test {
+namespace pcl_pwclo::test_util {
 
 /// The repository's data/ folder (real KITTI ground truth and the like).
 inline std::string dataDir() {
@@ -51,13 +51,13 @@ inline void writeText(const std::string& path, const std::string& text) {
 class WarningCapture {
  public:
   WarningCapture() {
-    previous_ = pwclo::setWarningSink([this](const std::string& m) { messages.push_back(m); });
+    previous_ = pcl_pwclo::setWarningSink([this](const std::string& m) { messages.push_back(m); });
   }
-  ~WarningCapture() { pwclo::setWarningSink(previous_); }
+  ~WarningCapture() { pcl_pwclo::setWarningSink(previous_); }
   std::vector<std::string> messages;
 
  private:
-  pwclo::WarningSink previous_;
+  pcl_pwclo::WarningSink previous_;
 };
 
 /// Peak resident memory since the last resetPeakMemory(), in MiB (/proc/self/status VmHWM).
@@ -78,15 +78,15 @@ inline void resetPeakMemory() {
   std::ofstream("/proc/self/clear_refs") << "5";
 }
 
-}  // namespace pwclo_test
+}  // namespace pcl_pwclo::test_util
 
-/// Expects `statement` to throw pwclo::Error whose message contains `substring`.
+/// Expects `statement` to throw pcl_pwclo::Error whose message contains `substring`.
 #define EXPECT_PWCLO_ERROR(statement, substring)                                                      \
   do {                                                                                                \
     try {                                                                                             \
       statement;                                                                                      \
-      ADD_FAILURE() << "expected pwclo::Error containing '" << (substring) << "'";                    \
-    } catch (const pwclo::Error& e) {                                                                 \
+      ADD_FAILURE() << "expected pcl_pwclo::Error containing '" << (substring) << "'";                \
+    } catch (const pcl_pwclo::Error& e) {                                                             \
       EXPECT_NE(std::string(e.what()).find(substring), std::string::npos) << "message: " << e.what(); \
     }                                                                                                 \
   } while (0)

@@ -17,7 +17,7 @@
 #include <utility>
 #include <vector>
 
-#include "pcl_pwclo/util/blas_kernels.h"
+#include "util/blas_kernels.h"
 
 namespace {
 
@@ -65,7 +65,7 @@ double worstErrorOverBound(const torch::Tensor& a, const torch::Tensor& b, const
 TEST(BlasProducts, EveryFormMatchesANaiveDoubleSum) {
   torch::NoGradGuard no_grad;
   torch::manual_seed(16);
-  const std::string core = pwclo::openblasCoreName();
+  const std::string core = pcl_pwclo::openblasCoreName();
   double worst = 0.0;
   for (const Shape& s : kShapes) {
     const auto a = torch::randn({s.m, s.k});

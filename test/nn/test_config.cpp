@@ -5,7 +5,7 @@
 #include "pcl_pwclo/nn/config.h"
 #include "test_util.h"
 
-using pwclo::nn::ModelConfig;
+using pcl_pwclo::nn::ModelConfig;
 
 namespace {
 /// The five switches, in ModelConfig's order.
@@ -21,7 +21,7 @@ TEST(Ablation, EachNameSetsItsSwitchOnlyAndIsStored) {
   for (int i = 0; i < 5; ++i) {
     SCOPED_TRACE(names[i]);
     ModelConfig c = ModelConfig::reduced(2048);
-    pwclo::nn::applyAblation(c, names[i]);
+    pcl_pwclo::nn::applyAblation(c, names[i]);
     std::array<bool, 5> expected{};
     expected[std::size_t(i)] = true;
     EXPECT_EQ(switches(c), expected);
@@ -30,17 +30,17 @@ TEST(Ablation, EachNameSetsItsSwitchOnlyAndIsStored) {
   }
   // Underscores (the ModelConfig field names) name the same switch; two names stack.
   ModelConfig c;
-  pwclo::nn::applyAblation(c, "no_pose_warping");
-  pwclo::nn::applyAblation(c, "no-mask");
+  pcl_pwclo::nn::applyAblation(c, "no_pose_warping");
+  pcl_pwclo::nn::applyAblation(c, "no-mask");
   EXPECT_EQ(switches(c), (std::array<bool, 5>{true, false, true, false, false}));
   EXPECT_EQ(c.numOutputLevels(), 4);
-  pwclo::nn::applyAblation(c, "no-warp-refinement");
+  pcl_pwclo::nn::applyAblation(c, "no-warp-refinement");
   EXPECT_EQ(c.numOutputLevels(), 1);
 }
 
 TEST(Ablation, AnUnknownNameListsTheNames) {
   ModelConfig c;
-  EXPECT_PWCLO_ERROR(pwclo::nn::applyAblation(c, "no-attention"),
+  EXPECT_PWCLO_ERROR(pcl_pwclo::nn::applyAblation(c, "no-attention"),
                      "unknown ablation 'no-attention' (the paper's Table 3); use no-mask, independent-masks");
   EXPECT_EQ(switches(c), (std::array<bool, 5>{}));
 }

@@ -6,8 +6,10 @@
 
 #include "nn/cost_volume.h"
 #include "nn/ops.h"
+#include "ops_reference.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
+using pcl_pwclo::test_util::knnBruteForce;
 
 namespace {
 /// g = [p_i, q_k, q_k - p_i, |q_k - p_i|] for centres xyz1 [B, N, 3] and neighbours idx into xyz2.

@@ -7,7 +7,7 @@
 
 #include "nn/embedding_mask.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
 
 TEST(EmbeddingMask, PoolIsTheSoftmaxWeightedSumOverPoints) {
   // One batch, three points, two channels; softmax over the points per channel (Eq. 7).

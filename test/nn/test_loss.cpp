@@ -6,7 +6,7 @@
 
 #include "nn/pwclo_net.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
 
 TEST(Loss, MatchesTheFormula) {
   PwcloLoss loss;

@@ -8,7 +8,7 @@
 #include "nn/mask_supervision.h"
 #include "nn/pwclo_net.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
 
 TEST(MaskSupervision, HandComputedSoftmaxWeight) {
   // One channel, logits [0, ln 2, 0]: W = [1/4, 1/2, 1/4]; the moving middle point holds 1/2, so

@@ -13,8 +13,8 @@
 #include "pcl_pwclo/util/geometry.h"
 #include "test_util.h"
 
-using namespace pwclo::nn;
-using pwclo_test::cloud;
+using namespace pcl_pwclo::nn;
+using pcl_pwclo::test_util::cloud;
 
 namespace {
 std::map<std::string, int64_t> counts(const PwcloNet& net) {

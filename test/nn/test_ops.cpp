@@ -7,10 +7,14 @@
 #include <cstdio>
 #include <limits>
 
+#include "nn/fused_kernels.h"
 #include "nn/ops.h"
+#include "ops_reference.h"
 #include "test_util.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
+using pcl_pwclo::test_util::farthestPointSampleBruteForce;
+using pcl_pwclo::test_util::knnBruteForce;
 
 namespace {
 torch::Tensor cloud(int64_t B, int64_t N, int seed, bool grid = false) {

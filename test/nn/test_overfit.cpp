@@ -7,7 +7,7 @@
 #include "pcl_pwclo/util/geometry.h"
 #include "test_util.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
 
 TEST(Overfit, SmallModelLearnsOnePair) {
   torch::manual_seed(0);
@@ -27,9 +27,9 @@ TEST(Overfit, SmallModelLearnsOnePair) {
     if (w == 2) pc1[i] = torch::tensor({a, -4.f, b});
     if (w == 3) pc1[i] = torch::tensor({a, b * 3.f, -1.5f});
   }
-  const pwclo::Quat q = pwclo::quatFromAxisAngle(pwclo::Vec3(0, 0, 1), 0.05);
-  const pwclo::Vec3 t(0.8, -0.3, 0.05);
-  const Eigen::Matrix3f R = pwclo::quatToRotation(q).cast<float>();
+  const pcl_pwclo::Quat q = pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3(0, 0, 1), 0.05);
+  const pcl_pwclo::Vec3 t(0.8, -0.3, 0.05);
+  const Eigen::Matrix3f R = pcl_pwclo::quatToRotation(q).cast<float>();
   auto Rt = torch::from_blob(const_cast<float*>(R.data()), {3, 3}).clone();  // column-major: this is R^T
   auto pc2 = torch::matmul(pc1, Rt) + torch::tensor({0.8f, -0.3f, 0.05f});
   const auto q_gt = torch::tensor({(float)q[0], (float)q[1], (float)q[2], (float)q[3]}).view({1, 4});

@@ -8,9 +8,11 @@
 #include "nn/pwclo_net.h"
 #include "nn/pyramid.h"
 #include "nn_test_util.h"
+#include "ops_reference.h"
 
-using namespace pwclo::nn;
-using pwclo_test::cloud;
+using namespace pcl_pwclo::nn;
+using pcl_pwclo::test_util::cloud;
+using pcl_pwclo::test_util::farthestPointSampleBruteForce;
 
 TEST(Pyramid, LevelsAreFarthestPointSamplesOfTheLevelBelow) {
   const auto c = ModelConfig::reduced(256);

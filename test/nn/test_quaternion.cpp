@@ -6,25 +6,25 @@
 #include "nn/quaternion.h"
 #include "pcl_pwclo/util/geometry.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
 
 namespace {
-torch::Tensor asTensor(const pwclo::Quat& q) {
+torch::Tensor asTensor(const pcl_pwclo::Quat& q) {
   return torch::tensor({q[0], q[1], q[2], q[3]}, torch::kFloat).view({1, 4});
 }
 }  // namespace
 
 TEST(Quaternion, HamiltonProductEqualsEigen) {
-  const pwclo::Quat q = pwclo::quatNormalize(pwclo::Quat(0.9, 0.1, -0.3, 0.2));
-  const pwclo::Quat r = pwclo::quatNormalize(pwclo::Quat(0.7, -0.2, 0.5, 0.1));
+  const pcl_pwclo::Quat q = pcl_pwclo::quatNormalize(pcl_pwclo::Quat(0.9, 0.1, -0.3, 0.2));
+  const pcl_pwclo::Quat r = pcl_pwclo::quatNormalize(pcl_pwclo::Quat(0.7, -0.2, 0.5, 0.1));
   const auto prod = quatMultiply(asTensor(q), asTensor(r));
-  const pwclo::Quat ref = pwclo::quatMultiply(q, r);
+  const pcl_pwclo::Quat ref = pcl_pwclo::quatMultiply(q, r);
   for (int a = 0; a < 4; ++a) EXPECT_NEAR(prod[0][a].item<float>(), ref[a], 1e-6);
 }
 
 TEST(Quaternion, RotateEqualsTheRotationMatrix) {
-  const pwclo::Quat q = pwclo::quatNormalize(pwclo::Quat(0.8, -0.4, 0.3, 0.25));
-  const pwclo::SE3 T = pwclo::makeSE3(q, pwclo::Vec3::Zero());
+  const pcl_pwclo::Quat q = pcl_pwclo::quatNormalize(pcl_pwclo::Quat(0.8, -0.4, 0.3, 0.25));
+  const pcl_pwclo::SE3 T = pcl_pwclo::makeSE3(q, pcl_pwclo::Vec3::Zero());
   torch::manual_seed(3);
   const auto pts = torch::randn({1, 10, 3}) * 5.0;
   const auto rotated = quatRotate(asTensor(q), pts);

@@ -12,24 +12,24 @@
 #include "pcl_pwclo/nn/pose_estimator.h"
 #include "test_util.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
 
 namespace {
 std::string readAll(const std::string& p) {
   std::ifstream f(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
-pwclo::Points randomPoints(int n, int seed) {
+pcl_pwclo::Points randomPoints(int n, int seed) {
   torch::manual_seed(seed);
   auto t = (torch::randn({n, 3}) * torch::tensor({10.f, 10.f, 1.f})).contiguous();
-  pwclo::Points p(n, 3);
+  pcl_pwclo::Points p(n, 3);
   std::memcpy(p.data(), t.data_ptr<float>(), sizeof(float) * 3 * n);
   return p;
 }
 }  // namespace
 
 TEST(Weights, RoundTripGivesIdenticalOutputs) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   auto c = ModelConfig::reduced(256, Mode::Release);
   PwcloNet net(c);
   net->train();
@@ -50,7 +50,7 @@ TEST(Weights, RoundTripGivesIdenticalOutputs) {
 // one is refused, not read by guesswork, with an error naming the file, its version and the one
 // this build reads: directly and through PoseEstimator (what setModelPath and the tools use).
 TEST(Weights, AnOlderOrNewerFormatVersionIsRefusedNamingTheFileAndTheVersions) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   PwcloNet net(ModelConfig::reduced(256));
   saveWeights(net, dir.file("current.pwclo"));
   const auto bytes = readAll(dir.file("current.pwclo"));
@@ -61,31 +61,31 @@ TEST(Weights, AnOlderOrNewerFormatVersionIsRefusedNamingTheFileAndTheVersions) {
     auto other = bytes;
     for (int k = 0; k < 4; ++k) other[std::size_t(8 + k)] = char((version >> (8 * k)) & 0xff);
     const std::string path = dir.file("old_v" + std::to_string(version) + ".pwclo");
-    pwclo_test::writeText(path, other);
+    pcl_pwclo::test_util::writeText(path, other);
     const std::string expected =
         path + ": weight file format version " + std::to_string(version) + ", this build reads version 1";
     EXPECT_PWCLO_ERROR(loadWeights(path), expected);
-    EXPECT_PWCLO_ERROR(pwclo::PoseEstimator{path}, expected);
+    EXPECT_PWCLO_ERROR(pcl_pwclo::PoseEstimator{path}, expected);
   }
 }
 
 TEST(Weights, BadFilesFailClearly) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   PwcloNet net(ModelConfig::reduced(256));
   const auto good = dir.file("good.pwclo");
   saveWeights(net, good);
   const auto bytes = readAll(good);
 
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("missing.pwclo")), "missing.pwclo");
-  pwclo_test::writeText(dir.file("text.pwclo"), "hello, this is not a model\n");
+  pcl_pwclo::test_util::writeText(dir.file("text.pwclo"), "hello, this is not a model\n");
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("text.pwclo")), "not a PWCLO-Net weight file");
-  pwclo_test::writeText(dir.file("short.pwclo"), bytes.substr(0, bytes.size() / 2));
+  pcl_pwclo::test_util::writeText(dir.file("short.pwclo"), bytes.substr(0, bytes.size() / 2));
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("short.pwclo")), "truncated");
-  pwclo_test::writeText(dir.file("tiny.pwclo"), bytes.substr(0, 4));
+  pcl_pwclo::test_util::writeText(dir.file("tiny.pwclo"), bytes.substr(0, 4));
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("tiny.pwclo")), "truncated");
   auto v2 = bytes;
   v2[8] = 2;
-  pwclo_test::writeText(dir.file("v2.pwclo"), v2);
+  pcl_pwclo::test_util::writeText(dir.file("v2.pwclo"), v2);
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("v2.pwclo")), "format version 2");
   // Another mode into an existing network.
   PwcloNet release(ModelConfig::reduced(256, Mode::Release));
@@ -96,10 +96,10 @@ TEST(Weights, BadFilesFailClearly) {
   auto patched = bytes;
   const auto pos = patched.find("upconv_mlp1=128,64");
   patched.replace(pos, 18, "upconv_mlp1=128,32");
-  pwclo_test::writeText(dir.file("shape.pwclo"), patched);
+  pcl_pwclo::test_util::writeText(dir.file("shape.pwclo"), patched);
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("shape.pwclo")), "shape");
   // Trailing garbage / no end marker.
-  pwclo_test::writeText(dir.file("noend.pwclo"), bytes.substr(0, bytes.size() - 8) + "XXXXXXXX");
+  pcl_pwclo::test_util::writeText(dir.file("noend.pwclo"), bytes.substr(0, bytes.size() - 8) + "XXXXXXXX");
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("noend.pwclo")), "end marker");
 }
 
@@ -126,14 +126,14 @@ TEST(Weights, WithNumPointsKeepsTheWeightsAndScalesThePointCounts) {
   hand.levels[0].k = 7;
   EXPECT_PWCLO_ERROR(hand.withNumPoints(1024), "not the standard scaling of its N = 512");
   // Through the torch-free API.
-  const auto est = pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256)).withNumPoints(512);
+  const auto est = pcl_pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256)).withNumPoints(512);
   EXPECT_EQ(est.numPoints(), 512);
   EXPECT_TRUE(est.estimate(randomPoints(512, 1), randomPoints(512, 2)).transform.allFinite());
 }
 
 // The tool: pwclo_model --from writes the weights at another N, and says what it needs.
 TEST(Weights, PwcloModelFromWritesTheModelAtAnotherN) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   PwcloNet net(ModelConfig::reduced(512));
   saveWeights(net, dir.file("m512.pwclo"));
   const std::string tool = std::string(PWCLO_TOOLS_DIR) + "/pwclo_model";
@@ -160,8 +160,8 @@ TEST(Weights, PwcloModelFromWritesTheModelAtAnotherN) {
 }
 
 TEST(PoseEstimator, EncodeOnceReuseAsSourceAndTarget) {
-  pwclo_test::TempDir dir;
-  auto est = pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256), {"cpu", 0, 7});
+  pcl_pwclo::test_util::TempDir dir;
+  auto est = pcl_pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256), {"cpu", 0, 7});
   EXPECT_EQ(est.numPoints(), 256);
   const auto a = randomPoints(256, 1), b = randomPoints(256, 2), c = randomPoints(256, 3);
   const auto ea = est.encode(a), eb = est.encode(b), ec = est.encode(c);
@@ -175,26 +175,26 @@ TEST(PoseEstimator, EncodeOnceReuseAsSourceAndTarget) {
   for (int l = 0; l < 4; ++l) EXPECT_TRUE(e_ab.has_level[l]);
   // Save, reload: identical estimates.
   est.save(dir.file("m.pwclo"));
-  pwclo::PoseEstimator loaded(dir.file("m.pwclo"));
+  pcl_pwclo::PoseEstimator loaded(dir.file("m.pwclo"));
   EXPECT_TRUE(loaded.estimate(c, b).transform.isApprox(direct.transform, 0.0));
   EXPECT_EQ(loaded.numParameters(), est.numParameters());
   // Misuse.
   EXPECT_PWCLO_ERROR(est.encode(randomPoints(100, 4)), "exactly 256");
   EXPECT_PWCLO_ERROR(loaded.estimate(ea, eb), "another PoseEstimator");
-  EXPECT_PWCLO_ERROR(pwclo::PoseEstimator(dir.file("none.pwclo")), "none.pwclo");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::PoseEstimator(dir.file("none.pwclo")), "none.pwclo");
 }
 
 TEST(PoseEstimator, CudaRequestWithoutCudaFails) {
   if (torch::cuda::is_available()) GTEST_SKIP() << "CUDA is available here";
-  EXPECT_PWCLO_ERROR(pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256), {"cuda", 0, 0}), "no CUDA");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::PoseEstimator::randomInit(ModelConfig::reduced(256), {"cuda", 0, 0}), "no CUDA");
 }
 
 TEST(PoseEstimator, CudaMatchesCpu) {
   if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
-  pwclo_test::TempDir dir;
-  auto cpu = pwclo::PoseEstimator::randomInit(ModelConfig::reduced(512), {"cpu", 0, 3});
+  pcl_pwclo::test_util::TempDir dir;
+  auto cpu = pcl_pwclo::PoseEstimator::randomInit(ModelConfig::reduced(512), {"cpu", 0, 3});
   cpu.save(dir.file("m.pwclo"));
-  pwclo::PoseEstimator gpu(dir.file("m.pwclo"), {"cuda", 0, 0});
+  pcl_pwclo::PoseEstimator gpu(dir.file("m.pwclo"), {"cuda", 0, 0});
   const auto a = randomPoints(512, 5), b = randomPoints(512, 6);
   EXPECT_TRUE(cpu.estimate(a, b).transform.isApprox(gpu.estimate(a, b).transform, 1e-4));
 }

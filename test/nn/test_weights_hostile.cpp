@@ -1,7 +1,7 @@
 // Hostile weight files (issue 9): a model truncated at every section boundary of the format
 // (weights_format.h), a config that asks for absurd layers, files far larger than a model, an
 // endless device, and a failed load that must leave the network as it was. Each gets a
-// pwclo::Error naming the path, with bounded memory. (Other version, non-model text and a shape
+// pcl_pwclo::Error naming the path, with bounded memory. (Other version, non-model text and a shape
 // mismatch: test_weights.cpp.)
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -15,7 +15,7 @@
 #include "nn/weights_io.h"
 #include "test_util.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
 
 namespace {
 std::string readAll(const std::string& p) {
@@ -98,7 +98,7 @@ std::vector<Section> sectionsOf(const std::string& b) {
 // truncated-file error naming the section where the file ends (with the byte offset), never a
 // crash.
 TEST(WeightsHostile, TruncatedAtEverySectionBoundary) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   PwcloNet net(narrowConfig());
   const auto good = dir.file("good.pwclo");
   saveWeights(net, good);
@@ -119,25 +119,26 @@ TEST(WeightsHostile, TruncatedAtEverySectionBoundary) {
     // The section holding byte `cut` (the one the reader was in when the file ended).
     std::size_t k = 0;
     while (k + 1 < sections.size() && sections[k + 1].begin <= cut) ++k;
-    pwclo_test::writeText(path, bytes.substr(0, cut));
+    pcl_pwclo::test_util::writeText(path, bytes.substr(0, cut));
     SCOPED_TRACE("cut at byte " + std::to_string(cut) + " (" + sections[k].name + ")");
     EXPECT_PWCLO_ERROR(loadWeightsInto(target, path), "truncated weight file (ends inside " + sections[k].name);
     ++checked;
   }
   EXPECT_EQ(checked, cuts.size());  // every cut lies inside the file
   // The full file minus its last byte, through the path a user takes (loadWeights builds the net).
-  pwclo_test::writeText(path, bytes.substr(0, bytes.size() - 1));
+  pcl_pwclo::test_util::writeText(path, bytes.substr(0, bytes.size() - 1));
   EXPECT_PWCLO_ERROR(loadWeights(path), "truncated weight file (ends inside the end marker");
 }
 
 // A failed load into an existing network leaves every parameter as it was.
 TEST(WeightsHostile, FailedLoadLeavesTheNetworkUnchanged) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   torch::manual_seed(1);
   PwcloNet other(ModelConfig::reduced(256));
   saveWeights(other, dir.file("other.pwclo"));
   const std::string bytes = readAll(dir.file("other.pwclo"));
-  pwclo_test::writeText(dir.file("cut.pwclo"), bytes.substr(0, bytes.size() - 100));  // inside the last tensor
+  pcl_pwclo::test_util::writeText(dir.file("cut.pwclo"),
+                                  bytes.substr(0, bytes.size() - 100));  // inside the last tensor
   torch::manual_seed(2);
   PwcloNet net(ModelConfig::reduced(256));
   std::vector<torch::Tensor> before;
@@ -151,7 +152,7 @@ TEST(WeightsHostile, FailedLoadLeavesTheNetworkUnchanged) {
 // Configs that a corrupt or hostile header may hold: errors from validate(), before any layer is
 // built (a width of 10^9 would otherwise be a 4 GB weight matrix per layer).
 TEST(WeightsHostile, AbsurdConfigValuesAreRefusedBeforeBuilding) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   PwcloNet net(ModelConfig::reduced(256));
   saveWeights(net, dir.file("good.pwclo"));
   const std::string bytes = readAll(dir.file("good.pwclo"));
@@ -184,7 +185,7 @@ TEST(WeightsHostile, AbsurdConfigValuesAreRefusedBeforeBuilding) {
     }();
     const std::uint64_t len = len_before + line.size() - (eol - at);
     std::memcpy(patched.data() + 12, &len, 8);
-    pwclo_test::writeText(dir.file("bad.pwclo"), patched);
+    pcl_pwclo::test_util::writeText(dir.file("bad.pwclo"), patched);
     SCOPED_TRACE(line);
     EXPECT_PWCLO_ERROR(loadWeights(dir.file("bad.pwclo")), c.message);
   }
@@ -192,28 +193,28 @@ TEST(WeightsHostile, AbsurdConfigValuesAreRefusedBeforeBuilding) {
 
 // A corrupt config length (2^62) and a corrupt tensor-name length: errors, not allocations.
 TEST(WeightsHostile, CorruptLengthFieldsDoNotAllocate) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   PwcloNet net(ModelConfig::reduced(256));
   saveWeights(net, dir.file("good.pwclo"));
   std::string bytes = readAll(dir.file("good.pwclo"));
   std::string bad = bytes;
   const std::uint64_t huge = std::uint64_t{1} << 62;
   std::memcpy(bad.data() + 12, &huge, 8);
-  pwclo_test::writeText(dir.file("len.pwclo"), bad);
+  pcl_pwclo::test_util::writeText(dir.file("len.pwclo"), bad);
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("len.pwclo")), "the config at byte 12 claims 4611686018427387904 bytes");
   // The first tensor name length follows the config and the count.
   std::uint64_t config_len;
   std::memcpy(&config_len, bytes.data() + 12, 8);
   bad = bytes;
   std::memcpy(bad.data() + 20 + config_len + 8, &huge, 8);
-  pwclo_test::writeText(dir.file("name.pwclo"), bad);
+  pcl_pwclo::test_util::writeText(dir.file("name.pwclo"), bad);
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("name.pwclo")), "a tensor name at byte");
   // A corrupt element type byte.
   bad = bytes;
   std::uint64_t name_len;
   std::memcpy(&name_len, bytes.data() + 20 + config_len + 8, 8);
   bad[20 + config_len + 8 + 8 + name_len] = 7;
-  pwclo_test::writeText(dir.file("type.pwclo"), bad);
+  pcl_pwclo::test_util::writeText(dir.file("type.pwclo"), bad);
   EXPECT_PWCLO_ERROR(loadWeights(dir.file("type.pwclo")), "corrupt element type 7");
 }
 
@@ -221,7 +222,7 @@ TEST(WeightsHostile, CorruptLengthFieldsDoNotAllocate) {
 // so the test writes nothing), and /dev/zero. Each is refused after reading at most the header
 // (64 KiB): peak memory grows by less than 32 MiB, and nothing takes a second.
 TEST(WeightsHostile, LargeAndEndlessFilesAreRefusedWithoutReadingThem) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   PwcloNet net(ModelConfig::reduced(256));
   saveWeights(net, dir.file("good.pwclo"));
   const auto big = dir.file("big.bin");
@@ -232,14 +233,14 @@ TEST(WeightsHostile, LargeAndEndlessFilesAreRefusedWithoutReadingThem) {
   const auto model_size = std::filesystem::file_size(trailing);
   std::filesystem::resize_file(trailing, model_size + (std::uintmax_t{1} << 30));
 
-  pwclo_test::resetPeakMemory();
-  const double base = pwclo_test::peakMemoryMiB();
+  pcl_pwclo::test_util::resetPeakMemory();
+  const double base = pcl_pwclo::test_util::peakMemoryMiB();
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_PWCLO_ERROR(loadWeights(big), "not a PWCLO-Net weight file");
   EXPECT_PWCLO_ERROR(loadWeights(trailing), "has trailing data");
   EXPECT_PWCLO_ERROR(loadWeights("/dev/zero"), "/dev/zero: not a PWCLO-Net weight file");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(pwclo_test::peakMemoryMiB() - base, 32) << "MiB more than before the three loads";
+  EXPECT_LT(pcl_pwclo::test_util::peakMemoryMiB() - base, 32) << "MiB more than before the three loads";
   EXPECT_LT(seconds, 5.0);
   // One byte of trailing data is refused as well (a file is one model, exactly).
   std::filesystem::resize_file(trailing, model_size + 1);

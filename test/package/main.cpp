@@ -17,15 +17,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const pwclo::KittiSequence seq(argv[2], "00");
+    const pcl_pwclo::KittiSequence seq(argv[2], "00");
     pcl_pwclo::PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
     reg.setModelPath(argv[1]);
     reg.setInputSource(pcl_pwclo::toCloudXYZ(seq.scan(1)));  // scan j
     reg.setInputTarget(pcl_pwclo::toCloudXYZ(seq.scan(0)));  // scan j-1
     pcl::PointCloud<pcl::PointXYZ> aligned;
     reg.align(aligned);
-    const pwclo::SE3 truth = seq.relativeLidar(1);
-    const pwclo::SE3 E = pwclo::inverse(truth) * reg.getFinalTransformation().cast<double>();
+    const pcl_pwclo::SE3 truth = seq.relativeLidar(1);
+    const pcl_pwclo::SE3 E = pcl_pwclo::inverse(truth) * reg.getFinalTransformation().cast<double>();
     const double t_err = E.topRightCorner<3, 1>().norm();
     const double r_err = std::acos(std::clamp(0.5 * (E.topLeftCorner<3, 3>().trace() - 1.0), -1.0, 1.0)) * 180.0 / M_PI;
     std::cout << reg.getClassName() << ": the known motion of " << truth.topRightCorner<3, 1>().norm()

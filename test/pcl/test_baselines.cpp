@@ -14,7 +14,7 @@
 #include "pcl_pwclo/util/random.h"
 #include "test_util.h"
 
-using namespace pwclo;
+using namespace pcl_pwclo;
 using namespace pcl_pwclo;
 
 namespace {
@@ -117,9 +117,9 @@ TEST(OdometryRunner, TrajectoryOfAConstantMotionWithConstantVelocityGuess) {
     EXPECT_LT(drift, 0.05 * j) << "frame " << j;
     EXPECT_NEAR((r.poses[j - 1] * r.relatives[j] - r.poses[j]).norm(), 0.0, 1e-9);
   }
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeTimingsCsv(dir.file("t.csv"), r);
-  const std::string csv = pwclo::readFileBytes(dir.file("t.csv"));
+  const std::string csv = pcl_pwclo::readFileBytes(dir.file("t.csv"));
   EXPECT_EQ(csv.rfind("frame,preprocess_ms,register_ms,total_ms,converged\n", 0), 0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
 }
@@ -201,7 +201,7 @@ struct ToolRun {
 
 // Runs pwclo_odometry with `args` over `scans` scans of the street (0.5 m, 0.5 deg apart).
 ToolRun runOdometryTool(const std::string& args, int scans = 3) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const Points world = streetWorld(3, 30000);
   std::filesystem::create_directories(dir.file("scans"));
   for (int j = 0; j < scans; ++j) {
@@ -212,7 +212,7 @@ ToolRun runOdometryTool(const std::string& args, int scans = 3) {
                           dir.file("err.txt");
   ToolRun r;
   r.rc = std::system(cmd.c_str());
-  r.err = pwclo::readFileBytes(dir.file("err.txt"));
+  r.err = pcl_pwclo::readFileBytes(dir.file("err.txt"));
   std::ifstream in(dir.file("out/scans_summary.txt"));
   r.summary.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   std::ifstream poses(dir.file("out/scans.txt"));

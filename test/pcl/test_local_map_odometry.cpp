@@ -15,24 +15,24 @@ using namespace pcl_pwclo;
 namespace {
 
 struct Drive {
-  std::vector<pwclo::synth::ScanOutput> scans;
-  std::vector<pwclo::SE3> poses;  // the sensor's, in the first scan's frame
+  std::vector<pcl_pwclo::synth::ScanOutput> scans;
+  std::vector<pcl_pwclo::SE3> poses;  // the sensor's, in the first scan's frame
 };
 
 Drive drive(std::size_t frames, bool moving, std::uint64_t seed) {
-  auto o = pwclo_test::worldOptions("urban", frames, seed);
+  auto o = pcl_pwclo::test_util::worldOptions("urban", frames, seed);
   o.moving_objects = moving;
-  const pwclo::synth::World world(o);
+  const pcl_pwclo::synth::World world(o);
   Drive d;
   const auto lidar = world.lidarPoses();
   for (std::size_t j = 0; j < frames; ++j) {
     d.scans.push_back(world.scan(j));
-    d.poses.push_back(pwclo::inverse(lidar[0]) * lidar[j]);
+    d.poses.push_back(pcl_pwclo::inverse(lidar[0]) * lidar[j]);
   }
   return d;
 }
 
-double translationError(const Eigen::Matrix4f& a, const pwclo::SE3& b) {
+double translationError(const Eigen::Matrix4f& a, const pcl_pwclo::SE3& b) {
   return (a.cast<double>().topRightCorner<3, 1>() - b.topRightCorner<3, 1>()).norm();
 }
 
@@ -70,15 +70,15 @@ TEST(LocalMapOdometry, TheMaskKeepsMovingObjectsOutOfTheMap) {
     std::vector<Eigen::Vector3f> moving;
     for (std::size_t j = 0; j < d.scans.size(); ++j) {
       for (Eigen::Index i = 0; i < d.scans[j].scan.rows(); ++i) {
-        if (!pwclo::isMovingLabel(d.scans[j].labels[std::size_t(i)])) continue;
+        if (!pcl_pwclo::isMovingLabel(d.scans[j].labels[std::size_t(i)])) continue;
         moving.push_back((d.poses[j] * d.scans[j].scan.row(i).head<3>().transpose().cast<double>().homogeneous())
                              .head<3>()
                              .cast<float>());
       }
     }
-    pwclo::Points pts(Eigen::Index(moving.size()), 3);
+    pcl_pwclo::Points pts(Eigen::Index(moving.size()), 3);
     for (std::size_t k = 0; k < moving.size(); ++k) pts.row(Eigen::Index(k)) = moving[k].transpose();
-    const pwclo::geometric::KdTree tree(std::move(pts));
+    const pcl_pwclo::geometric::KdTree tree(std::move(pts));
     std::size_t near = 0;
     for (const auto& p : *odometry.getMap()) {
       float d2 = 0.f;
@@ -98,7 +98,7 @@ TEST(LocalMapOdometry, BadOptions) {
   RefinementOptions r;
   r.method = Refinement::kPclGICP;
   EXPECT_PWCLO_ERROR(odometry.setRefinementOptions(r), "not pcl-gicp");
-  pwclo::geometric::LocalMapOptions m;
+  pcl_pwclo::geometric::LocalMapOptions m;
   m.radius_m = -1;
   EXPECT_PWCLO_ERROR(odometry.setMapOptions(m), "radius must be > 0 m");
   EXPECT_PWCLO_ERROR(odometry.registerScan(LocalMapOdometry::Cloud::Ptr(new LocalMapOdometry::Cloud)),

@@ -30,12 +30,12 @@ std::vector<std::vector<std::string>> readCsv(const std::string& path) {
 }  // namespace
 
 TEST(MaskStats, CountsEverySampledPointOnceAndWeightsAverageToOne) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const std::string synth = kTools + "/pwclo_synth --out " + dir.file("synth") + " --frames 3 --seed 5 --quiet";
   ASSERT_EQ(std::system(synth.c_str()), 0) << synth;
-  const auto config = pwclo::nn::ModelConfig::reduced(512);
+  const auto config = pcl_pwclo::nn::ModelConfig::reduced(512);
   const std::string model = dir.file("small.pwclo");
-  pwclo::PoseEstimator::randomInit(config).save(model);
+  pcl_pwclo::PoseEstimator::randomInit(config).save(model);
   const std::string cmd = kTools + "/pwclo_mask_stats --dataset " + dir.file("synth") + " --sequences 00 --model " +
                           model + " --threads 1 --quiet --out " + dir.file("mask.csv") + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
@@ -57,12 +57,12 @@ TEST(MaskStats, CountsEverySampledPointOnceAndWeightsAverageToOne) {
 }
 
 TEST(MaskStats, ASequenceWithoutLabelsNamesTheFile) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const std::string synth = kTools + "/pwclo_synth --out " + dir.file("synth") + " --frames 2 --seed 5 --quiet";
   ASSERT_EQ(std::system(synth.c_str()), 0) << synth;
   fs::remove_all(dir.file("synth/sequences/00/labels"));
-  const auto config = pwclo::nn::ModelConfig::reduced(512);
-  pwclo::PoseEstimator::randomInit(config).save(dir.file("small.pwclo"));
+  const auto config = pcl_pwclo::nn::ModelConfig::reduced(512);
+  pcl_pwclo::PoseEstimator::randomInit(config).save(dir.file("small.pwclo"));
   const std::string cmd = kTools + "/pwclo_mask_stats --dataset " + dir.file("synth") + " --model " +
                           dir.file("small.pwclo") + " --sequences 00 --quiet > /dev/null 2> " + dir.file("err.txt");
   EXPECT_NE(std::system(cmd.c_str()), 0);

@@ -25,25 +25,25 @@ constexpr std::size_t kFrames = 6;
 class PclPipelines : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new pwclo_test::TempDir;
+    dir_ = new pcl_pwclo::test_util::TempDir;
     const std::string cmd = kTools + "/pwclo_synth --out " + dir_->file("synth") + " --frames " +
                             std::to_string(kFrames) + " --preset urban --seed 12 --quiet";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
   static void TearDownTestSuite() { delete dir_; }
   static pcl::PointCloud<Point>::Ptr scan(std::size_t j) {
-    return pcl_pwclo::loadCloudXYZ(pwclo::kittiScanPath(dir_->file("synth"), "00", j));
+    return pcl_pwclo::loadCloudXYZ(pcl_pwclo::kittiScanPath(dir_->file("synth"), "00", j));
   }
-  static pwclo::SE3 truth(std::size_t j) {
-    const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  static pcl_pwclo::SE3 truth(std::size_t j) {
+    const pcl_pwclo::KittiSequence seq(dir_->file("synth"), "00");
     return seq.poseLidar(j);
   }
-  static pwclo_test::TempDir* dir_;
+  static pcl_pwclo::test_util::TempDir* dir_;
 };
-pwclo_test::TempDir* PclPipelines::dir_ = nullptr;
+pcl_pwclo::test_util::TempDir* PclPipelines::dir_ = nullptr;
 
-double translationError(const pwclo::SE3& a, const pwclo::SE3& b) {
-  return (pwclo::inverse(a) * b).topRightCorner<3, 1>().norm();
+double translationError(const pcl_pwclo::SE3& a, const pcl_pwclo::SE3& b) {
+  return (pcl_pwclo::inverse(a) * b).topRightCorner<3, 1>().norm();
 }
 }  // namespace
 
@@ -52,7 +52,7 @@ TEST_F(PclPipelines, IncrementalRegistrationIsPwcloOdometry) {
   auto reg = pcl::make_shared<PWCLO>();
   reg->setNumThreads(2);
   incremental.setRegistration(reg);
-  std::vector<pwclo::SE3> poses;
+  std::vector<pcl_pwclo::SE3> poses;
   for (std::size_t j = 0; j < kFrames; ++j) {
     ASSERT_TRUE(incremental.registerCloud(scan(j))) << j;
     poses.push_back(incremental.getAbsoluteTransform().cast<double>());
@@ -60,12 +60,12 @@ TEST_F(PclPipelines, IncrementalRegistrationIsPwcloOdometry) {
   const std::string cmd = kTools + "/pwclo_odometry --method pwclo --dataset " + dir_->file("synth") +
                           " --sequence 00 --guess identity --threads 2 --quiet --out " + dir_->file("odo");
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  const auto tool = pwclo::readPosesTum(dir_->file("odo/00.tum"));
+  const auto tool = pcl_pwclo::readPosesTum(dir_->file("odo/00.tum"));
   ASSERT_EQ(tool.size(), kFrames);
   for (std::size_t j = 0; j < kFrames; ++j) {
     EXPECT_LT((poses[j] - tool[j]).cwiseAbs().maxCoeff(), 1e-4) << "frame " << j;
     // The model's per-pair accuracy (test_registration_model's tolerance, 0.10 m a pair).
-    EXPECT_LT(translationError(poses[j], pwclo::relative(truth(0), truth(j))), 0.10 * double(j) + 1e-9) << j;
+    EXPECT_LT(translationError(poses[j], pcl_pwclo::relative(truth(0), truth(j))), 0.10 * double(j) + 1e-9) << j;
   }
 }
 
@@ -79,8 +79,8 @@ TEST_F(PclPipelines, MetaRegistrationFollowsTheGroundTruth) {
     const auto cloud = scan(j);
     points += cloud->size();
     ASSERT_TRUE(meta.registerCloud(cloud)) << j;
-    const pwclo::SE3 pose = meta.getAbsoluteTransform().cast<double>();
-    EXPECT_LT(translationError(pose, pwclo::relative(truth(0), truth(j))), 0.10 * double(j) + 1e-9) << j;
+    const pcl_pwclo::SE3 pose = meta.getAbsoluteTransform().cast<double>();
+    EXPECT_LT(translationError(pose, pcl_pwclo::relative(truth(0), truth(j))), 0.10 * double(j) + 1e-9) << j;
   }
   EXPECT_EQ(meta.getMetaCloud()->size(), points);  // every scan joined the map
 }
@@ -89,6 +89,6 @@ TEST_F(PclPipelines, ExampleWritesBothTrajectories) {
   const std::string cmd = kTools + "/examples/pcl_pipelines " + dir_->file("synth/sequences/00/velodyne") + " " +
                           dir_->file("pipe") + " 4 > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  EXPECT_EQ(pwclo::readPosesKitti(dir_->file("pipe_incremental.txt")).size(), 4u);
-  EXPECT_EQ(pwclo::readPosesKitti(dir_->file("pipe_meta.txt")).size(), 4u);
+  EXPECT_EQ(pcl_pwclo::readPosesKitti(dir_->file("pipe_incremental.txt")).size(), 4u);
+  EXPECT_EQ(pcl_pwclo::readPosesKitti(dir_->file("pipe_meta.txt")).size(), 4u);
 }

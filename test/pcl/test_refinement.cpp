@@ -27,24 +27,25 @@
 #include "test_util.h"
 
 using namespace pcl_pwclo;
-using pwclo::SE3;
+using pcl_pwclo::SE3;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Mask = pcl::PointCloud<pcl::PointXYZI>;
-namespace synth = pwclo::synth;
+namespace synth = pcl_pwclo::synth;
 
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-using pwclo_test::poseError;
-using pwclo_test::PoseError;
-using pwclo_test::report;
+using pcl_pwclo::test_util::poseError;
+using pcl_pwclo::test_util::PoseError;
+using pcl_pwclo::test_util::report;
 
 /// What the network gets wrong, roughly: 0.15 m and 0.5 degrees (about 4x the shipped model's p95
 /// per-pair error, docs/model-card.md), applied to the truth.
 SE3 perturbed(const SE3& truth) {
-  const SE3 d = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3(0.3, 0.2, 1.0).normalized(), 0.5 / kRadToDeg),
-                               pwclo::Vec3(0.12, -0.08, 0.03));
+  const SE3 d =
+      pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3(0.3, 0.2, 1.0).normalized(), 0.5 / kRadToDeg),
+                         pcl_pwclo::Vec3(0.12, -0.08, 0.03));
   return truth * d;
 }
 
@@ -94,9 +95,9 @@ constexpr int kN = 256;
 const std::string& smallModel() {
   static const std::string path = [] {
     const std::string p = std::string(PWCLO_TEST_BINARY_DIR) + "/refinement_test_model.pwclo";
-    pwclo::EstimatorOptions o;
+    pcl_pwclo::EstimatorOptions o;
     o.seed = 5;
-    pwclo::PoseEstimator::randomInit(pwclo::nn::ModelConfig::reduced(kN), o).save(p);
+    pcl_pwclo::PoseEstimator::randomInit(pcl_pwclo::nn::ModelConfig::reduced(kN), o).save(p);
     return p;
   }();
   return path;
@@ -144,7 +145,7 @@ TEST(Refinement, NamesAndBadOptions) {
 
 // pwclo_odometry refuses --refine for PCL's methods (it refines the network's estimate).
 TEST(Refinement, TheToolRefusesARefinementWithoutTheNetwork) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_odometry --method gicp --refine gicp --scans " +
                           dir.file("none") + " --out " + dir.file("out") + " 2> " + dir.file("err.txt");
   EXPECT_NE(std::system(cmd.c_str()), 0) << cmd;
@@ -187,7 +188,7 @@ TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
   for (Refinement method : {Refinement::kPointToPlane, Refinement::kGICP, Refinement::kVoxelGICP}) {
     const std::string name = refinementName(method);
     for (std::size_t j = 1; j < 5; ++j) {
-      const SE3 truth = pwclo::relative(poses[j - 1], poses[j]);  // maps scan j into scan j-1
+      const SE3 truth = pcl_pwclo::relative(poses[j - 1], poses[j]);  // maps scan j into scan j-1
       MaskWeightedRefinement refine;
       refine.setOptions(optionsFor(method));
       refine.setSource(urbanScan(j));
@@ -200,11 +201,11 @@ TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
       EXPECT_LT(e.r_deg, consecutiveTolerance(method).r_deg) << name << " pair " << j;
     }
     // The same scan moved by T^-1: the same points, so the refinement lands on T itself.
-    const SE3 T =
-        pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 2.0 / kRadToDeg), pwclo::Vec3(1.1, 0.1, 0.02));
+    const SE3 T = pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), 2.0 / kRadToDeg),
+                                     pcl_pwclo::Vec3(1.1, 0.1, 0.02));
     const Cloud::Ptr target = urbanScan(0);
     Cloud::Ptr source(new Cloud);
-    pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
+    pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pcl_pwclo::inverse(T).cast<float>()));
     MaskWeightedRefinement refine;
     refine.setOptions(optionsFor(method));
     refine.setSource(source);
@@ -226,12 +227,12 @@ TEST(Refinement, RecoversKnownTransformsOfSyntheticPairs) {
 // one pass still walks in); a first pass with 4 m pairs brings the estimate into the precise
 // pass's basin, which lands on the truth as from a near start (measured 0.0006 / 0.0013 m, 0.0000 deg).
 TEST(Refinement, CoarseToFineRecoversAStartBeyondTheFineDistance) {
-  const SE3 T =
-      pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 1.0 / kRadToDeg), pwclo::Vec3(1.5, 0.1, 0.0));
+  const SE3 T = pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), 1.0 / kRadToDeg),
+                                   pcl_pwclo::Vec3(1.5, 0.1, 0.0));
   const Cloud::Ptr target = urbanScan(0);
   Cloud::Ptr source(new Cloud);
-  pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
-  const SE3 far_start = T * pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(-3.0, 0.0, 0.0));
+  pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pcl_pwclo::inverse(T).cast<float>()));
+  const SE3 far_start = T * pcl_pwclo::makeSE3(pcl_pwclo::quatIdentity(), pcl_pwclo::Vec3(-3.0, 0.0, 0.0));
   // Point-to-plane is left out: along the street its coarse pass slides (measured 1.81 m from 3 m).
   for (Refinement method : {Refinement::kGICP, Refinement::kVoxelGICP}) {
     const std::string name = refinementName(method);
@@ -263,7 +264,7 @@ TEST(Refinement, CoarseToFineRecoversAStartBeyondTheFineDistance) {
 // further than the car between the scans: the front and back of the truck pull a plain ICP / GICP
 // along the street, and with their mask weights zeroed they no longer do.
 TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
-  pwclo::Rng rng(41);
+  pcl_pwclo::Rng rng(41);
   using V = Eigen::Vector3f;
   std::vector<V> world, truck;
   auto plane = [&](std::vector<V>& out, const V& o, const V& u, const V& v, int n) {  // 2 cm noise
@@ -281,14 +282,15 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
   for (float x : {-5.f, 5.f}) plane(truck, V(x, 3, -1.2f), V(0, 2.4f, 0), V(0, 0, 3.5f), 2500);
   plane(truck, V(-5, 3, -1.2f), V(10, 0, 0), V(0, 0, 3.5f), 3000);
   plane(truck, V(-5, 3, 2.3f), V(10, 0, 0), V(0, 2.4f, 0), 2000);
-  const SE3 ego = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 0.01), pwclo::Vec3(1.0, 0.05, 0.0));
-  const SE3 truck_motion = pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(1.4, 0, 0));  // in the world
+  const SE3 ego =
+      pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), 0.01), pcl_pwclo::Vec3(1.0, 0.05, 0.0));
+  const SE3 truck_motion = pcl_pwclo::makeSE3(pcl_pwclo::quatIdentity(), pcl_pwclo::Vec3(1.4, 0, 0));  // in the world
   // Scan j-1 at the origin, scan j at `ego`: the world's points and the truck's, the latter moved
   // by `truck_pose`, in the sensor's frame.
   auto scanAt = [&](const SE3& sensor, const SE3& truck_pose) {
     Cloud::Ptr out(new Cloud);
-    const Eigen::Matrix4f world_to_local = pwclo::inverse(sensor).cast<float>();
-    const Eigen::Matrix4f truck_to_local = (pwclo::inverse(sensor) * truck_pose).cast<float>();
+    const Eigen::Matrix4f world_to_local = pcl_pwclo::inverse(sensor).cast<float>();
+    const Eigen::Matrix4f truck_to_local = (pcl_pwclo::inverse(sensor) * truck_pose).cast<float>();
     auto add = [&](const Eigen::Matrix4f& T, const V& p) {
       const Eigen::Vector4f q = T * p.homogeneous();
       out->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
@@ -319,7 +321,7 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
     o.max_iterations = 30;
     // The weights alone: the robust kernel by itself already rejects most of the truck (measured
     // 0.0011 / 0.0004 m with uniform weights, point-to-plane / GICP).
-    o.kernel = pwclo::geometric::RobustKernel::kNone;
+    o.kernel = pcl_pwclo::geometric::RobustKernel::kNone;
     // This scene's planes are sampled sparsely (about 8 points per square metre, 2 cm noise): 10
     // neighbours (the default) make GICP's covariances noisy here (the truck zeroed: 0.0167 m), so
     // the test keeps the 20 it was measured with.
@@ -354,7 +356,7 @@ TEST(Refinement, ZeroingTheMovingPointsWeightsMovesTowardTheStaticTruth) {
 // and a good network estimate wins against a guess far off; getRefinementStart() says which won.
 TEST(Refinement, TheBetterStartWins) {
   const std::vector<SE3> poses = urbanWorld().lidarPoses();
-  const SE3 truth = pwclo::relative(poses[1], poses[2]);
+  const SE3 truth = pcl_pwclo::relative(poses[1], poses[2]);
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
   reg.setModelPath(smallModel());  // random weights: its estimate is not the motion
   reg.setInputSource(urbanScan(2));
@@ -380,7 +382,8 @@ TEST(Refinement, TheBetterStartWins) {
   shipped.setNumThreads(2);
   shipped.setInputSource(urbanScan(2));
   shipped.setInputTarget(urbanScan(1));
-  shipped.align(out, (truth * pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(3.0, 1.0, 0.0))).cast<float>());
+  shipped.align(out,
+                (truth * pcl_pwclo::makeSE3(pcl_pwclo::quatIdentity(), pcl_pwclo::Vec3(3.0, 1.0, 0.0))).cast<float>());
   EXPECT_EQ(shipped.getRefinementStart(), 0);
   const PoseError from_network = poseError(shipped.getFinalTransformation().cast<double>(), truth);
   report("shipped network, guess 3 m off", from_network);
@@ -394,8 +397,8 @@ TEST(Refinement, OffIsBitIdenticalToTheNetworkAlone) {
   RegistrationCore core;
   core.options().model_path = smallModel();
   core.options().preprocess.num_points = 0;
-  core.setSource(pwclo::Scan(urbanWorld().scan(2).scan));
-  core.setTarget(pwclo::Scan(urbanWorld().scan(1).scan));
+  core.setSource(pcl_pwclo::Scan(urbanWorld().scan(2).scan));
+  core.setTarget(pcl_pwclo::Scan(urbanWorld().scan(1).scan));
   const Eigen::Matrix4f reference = core.align(SE3::Identity(), 1).final_transform.cast<float>();
 
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> plain, toggled, refined;
@@ -471,7 +474,7 @@ TEST(Refinement, TheRegistrationRefinesWithItsMaskAndPreparesEachCloudOnce) {
 TEST(Refinement, TheShippedModelPlusRefinementOnConsecutiveScans) {
   const std::vector<SE3> poses = urbanWorld().lidarPoses();
   for (std::size_t j = 1; j < 5; ++j) {
-    const SE3 truth = pwclo::relative(poses[j - 1], poses[j]);
+    const SE3 truth = pcl_pwclo::relative(poses[j - 1], poses[j]);
     PoseError e[4];
     int k = 0;
     for (Refinement method :

@@ -20,7 +20,7 @@
 #endif
 
 using namespace pcl_pwclo;
-using pwclo::SE3;
+using pcl_pwclo::SE3;
 
 namespace {
 constexpr int kN = 256;
@@ -29,9 +29,9 @@ constexpr int kN = 256;
 const std::string& modelFile() {
   static const std::string path = [] {
     const std::string p = std::string(PWCLO_TEST_BINARY_DIR) + "/registration_test_model.pwclo";
-    pwclo::EstimatorOptions o;
+    pcl_pwclo::EstimatorOptions o;
     o.seed = 3;
-    pwclo::PoseEstimator::randomInit(pwclo::nn::ModelConfig::reduced(kN), o).save(p);
+    pcl_pwclo::PoseEstimator::randomInit(pcl_pwclo::nn::ModelConfig::reduced(kN), o).save(p);
     return p;
   }();
   return path;
@@ -39,7 +39,7 @@ const std::string& modelFile() {
 
 template <typename PointT>
 typename pcl::PointCloud<PointT>::Ptr streetCloud(std::uint64_t seed, int n = 3000) {
-  pwclo::Rng rng(seed);
+  pcl_pwclo::Rng rng(seed);
   typename pcl::PointCloud<PointT>::Ptr c(new pcl::PointCloud<PointT>);
   for (int i = 0; i < n; ++i) {
     PointT p;
@@ -61,7 +61,8 @@ void configure(PWCLORegistration<PointT, PointT>& reg) {
 }
 
 SE3 smallMotion() {
-  return pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 0.03), pwclo::Vec3(0.8, 0.1, 0.02));
+  return pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), 0.03),
+                            pcl_pwclo::Vec3(0.8, 0.1, 0.02));
 }
 
 double maxDiff(const Eigen::Matrix4f& a, const Eigen::Matrix4f& b) {
@@ -233,7 +234,7 @@ TEST(Registration, BadInput) {
   auto few = streetCloud<pcl::PointXYZ>(2, 100);
   for (std::size_t i = 0; i < few->size(); i += 3) (*few)[i].x = NAN;
   few->is_dense = false;
-  pwclo_test::WarningCapture warnings;
+  pcl_pwclo::test_util::WarningCapture warnings;
   reg.setInputSource(few);
   reg.align(out);
   EXPECT_TRUE(reg.hasConverged());
@@ -247,15 +248,15 @@ TEST(Registration, BadInput) {
   EXPECT_PWCLO_ERROR(reg.align(out), "PWCLORegistration source: no usable point");
   // Missing and corrupt model files name the path.
   EXPECT_PWCLO_ERROR(reg.setModelPath("/nonexistent/model.pwclo"), "/nonexistent/model.pwclo");
-  pwclo_test::TempDir dir;
-  pwclo_test::writeText(dir.file("junk.pwclo"), "not a model at all");
+  pcl_pwclo::test_util::TempDir dir;
+  pcl_pwclo::test_util::writeText(dir.file("junk.pwclo"), "not a model at all");
   EXPECT_PWCLO_ERROR(reg.setModelPath(dir.file("junk.pwclo")), "junk.pwclo");
   // A CUDA request on a build (or machine) without CUDA.
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> gpu;
   gpu.setDevice("cuda");
   gpu.setInputSource(streetCloud<pcl::PointXYZ>(4));
   gpu.setInputTarget(streetCloud<pcl::PointXYZ>(5));
-  if (!pwclo::cudaAvailable()) {
+  if (!pcl_pwclo::cudaAvailable()) {
     EXPECT_PWCLO_ERROR(gpu.setModelPath(modelFile()), "cuda");
   }
   // A number of points the model was not trained for.

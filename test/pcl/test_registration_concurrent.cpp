@@ -21,9 +21,9 @@ constexpr int kN = 256;
 
 std::string makeModel(const std::string& name, std::uint64_t seed) {
   const std::string p = std::string(PWCLO_TEST_BINARY_DIR) + "/" + name;
-  pwclo::EstimatorOptions o;
+  pcl_pwclo::EstimatorOptions o;
   o.seed = seed;
-  pwclo::PoseEstimator::randomInit(pwclo::nn::ModelConfig::reduced(kN), o).save(p);
+  pcl_pwclo::PoseEstimator::randomInit(pcl_pwclo::nn::ModelConfig::reduced(kN), o).save(p);
   return p;
 }
 const std::string& modelFile() {
@@ -32,7 +32,7 @@ const std::string& modelFile() {
 }
 
 Cloud::Ptr street(std::uint64_t seed) {
-  pwclo::Rng rng(seed);
+  pcl_pwclo::Rng rng(seed);
   Cloud::Ptr c(new Cloud);
   for (int i = 0; i < 3000; ++i) {
     const int kind = int(rng.below(3));
@@ -179,7 +179,7 @@ TEST(RegistrationConcurrent, ModelIsLoadedOnceAndShared) {
 // The libtorch thread count is the caller's: constructing, loading and aligning leave it alone;
 // setNumThreads(n) sets it (process-wide, as documented) also when the model was already cached.
 TEST(RegistrationConcurrent, TorchThreadsChangeOnlyWhenAsked) {
-  const int before = pwclo::inferenceThreads();
+  const int before = pcl_pwclo::inferenceThreads();
   ASSERT_GE(before, 1);
   {
     PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
@@ -189,15 +189,15 @@ TEST(RegistrationConcurrent, TorchThreadsChangeOnlyWhenAsked) {
     reg.setInputTarget(street(2));
     Cloud out;
     reg.align(out);
-    EXPECT_EQ(pwclo::inferenceThreads(), before);
+    EXPECT_EQ(pcl_pwclo::inferenceThreads(), before);
   }
   const int wanted = before == 1 ? 2 : 1;
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> holder, cached;
   holder.setModelPath(modelFile());  // keeps the model alive in the cache
   cached.setNumThreads(wanted);
   cached.setModelPath(modelFile());  // a cache hit: no new PoseEstimator, the setting still applies
-  EXPECT_EQ(pwclo::inferenceThreads(), wanted);
-  pwclo::setInferenceThreads(before);
-  EXPECT_EQ(pwclo::inferenceThreads(), before);
-  EXPECT_PWCLO_ERROR(pwclo::setInferenceThreads(0), "at least 1 thread");
+  EXPECT_EQ(pcl_pwclo::inferenceThreads(), wanted);
+  pcl_pwclo::setInferenceThreads(before);
+  EXPECT_EQ(pcl_pwclo::inferenceThreads(), before);
+  EXPECT_PWCLO_ERROR(pcl_pwclo::setInferenceThreads(0), "at least 1 thread");
 }

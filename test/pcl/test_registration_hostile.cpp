@@ -1,6 +1,6 @@
 // Hostile and extreme scans through PWCLORegistration::align and the preprocessing (issue 9): 0, 1
 // and 7 points, 2 million points, all points identical, on a line, on a plane, coordinates of
-// 1e30, NaN and Inf mixed in. The contract (docs/robustness.md): a clear pwclo::Error or a
+// 1e30, NaN and Inf mixed in. The contract (docs/robustness.md): a clear pcl_pwclo::Error or a
 // well-defined result, never a crash or a hang; a result is either converged with a finite proper
 // transform, or not converged with the guess returned.
 #include <gtest/gtest.h>
@@ -27,16 +27,16 @@ constexpr int kN = 256;
 const std::string& modelFile() {
   static const std::string path = [] {
     const std::string p = std::string(PWCLO_TEST_BINARY_DIR) + "/registration_hostile_model.pwclo";
-    pwclo::EstimatorOptions o;
+    pcl_pwclo::EstimatorOptions o;
     o.seed = 5;
-    pwclo::PoseEstimator::randomInit(pwclo::nn::ModelConfig::reduced(kN), o).save(p);
+    pcl_pwclo::PoseEstimator::randomInit(pcl_pwclo::nn::ModelConfig::reduced(kN), o).save(p);
     return p;
   }();
   return path;
 }
 
 Cloud::Ptr street(std::uint64_t seed, int n = 3000) {
-  pwclo::Rng rng(seed);
+  pcl_pwclo::Rng rng(seed);
   Cloud::Ptr c(new Cloud);
   c->reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -64,7 +64,7 @@ struct Outcome {
   std::size_t output_size = 0;
 };
 
-/// Aligns `source` to a normal street scan with the guess G, catching pwclo::Error.
+/// Aligns `source` to a normal street scan with the guess G, catching pcl_pwclo::Error.
 Outcome alignToStreet(const Cloud::Ptr& source, const Eigen::Matrix4f& G = Eigen::Matrix4f::Identity(),
                       double crop_m = 30.0) {
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
@@ -80,7 +80,7 @@ Outcome alignToStreet(const Cloud::Ptr& source, const Eigen::Matrix4f& G = Eigen
     o.converged = reg.hasConverged();
     o.final_transform = reg.getFinalTransformation();
     o.output_size = out.size();
-  } catch (const pwclo::Error& e) {
+  } catch (const pcl_pwclo::Error& e) {
     o.threw = true;
     o.error = e.what();
   }
@@ -140,7 +140,7 @@ TEST(RegistrationHostile, EmptySourceOrTargetIsNotConverged) {
 TEST(RegistrationHostile, OneSevenAndIdenticalPointsGiveAFiniteResult) {
   for (std::size_t n : {std::size_t{1}, std::size_t{7}, std::size_t{3000}}) {
     SCOPED_TRACE(std::to_string(n) + " points");
-    pwclo_test::WarningCapture warnings;
+    pcl_pwclo::test_util::WarningCapture warnings;
     const auto source = cloudOf(n, [n](std::size_t i) {
       return n == 3000 ? pcl::PointXYZ(3.0f, -2.0f, 0.5f) : pcl::PointXYZ(float(i), 1.0f, 0.25f * float(i));
     });
@@ -156,7 +156,7 @@ TEST(RegistrationHostile, OneSevenAndIdenticalPointsGiveAFiniteResult) {
 // Every point on a line, or on a plane: finite proper transforms (the network has no rank
 // condition to fail; what it returns for a degenerate scene is not meaningful, only finite).
 TEST(RegistrationHostile, LineAndPlaneGiveAFiniteResult) {
-  pwclo::Rng rng(3);
+  pcl_pwclo::Rng rng(3);
   const auto line = cloudOf(5000, [&](std::size_t) {
     const float s = float(rng.uniform(-20, 20));
     return pcl::PointXYZ(s, 0.5f * s, 1.0f);
@@ -180,13 +180,13 @@ TEST(RegistrationHostile, NanAndInfPointsAreDropped) {
   source->is_dense = false;
   expectProperResult(alignToStreet(source, kGuess), source->size());
   // The filter counts: exactly the 750 bad points are gone.
-  pwclo::PreprocessOptions p;
+  pcl_pwclo::PreprocessOptions p;
   p.remove_ground = false;
   p.num_points = kN;
-  pwclo::Scan scan(static_cast<Eigen::Index>(source->size()), 4);
+  pcl_pwclo::Scan scan(static_cast<Eigen::Index>(source->size()), 4);
   for (std::size_t i = 0; i < source->size(); ++i)
     scan.row(Eigen::Index(i)) << (*source)[i].x, (*source)[i].y, (*source)[i].z, 0.f;
-  EXPECT_EQ(pwclo::validPointIndices(scan, p).size(), source->size() - 750);
+  EXPECT_EQ(pcl_pwclo::validPointIndices(scan, p).size(), source->size() - 750);
 }
 
 // Coordinates of 1e30: outside the default 30 m crop, so a scan of only such points is a clear
@@ -221,7 +221,7 @@ TEST(RegistrationHostile, HugeCoordinates) {
 // per valid point (4 bytes) next to the scan copy (16 bytes a point), so 2 M points cost ~40 MB
 // beyond the cloud itself, and the network sees N points whatever the scan size.
 TEST(RegistrationHostile, TwoMillionPoints) {
-  pwclo::Rng rng(6);
+  pcl_pwclo::Rng rng(6);
   const auto big = cloudOf(2'000'000, [&](std::size_t) {
     return pcl::PointXYZ(float(rng.uniform(-40, 40)), float(rng.uniform(-40, 40)), float(rng.uniform(-2, 3)));
   });
@@ -235,29 +235,29 @@ TEST(RegistrationHostile, TwoMillionPoints) {
 // The preprocessing alone on the degenerate scans: exactly N rows, all finite, every row one of
 // the input points; a scan of only NaN/Inf is a clear error.
 TEST(RegistrationHostile, PreprocessingOfDegenerateScans) {
-  pwclo::PreprocessOptions p;
+  pcl_pwclo::PreprocessOptions p;
   p.remove_ground = false;
   p.num_points = kN;
-  pwclo::Scan one(1, 4);
+  pcl_pwclo::Scan one(1, 4);
   one << 1.f, 2.f, 0.5f, 0.f;
-  pwclo::Rng rng(1);
-  pwclo_test::WarningCapture warnings;
-  const auto r = pwclo::preprocess(one, p, rng, "one-point scan");
+  pcl_pwclo::Rng rng(1);
+  pcl_pwclo::test_util::WarningCapture warnings;
+  const auto r = pcl_pwclo::preprocess(one, p, rng, "one-point scan");
   ASSERT_EQ(r.points.rows(), kN);
   EXPECT_TRUE(r.with_replacement);
   EXPECT_EQ(r.valid_count, 1u);
   for (Eigen::Index i = 0; i < r.points.rows(); ++i) EXPECT_EQ(r.points.row(i), Eigen::RowVector3f(1.f, 2.f, 0.5f));
-  pwclo::Scan bad(3, 4);
+  pcl_pwclo::Scan bad(3, 4);
   bad << NAN, 0.f, 0.f, 0.f, 0.f, INFINITY, 0.f, 0.f, 0.f, 0.f, -INFINITY, 0.f;
-  EXPECT_PWCLO_ERROR(pwclo::preprocess(bad, p, rng, "bad scan"), "bad scan: no usable point (3 points");
-  pwclo::Scan empty(0, 4);
-  EXPECT_PWCLO_ERROR(pwclo::preprocess(empty, p, rng, "empty scan"), "empty scan: no usable point (0 points");
+  EXPECT_PWCLO_ERROR(pcl_pwclo::preprocess(bad, p, rng, "bad scan"), "bad scan: no usable point (3 points");
+  pcl_pwclo::Scan empty(0, 4);
+  EXPECT_PWCLO_ERROR(pcl_pwclo::preprocess(empty, p, rng, "empty scan"), "empty scan: no usable point (0 points");
   // The estimator itself refuses what the preprocessing would never give it.
-  const pwclo::PoseEstimator model(modelFile());
-  pwclo::Points seven(7, 3);
+  const pcl_pwclo::PoseEstimator model(modelFile());
+  pcl_pwclo::Points seven(7, 3);
   seven.setZero();
   EXPECT_PWCLO_ERROR(model.encode(seven), "got 7 points, the model takes exactly 256");
-  pwclo::Points with_inf = r.points;
+  pcl_pwclo::Points with_inf = r.points;
   with_inf(3, 1) = INFINITY;
   EXPECT_PWCLO_ERROR(model.encode(with_inf), "NaN or Inf");
 }

@@ -34,14 +34,14 @@ struct Pair {
 
 const Pair& urbanPair() {
   static const Pair pair = [] {
-    auto o = pwclo_test::worldOptions("urban", 2, 71);
+    auto o = pcl_pwclo::test_util::worldOptions("urban", 2, 71);
     o.moving_objects = false;
-    const pwclo::synth::World world(o);
+    const pcl_pwclo::synth::World world(o);
     const auto poses = world.lidarPoses();
     Pair p;
     p.target = toCloudXYZ(world.scan(0).scan);
     p.source = toCloudXYZ(world.scan(1).scan);
-    p.truth = (pwclo::inverse(poses[0]) * poses[1]).cast<float>();
+    p.truth = (pcl_pwclo::inverse(poses[0]) * poses[1]).cast<float>();
     return p;
   }();
   return pair;

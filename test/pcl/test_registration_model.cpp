@@ -26,7 +26,7 @@
 #include "test_util.h"
 
 using namespace pcl_pwclo;
-using pwclo::SE3;
+using pcl_pwclo::SE3;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace {
@@ -38,7 +38,7 @@ struct PoseError {
   double t_m, r_deg;
 };
 PoseError poseError(const SE3& estimate, const SE3& truth) {
-  const SE3 e = pwclo::inverse(truth) * estimate;
+  const SE3 e = pcl_pwclo::inverse(truth) * estimate;
   const double c = std::clamp((e.topLeftCorner<3, 3>().trace() - 1.0) / 2.0, -1.0, 1.0);
   return {e.topRightCorner<3, 1>().norm(), std::acos(c) * 180.0 / M_PI};
 }
@@ -52,14 +52,14 @@ void report(const std::string& what, const PoseError& e) {
 class RegistrationModel : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new pwclo_test::TempDir;
+    dir_ = new pcl_pwclo::test_util::TempDir;
     const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --out " + dir_->file("synth") +
                             " --frames 4 --preset urban --seed 11 --quiet";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
   static void TearDownTestSuite() { delete dir_; }
   static Cloud::Ptr scan(int i) {
-    return loadCloudXYZ(pwclo::kittiScanPath(dir_->file("synth"), "00", std::size_t(i)));
+    return loadCloudXYZ(pcl_pwclo::kittiScanPath(dir_->file("synth"), "00", std::size_t(i)));
   }
   /// The shipped model with the registration's defaults (the refinement after the network), or the
   /// network alone.
@@ -74,11 +74,11 @@ class RegistrationModel : public ::testing::Test {
     EXPECT_TRUE(reg.hasConverged());
     return reg.getFinalTransformation().cast<double>();
   }
-  static pwclo_test::TempDir* dir_;
+  static pcl_pwclo::test_util::TempDir* dir_;
 };
-pwclo_test::TempDir* RegistrationModel::dir_ = nullptr;
+pcl_pwclo::test_util::TempDir* RegistrationModel::dir_ = nullptr;
 
-Cloud::Ptr toCloud(const pwclo::Scan& scan, std::size_t keep_every = 1) {
+Cloud::Ptr toCloud(const pcl_pwclo::Scan& scan, std::size_t keep_every = 1) {
   Cloud::Ptr c(new Cloud);
   for (Eigen::Index i = 0; i < scan.rows(); i += Eigen::Index(keep_every)) {
     c->push_back(pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2)));
@@ -87,41 +87,41 @@ Cloud::Ptr toCloud(const pwclo::Scan& scan, std::size_t keep_every = 1) {
 }
 
 SE3 yawStep(double step_m, double yaw_deg) {
-  return pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), yaw_deg * M_PI / 180),
-                        pwclo::Vec3(step_m, 0.0, 0.0));
+  return pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), yaw_deg * M_PI / 180),
+                            pcl_pwclo::Vec3(step_m, 0.0, 0.0));
 }
 
 /// A generated sequence that drives the given motions, one a frame (forward step, yaw): a KITTI
 /// pose file of them (the generator follows its path and heading; height, pitch and roll come from
 /// the road), the world that follows it, and its true relative poses.
 struct DrivenWorld {
-  std::unique_ptr<pwclo::synth::World> world;
+  std::unique_ptr<pcl_pwclo::synth::World> world;
   std::vector<SE3> truth;  // truth[j]: scan j into scan j - 1 (truth[0] unused)
 
   DrivenWorld(const std::string& dir, const std::string& preset, std::uint64_t seed,
               const std::vector<std::pair<double, double>>& motions) {
-    const SE3 Tr = pwclo::kittiSequence00Calibration().Tr;
+    const SE3 Tr = pcl_pwclo::kittiSequence00Calibration().Tr;
     std::vector<SE3> cam{SE3::Identity()};
     SE3 P = SE3::Identity();
     for (const auto& [step, yaw] : motions) {
       P = P * yawStep(step, yaw);
-      cam.push_back(pwclo::lidarToCamera(P, Tr));
+      cam.push_back(pcl_pwclo::lidarToCamera(P, Tr));
     }
     const std::string file = dir + "/" + preset + std::to_string(seed) + "_trajectory.txt";
-    pwclo::writePosesKitti(file, cam);
-    pwclo::synth::WorldOptions o = pwclo_test::worldOptions(preset, cam.size(), seed);
+    pcl_pwclo::writePosesKitti(file, cam);
+    pcl_pwclo::synth::WorldOptions o = pcl_pwclo::test_util::worldOptions(preset, cam.size(), seed);
     o.trajectory_file = file;
-    world = std::make_unique<pwclo::synth::World>(o);
+    world = std::make_unique<pcl_pwclo::synth::World>(o);
     const std::vector<SE3> poses = world->lidarPoses();
     truth.push_back(SE3::Identity());
-    for (std::size_t j = 1; j < poses.size(); ++j) truth.push_back(pwclo::inverse(poses[j - 1]) * poses[j]);
+    for (std::size_t j = 1; j < poses.size(); ++j) truth.push_back(pcl_pwclo::inverse(poses[j - 1]) * poses[j]);
   }
   Cloud::Ptr scan(std::size_t j, std::size_t keep_every = 1) const { return toCloud(world->scan(j).scan, keep_every); }
 };
 }  // namespace
 
 TEST_F(RegistrationModel, TheShippedModelIsFound) {
-  EXPECT_FALSE(pwclo::defaultModelPath().empty());
+  EXPECT_FALSE(pcl_pwclo::defaultModelPath().empty());
 }
 
 // A scan and the same scan moved by T^-1: the network must find T (inside the training range of
@@ -129,13 +129,15 @@ TEST_F(RegistrationModel, TheShippedModelIsFound) {
 TEST_F(RegistrationModel, RecoversKnownTransformsOfAScan) {
   const Cloud::Ptr target = scan(0);
   const std::vector<SE3> truths = {
-      pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(0.8, 0.0, 0.0)),
-      pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), 2.0 * M_PI / 180), pwclo::Vec3(1.2, 0.1, 0.0)),
-      pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), -3.0 * M_PI / 180), pwclo::Vec3(0.5, -0.2, 0.02)),
+      pcl_pwclo::makeSE3(pcl_pwclo::quatIdentity(), pcl_pwclo::Vec3(0.8, 0.0, 0.0)),
+      pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), 2.0 * M_PI / 180),
+                         pcl_pwclo::Vec3(1.2, 0.1, 0.0)),
+      pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), -3.0 * M_PI / 180),
+                         pcl_pwclo::Vec3(0.5, -0.2, 0.02)),
   };
   for (const SE3& T : truths) {
     Cloud::Ptr source(new Cloud);
-    pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
+    pcl::transformPointCloud(*target, *source, Eigen::Matrix4f(pcl_pwclo::inverse(T).cast<float>()));
     const PoseError e = poseError(align(source, target), T);
     report("known transform", e);
     EXPECT_LT(e.t_m, kTranslationTolM) << "truth\n" << T;
@@ -149,7 +151,7 @@ TEST_F(RegistrationModel, RecoversKnownTransformsOfAScan) {
 // Consecutive scans of a generated sequence (real LiDAR resampling and moving objects): the
 // ground-truth relative pose is recovered.
 TEST_F(RegistrationModel, RecoversTheMotionOfConsecutiveScans) {
-  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  const pcl_pwclo::KittiSequence seq(dir_->file("synth"), "00");
   for (int j = 1; j < 4; ++j) {
     const SE3 truth = seq.relativeLidar(std::size_t(j));
     const PoseError e = poseError(align(scan(j), scan(j - 1)), truth);
@@ -163,18 +165,19 @@ TEST_F(RegistrationModel, RecoversTheMotionOfConsecutiveScans) {
 // both it and its inverse lie inside the training range (the paper's augmentation moves PC1 by
 // up to 1 m along the direction of travel, either way).
 TEST_F(RegistrationModel, TheInverseProblemGivesTheInverse) {
-  const SE3 T = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), M_PI / 180), pwclo::Vec3(0.3, 0.05, 0.0));
+  const SE3 T = pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), M_PI / 180),
+                                   pcl_pwclo::Vec3(0.3, 0.05, 0.0));
   const Cloud::Ptr a = scan(0);
   Cloud::Ptr b(new Cloud);
-  pcl::transformPointCloud(*a, *b, Eigen::Matrix4f(pwclo::inverse(T).cast<float>()));
+  pcl::transformPointCloud(*a, *b, Eigen::Matrix4f(pcl_pwclo::inverse(T).cast<float>()));
   const SE3 forward = align(b, a);   // ~T
   const SE3 backward = align(a, b);  // ~T^-1
   const PoseError loop = poseError(forward * backward, SE3::Identity());
   report("forward * backward", loop);
-  report("backward vs T^-1", poseError(backward, pwclo::inverse(T)));
+  report("backward vs T^-1", poseError(backward, pcl_pwclo::inverse(T)));
   EXPECT_LT(loop.t_m, 2 * kTranslationTolM) << "forward\n" << forward << "\nbackward\n" << backward;
   EXPECT_LT(loop.r_deg, 2 * kRotationTolDeg);
-  EXPECT_LT(poseError(backward, pwclo::inverse(T)).t_m, kTranslationTolM);
+  EXPECT_LT(poseError(backward, pcl_pwclo::inverse(T)).t_m, kTranslationTolM);
 }
 
 // Mirror averaging (setMirrorAveraging): the result is the midpoint of the direct estimate and
@@ -221,7 +224,7 @@ TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredE
   const PoseError apart = poseError(direct, back);
   report("direct vs mirrored, pair 2", apart);
   EXPECT_TRUE(apart.t_m > 1e-3 || apart.r_deg > 1e-2);
-  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  const pcl_pwclo::KittiSequence seq(dir_->file("synth"), "00");
   const PoseError e = poseError(averaged, seq.relativeLidar(2));
   report("mirror-averaged pair 2", e);
   EXPECT_LT(e.t_m, kTranslationTolM);
@@ -255,11 +258,11 @@ TEST_F(RegistrationModel, MirrorAveragingIsTheMidpointOfTheDirectAndTheMirroredE
 // road, while the shipped model (the paper's cut, level in the sensor frame) keeps the far road.
 TEST_F(RegistrationModel, AModelTrainedWithTheLevelGroundCutIsRunWithIt) {
   const std::string level = dir_->file("level.pwclo");
-  const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_swa --model '" + pwclo::defaultModelPath() +
+  const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_swa --model '" + pcl_pwclo::defaultModelPath() +
                           "' --bn-batches 0 --level-ground-cut --out '" + level + "' > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const double slope = std::tan(2.0 * M_PI / 180.0), road_z = -1.73;
-  pwclo::Scan scan(2500 + 5000, 4);
+  pcl_pwclo::Scan scan(2500 + 5000, 4);
   Eigen::Index row = 0;
   for (int i = 0; i < 50; ++i)
     for (int j = 0; j < 50; ++j) {  // the road, 1 m apart
@@ -275,13 +278,13 @@ TEST_F(RegistrationModel, AModelTrainedWithTheLevelGroundCutIsRunWithIt) {
     core.options().model_path = model;
     core.options().preprocess.num_points = 0;  // the model's N
     core.setSource(scan);
-    const pwclo::Points& s = core.sourceSamples();
+    const pcl_pwclo::Points& s = core.sourceSamples();
     double h = 1e9;
     for (Eigen::Index i = 0; i < s.rows(); ++i) h = std::min(h, s(i, 2) - (slope * s(i, 0) + road_z));
     return h;
   };
   EXPECT_GE(lowest(level), 0.55 - 1e-4);
-  EXPECT_LT(lowest(pwclo::defaultModelPath()), 0.01);
+  EXPECT_LT(lowest(pcl_pwclo::defaultModelPath()), 0.01);
   // The getter says what is in effect: the model's cut although it was not asked for.
   PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> with_level, shipped;
   with_level.setModelPath(level);
@@ -301,10 +304,10 @@ TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
   const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_synth --out " + root +
                           " --frames 3 --preset urban --seed 12 --vibration 0.3 --quiet";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  const pwclo::KittiSequence seq(root, "00");
+  const pcl_pwclo::KittiSequence seq(root, "00");
   for (int j = 1; j < 3; ++j) {
-    const Cloud::Ptr source = loadCloudXYZ(pwclo::kittiScanPath(root, "00", std::size_t(j)));
-    const Cloud::Ptr target = loadCloudXYZ(pwclo::kittiScanPath(root, "00", std::size_t(j - 1)));
+    const Cloud::Ptr source = loadCloudXYZ(pcl_pwclo::kittiScanPath(root, "00", std::size_t(j)));
+    const Cloud::Ptr target = loadCloudXYZ(pcl_pwclo::kittiScanPath(root, "00", std::size_t(j - 1)));
     SE3 estimate[2];
     for (int ground = 0; ground < 2; ++ground) {
       PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
@@ -321,21 +324,22 @@ TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
     }
     const SE3 truth = seq.relativeLidar(std::size_t(j));
     auto tiltErrorDeg = [&](const SE3& e) {  // the error's rotation about the sensor's x and y axes
-      const pwclo::Vec3 r = pwclo::rotationVector(truth.topLeftCorner<3, 3>().transpose() * e.topLeftCorner<3, 3>());
+      const pcl_pwclo::Vec3 r =
+          pcl_pwclo::rotationVector(truth.topLeftCorner<3, 3>().transpose() * e.topLeftCorner<3, 3>());
       return std::hypot(r.x(), r.y()) * 180.0 / M_PI;
     };
-    const pwclo::Vec3 true_tilt = pwclo::rotationVector(truth.topLeftCorner<3, 3>()) * 180.0 / M_PI;
+    const pcl_pwclo::Vec3 true_tilt = pcl_pwclo::rotationVector(truth.topLeftCorner<3, 3>()) * 180.0 / M_PI;
     std::printf("[ measured ] pair %d: true tilt %.3f deg; tilt error network %.3f deg, with the road %.3f deg\n", j,
                 std::hypot(true_tilt.x(), true_tilt.y()), tiltErrorDeg(estimate[0]), tiltErrorDeg(estimate[1]));
     EXPECT_LT(tiltErrorDeg(estimate[1]), 0.06) << "pair " << j;
-    const pwclo::Vec3 dt = estimate[1].topRightCorner<3, 1>() - estimate[0].topRightCorner<3, 1>();
+    const pcl_pwclo::Vec3 dt = estimate[1].topRightCorner<3, 1>() - estimate[0].topRightCorner<3, 1>();
     EXPECT_LT(std::hypot(dt.x(), dt.y()), 0.005) << "pair " << j;  // the road is within 1 deg of level
     const double height_error = std::abs(estimate[1](2, 3) - truth(2, 3));
     std::printf("[ measured ] pair %d: height error network %.4f m, with the road %.4f m\n", j,
                 std::abs(estimate[0](2, 3) - truth(2, 3)), height_error);
     EXPECT_LT(height_error, 0.003) << "pair " << j;  // the network alone: 0.0036 and 0.0058 m here
-    const pwclo::Vec3 yaw0 = pwclo::rotationVector(estimate[0].topLeftCorner<3, 3>());
-    const pwclo::Vec3 yaw1 = pwclo::rotationVector(estimate[1].topLeftCorner<3, 3>());
+    const pcl_pwclo::Vec3 yaw0 = pcl_pwclo::rotationVector(estimate[0].topLeftCorner<3, 3>());
+    const pcl_pwclo::Vec3 yaw1 = pcl_pwclo::rotationVector(estimate[1].topLeftCorner<3, 3>());
     EXPECT_LT(std::abs(yaw1.z() - yaw0.z()) * 180.0 / M_PI, 0.01) << "pair " << j;
   }
 }
@@ -346,12 +350,12 @@ TEST_F(RegistrationModel, GroundAlignmentTakesPitchRollAndHeightFromTheRoad) {
 // the parameters line is (a model path of 300 characters, mirror averaging, a refinement).
 // --mirror-average-rotation is named in the parameters and excludes --mirror-average. PWCLO-Net's
 // guess is constant velocity (the refinement's second start), the identity with --refine none
-// (pwclo_tools::defaultGuess).
+// (pcl_pwclo::tools::defaultGuess).
 TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned) {
   const std::string long_dir = dir_->file(std::string(150, 'm') + "/" + std::string(150, 'n'));
   std::filesystem::create_directories(long_dir);
   const std::string model = long_dir + "/model.pwclo";
-  std::filesystem::copy_file(pwclo::defaultModelPath(), model);
+  std::filesystem::copy_file(pcl_pwclo::defaultModelPath(), model);
   auto run = [&](const std::string& args, std::string& summary, std::string& err) {
     const std::string out = dir_->file("odometry_out");
     std::filesystem::remove_all(out);
@@ -360,8 +364,8 @@ TEST_F(RegistrationModel, TheOdometryToolCountsThePairsTheGroundAlignmentAligned
                             " " + args + " > /dev/null 2> " + dir_->file("odometry_err.txt");
     const int rc = std::system(cmd.c_str());
     const std::string summary_path = out + "/00_summary.txt";
-    summary = std::filesystem::exists(summary_path) ? pwclo::readFileBytes(summary_path) : "";
-    err = pwclo::readFileBytes(dir_->file("odometry_err.txt"));
+    summary = std::filesystem::exists(summary_path) ? pcl_pwclo::readFileBytes(summary_path) : "";
+    err = pcl_pwclo::readFileBytes(dir_->file("odometry_err.txt"));
     return rc;
   };
   std::string summary, err;
@@ -418,7 +422,7 @@ TEST_F(RegistrationModel, TheNetworkAloneRecoversPairsThatTurnAndMove) {
 // up) 0.009 m / 0.048 deg, 16,381 0.020 m / 0.096 deg, as good as the full cloud (0.02 m): the
 // tolerances are about 2x the worst.
 TEST_F(RegistrationModel, SparseCloudsAreRegisteredThroughTheWithReplacementPath) {
-  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  const pcl_pwclo::KittiSequence seq(dir_->file("synth"), "00");
   const SE3 truth = seq.relativeLidar(2);
   const Cloud::Ptr full_source = scan(2), full_target = scan(1);
   for (const std::size_t total : {3000u, 8000u, 16000u}) {
@@ -426,7 +430,7 @@ TEST_F(RegistrationModel, SparseCloudsAreRegisteredThroughTheWithReplacementPath
     Cloud::Ptr source(new Cloud), target(new Cloud);
     for (std::size_t i = 0; i < full_source->size(); i += every) source->push_back((*full_source)[i]);
     for (std::size_t i = 0; i < full_target->size(); i += every) target->push_back((*full_target)[i]);
-    pwclo_test::WarningCapture warnings;
+    pcl_pwclo::test_util::WarningCapture warnings;
     const PoseError e = poseError(align(source, target, true), truth);
     bool topped_up = false;
     for (const std::string& m : warnings.messages) topped_up |= m.find("with replacement") != std::string::npos;
@@ -445,10 +449,11 @@ TEST_F(RegistrationModel, SparseCloudsAreRegisteredThroughTheWithReplacementPath
 // refinement is being tuned (0.006-0.019 m on the fast pairs below between two of its versions),
 // and must never end farther off than the network's tolerance.
 TEST_F(RegistrationModel, ASensorMountedBackwards) {
-  const pwclo::KittiSequence seq(dir_->file("synth"), "00");
-  const SE3 flip = pwclo::makeSE3(pwclo::quatFromAxisAngle(pwclo::Vec3::UnitZ(), M_PI), pwclo::Vec3::Zero());
+  const pcl_pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  const SE3 flip =
+      pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), M_PI), pcl_pwclo::Vec3::Zero());
   for (int j = 1; j < 4; ++j) {
-    const SE3 truth = flip * seq.relativeLidar(std::size_t(j)) * pwclo::inverse(flip);
+    const SE3 truth = flip * seq.relativeLidar(std::size_t(j)) * pcl_pwclo::inverse(flip);
     Cloud::Ptr source(new Cloud), target(new Cloud);
     pcl::transformPointCloud(*scan(j), *source, Eigen::Matrix4f(flip.cast<float>()));
     pcl::transformPointCloud(*scan(j - 1), *target, Eigen::Matrix4f(flip.cast<float>()));

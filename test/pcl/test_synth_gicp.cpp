@@ -16,13 +16,13 @@
 #include "synth_world.h"
 #include "test_util.h"
 
-namespace synth = pwclo::synth;
+namespace synth = pcl_pwclo::synth;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace {
 
 /// The scan's points within 50 m, on a voxel grid.
-Cloud::Ptr downsampled(const pwclo::Scan& scan, float voxel_m = 0.25f) {
+Cloud::Ptr downsampled(const pcl_pwclo::Scan& scan, float voxel_m = 0.25f) {
   Cloud::Ptr cloud(new Cloud);
   for (Eigen::Index i = 0; i < scan.rows(); ++i) {
     if (std::hypot(scan(i, 0), scan(i, 1)) < 50.0f) cloud->push_back(pcl::PointXYZ(scan(i, 0), scan(i, 1), scan(i, 2)));
@@ -38,13 +38,13 @@ Cloud::Ptr downsampled(const pwclo::Scan& scan, float voxel_m = 0.25f) {
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 /// A rotation as a rotation vector in degrees (sensor frame: x roll, y pitch, z yaw).
-Eigen::Vector3d rotationVectorDeg(const pwclo::SE3& T) {
-  return Eigen::Vector3d(pwclo::rotationVector(T.topLeftCorner<3, 3>()) * kDeg);
+Eigen::Vector3d rotationVectorDeg(const pcl_pwclo::SE3& T) {
+  return Eigen::Vector3d(pcl_pwclo::rotationVector(T.topLeftCorner<3, 3>()) * kDeg);
 }
 
 /// GICP of scan j onto scan j-1 (0.1 m voxels, run to convergence) from the true translation
 /// `gt` and no rotation: the rotation it finds, as a rotation vector in degrees.
-Eigen::Vector3d rotationFoundByGicp(const pwclo::synth::World& world, std::size_t j, const pwclo::SE3& gt) {
+Eigen::Vector3d rotationFoundByGicp(const pcl_pwclo::synth::World& world, std::size_t j, const pcl_pwclo::SE3& gt) {
   pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
   gicp.setInputSource(downsampled(world.scan(j).scan, 0.1f));
   gicp.setInputTarget(downsampled(world.scan(j - 1).scan, 0.1f));
@@ -61,7 +61,7 @@ Eigen::Vector3d rotationFoundByGicp(const pwclo::synth::World& world, std::size_
 
 /// A world without moving objects.
 synth::WorldOptions staticWorld(const std::string& preset, std::size_t frames, std::uint64_t seed) {
-  synth::WorldOptions o = pwclo_test::worldOptions(preset, frames, seed);
+  synth::WorldOptions o = pcl_pwclo::test_util::worldOptions(preset, frames, seed);
   o.moving_objects = false;
   return o;
 }
@@ -70,9 +70,9 @@ synth::WorldOptions staticWorld(const std::string& preset, std::size_t frames, s
 
 TEST(SynthGicp, ConsecutiveStaticScansRegisterToTheGroundTruth) {
   const synth::World world(staticWorld("urban", 8, 12));
-  const std::vector<pwclo::SE3> poses = world.lidarPoses();
+  const std::vector<pcl_pwclo::SE3> poses = world.lidarPoses();
   for (std::size_t j : {2u, 5u, 7u}) {
-    const pwclo::SE3 gt = pwclo::relative(poses[j - 1], poses[j]);  // maps scan j into scan j-1
+    const pcl_pwclo::SE3 gt = pcl_pwclo::relative(poses[j - 1], poses[j]);  // maps scan j into scan j-1
     ASSERT_GT((gt.block<3, 1>(0, 3).norm()), 0.3) << "the car must move for the check to mean something";
     pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
     gicp.setInputSource(downsampled(world.scan(j).scan));
@@ -83,12 +83,12 @@ TEST(SynthGicp, ConsecutiveStaticScansRegisterToTheGroundTruth) {
     Cloud aligned;
     gicp.align(aligned);  // from the identity: ~1 m of motion per frame
     ASSERT_TRUE(gicp.hasConverged());
-    const pwclo::SE3 T = gicp.getFinalTransformation().cast<double>();
-    const pwclo::SE3 err = pwclo::inverse(gt) * T;
+    const pcl_pwclo::SE3 T = gicp.getFinalTransformation().cast<double>();
+    const pcl_pwclo::SE3 err = pcl_pwclo::inverse(gt) * T;
     std::printf("frame %zu: motion %.3f m, GICP error %.4f m, %.4f deg\n", j, gt.block<3, 1>(0, 3).norm(),
-                err.block<3, 1>(0, 3).norm(), pwclo::rotationAngle(err) * 180.0 / 3.14159265358979323846);
+                err.block<3, 1>(0, 3).norm(), pcl_pwclo::rotationAngle(err) * 180.0 / 3.14159265358979323846);
     EXPECT_LT((err.block<3, 1>(0, 3).norm()), 0.03) << "frame " << j;
-    EXPECT_LT(pwclo::rotationAngle(err) * 180.0 / 3.14159265358979323846, 0.1) << "frame " << j;
+    EXPECT_LT(pcl_pwclo::rotationAngle(err) * 180.0 / 3.14159265358979323846, 0.1) << "frame " << j;
   }
 }
 
@@ -102,17 +102,17 @@ TEST(SynthGicp, NoiseFreeScansGiveBackThePitchAndRollOfTheGroundTruth) {
   o.sensor.range_noise_m = 0.0;
   o.sensor.dropout = 0.0;
   const synth::World world(o);
-  const std::vector<pwclo::SE3> poses = world.lidarPoses();
+  const std::vector<pcl_pwclo::SE3> poses = world.lidarPoses();
   // The four pairs that pitch and roll the most.
   std::vector<std::pair<double, std::size_t>> by_tilt;
   for (std::size_t j = 1; j < poses.size(); ++j) {
-    const Eigen::Vector3d r = rotationVectorDeg(pwclo::relative(poses[j - 1], poses[j]));
+    const Eigen::Vector3d r = rotationVectorDeg(pcl_pwclo::relative(poses[j - 1], poses[j]));
     by_tilt.emplace_back(std::hypot(r.x(), r.y()), j);
   }
   std::sort(by_tilt.rbegin(), by_tilt.rend());
   for (std::size_t k = 0; k < 4; ++k) {
     const std::size_t j = by_tilt[k].second;
-    const pwclo::SE3 gt = pwclo::relative(poses[j - 1], poses[j]);
+    const pcl_pwclo::SE3 gt = pcl_pwclo::relative(poses[j - 1], poses[j]);
     const Eigen::Vector3d truth = rotationVectorDeg(gt);
     const Eigen::Vector3d err = rotationFoundByGicp(world, j, gt) - truth;
     std::printf(
@@ -142,10 +142,10 @@ TEST(SynthGicp, VibrationIsRenderedIntoTheScans) {
   o.sensor.range_noise_m = 0.0;
   o.sensor.dropout = 0.0;
   const synth::World world(o);
-  const std::vector<pwclo::SE3> poses = world.lidarPoses();
+  const std::vector<pcl_pwclo::SE3> poses = world.lidarPoses();
   double sum2 = 0.0;
   for (std::size_t j = 1; j < poses.size(); ++j) {
-    const Eigen::Vector3d r = rotationVectorDeg(pwclo::relative(poses[j - 1], poses[j]));
+    const Eigen::Vector3d r = rotationVectorDeg(pcl_pwclo::relative(poses[j - 1], poses[j]));
     sum2 += r.x() * r.x() + r.y() * r.y();
   }
   const double spread = std::sqrt(sum2 / (2.0 * double(poses.size() - 1)));  // expected ~0.71
@@ -153,7 +153,7 @@ TEST(SynthGicp, VibrationIsRenderedIntoTheScans) {
   EXPECT_GT(spread, 0.4);
   EXPECT_LT(spread, 1.1);
   for (std::size_t j : {3u, 6u, 9u}) {
-    const pwclo::SE3 gt = pwclo::relative(poses[j - 1], poses[j]);
+    const pcl_pwclo::SE3 gt = pcl_pwclo::relative(poses[j - 1], poses[j]);
     const Eigen::Vector3d truth = rotationVectorDeg(gt);
     const Eigen::Vector3d err = rotationFoundByGicp(world, j, gt) - truth;
     std::printf("[ measured ] pair %zu: true roll %+.3f pitch %+.3f deg, GICP error roll %+.4f pitch %+.4f deg\n", j,

@@ -13,14 +13,14 @@
 
 namespace {
 
-const std::string kScript = pwclo_test::dataDir() + "/../scripts/validation-suite.sh";
+const std::string kScript = pcl_pwclo::test_util::dataDir() + "/../scripts/validation-suite.sh";
 
 struct ScriptRun {
   int rc = -1;
   std::string output;  // stdout and stderr together
 };
 
-ScriptRun runSuite(const pwclo_test::TempDir& tmp, const std::string& args) {
+ScriptRun runSuite(const pcl_pwclo::test_util::TempDir& tmp, const std::string& args) {
   const std::string log = tmp.file("suite_output.txt");
   const std::string cmd =
       "PWCLO_BUILD_DIR='" + std::string(PWCLO_TOOLS_DIR) + "' '" + kScript + "' " + args + " > '" + log + "' 2>&1";
@@ -34,7 +34,7 @@ ScriptRun runSuite(const pwclo_test::TempDir& tmp, const std::string& args) {
 }
 
 // A training dataset that has the folder of validation sequence 06 (enough for the checks).
-std::string synthWith06(const pwclo_test::TempDir& tmp) {
+std::string synthWith06(const pcl_pwclo::test_util::TempDir& tmp) {
   std::filesystem::create_directories(tmp.file("synth/sequences/06"));
   return tmp.file("synth");
 }
@@ -42,16 +42,16 @@ std::string synthWith06(const pwclo_test::TempDir& tmp) {
 }  // namespace
 
 TEST(ValidationSuite, AMissingModelIsNamed) {
-  pwclo_test::TempDir tmp;
+  pcl_pwclo::test_util::TempDir tmp;
   const ScriptRun r = runSuite(tmp, "--synth '" + synthWith06(tmp) + "' '" + tmp.file("none.pwclo") + "' out");
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find(tmp.file("none.pwclo") + ": no such model file"), std::string::npos) << r.output;
 }
 
 TEST(ValidationSuite, AMissingValidationSequence06SaysHowToWriteIt) {
-  pwclo_test::TempDir tmp;
+  pcl_pwclo::test_util::TempDir tmp;
   const ScriptRun r = runSuite(
-      tmp, "--synth '" + tmp.file("empty") + "' '" + pwclo::defaultModelPath() + "' '" + tmp.file("out") + "'");
+      tmp, "--synth '" + tmp.file("empty") + "' '" + pcl_pwclo::defaultModelPath() + "' '" + tmp.file("out") + "'");
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find(tmp.file("empty") + "/sequences/06: missing"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("make-synthetic-dataset.sh"), std::string::npos) << r.output;
@@ -59,22 +59,22 @@ TEST(ValidationSuite, AMissingValidationSequence06SaysHowToWriteIt) {
 }
 
 TEST(ValidationSuite, AReferenceWithoutMetricsIsRefused) {
-  pwclo_test::TempDir tmp;
+  pcl_pwclo::test_util::TempDir tmp;
   const ScriptRun r = runSuite(tmp, "--synth '" + synthWith06(tmp) + "' --reference '" + tmp.path() + "' '" +
-                                        pwclo::defaultModelPath() + "' '" + tmp.file("out") + "'");
+                                        pcl_pwclo::defaultModelPath() + "' '" + tmp.file("out") + "'");
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find(tmp.path() + "/metrics.csv: missing"), std::string::npos) << r.output;
 }
 
 // A folder of another seed where a validation sequence belongs is not measured as if it were it.
 TEST(ValidationSuite, AValidationSequenceOfAnotherSeedIsRefused) {
-  pwclo_test::TempDir tmp;
+  pcl_pwclo::test_util::TempDir tmp;
   for (int s = 0; s < 9; ++s) {  // every 70x sequence present (nothing to generate), 00 of seed 999
     const std::string dir = tmp.file("val/sequences/0" + std::to_string(s));
-    pwclo_test::writeText(dir + "/synth.txt", "seed = " + std::to_string(s == 0 ? 999 : 701 + s) + "\n");
+    pcl_pwclo::test_util::writeText(dir + "/synth.txt", "seed = " + std::to_string(s == 0 ? 999 : 701 + s) + "\n");
   }
   const ScriptRun r = runSuite(tmp, "--synth '" + synthWith06(tmp) + "' --val '" + tmp.file("val") + "' '" +
-                                        pwclo::defaultModelPath() + "' '" + tmp.file("out") + "'");
+                                        pcl_pwclo::defaultModelPath() + "' '" + tmp.file("out") + "'");
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find(tmp.file("val") + "/sequences/00/synth.txt: seed 999, expected 701"), std::string::npos)
       << r.output;
@@ -82,14 +82,14 @@ TEST(ValidationSuite, AValidationSequenceOfAnotherSeedIsRefused) {
 }
 
 TEST(ValidationSuite, AnUnknownOptionIsNamed) {
-  pwclo_test::TempDir tmp;
+  pcl_pwclo::test_util::TempDir tmp;
   const ScriptRun r = runSuite(tmp, "--frames 3 model out");
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_NE(r.output.find("unknown option '--frames'"), std::string::npos) << r.output;
 }
 
 TEST(ValidationSuite, HelpIsTheWholeHeaderCommentAndNoCode) {
-  pwclo_test::TempDir tmp;
+  pcl_pwclo::test_util::TempDir tmp;
   const ScriptRun r = runSuite(tmp, "--help");
   EXPECT_EQ(r.rc, 0) << r.output;
   EXPECT_NE(r.output.find("Usage: scripts/validation-suite.sh [options] MODEL OUT_DIR"), std::string::npos) << r.output;

@@ -18,14 +18,14 @@
 #include "test_util.h"
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-using pwclo::SE3;
+using pcl_pwclo::SE3;
 using Reg = pcl_pwclo::WeightedGICP<pcl::PointXYZ, pcl::PointXYZ>;
-namespace geo = pwclo::geometric;
+namespace geo = pcl_pwclo::geometric;
 
 namespace {
 
-const pwclo::synth::World& world() {
-  static const pwclo::synth::World w(pwclo_test::worldOptions("urban", 4, 77));
+const pcl_pwclo::synth::World& world() {
+  static const pcl_pwclo::synth::World w(pcl_pwclo::test_util::worldOptions("urban", 4, 77));
   return w;
 }
 Cloud::Ptr scan(std::size_t j) {
@@ -33,10 +33,10 @@ Cloud::Ptr scan(std::size_t j) {
 }
 SE3 truth(std::size_t j) {
   const auto p = world().lidarPoses();
-  return pwclo::inverse(p[j - 1]) * p[j];
+  return pcl_pwclo::inverse(p[j - 1]) * p[j];
 }
 double translationError(const Eigen::Matrix4f& T, const SE3& truth) {
-  return (pwclo::inverse(truth) * T.cast<double>()).topRightCorner<3, 1>().norm();
+  return (pcl_pwclo::inverse(truth) * T.cast<double>()).topRightCorner<3, 1>().norm();
 }
 
 }  // namespace
@@ -145,7 +145,7 @@ TEST(WeightedGICP, ReusesEachCloudAcrossSwapsAndRefusesBadInput) {
   Reg small;
   small.setInputSource(few);
   small.setInputTarget(few);
-  const Eigen::Matrix4f guess = pwclo::makeSE3(pwclo::quatIdentity(), pwclo::Vec3(0.1, 0, 0)).cast<float>();
+  const Eigen::Matrix4f guess = pcl_pwclo::makeSE3(pcl_pwclo::quatIdentity(), pcl_pwclo::Vec3(0.1, 0, 0)).cast<float>();
   small.align(out, guess);
   EXPECT_FALSE(small.hasConverged());
   EXPECT_TRUE(small.getFinalTransformation() == guess);

@@ -1,5 +1,5 @@
 """Bad input: each a Python exception whose message says what was wrong (the C++ ones carry
-pwclo::Error's message)."""
+pcl_pwclo::Error's message)."""
 import numpy as np
 import pytest
 

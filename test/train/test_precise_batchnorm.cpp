@@ -10,9 +10,9 @@
 #include "test_util.h"
 #include "train/precise_batchnorm.h"
 
-using namespace pwclo;
-using pwclo::nn::ModelConfig;
-using pwclo::nn::PwcloNet;
+using namespace pcl_pwclo;
+using pcl_pwclo::nn::ModelConfig;
+using pcl_pwclo::nn::PwcloNet;
 
 namespace {
 constexpr int kN = 256;

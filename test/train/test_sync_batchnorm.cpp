@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "nn/fused_kernels.h"
 #include "nn/loss.h"
 #include "nn/mlp.h"
 #include "nn/pwclo_net.h"
@@ -20,7 +21,7 @@
 #include "test_util.h"
 #include "train/distributed.h"
 
-using namespace pwclo::nn;
+using namespace pcl_pwclo::nn;
 
 namespace {
 
@@ -47,14 +48,14 @@ struct Step {
 
 // One training step's loss, gradients and BatchNorm buffers of `net` on pairs [from, from + count).
 Step trainStep(PwcloNet& net, const torch::Tensor& pc1, const torch::Tensor& pc2, const torch::Tensor& q,
-               const torch::Tensor& t, int64_t from, int64_t count, pwclo::Distributed* dist, bool sync) {
+               const torch::Tensor& t, int64_t from, int64_t count, pcl_pwclo::Distributed* dist, bool sync) {
   net->train();
   net->zero_grad();
   auto slice = [&](const torch::Tensor& x) { return x.narrow(0, from, count); };
   Step s;
   {
-    std::unique_ptr<pwclo::CrossRankBatchNorm> guard;
-    if (dist && sync) guard = std::make_unique<pwclo::CrossRankBatchNorm>(*net, *dist);
+    std::unique_ptr<pcl_pwclo::CrossRankBatchNorm> guard;
+    if (dist && sync) guard = std::make_unique<pcl_pwclo::CrossRankBatchNorm>(*net, *dist);
     const auto out = net->forward(net->encode(slice(pc1)), net->encode(slice(pc2)));
     const auto loss = net->loss->forward(out, slice(q), slice(t)).total;
     loss.backward();
@@ -116,12 +117,12 @@ TEST(SyncBatchNorm, OneRankIsLibtorchsBatchNorm) {
 }
 
 TEST(SyncBatchNorm, TwoRanksOfHalfABatchTrainAsOneProcessOnTheWholeBatch) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   auto config = ModelConfig::reduced(256);
   config.dropout = 0.0;  // the pose heads' dropout draws differ between the runs
   torch::manual_seed(5);
   PwcloNet single(config);
-  const auto pc1 = pwclo_test::cloud(4, 256, 11), pc2 = pwclo_test::cloud(4, 256, 12);
+  const auto pc1 = pcl_pwclo::test_util::cloud(4, 256, 11), pc2 = pcl_pwclo::test_util::cloud(4, 256, 12);
   const auto q = torch::nn::functional::normalize(torch::tensor({{1.f, 0.01f, -0.02f, 0.03f}}).repeat({4, 1}),
                                                   torch::nn::functional::NormalizeFuncOptions().dim(1));
   const auto t = torch::randn({4, 3});
@@ -152,7 +153,7 @@ TEST(SyncBatchNorm, TwoRanksOfHalfABatchTrainAsOneProcessOnTheWholeBatch) {
       copyWeights(initial, nets.back());
     }
     auto rank = [&](int r) {
-      pwclo::Distributed dist(r, 2);
+      pcl_pwclo::Distributed dist(r, 2);
       steps[r] = trainStep(nets[r], pc1, pc2, q, t, 2 * r, 2, &dist, sync);
     };
     std::thread t0(rank, 0), t1(rank, 1);

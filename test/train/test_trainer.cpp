@@ -21,7 +21,7 @@
 #include "train/distributed.h"
 #include "world_dataset.h"
 
-using namespace pwclo;
+using namespace pcl_pwclo;
 
 namespace {
 // A small KITTI-layout dataset: a static structured world seen from a sensor moving ~1 m a frame.
@@ -38,7 +38,7 @@ void writeDataset(const std::string& root, const std::string& seq, std::size_t f
   for (std::size_t j = 1; j < frames; ++j)
     lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), 0.01 * rng.normal()),
                                            Vec3(0.8 + 0.2 * rng.uniform(), 0, 0)));
-  pwclo_test::writeWorldDataset(root, seq, world, lidar);
+  pcl_pwclo::test_util::writeWorldDataset(root, seq, world, lidar);
 }
 
 TrainOptions tinyOptions(const std::string& root, const std::string& out) {
@@ -86,7 +86,7 @@ TEST(Schedules, LearningRateAndBatchNormMomentum) {
 }
 
 TEST(Trainer, LossFallsThenResumeContinuesBitExactly) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 12, 1);
   writeDataset(dir.file("data"), "01", 16, 2);  // ~14 m: validation segments of 10 m
   // 12 steps straight through.
@@ -117,7 +117,7 @@ TEST(Trainer, LossFallsThenResumeContinuesBitExactly) {
 // A stop request (pwclo_train's SIGINT handler) or a time limit ends the run after the current
 // step exactly as the end does (checkpoint, final model), and --resume then continues bit-exactly.
 TEST(Trainer, AStopRequestOrATimeLimitEndsLikeTheEndAndResumes) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 12, 1);
   TrainOptions straight = tinyOptions(dir.file("data"), dir.file("straight"));
   straight.max_steps = 4;
@@ -150,7 +150,7 @@ TEST(Trainer, AStopRequestOrATimeLimitEndsLikeTheEndAndResumes) {
 // --precise-bn changes the models that leave the run (validated, best, final) and nothing of the
 // run itself: the same losses, the same weights, the checkpoint's own BatchNorm statistics.
 TEST(Trainer, PreciseBatchNormChangesTheSavedModelsNotTheRun) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 12, 1);
   writeDataset(dir.file("data"), "01", 16, 2);
   TrainOptions plain = tinyOptions(dir.file("data"), dir.file("plain"));
@@ -197,7 +197,7 @@ void writeWallLabels(const std::string& root, const std::string& seq) {
 }
 
 TEST(Trainer, MaskSupervisionLowersTheMovingPointsWeight) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 12, 3);
   writeWallLabels(dir.file("data"), "00");
   TrainOptions o = tinyOptions(dir.file("data"), dir.file("out"));
@@ -225,7 +225,7 @@ TEST(Trainer, MaskSupervisionLowersTheMovingPointsWeight) {
 }
 
 TEST(Trainer, MaskSupervisionNeedsLabelsAndAValidWeight) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 5, 1);
   TrainOptions o = tinyOptions(dir.file("data"), dir.file("out"));
   o.mask_supervision = 1.0;
@@ -237,7 +237,7 @@ TEST(Trainer, MaskSupervisionNeedsLabelsAndAValidWeight) {
 
 // --init: a new run starts from a model file's weights, also one trained at another N (re-scaled).
 TEST(Trainer, InitStartsFromAModelOfAnotherN) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 12, 1);
   TrainOptions a = tinyOptions(dir.file("data"), dir.file("a"));
   train(a);
@@ -275,19 +275,19 @@ TEST(Trainer, InitStartsFromAModelOfAnotherN) {
 
 // The command line: --mirror-augmentation is part of the augmentation that --no-augment turns off.
 TEST(Trainer, MirrorAugmentationNeedsTheAugmentation) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_train --dataset " + dir.file("none") +
                           " --train 00 --out " + dir.file("out") + " --no-augment --mirror-augmentation > " +
                           dir.file("out.txt") + " 2> " + dir.file("err.txt");
   EXPECT_NE(std::system(cmd.c_str()), 0);
-  const std::string err = pwclo::readFileBytes(dir.file("err.txt"));
+  const std::string err = pcl_pwclo::readFileBytes(dir.file("err.txt"));
   EXPECT_NE(err.find("--mirror-augmentation is part of the augmentation, which --no-augment turns off"),
             std::string::npos)
       << err;
 }
 
 TEST(Trainer, BadInput) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 5, 1);
   TrainOptions o = tinyOptions(dir.file("data"), dir.file("out"));
   o.train_sequences = {};
@@ -299,11 +299,11 @@ TEST(Trainer, BadInput) {
   std::filesystem::remove(dir.file("data/poses/00.txt"));
   EXPECT_PWCLO_ERROR(train(o), "has no ground truth");
   writeDataset(dir.file("data"), "00", 5, 1);
-  pwclo_test::writeText(dir.file("out/checkpoint.pt"), "garbage, not a checkpoint");
+  pcl_pwclo::test_util::writeText(dir.file("out/checkpoint.pt"), "garbage, not a checkpoint");
   o.resume = true;
   EXPECT_PWCLO_ERROR(train(o), "not a readable pwclo_train checkpoint");
   o.resume = false;
-  pwclo_test::writeText(dir.file("blocker"), "x");
+  pcl_pwclo::test_util::writeText(dir.file("blocker"), "x");
   o.out_dir = dir.file("blocker/out");
   EXPECT_PWCLO_ERROR(train(o), "not writable");
   o.out_dir = dir.file("out2");
@@ -318,7 +318,7 @@ TEST(Trainer, BadInput) {
 }
 
 TEST(DistributedTest, AllReduceAveragesGradientsLikeOneProcessOnTheCombinedBatch) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const std::string store = dir.file("rendezvous");
   setenv("PWCLO_DIST_FILE", store.c_str(), 1);
   torch::manual_seed(0);
@@ -361,7 +361,7 @@ TEST(DistributedTest, AllReduceAveragesGradientsLikeOneProcessOnTheCombinedBatch
 // (src/nn/sync_batchnorm.h): the global batch is both ranks' pairs, and the validation and precise
 // BatchNorm on rank 0 alone do not wait for the other rank (they run without the synchronisation).
 TEST(DistributedTest, TwoRanksTrainValidateAndRecalibrateTogether) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 12, 1);
   writeDataset(dir.file("data"), "01", 16, 2);
   setenv("PWCLO_DIST_FILE", dir.file("rendezvous").c_str(), 1);
@@ -401,7 +401,7 @@ TEST(DistributedTest, TwoRanksTrainValidateAndRecalibrateTogether) {
 // steps: |difference| / |training's move| = 0.147 (repeatable; 1 % of the weights' moves flip),
 // and 1.07 without the gradient all-reduce (rank 0 training on its half alone): tolerance 0.3.
 TEST(DistributedTest, TwoRanksTrainTheParametersOfOneProcessOnTheWholeBatch) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   writeDataset(dir.file("data"), "00", 12, 1);
   // One start for both, from a file (--init): the ranks here are threads of one process, whose
   // random initialisations draw from the one global generator at the same time. No dropout: its

@@ -16,13 +16,14 @@
 #include "test_util.h"
 #include "train/weight_averaging.h"
 
-using namespace pwclo;
-using pwclo::nn::ModelConfig;
-using pwclo::nn::PwcloNet;
+using namespace pcl_pwclo;
+using pcl_pwclo::nn::ModelConfig;
+using pcl_pwclo::nn::PwcloNet;
 
 namespace {
 // A model with its own weights and non-trivial BatchNorm statistics.
-std::string writeModel(const pwclo_test::TempDir& dir, const std::string& name, std::uint64_t seed, int n = 256) {
+std::string writeModel(const pcl_pwclo::test_util::TempDir& dir, const std::string& name, std::uint64_t seed,
+                       int n = 256) {
   torch::manual_seed(seed);
   PwcloNet net(ModelConfig::reduced(n));
   net->train();
@@ -38,7 +39,7 @@ std::string writeModel(const pwclo_test::TempDir& dir, const std::string& name, 
 }  // namespace
 
 TEST(WeightAveraging, EveryParameterAndStatisticIsTheMeanOfTheModels) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const std::vector<std::string> paths{writeModel(dir, "a.pwclo", 1), writeModel(dir, "b.pwclo", 2),
                                        writeModel(dir, "c.pwclo", 3)};
   const PwcloNet mean = averageWeights(paths);
@@ -68,7 +69,7 @@ TEST(WeightAveraging, EveryParameterAndStatisticIsTheMeanOfTheModels) {
 }
 
 TEST(WeightAveraging, AveragedModelFileRoundTripsAndBadInputFailsClearly) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const std::string a = writeModel(dir, "a.pwclo", 1), b = writeModel(dir, "b.pwclo", 2);
   TrainOptions o;
   o.progress = false;
@@ -94,7 +95,7 @@ TEST(WeightAveraging, AveragedModelFileRoundTripsAndBadInputFailsClearly) {
 
 // The tool: averages what it is given, and says what it needs.
 TEST(WeightAveraging, PwcloSwaWritesTheMeanAndNamesWhatIsMissing) {
-  pwclo_test::TempDir dir;
+  pcl_pwclo::test_util::TempDir dir;
   const std::string a = writeModel(dir, "a.pwclo", 1), b = writeModel(dir, "b.pwclo", 2);
   const std::string tool = std::string(PWCLO_TOOLS_DIR) + "/pwclo_swa";
   auto run = [&](const std::string& args) {

@@ -7,7 +7,7 @@
 #include "pcl_pwclo/dataset/scan.h"
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 struct PreprocessOptions;
 
@@ -43,4 +43,4 @@ GroundPlane fitGroundPlane(const Scan& scan, const PreprocessOptions& options);
 /// returned unchanged.
 SE3 alignToGround(const SE3& T, const GroundPlane& source, const GroundPlane& target);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -14,11 +14,11 @@
 #include "pcl_pwclo/dataset/scan.h"
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 // ---- scans -----------------------------------------------------------------------------------
 
-/// Reads a KITTI velodyne .bin (little-endian float32 x y z reflectance). Throws pwclo::Error for
+/// Reads a KITTI velodyne .bin (little-endian float32 x y z reflectance). Throws pcl_pwclo::Error for
 /// a missing file or a size that is not a multiple of 16 bytes.
 Scan readVelodyneBin(const std::string& path);
 /// Parses the bytes of a .bin file; `path` names it in errors.
@@ -117,4 +117,4 @@ std::string kittiVelodyneDir(const std::string& root, const std::string& sequenc
 /// The path of frame i's scan: ROOT/sequences/NN/velodyne/%06d.bin.
 std::string kittiScanPath(const std::string& root, const std::string& sequence, std::size_t i);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// Per-point labels written to labels/NNNNNN.label (uint32).
 enum Label : std::uint32_t {
@@ -17,7 +17,7 @@ enum Label : std::uint32_t {
 
 /// Writes the labels of one scan (little-endian uint32, atomically: a temporary file renamed).
 void writeLabels(const std::string& path, const std::vector<std::uint32_t>& labels);
-/// Reads the labels of one scan. Throws pwclo::Error naming the path when the file is missing,
+/// Reads the labels of one scan. Throws pcl_pwclo::Error naming the path when the file is missing,
 /// its size is not a multiple of 4, or (expected_count > 0) it does not hold one label per point.
 std::vector<std::uint32_t> readLabels(const std::string& path, std::size_t expected_count = 0);
 /// ROOT/sequences/NN/labels/%06d.label.
@@ -27,4 +27,4 @@ inline bool isMovingLabel(std::uint32_t label) {
   return label >= kLabelMovingFirst;
 }
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -11,7 +11,7 @@
 #include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/dataset/preprocess.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// One preprocessed pair.
 struct PairSample {
@@ -41,7 +41,7 @@ class PairDataset {
 
   /// Also read pwclo_synth's per-point labels (ROOT/sequences/NN/labels) of every source scan
   /// into PairSample::moving1, for the mask supervision (src/nn/mask_supervision.h).
-  /// get() then throws pwclo::Error naming the label file when it is missing or does not match.
+  /// get() then throws pcl_pwclo::Error naming the label file when it is missing or does not match.
   void loadMotionLabels(bool on) { motion_labels_ = on; }
   bool motionLabels() const { return motion_labels_; }
 
@@ -68,4 +68,4 @@ class PairDataset {
   bool motion_labels_ = false;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -13,7 +13,7 @@
 
 #include "pcl_pwclo/dataset/pair_dataset.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 struct PairLoaderOptions {
   std::size_t batch_size = 8;
@@ -40,7 +40,7 @@ class PairLoader {
   /// Batches per epoch for a rank, for `pairs` pairs.
   static std::size_t countBatches(std::size_t pairs, const PairLoaderOptions& options);
   /// The next batch (blocks until ready); advances to the next epoch when one ends. Rethrows a
-  /// worker's pwclo::Error (a corrupt scan, say) here.
+  /// worker's pcl_pwclo::Error (a corrupt scan, say) here.
   std::vector<PairSample> next();
   std::size_t epoch() const { return epoch_; }
   /// Index within the epoch of the batch that next() returns.
@@ -65,4 +65,4 @@ class PairLoader {
   std::vector<std::thread> threads_;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

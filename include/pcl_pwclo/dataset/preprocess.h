@@ -12,7 +12,7 @@
 #include "pcl_pwclo/util/geometry.h"
 #include "pcl_pwclo/util/random.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 struct PreprocessOptions {
   double crop_x_m = 30.0;     ///< keep |x| < crop_x_m
@@ -20,7 +20,7 @@ struct PreprocessOptions {
   bool remove_ground = true;  ///< drop points below ground_z_m
   double ground_z_m = -1.18;  ///< 0.55 m above the road for a sensor 1.73 m high (HDL-64E in KITTI)
   /// Not in the paper (default off): tilt the cut plane parallel to the road plane fitted to the
-  /// scan (pwclo::fitGroundPlane), keeping its height ground_z_m under the sensor: keep
+  /// scan (pcl_pwclo::fitGroundPlane), keeping its height ground_z_m under the sensor: keep
   /// z - (slope_x x + slope_y y) >= ground_z_m. The paper's cut is level in the sensor frame, so
   /// between two scans whose pitch or roll differ it cuts the scene along two different planes,
   /// and the cut edges say "no tilt" (docs/network.md, "Level ground cut").
@@ -37,7 +37,7 @@ struct PreprocessResult {
 
 /// Filters (finite, crop, ground) and samples exactly `num_points` points: without replacement
 /// when there are enough valid points, else all of them plus a with-replacement top-up (and a
-/// warning naming `source`). Deterministic for a given rng state. Throws pwclo::Error when no
+/// warning naming `source`). Deterministic for a given rng state. Throws pcl_pwclo::Error when no
 /// point survives the filters (an empty or all-NaN scan), naming `source`.
 PreprocessResult preprocess(const Scan& scan, const PreprocessOptions& options, Rng& rng,
                             const std::string& source = "scan");
@@ -79,7 +79,7 @@ struct AugmentationOptions {
   bool mirror = false;
 };
 
-/// The points mirrored across the sensor's x-z plane (y -> -y): the frame of pwclo::mirrorY, so a
+/// The points mirrored across the sensor's x-z plane (y -> -y): the frame of pcl_pwclo::mirrorY, so a
 /// pair mirrored as mirroredY(PC1), mirroredY(PC2) has the ground truth mirrorY(T).
 Points mirroredY(Points points);
 
@@ -99,4 +99,4 @@ void transformPoints(Points& points, const SE3& T);
 /// The same for a scan's x y z (the other columns kept).
 void transformScan(Scan& scan, const SE3& T);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

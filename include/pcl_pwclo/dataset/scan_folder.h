@@ -7,7 +7,7 @@
 
 #include "pcl_pwclo/dataset/kitti.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// Reads one scan file into x y z reflectance rows.
 using ScanReader = std::function<Scan(const std::string& path)>;
@@ -31,4 +31,4 @@ class ScanFolder : public ScanSequence {
   ScanReader reader_;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

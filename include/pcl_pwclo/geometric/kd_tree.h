@@ -8,7 +8,7 @@
 
 #include "pcl_pwclo/dataset/scan.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 class KdTree {
  public:
@@ -34,4 +34,4 @@ class KdTree {
   std::unique_ptr<Index> index_;  // the cloud and its tree (on the heap: the tree points into the cloud)
 };
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

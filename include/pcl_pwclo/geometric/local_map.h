@@ -18,7 +18,7 @@
 #include "pcl_pwclo/geometric/scan_geometry.h"
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 struct LocalMapOptions {
   double voxel_m = 0.5;        ///< the hash's voxel edge (> 0)
@@ -28,7 +28,7 @@ struct LocalMapOptions {
   GeometryOptions geometry;    ///< the tree's and the registration's view of the map (its voxel_m unused)
 };
 
-/// Throws pwclo::Error naming the option when one is out of range.
+/// Throws pcl_pwclo::Error naming the option when one is out of range.
 void validate(const LocalMapOptions& o);
 
 class LocalMap {
@@ -41,7 +41,7 @@ class LocalMap {
   const LocalMapOptions& options() const { return options_; }
   /// Adds the points of `scan` (placed by `pose`: scan -> map) whose weight is at least
   /// min_weight (`weights`: one per point of the scan; empty: all), then drops the voxels farther
-  /// than radius_m from the pose's position. Throws pwclo::Error for a weight count that does not
+  /// than radius_m from the pose's position. Throws pcl_pwclo::Error for a weight count that does not
   /// match or a point beyond the voxel hash's range.
   void insert(const ScanGeometry& scan, const SE3& pose, const std::vector<float>& weights = {},
               float min_weight = 0.0f);
@@ -49,7 +49,7 @@ class LocalMap {
   bool empty() const { return size_ == 0; }
   void clear();
   /// The map as a target for alignScans (points, tree, covariances, normals), rebuilt on the first
-  /// call after an insertion. Throws pwclo::Error when the map is empty.
+  /// call after an insertion. Throws pcl_pwclo::Error when the map is empty.
   const ScanGeometry& geometry() const;
 
  private:
@@ -64,4 +64,4 @@ class LocalMap {
   mutable std::unique_ptr<ScanGeometry> geometry_;  // null: stale
 };
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 enum class RobustKernel {
   kNone,          ///< plain least squares
@@ -18,7 +18,7 @@ enum class RobustKernel {
 
 /// "none", "geman-mcclure".
 std::string robustKernelName(RobustKernel k);
-/// The inverse of robustKernelName; throws pwclo::Error naming the value and the choices.
+/// The inverse of robustKernelName; throws pcl_pwclo::Error naming the value and the choices.
 RobustKernel parseRobustKernel(const std::string& name);
 
 /// The IRLS weight of a residual of length d under kernel k at scale c (> 0).
@@ -32,4 +32,4 @@ inline double robustWeight(RobustKernel k, double d, double c) {
 /// their median, at least `floor`; `floor` when there are none.
 double adaptiveScale(std::vector<double>& residuals, double floor);
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

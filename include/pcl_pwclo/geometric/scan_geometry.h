@@ -13,7 +13,7 @@
 #include "pcl_pwclo/geometric/kd_tree.h"
 #include "pcl_pwclo/geometric/voxel_distributions.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 struct GeometryOptions {
   double voxel_m = 0.25;  ///< voxel downsampling of the cloud (> 0)
@@ -23,7 +23,7 @@ struct GeometryOptions {
   double covariance_cell_m = 0.0;
 };
 
-/// Throws pwclo::Error naming the option when one is out of range.
+/// Throws pcl_pwclo::Error naming the option when one is out of range.
 void validate(const GeometryOptions& o);
 
 class ScanGeometry {
@@ -32,7 +32,7 @@ class ScanGeometry {
   /// each raw point's row in points() (voxelDownsample).
   ScanGeometry(const Points& raw, const GeometryOptions& options, std::vector<std::uint32_t>* voxel_of = nullptr);
   /// Points whose covariances and normals are known already (a local map's, each computed in its
-  /// own scan): only the tree is built. Throws pwclo::Error when the counts differ.
+  /// own scan): only the tree is built. Throws pcl_pwclo::Error when the counts differ.
   ScanGeometry(Points points, Covariances covariances, Normals normals, const GeometryOptions& options);
 
   const GeometryOptions& options() const { return options_; }
@@ -54,4 +54,4 @@ class ScanGeometry {
   mutable std::unique_ptr<VoxelDistributions> voxels_[2];  // [0] the last used
 };
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

@@ -13,11 +13,11 @@
 #include "pcl_pwclo/dataset/scan.h"
 #include "pcl_pwclo/geometric/covariances.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 class VoxelDistributions {
  public:
-  /// The voxels of edge voxel_m (> 0; pwclo::Error otherwise) of `points` with their covariances.
+  /// The voxels of edge voxel_m (> 0; pcl_pwclo::Error otherwise) of `points` with their covariances.
   VoxelDistributions(const Points& points, const Covariances& covariances, double voxel_m);
 
   double voxelSize() const { return voxel_m_; }
@@ -34,4 +34,4 @@ class VoxelDistributions {
   std::vector<Eigen::Matrix3d> covariances_;
 };
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

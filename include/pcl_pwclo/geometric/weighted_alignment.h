@@ -35,7 +35,7 @@
 #include "pcl_pwclo/geometric/scan_geometry.h"
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo::geometric {
+namespace pcl_pwclo::geometric {
 
 enum class Residual {
   kGICP,          ///< nearest point, plane-regularised covariances of both (Segal et al.)
@@ -45,7 +45,7 @@ enum class Residual {
 
 /// "gicp", "vgicp", "point-to-plane".
 std::string residualName(Residual r);
-/// The inverse of residualName; throws pwclo::Error naming the value and the choices.
+/// The inverse of residualName; throws pcl_pwclo::Error naming the value and the choices.
 Residual parseResidual(const std::string& name);
 
 struct AlignmentOptions {
@@ -70,7 +70,7 @@ struct AlignmentOptions {
 /// The range at which reuse_motion_m is measured: |dt| + kReuseRangeM |d theta|.
 constexpr double kReuseRangeM = 20.0;
 
-/// Throws pwclo::Error naming the option when one is out of range.
+/// Throws pcl_pwclo::Error naming the option when one is out of range.
 void validate(const AlignmentOptions& o);
 
 struct AlignmentResult {
@@ -84,7 +84,7 @@ struct AlignmentResult {
 };
 
 /// Registers `source` onto `target` from `initial`; `weights` holds one weight in [0, 1] per source
-/// point (source.size(); empty: all 1). Throws pwclo::Error for a weight count that does not match.
+/// point (source.size(); empty: all 1). Throws pcl_pwclo::Error for a weight count that does not match.
 AlignmentResult alignScans(const ScanGeometry& source, const ScanGeometry& target, const std::vector<float>& weights,
                            const SE3& initial, const AlignmentOptions& options);
 
@@ -94,4 +94,4 @@ AlignmentResult alignScans(const ScanGeometry& source, const ScanGeometry& targe
 double truncatedFitness(const ScanGeometry& source, const ScanGeometry& target, const std::vector<float>& weights,
                         const SE3& T, double max_distance_m, int stride = 1);
 
-}  // namespace pwclo::geometric
+}  // namespace pcl_pwclo::geometric

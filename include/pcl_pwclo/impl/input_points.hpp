@@ -21,7 +21,7 @@ namespace detail {
 
 /// The rows of `cloud` the registration uses: those of `indices` (every row when null) whose
 /// point is finite and at least min_range_m from the sensor (the origin of the cloud's frame).
-/// Throws pwclo::Error naming `which` cloud for an index outside it.
+/// Throws pcl_pwclo::Error naming `which` cloud for an index outside it.
 template <typename PointT>
 std::vector<int> usableRows(const pcl::PointCloud<PointT>& cloud, const pcl::Indices* indices, double min_range_m,
                             const char* which) {
@@ -37,9 +37,9 @@ std::vector<int> usableRows(const pcl::PointCloud<PointT>& cloud, const pcl::Ind
   if (indices) {
     for (const auto i : *indices) {
       if (i < 0 || static_cast<std::size_t>(i) >= cloud.size()) {
-        throw pwclo::Error(std::string("PWCLORegistration: index ") + std::to_string(i) +
-                           " of setIndices() is outside the " + which + " cloud of " + std::to_string(cloud.size()) +
-                           " points");
+        throw pcl_pwclo::Error(std::string("PWCLORegistration: index ") + std::to_string(i) +
+                               " of setIndices() is outside the " + which + " cloud of " +
+                               std::to_string(cloud.size()) + " points");
       }
       keep(static_cast<std::size_t>(i));
     }
@@ -49,21 +49,21 @@ std::vector<int> usableRows(const pcl::PointCloud<PointT>& cloud, const pcl::Ind
   return rows;
 }
 
-/// Throws pwclo::Error naming `which` cloud when `rows` (usableRows) is empty.
+/// Throws pcl_pwclo::Error naming `which` cloud when `rows` (usableRows) is empty.
 inline void requireRows(const std::vector<int>& rows, std::size_t cloud_size, const pcl::Indices* indices,
                         double min_range_m, const char* which) {
   if (!rows.empty()) return;
-  throw pwclo::Error(std::string("PWCLORegistration ") + which + ": no usable point (" + std::to_string(cloud_size) +
-                     " points" +
-                     (indices ? ", " + std::to_string(indices->size()) + " of them in setIndices()" : std::string()) +
-                     "; none finite and at least " + std::to_string(min_range_m) +
-                     " m from the sensor); lower setMinimumRange() or check the cloud");
+  throw pcl_pwclo::Error(
+      std::string("PWCLORegistration ") + which + ": no usable point (" + std::to_string(cloud_size) + " points" +
+      (indices ? ", " + std::to_string(indices->size()) + " of them in setIndices()" : std::string()) +
+      "; none finite and at least " + std::to_string(min_range_m) +
+      " m from the sensor); lower setMinimumRange() or check the cloud");
 }
 
 /// Those rows' x y z and, when the point type has one, intensity as reflectance.
 template <typename PointT>
-pwclo::Scan toScan(const pcl::PointCloud<PointT>& cloud, const std::vector<int>& rows) {
-  pwclo::Scan scan(static_cast<Eigen::Index>(rows.size()), 4);
+pcl_pwclo::Scan toScan(const pcl::PointCloud<PointT>& cloud, const std::vector<int>& rows) {
+  pcl_pwclo::Scan scan(static_cast<Eigen::Index>(rows.size()), 4);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const PointT& p = cloud[static_cast<std::size_t>(rows[k])];
     float reflectance = 0.0f;

@@ -64,7 +64,8 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::useTarget() {
 template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::setMinimumRange(double range_m) {
   if (!(range_m >= 0) || !std::isfinite(range_m)) {
-    throw pwclo::Error("PWCLORegistration::setMinimumRange: the range must be >= 0 m, got " + std::to_string(range_m));
+    throw pcl_pwclo::Error("PWCLORegistration::setMinimumRange: the range must be >= 0 m, got " +
+                           std::to_string(range_m));
   }
   min_range_m_ = range_m;
   if (input_ && !input_->empty()) {
@@ -191,8 +192,8 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
   // With a refinement the guess is its second start and the network sees the raw pair (registration.h).
   const bool refining = refinement_.options().method != Refinement::kNone;
   const bool prewarp = guess_prewarp_ || !refining;
-  const RegistrationCore::Result r =
-      core_->align(prewarp ? pwclo::SE3(guess.template cast<double>()) : pwclo::SE3::Identity(), max_iterations_);
+  const RegistrationCore::Result r = core_->align(
+      prewarp ? pcl_pwclo::SE3(guess.template cast<double>()) : pcl_pwclo::SE3::Identity(), max_iterations_);
   nr_iterations_ = r.iterations;
   converged_ = r.valid;
   ground_aligned_ = r.groundAligned();
@@ -200,12 +201,12 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
     const char* which = r.source_ground.fitted   ? "target cloud"
                         : r.target_ground.fitted ? "source cloud"
                                                  : "source and target clouds";
-    const pwclo::GroundPlane& refused = r.source_ground.fitted ? r.target_ground : r.source_ground;
+    const pcl_pwclo::GroundPlane& refused = r.source_ground.fitted ? r.target_ground : r.source_ground;
     PCL_WARN(
         "[pcl_pwclo::%s::computeTransformation] ground alignment: no road plane in the %s (%zu points "
         "near a plane under the ground cut, %zu needed, or tilted above %.0f deg; check setSensorHeight / "
         "setGroundRemoval); pitch, roll and height are the network's\n",
-        reg_name_.c_str(), which, refused.inliers, pwclo::kGroundMinInliers, pwclo::kGroundMaxTiltDeg);
+        reg_name_.c_str(), which, refused.inliers, pcl_pwclo::kGroundMinInliers, pcl_pwclo::kGroundMaxTiltDeg);
   }
   if (!r.valid) {
     PCL_ERROR(
@@ -224,8 +225,8 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
                                : Matrix4(Matrix4::Identity());
   }
   // The mask points were the pre-warped source: bring them back to the source cloud's frame.
-  pwclo::Points pts = r.estimate.mask_points;
-  pwclo::transformPoints(pts, pwclo::inverse(r.last_prewarp));
+  pcl_pwclo::Points pts = r.estimate.mask_points;
+  pcl_pwclo::transformPoints(pts, pcl_pwclo::inverse(r.last_prewarp));
   mask_.reset(new pcl::PointCloud<pcl::PointXYZI>);
   mask_->resize(static_cast<std::size_t>(pts.rows()));
   for (Eigen::Index i = 0; i < pts.rows(); ++i) {

@@ -17,7 +17,7 @@
 #include "pcl_pwclo/metrics/kitti_metric.h"
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// The inverse of a 4x4 matrix as the devkit's Matrix::inv: Gauss-Jordan elimination with full
 /// pivoting (the largest |entry| among the rows and columns not yet reduced, the last one in
@@ -26,7 +26,7 @@ namespace pwclo {
 /// row reduced by (entry in the pivot column) x (pivot row). Double precision, no fused
 /// multiply-add. It is not the exact rigid inverse [R^T -R^T t]: for a pose whose rotation is not
 /// orthonormal the two differ, and the devkit's numbers are those of this one.
-/// Throws pwclo::Error for a singular matrix (a pivot below 1e-20, the devkit's threshold).
+/// Throws pcl_pwclo::Error for a singular matrix (a pivot below 1e-20, the devkit's threshold).
 SE3 devkitInverse(const SE3& M);
 
 /// The devkit's Matrix product: C(i,j) = sum over k = 0..3, in that order, of A(i,k) B(k,j),
@@ -42,4 +42,4 @@ SE3 devkitProduct(const SE3& A, const SE3& B);
 SegmentError devkitSegmentError(const SE3& gt_first, const SE3& gt_last, const SE3& result_first,
                                 const SE3& result_last);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

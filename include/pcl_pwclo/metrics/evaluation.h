@@ -13,7 +13,7 @@
 #include "pcl_pwclo/metrics/timing.h"
 #include "pcl_pwclo/metrics/trajectory.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// One method on one sequence.
 struct SequenceEvaluation {
@@ -65,4 +65,4 @@ Evaluation evaluateFolders(const std::string& gt_root, const std::vector<std::st
 /// The name of a method: the result folder's last component ("results/pwclo/" -> "pwclo").
 std::string methodName(const std::string& result_dir);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -8,7 +8,7 @@
 
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// Thresholds on orthonormalityError(R) (max |R^T R - I| entry, or |det R - 1|) of a pose.
 struct OrthonormalityPolicy {
@@ -27,7 +27,7 @@ struct OrthonormalityPolicy {
 /// Checks every rotation of `poses` (read from `path`, for the messages) under `policy`:
 /// orthonormalises the close ones, or keeps them as given when !policy.orthonormalise (one
 /// warning naming the count and the worst frame either way) and throws
-/// pwclo::Error naming the file, the row and the error for a far one.
+/// pcl_pwclo::Error naming the file, the row and the error for a far one.
 std::vector<SE3> checkRotations(std::vector<SE3> poses, const std::string& path,
                                 const OrthonormalityPolicy& policy = {});
 
@@ -35,7 +35,7 @@ std::vector<SE3> checkRotations(std::vector<SE3> poses, const std::string& path,
 /// file is an error.
 std::vector<SE3> readPosesForEvaluation(const std::string& path, const OrthonormalityPolicy& policy = {});
 
-/// Throws pwclo::Error naming both files and both counts when they differ (the devkit stops too).
+/// Throws pcl_pwclo::Error naming both files and both counts when they differ (the devkit stops too).
 void requireSameFrameCount(const std::vector<SE3>& gt, const std::string& gt_path, const std::vector<SE3>& result,
                            const std::string& result_path);
 
@@ -47,10 +47,10 @@ std::string groundTruthPoseDir(const std::string& root);
 std::vector<std::string> sequencesInFolder(const std::string& dir);
 
 /// Parses "07,08,09,10", "7,8", "00-10" or a mix into two-digit names ("7" -> "07"); other
-/// names are kept as given. Throws pwclo::Error for an empty item or a reversed range.
+/// names are kept as given. Throws pcl_pwclo::Error for an empty item or a reversed range.
 std::vector<std::string> parseSequenceList(const std::string& text);
 
-/// Parses "100,200,300" into lengths in metres (throws pwclo::Error naming a bad item).
+/// Parses "100,200,300" into lengths in metres (throws pcl_pwclo::Error naming a bad item).
 std::vector<double> parseLengthList(const std::string& text);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -17,7 +17,7 @@
 
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// How the per-segment errors are rounded.
 enum class MetricPrecision {
@@ -44,7 +44,7 @@ struct MetricOptions {
   bool isKittiStandard() const;
   /// "100..800 m (KITTI)" or, e.g., "10,20,...,80 m (not the KITTI benchmark's 100..800 m)".
   std::string describeLengths() const;
-  /// Throws pwclo::Error for an empty, non-positive or non-finite length, step 0 or gt_stride 0.
+  /// Throws pcl_pwclo::Error for an empty, non-positive or non-finite length, step 0 or gt_stride 0.
   void validate() const;
 };
 
@@ -64,7 +64,7 @@ std::vector<double> trajectoryDistances(const std::vector<SE3>& gt,
                                         MetricPrecision precision = MetricPrecision::kDouble);
 
 /// Steps 2-6: every record of one sequence, in the devkit's order (start frame, then length).
-/// `gt` and `result` must have the same size (throws pwclo::Error naming both counts).
+/// `gt` and `result` must have the same size (throws pcl_pwclo::Error naming both counts).
 /// The segment end is found by a forward scan per length over the monotonic distances, so the
 /// whole sequence costs O(frames x lengths).
 std::vector<SegmentRecord> segmentErrors(const std::vector<SE3>& gt, const std::vector<SE3>& result,
@@ -111,4 +111,4 @@ ErrorMean meanOfSequences(const std::vector<ErrorMean>& per_sequence);
 double toPercent(double fraction);
 double toDegPer100m(double rad_per_m);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

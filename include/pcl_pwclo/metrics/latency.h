@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 struct LatencySummary {
   double median_ms = 0, p90_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0;
@@ -17,4 +17,4 @@ struct LatencySummary {
 /// and p99 are nearest-rank (a value that occurred). Empty input: every field zero.
 LatencySummary summarizeLatencies(std::vector<double> ms);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -9,7 +9,7 @@
 
 #include "pcl_pwclo/metrics/evaluation.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// True when `gnuplot` runs (found on PATH).
 bool gnuplotAvailable();
@@ -21,4 +21,4 @@ bool gnuplotAvailable();
 /// Returns the PNG paths written.
 std::vector<std::string> writePlots(const std::string& out_dir, const Evaluation& ev);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -6,7 +6,7 @@
 
 #include "pcl_pwclo/metrics/evaluation.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// The table: a row per method, t_rel [%] and r_rel [deg/100 m] per sequence, then the mean of
 /// sequences and the pooled mean; a second block with ATE [m] and the record counts; a third,
@@ -43,4 +43,4 @@ std::string formatPairsCsv(const Evaluation& ev);
 /// atomically).
 void writeReports(const std::string& out_dir, const Evaluation& ev);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -10,7 +10,7 @@
 
 #include "pcl_pwclo/metrics/latency.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// One method's run over one sequence.
 struct SequenceTiming {
@@ -33,8 +33,8 @@ struct MethodTiming {
 
 /// Reads DIR/NN_timings.csv (its total_ms column; frame 0 has no pair and is skipped) and, when
 /// present, DIR/NN_summary.txt for each of `sequences`. No value when the folder holds no
-/// timings for any of them; a warning and no value when only some have them. Throws pwclo::Error
+/// timings for any of them; a warning and no value when only some have them. Throws pcl_pwclo::Error
 /// naming the file and line for a malformed file.
 std::optional<MethodTiming> readMethodTiming(const std::string& dir, const std::vector<std::string>& sequences);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

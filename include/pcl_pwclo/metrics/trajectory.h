@@ -7,11 +7,11 @@
 
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// The rigid transform (rotation + translation, no scale) that best maps the result's positions
 /// onto the ground truth's in the least-squares sense (Umeyama 1991, through Eigen::umeyama).
-/// Needs equal sizes (throws pwclo::Error naming both counts).
+/// Needs equal sizes (throws pcl_pwclo::Error naming both counts).
 SE3 alignRigid(const std::vector<SE3>& gt, const std::vector<SE3>& result);
 
 /// ATE: the RMSE in metres of the result's positions, aligned by alignRigid(), against the ground
@@ -48,4 +48,4 @@ std::vector<FrameError> frameErrors(const std::vector<SE3>& gt, const std::vecto
 /// 40 % of it. NaN for an axis whose true component does not vary (or with fewer than 3 pairs).
 Vec3 rotationTrackingSlope(const std::vector<FrameError>& frames);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

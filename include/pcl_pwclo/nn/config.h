@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 /// Which form of the network (docs/spec/network-spec.md, preface).
 enum class Mode {
@@ -25,13 +25,13 @@ enum class TranslationComposition {
 };
 
 std::string modeName(Mode mode);
-/// Parses "paper", "paper-no-centre" or "release"; throws pwclo::Error otherwise.
+/// Parses "paper", "paper-no-centre" or "release"; throws pcl_pwclo::Error otherwise.
 Mode parseMode(const std::string& name);
 
 struct ModelConfig;
 /// Switches one of the paper's Table 3 ablations on by name: no-mask, independent-masks,
 /// no-pose-warping, no-warp-refinement, first-embedding-last-level (underscores work too);
-/// throws pwclo::Error listing the names for any other.
+/// throws pcl_pwclo::Error listing the names for any other.
 void applyAblation(ModelConfig& config, const std::string& name);
 std::string compositionName(TranslationComposition c);
 TranslationComposition parseComposition(const std::string& name);
@@ -104,23 +104,23 @@ struct ModelConfig {
   /// Number of pose outputs (4, or 1 without warp-refinement).
   int numOutputLevels() const { return ablate_no_warp_refinement ? 1 : 4; }
 
-  /// Throws pwclo::Error naming the field when the config is inconsistent.
+  /// Throws pcl_pwclo::Error naming the field when the config is inconsistent.
   void validate() const;
   /// A canonical "key=value" text, one a line: stored in weight files and compared on load.
   std::string serialize() const;
   /// serialize() without the preprocessing keys (level_ground_cut): what a checkpoint or an --init
   /// model must share with the run that loads it.
   std::string networkKey() const;
-  /// Inverse of serialize(); throws pwclo::Error naming `source` and the bad line.
+  /// Inverse of serialize(); throws pcl_pwclo::Error naming `source` and the bad line.
   static ModelConfig deserialize(const std::string& text, const std::string& source);
   /// A config with `n` input points and every level scaled by n / 8192 (at least k points).
   static ModelConfig reduced(int n, Mode mode = Mode::Paper);
   /// This config with its point counts (num_points, every level's npoint and k, every
   /// neighbour count) those of reduced(n) (or the paper's at n = 8192), everything else kept:
   /// the weights' shapes depend on none of them, so a model trained at one N runs or fine-tunes
-  /// at another. Throws pwclo::Error when this config's point counts are not the scaled ones of
+  /// at another. Throws pcl_pwclo::Error when this config's point counts are not the scaled ones of
   /// its own num_points (a hand-made config: change it by hand).
   ModelConfig withNumPoints(int n) const;
 };
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

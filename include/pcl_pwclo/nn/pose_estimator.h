@@ -18,11 +18,11 @@
 #include "pcl_pwclo/nn/config.h"  // plain types only, no torch
 #include "pcl_pwclo/util/geometry.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// Where and how the network runs.
 struct EstimatorOptions {
-  std::string device = "cpu";  ///< "cpu" or "cuda" / "cuda:N" (pwclo::Error when unavailable)
+  std::string device = "cpu";  ///< "cpu" or "cuda" / "cuda:N" (pcl_pwclo::Error when unavailable)
   int threads = 0;             ///< > 0: torch::set_num_threads(threads) (process-wide); 0: leave as is
   std::uint64_t seed = 0;      ///< torch seed for randomInit (weights) and nothing else at inference
   bool tune_allocator = true;  ///< call tuneAllocatorForInference() (process-wide; see there)
@@ -33,7 +33,7 @@ int inferenceThreads();
 /// Sets it (torch::set_num_threads; process-wide, every estimator and any other torch user of the
 /// process). pcl_pwclo never calls it on its own: only for EstimatorOptions::threads > 0 (at each
 /// PoseEstimator construction) and PWCLORegistration::setNumThreads(n > 0) (at each model load,
-/// cached model or not). Throws pwclo::Error for threads < 1.
+/// cached model or not). Throws pcl_pwclo::Error for threads < 1.
 void setInferenceThreads(int threads);
 
 /// Makes glibc keep freed large blocks (up to 32 MB) in the heap instead of unmapping them, so
@@ -77,7 +77,7 @@ struct PoseEstimate {
 /// several threads (torch's intra-op threads are shared process-wide).
 class PoseEstimator {
  public:
-  /// Loads a weight file written by save() or `pwclo_model --out`; throws pwclo::Error naming
+  /// Loads a weight file written by save() or `pwclo_model --out`; throws pcl_pwclo::Error naming
   /// the path and the problem (not a model file, truncated, other version/config, bad shapes).
   explicit PoseEstimator(const std::string& model_path, const EstimatorOptions& options = {});
   /// A randomly initialised network (Xavier-uniform, zero biases) from options.seed.
@@ -103,7 +103,7 @@ class PoseEstimator {
   /// Writes the weight file (atomic).
   void save(const std::string& path) const;
   /// The same weights at N = `num_points` (nn::ModelConfig::withNumPoints: every level's points
-  /// scaled, the neighbour counts capped), on this estimator's device. Throws pwclo::Error for an N
+  /// scaled, the neighbour counts capped), on this estimator's device. Throws pcl_pwclo::Error for an N
   /// out of range or a config that is not a standard scaling.
   PoseEstimator withNumPoints(int num_points, const EstimatorOptions& options = {}) const;
 
@@ -114,4 +114,4 @@ class PoseEstimator {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

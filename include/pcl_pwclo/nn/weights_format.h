@@ -11,7 +11,7 @@
 
 #include "pcl_pwclo/nn/config.h"
 
-namespace pwclo::nn {
+namespace pcl_pwclo::nn {
 
 constexpr std::uint32_t kWeightsFormatVersion = 1;
 constexpr char kWeightsMagic[8] = {'P', 'W', 'C', 'L', 'O', 'N', 'E', 'T'};
@@ -22,7 +22,7 @@ constexpr std::size_t kMaxConfigBytes = 64 * 1024;
 /// Bytes of a file that readWeightsHeader() reads at most.
 constexpr std::size_t kMaxHeaderBytes = 8 + 4 + 8 + kMaxConfigBytes;
 
-/// A cursor over the bytes of a weight file; every read past the end throws pwclo::Error
+/// A cursor over the bytes of a weight file; every read past the end throws pcl_pwclo::Error
 /// "truncated weight file" naming the path, the section (`what`) and the byte offset.
 class WeightsReader {
  public:
@@ -40,7 +40,7 @@ class WeightsReader {
   std::size_t pos_ = 0;
 };
 
-/// Parses magic, version and config at the reader's position; throws pwclo::Error naming the
+/// Parses magic, version and config at the reader's position; throws pcl_pwclo::Error naming the
 /// path for a file that is not a model, of another format version, truncated, or with a bad config.
 ModelConfig parseWeightsHeader(WeightsReader& reader);
 
@@ -48,4 +48,4 @@ ModelConfig parseWeightsHeader(WeightsReader& reader);
 /// that is not a model costs no more than that). `header_bytes`: where the tensor count starts.
 ModelConfig readWeightsHeader(const std::string& path, std::size_t* header_bytes = nullptr);
 
-}  // namespace pwclo::nn
+}  // namespace pcl_pwclo::nn

@@ -16,6 +16,7 @@ namespace pcl_pwclo {
 /// map; `map` the local map's; `insert_weight` LocalMapOdometry::setInsertWeight's.
 std::unique_ptr<OdometryMethod> makeLocalMapMethod(const RegistrationOptions& options,
                                                    const RefinementOptions& refinement,
-                                                   const pwclo::geometric::LocalMapOptions& map, float insert_weight);
+                                                   const pcl_pwclo::geometric::LocalMapOptions& map,
+                                                   float insert_weight);
 
 }  // namespace pcl_pwclo

@@ -38,7 +38,8 @@ class OdometryMethod {
   virtual void reset() = 0;
   /// Takes scan j. Returns T mapping scan j into scan j-1 (identity for the first scan), starting
   /// from `guess` (the predicted T). `converged` reports the method's own verdict.
-  virtual pwclo::SE3 next(const pwclo::Scan& scan, const pwclo::SE3& guess, FrameTiming& timing, bool& converged) = 0;
+  virtual pcl_pwclo::SE3 next(const pcl_pwclo::Scan& scan, const pcl_pwclo::SE3& guess, FrameTiming& timing,
+                              bool& converged) = 0;
 };
 
 }  // namespace pcl_pwclo

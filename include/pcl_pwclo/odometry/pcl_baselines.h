@@ -64,18 +64,18 @@ enum class BaselineParams {
   kTuned    ///< tunedBaselineOptions(method)
 };
 
-/// "shared" or "tuned"; throws pwclo::Error naming the value and the choices for anything else.
+/// "shared" or "tuned"; throws pcl_pwclo::Error naming the value and the choices for anything else.
 BaselineParams parseBaselineParams(const std::string& name);
 
 /// The parameter set of `method` selected by scripts/tune-baselines.sh on validation sequences only
 /// (docs/benchmarks.md, "Tuned baselines": the grid, the rule and every configuration tried).
-/// Throws pwclo::Error for a name that is not in baselineNames().
+/// Throws pcl_pwclo::Error for a name that is not in baselineNames().
 BaselineOptions tunedBaselineOptions(const std::string& method);
 
 /// BaselineOptions{} for kShared, tunedBaselineOptions(method) for kTuned.
 BaselineOptions baselineOptions(const std::string& method, BaselineParams params);
 
-/// Creates one of PCL's registrations as an odometry method; throws pwclo::Error for an unknown name.
+/// Creates one of PCL's registrations as an odometry method; throws pcl_pwclo::Error for an unknown name.
 std::unique_ptr<OdometryMethod> makeBaseline(const std::string& name, const BaselineOptions& options = {});
 
 }  // namespace pcl_pwclo

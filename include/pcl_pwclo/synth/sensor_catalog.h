@@ -9,7 +9,7 @@
 
 #include "pcl_pwclo/synth/sensor_config.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 struct SensorSpec {
   std::string name;     ///< the --sensor value, e.g. "vlp16"
@@ -18,8 +18,8 @@ struct SensorSpec {
 };
 
 /// hdl64 (SensorConfig's defaults, bit for bit), hdl32, vlp16, vlp32c, os1-64 or os1-128. Throws
-/// pwclo::Error naming the value and the choices for any other name.
+/// pcl_pwclo::Error naming the value and the choices for any other name.
 const SensorSpec& sensorByName(const std::string& name);
 std::vector<std::string> sensorNames();
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

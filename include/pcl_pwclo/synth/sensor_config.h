@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 /// The HDL-64E's elevation layouts (used when SensorConfig::elevations_deg is empty).
 enum class BeamLayout {
@@ -40,4 +40,4 @@ struct SensorConfig {
 /// HDL-64E's `layout`), before the per-laser jitter.
 std::vector<double> nominalElevationsDeg(const SensorConfig& config);
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

@@ -15,7 +15,7 @@
 
 #include "pcl_pwclo/synth/world_options.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 class World;  // src/synth/world.h
 
@@ -34,11 +34,11 @@ struct SequenceSummary {
   std::size_t static_bodies = 0, moving_bodies = 0;
 };
 
-/// Generates and writes the sequence; throws pwclo::Error (naming the path or value and the fix)
+/// Generates and writes the sequence; throws pcl_pwclo::Error (naming the path or value and the fix)
 /// for bad options, an existing sequence without `overwrite`, or an unwritable root.
 SequenceSummary writeSyntheticSequence(const SequenceOptions& options);
 
 /// The text of synth.txt for a world (the parameters that determine the files).
 std::string describeWorld(const World& world, const std::string& sequence);
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

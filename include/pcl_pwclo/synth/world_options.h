@@ -8,7 +8,7 @@
 
 #include "pcl_pwclo/synth/sensor_config.h"
 
-namespace pwclo::synth {
+namespace pcl_pwclo::synth {
 
 struct WorldOptions {
   std::string preset = "urban";
@@ -32,4 +32,4 @@ struct WorldOptions {
   SensorConfig sensor;
 };
 
-}  // namespace pwclo::synth
+}  // namespace pcl_pwclo::synth

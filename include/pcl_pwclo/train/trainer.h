@@ -17,7 +17,7 @@
 #include "pcl_pwclo/dataset/preprocess.h"
 #include "pcl_pwclo/nn/config.h"
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 struct TrainOptions {
   std::string dataset_root;  ///< KITTI layout: sequences/NN, poses/NN.txt
@@ -83,7 +83,7 @@ struct TrainSummary {
 };
 
 /// Runs (or resumes) training; writes out_dir/{checkpoint.pt, final.pwclo, best.pwclo, train_log.csv,
-/// val_log.csv, loss.png, config.txt}. Throws pwclo::Error for bad input (an empty split, a sequence
+/// val_log.csv, loss.png, config.txt}. Throws pcl_pwclo::Error for bad input (an empty split, a sequence
 /// without ground truth, a corrupt checkpoint, an unwritable output folder).
 TrainSummary train(const TrainOptions& options);
 
@@ -104,4 +104,4 @@ void averageModels(const std::vector<std::string>& model_paths, const std::strin
 double learningRateAt(const TrainOptions& o, std::int64_t samples);
 double batchNormMomentumAt(std::int64_t samples);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -2,9 +2,9 @@
 // the odometry tools, the benchmarks): a monotonic clock in milliseconds.
 #pragma once
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// Milliseconds on std::chrono::steady_clock (monotonic; only differences are meaningful).
 double nowMs();
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

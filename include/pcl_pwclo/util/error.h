@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// Thrown for bad input (a missing or malformed file, a bad option value, too few points...).
 /// The message always says what was wrong, where, and what to do about it.
@@ -13,4 +13,4 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

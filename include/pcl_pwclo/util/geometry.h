@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// A quaternion stored as [w, x, y, z], the order of the paper and of its released code.
 using Quat = Eigen::Vector4d;
@@ -21,9 +21,9 @@ Quat quatIdentity();
 Quat quatMultiply(const Quat& a, const Quat& b);
 /// Conjugate [w, -x, -y, -z]; the inverse of a unit quaternion.
 Quat quatConjugate(const Quat& q);
-/// Inverse conj(q) / |q|^2 (throws pwclo::Error for a zero quaternion).
+/// Inverse conj(q) / |q|^2 (throws pcl_pwclo::Error for a zero quaternion).
 Quat quatInverse(const Quat& q);
-/// q / |q| (throws pwclo::Error for a zero or non-finite quaternion).
+/// q / |q| (throws pcl_pwclo::Error for a zero or non-finite quaternion).
 Quat quatNormalize(const Quat& q);
 /// Rotation matrix of a unit quaternion (the standard w-first quat2mat).
 Mat3 quatToRotation(const Quat& q);
@@ -72,4 +72,4 @@ SE3 interpolatePose(const SE3& a, const SE3& b, double w);
 /// poses whose rotation is orthonormal only to the digits of a text file.
 SE3 relative(const SE3& P_a, const SE3& P_b);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -4,7 +4,7 @@
 #include <functional>
 #include <string>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 using WarningSink = std::function<void(const std::string&)>;
 
@@ -14,4 +14,4 @@ void warn(const std::string& message);
 /// Replaces the warning sink; returns the previous one. Pass nullptr to restore stderr.
 WarningSink setWarningSink(WarningSink sink);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 /// File name of the shipped default model (models/ in the source tree, share/pcl_pwclo/models
 /// when installed).
@@ -14,7 +14,7 @@ inline constexpr const char* kDefaultModelFile = "pwclo_default.pwclo";
 /// prefix's share/pcl_pwclo/models/.
 std::vector<std::string> defaultModelCandidates();
 
-/// The first existing candidate; throws pwclo::Error listing every place searched when none exists.
+/// The first existing candidate; throws pcl_pwclo::Error listing every place searched when none exists.
 std::string defaultModelPath();
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -7,7 +7,7 @@
 #include <mutex>
 #include <string>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 class Progress {
  public:
@@ -33,4 +33,4 @@ class Progress {
 /// "h:mm:ss".
 std::string formatDuration(double seconds);
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <random>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 class Rng {
  public:
@@ -34,4 +34,4 @@ class Rng {
   std::mt19937_64 engine_;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

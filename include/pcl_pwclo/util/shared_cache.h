@@ -8,7 +8,7 @@
 #include <memory>
 #include <mutex>
 
-namespace pwclo {
+namespace pcl_pwclo {
 
 template <typename Key, typename T>
 class SharedCache {
@@ -29,4 +29,4 @@ class SharedCache {
   std::map<Key, std::weak_ptr<const T>> objects_;
 };
 
-}  // namespace pwclo
+}  // namespace pcl_pwclo

@@ -64,24 +64,25 @@ PointKey keyOf(float x, float y, float z) {
 
 SequenceStats measureSequence(const std::string& root, const std::string& sequence, std::size_t frames,
                               const pcl_pwclo::RegistrationOptions& options, bool progress) {
-  const pwclo::KittiSequence seq(root, sequence);
+  const pcl_pwclo::KittiSequence seq(root, sequence);
   const std::size_t n = frames ? std::min(frames, seq.size()) : seq.size();
   if (n < 2)
-    throw pwclo::Error("sequence " + sequence + " of " + root + ": needs at least 2 frames, has " + std::to_string(n));
+    throw pcl_pwclo::Error("sequence " + sequence + " of " + root + ": needs at least 2 frames, has " +
+                           std::to_string(n));
   pcl_pwclo::RegistrationCore core;
   core.options() = options;
   SequenceStats stats;
   stats.sequence = sequence;
-  pwclo::Progress bar("mask " + sequence, n - 1, "pairs", progress);
+  pcl_pwclo::Progress bar("mask " + sequence, n - 1, "pairs", progress);
   for (std::size_t j = 0; j < n; ++j) {
-    const pwclo::Scan scan = seq.scan(j);
-    const auto labels = pwclo::readLabels(pwclo::labelPath(root, sequence, j), std::size_t(scan.rows()));
+    const pcl_pwclo::Scan scan = seq.scan(j);
+    const auto labels = pcl_pwclo::readLabels(pcl_pwclo::labelPath(root, sequence, j), std::size_t(scan.rows()));
     if (j == 0) {
       core.setTarget(scan);
       continue;
     }
     core.setSource(scan);
-    const auto result = core.align(pwclo::SE3::Identity(), 1);
+    const auto result = core.align(pcl_pwclo::SE3::Identity(), 1);
     std::unordered_map<PointKey, std::uint32_t, PointKeyHash> label_of;
     label_of.reserve(std::size_t(scan.rows()));
     for (Eigen::Index i = 0; i < scan.rows(); ++i)
@@ -95,9 +96,9 @@ SequenceStats measureSequence(const std::string& root, const std::string& sequen
         ++stats.unmatched;
         continue;
       }
-      ClassSum& cls = pwclo::isMovingLabel(it->second)    ? stats.moving
-                      : it->second == pwclo::kLabelGround ? stats.ground
-                                                          : stats.fixed;
+      ClassSum& cls = pcl_pwclo::isMovingLabel(it->second)    ? stats.moving
+                      : it->second == pcl_pwclo::kLabelGround ? stats.ground
+                                                              : stats.fixed;
       cls.weight += double(w[i]) * scale;
       ++cls.points;
     }
@@ -149,13 +150,13 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_csv, "also write the table as CSV to this file");
   app.add_flag("--quiet", quiet, "no progress lines");
   CLI11_PARSE(app, argc, argv);
-  return pwclo_tools::runTool("pwclo_mask_stats", [&]() -> int {
+  return pcl_pwclo::tools::runTool("pwclo_mask_stats", [&]() -> int {
     if (net.threads == 0) net.threads = static_cast<int>(std::thread::hardware_concurrency());
     net.preprocess.num_points = 0;  // the model's N
     std::vector<SequenceStats> all;
     SequenceStats total;
     total.sequence = "all";
-    for (const auto& s : pwclo::parseSequenceList(sequences)) {
+    for (const auto& s : pcl_pwclo::parseSequenceList(sequences)) {
       all.push_back(measureSequence(dataset, s, frames, net, !quiet));
       total.add(all.back());
     }
@@ -164,7 +165,7 @@ int main(int argc, char** argv) {
                 "ground_pts", "moving_w_xN", "static_w_xN", "ground_w_xN", "ratio", "unmatched");
     for (const auto& s : all) std::printf("%s\n", row(s).c_str());
     if (!out_csv.empty()) {
-      pwclo::writeFileAtomic(out_csv, [&](std::ostream& o) {
+      pcl_pwclo::writeFileAtomic(out_csv, [&](std::ostream& o) {
         o << "sequence,pairs,moving_points,static_points,ground_points,moving_mean_weight_xN,static_mean_weight_xN,"
              "ground_mean_weight_xN,ratio,unmatched\n";
         for (const auto& s : all)

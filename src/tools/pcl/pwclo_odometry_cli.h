@@ -15,7 +15,7 @@
 #include "pcl_pwclo/refinement.h"
 #include "pcl_pwclo/registration_core.h"
 
-namespace pwclo_tools {
+namespace pcl_pwclo::tools {
 
 /// What the command line sets.
 struct OdometryArgs {
@@ -31,7 +31,7 @@ struct OdometryArgs {
   pcl_pwclo::RefinementOptions refine;
   double sensor_height_m = 0.0;  ///< pwclo: > 0 sets the ground removal for this mount height
   bool map = false;              ///< pwclo: against a local map (LocalMapOdometry) instead of scan to scan
-  pwclo::geometric::LocalMapOptions map_options;
+  pcl_pwclo::geometric::LocalMapOptions map_options;
   float map_insert_weight = 0.5f;  ///< pwclo --map: LocalMapOdometry::setInsertWeight
 };
 
@@ -59,7 +59,7 @@ void addBaselineOverride(CLI::App& app, OdometryArgs& a, const std::string& name
 }
 
 /// The parameter set of PCL method `method` that the command line asks for: --baseline-params,
-/// then every explicit option over it. Throws pwclo::Error for a bad --baseline-params value.
+/// then every explicit option over it. Throws pcl_pwclo::Error for a bad --baseline-params value.
 inline pcl_pwclo::BaselineOptions baselineOptionsFor(const OdometryArgs& a, const std::string& method) {
   pcl_pwclo::BaselineOptions o = pcl_pwclo::baselineOptions(method, pcl_pwclo::parseBaselineParams(a.baseline_params));
   for (const auto& set : a.base_overrides) set(o);
@@ -247,8 +247,8 @@ inline void addRefinementOptions(CLI::App& app, OdometryArgs& a) {
   app.add_option_function<std::string>(
          "--refine-kernel",
          [&a](const std::string& k) {  // checked below: "none" or "geman-mcclure" (robustKernelName)
-           a.refine.kernel =
-               k == "none" ? pwclo::geometric::RobustKernel::kNone : pwclo::geometric::RobustKernel::kGemanMcClure;
+           a.refine.kernel = k == "none" ? pcl_pwclo::geometric::RobustKernel::kNone
+                                         : pcl_pwclo::geometric::RobustKernel::kGemanMcClure;
          },
          "pwclo --refine: robust kernel: geman-mcclure (default, adaptive scale) | none")
       ->check(CLI::IsMember({"none", "geman-mcclure"}));
@@ -303,4 +303,4 @@ inline void setupOdometryCli(CLI::App& app, OdometryArgs& a) {
   app.add_flag("--quiet", a.quiet, "no progress lines");
 }
 
-}  // namespace pwclo_tools
+}  // namespace pcl_pwclo::tools

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How the devkit-precision goldens in test/data/metrics/ were made (test_metrics_devkit.cpp).
 
-  python3 test/data/metrics/make_devkit_golden.py [KITTI_REF_FOLDER, default tools/reference]
+  python3 test/data/metrics/make_devkit_golden.py [KITTI_REF_FOLDER, default analysis/reference]
   python3 test/data/metrics/make_devkit_golden.py --decompose [PATH]   (prints, writes nothing)
 
 For each case (a real ground truth NN and a seed S) it writes
@@ -54,7 +54,7 @@ import ctypes, ctypes.util, math, os, random, struct, sys
 
 DECOMPOSE = "--decompose" in sys.argv[1:]
 _args = [a for a in sys.argv[1:] if a != "--decompose"]
-sys.path.insert(0, _args[0] if _args else os.path.join(os.path.dirname(__file__), "../../../tools/reference"))
+sys.path.insert(0, _args[0] if _args else os.path.join(os.path.dirname(__file__), "../../../analysis/reference"))
 import kitti_ref as K
 
 HERE = os.path.dirname(os.path.abspath(__file__))

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """How test/data/metrics/04_perturbed_seed42.txt and the numbers in test_metrics_kitti.cpp were made.
 
-  python3 test/data/metrics/make_golden.py [KITTI_REF_FOLDER, default tools/reference]
+  python3 test/data/metrics/make_golden.py [KITTI_REF_FOLDER, default analysis/reference]
 
-kitti_ref.py (tools/reference/, the team's independent reference of the metric) does the work:
+kitti_ref.py (analysis/reference/, the team's independent reference of the metric) does the work:
 1. kitti_ref.perturb(GT 04, seed 42): a random-walk drift of the real sequence 04, with the
    rigid-transform (transpose) inverse that kitti_ref used when the file was made (2026-12-13;
    kitti_ref has used a general 4x4 inverse everywhere since 2026-12-16, which moves the
@@ -20,7 +20,7 @@ identically (git diff shows nothing) and prints the numbers in test_metrics_kitt
 import math, os, sys
 
 sys.path.insert(0, sys.argv[1] if len(sys.argv) > 1 else
-                os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../tools/reference"))
+                os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../analysis/reference"))
 import kitti_ref as K
 
 HERE = os.path.dirname(os.path.abspath(__file__))
