@@ -11,7 +11,8 @@
 
 namespace pcl_pwclo {
 namespace {
-constexpr double kKittiSensorHeightM = 1.73;  // the mount the default ground cut (-1.18 m) is for
+constexpr double kKittiSensorHeightM = 1.73;               // the mount the default ground cut (-1.18 m) is for
+constexpr double kMountYawRange = 3.14159265358979323846;  // the mount yaw is drawn in [-pi, pi)
 
 // `sensor_height_m` of pwclo_synth's synth.txt (include/pcl_pwclo/synth/sequence_writer.h), if
 // the sequence has that file; a value that is not a height is an error naming the file.
@@ -69,7 +70,15 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   PairSample out;
   out.sequence = names_[s];
   out.frame = j;
+  // --mount-yaw-augmentation: the pair as a sensor turned on its mount by a uniform yaw sees it
+  // (AugmentationOptions::mount_yaw): both raw scans turned about z before anything else, the
+  // ground truth conjugated (M T M^-1 carries M PC1 onto M PC2).
+  const bool turn = augment && augmentation_.mount_yaw;
+  const SE3 mount =
+      turn ? makeSE3(quatFromAxisAngle(Vec3::UnitZ(), rng.uniform(-kMountYawRange, kMountYawRange)), Vec3::Zero())
+           : SE3::Identity();
   Scan scan1 = seq.scan(j);
+  if (turn) transformScan(scan1, mount);
   // --augment-before-crop: T_aug moves the raw scan, then both clouds are cropped and cut in
   // their own frames, as in a real motion (AugmentationOptions::before_crop).
   const bool early = augment && augmentation_.before_crop;
@@ -93,8 +102,10 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
     for (std::size_t i = 0; i < pre1.indices.size(); ++i)
       out.moving1[i] = isMovingLabel(labels[pre1.indices[i]]) ? 1.0f : 0.0f;
   }
-  out.pc2 = preprocess(seq.scan(prev), preprocess_of_[s], rng, seq.scanPath(prev)).points;
-  out.T_gt = seq.relativeLidar(j);
+  Scan scan2 = seq.scan(prev);
+  if (turn) transformScan(scan2, mount);
+  out.pc2 = preprocess(scan2, preprocess_of_[s], rng, seq.scanPath(prev)).points;
+  out.T_gt = turn ? SE3(mount * seq.relativeLidar(j) * inverse(mount)) : seq.relativeLidar(j);
   if (early) {
     out.T_gt = out.T_gt * inverse(T_aug);
   } else if (augment) {

@@ -23,7 +23,7 @@ std::string text(double v) {
 }
 
 // The mount limits: a sensor on a robot, a car or a mast; a tilt a spinning sensor is mounted at.
-constexpr double kMinHeight_m = 0.1, kMaxHeight_m = 10.0, kMaxPitch_deg = 45.0;
+constexpr double kMinHeight_m = 0.1, kMaxHeight_m = 10.0, kMaxPitch_deg = 45.0, kMaxYaw_deg = 180.0;
 constexpr int kMaxBeams = 256;
 
 void checkElevations(const std::vector<double>& deg) {
@@ -80,6 +80,14 @@ SensorModel::SensorModel(const SensorConfig& config, Rng& rng) : config_(config)
   if (!(std::abs(config.mount_pitch_deg) <= kMaxPitch_deg)) {
     throw Error("sensor: mount pitch " + text(config.mount_pitch_deg) + " deg out of range; use -" +
                 text(kMaxPitch_deg) + ".." + text(kMaxPitch_deg) + " deg (--mount-pitch; positive tilts forward down)");
+  }
+  if (!(std::abs(config.mount_yaw_deg) <= kMaxYaw_deg)) {
+    throw Error("sensor: mount yaw " + text(config.mount_yaw_deg) + " deg out of range; use -" + text(kMaxYaw_deg) +
+                ".." + text(kMaxYaw_deg) + " deg (--mount-yaw; 180 points the sensor's x axis backwards)");
+  }
+  if (!(std::abs(config.mount_roll_deg) <= kMaxPitch_deg)) {
+    throw Error("sensor: mount roll " + text(config.mount_roll_deg) + " deg out of range; use -" + text(kMaxPitch_deg) +
+                ".." + text(kMaxPitch_deg) + " deg (--mount-roll; positive lowers the left side)");
   }
   const std::vector<double> nominal = nominalElevationsDeg(config);
   checkElevations(nominal);

@@ -77,6 +77,8 @@ std::string describeWorld(const World& world, const std::string& sequence) {
   out << "dropout = " << num(s.dropout) << "\n";
   out << "sensor_height_m = " << num(s.height_m) << "\n";
   out << "mount_pitch_deg = " << num(s.mount_pitch_deg) << "\n";
+  if (s.mount_yaw_deg != 0.0) out << "mount_yaw_deg = " << num(s.mount_yaw_deg) << "\n";     // absent: 0
+  if (s.mount_roll_deg != 0.0) out << "mount_roll_deg = " << num(s.mount_roll_deg) << "\n";  // absent: 0
   out << "period_s = " << num(s.period_s) << "\n";
   out << "path_length_m = " << num(pathLength(world.lidarPoses())) << "\n";
   out << "bodies_static = " << world.scene().bodies().size() - world.scene().movingBodies().size() << "\n";

@@ -24,9 +24,15 @@ std::vector<SE3> EgoTrajectory::lidarPoses() const {
   return poses;
 }
 
+Mat3 MountAngles::rotation() const {
+  return (Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch_rad, Vec3::UnitY()) *
+          Eigen::AngleAxisd(roll_rad, Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
 EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng,
-                            double mount_pitch_rad, double vibration_rad) {
-  const Mat3 mount = Eigen::AngleAxisd(mount_pitch_rad, Vec3::UnitY()).toRotationMatrix();
+                            const MountAngles& mount_angles, double vibration_rad) {
+  const Mat3 mount = mount_angles.rotation();
   // Body motion: pitch from the longitudinal acceleration (nose down when braking) and a slow
   // sway of a few hundredths of a degree.
   const double pitch_per_accel = 0.1 * kDeg;  // per m/s^2
@@ -53,9 +59,9 @@ EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double 
     Mat3 R = (Eigen::AngleAxisd(st.yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
               Eigen::AngleAxisd(roll, Vec3::UnitX()))
                  .toRotationMatrix();
-    // The sensor tilted on its mount (skipped at 0 so that an untilted sensor's poses keep their
-    // bits: a product with the identity can flip the sign of a zero).
-    if (mount_pitch_rad != 0.0) R = R * mount;
+    // The sensor turned on its mount (skipped for a level forward mount so that its poses keep
+    // their bits: a product with the identity can flip the sign of a zero).
+    if (!mount_angles.isLevelForward()) R = R * mount;
     const Vec3 t(st.xy.x(), st.xy.y(), ground.height(st.xy.x(), st.xy.y()) + sensor_height_m);
     world.push_back(makeSE3(R, t));
   }

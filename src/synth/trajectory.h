@@ -31,12 +31,20 @@ class EgoTrajectory {
   double period_s_;
 };
 
+/// The sensor's orientation on the vehicle: Rz(yaw) Ry(pitch) Rx(roll), radians (SensorConfig's
+/// mount_yaw_deg, mount_pitch_deg, mount_roll_deg).
+struct MountAngles {
+  double yaw_rad = 0.0, pitch_rad = 0.0, roll_rad = 0.0;
+  bool isLevelForward() const { return yaw_rad == 0.0 && pitch_rad == 0.0 && roll_rad == 0.0; }
+  Mat3 rotation() const;
+};
+
 /// Places the planar drive on the ground, the sensor origin `sensor_height_m` above it. The
-/// sensor is tilted about its own y axis by `mount_pitch_rad` (positive: forward beams down), so
-/// each pose is the vehicle's pose times Ry(mount pitch): the poses are the sensor's. With
+/// sensor is turned on its mount by `mount` (pitch positive: forward beams down), so each pose is
+/// the vehicle's pose times the mount's rotation: the poses are the sensor's. With
 /// `vibration_rad` > 0 each frame's pitch and roll get independent N(0, vibration_rad) offsets
 /// (drawn from `rng` after the sway; none are drawn at 0, so the poses keep their bits).
 EgoTrajectory placeOnGround(const DrivePlan& plan, const Ground& ground, double sensor_height_m, Rng& rng,
-                            double mount_pitch_rad = 0.0, double vibration_rad = 0.0);
+                            const MountAngles& mount = {}, double vibration_rad = 0.0);
 
 }  // namespace pcl_pwclo::synth

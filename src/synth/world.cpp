@@ -68,9 +68,11 @@ World::World(const WorldOptions& options) : options_(options), preset_(&presetBy
   ground_ = std::make_unique<Ground>(Terrain(streamSeed(options.seed, kTerrainStream)), *raster_, gc);
   // The sensor on the ground, then the scene around the route.
   Rng body_rng(streamSeed(options.seed, kBodyMotionStream));
-  ego_ = std::make_unique<EgoTrajectory>(placeOnGround(*plan_, *ground_, options.sensor.height_m, body_rng,
-                                                       options.sensor.mount_pitch_deg * 3.14159265358979323846 / 180.0,
-                                                       options.vibration_deg * 3.14159265358979323846 / 180.0));
+  constexpr double kRad = 3.14159265358979323846 / 180.0;
+  const MountAngles mount{options.sensor.mount_yaw_deg * kRad, options.sensor.mount_pitch_deg * kRad,
+                          options.sensor.mount_roll_deg * kRad};
+  ego_ = std::make_unique<EgoTrajectory>(
+      placeOnGround(*plan_, *ground_, options.sensor.height_m, body_rng, mount, options.vibration_deg * kRad));
   scene_ = std::make_unique<Scene>(*plan_, *ground_);
   Rng scene_rng(streamSeed(options.seed, kSceneStream));
   SceneOptions so;

@@ -1,6 +1,7 @@
 // Training pairs and the worker-thread loader: ground truth direction, determinism, resume, shards.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 
@@ -193,6 +194,46 @@ TEST(PairDatasetTest, MirrorAugmentationMirrorsBothCloudsAndTheGroundTruth) {
   // Not in validation (augment = false).
   Rng r(1);
   EXPECT_GT(ours.get(1, r, false).q_gt[3], 0.0);
+}
+
+// --mount-yaw-augmentation: a turned pair is the pair of a sensor turned about z by some psi: its
+// ground truth keeps the rotation (a yaw commutes with the turn) and turns the translation by psi,
+// and it carries the turned PC1 onto the turned scan j-1 (a static world: exactly); psi covers the
+// circle; validation pairs are not turned.
+TEST(PairDatasetTest, MountYawAugmentationTurnsBothCloudsAndTheGroundTruth) {
+  pcl_pwclo::test_util::TempDir dir;
+  const Points world = randomWorld(12, -25, 40, -25, 25, -1.0, 4);
+  const double yaw = 0.03;
+  const Vec3 step(1.0, 0.4, 0.0);
+  std::vector<SE3> lidar{SE3::Identity()};
+  for (int j = 1; j < 3; ++j) lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), yaw), step));
+  pcl_pwclo::test_util::writeWorldDataset(dir.path(), "00", world, lidar);
+  AugmentationOptions turned;  // no tilt, turn or shift of PC1: only the mount's yaw
+  turned.pitch_sigma = turned.yaw_sigma = turned.roll_sigma = 0.0;
+  turned.tx_sigma_m = turned.ty_sigma_m = turned.tz_sigma_m = 0.0;
+  turned.mount_yaw = true;
+  const PairDataset ours(dir.path(), {"00"}, small(), turned);
+  const Points scan0 = KittiSequence(dir.path(), "00").scan(0).leftCols<3>();
+  int quadrants[4] = {0, 0, 0, 0};
+  for (int seed = 1; seed <= 60; ++seed) {
+    Rng rng(seed);
+    const PairSample q = ours.get(1, rng, true);
+    EXPECT_NEAR(q.q_gt[0], std::cos(yaw / 2), 1e-9) << "seed " << seed;
+    EXPECT_NEAR(q.q_gt[3], std::sin(yaw / 2), 1e-9) << "seed " << seed;
+    EXPECT_NEAR(q.t_gt.head<2>().norm(), step.head<2>().norm(), 1e-9);
+    EXPECT_NEAR(q.t_gt.z(), 0.0, 1e-9);
+    const double psi = std::atan2(q.t_gt.y(), q.t_gt.x()) - std::atan2(step.y(), step.x());
+    ++quadrants[int(std::floor((std::remainder(psi, 2 * M_PI) + M_PI) / (M_PI / 2))) % 4];
+    if (seed > 3) continue;  // the geometry below for a few pairs: O(N x scan)
+    Points mapped = q.pc1, turned_scan0 = scan0;
+    transformPoints(mapped, q.T_gt);
+    transformPoints(turned_scan0, makeSE3(quatFromAxisAngle(Vec3::UnitZ(), psi), Vec3::Zero()));
+    EXPECT_LT(farthestFromCloud(mapped, turned_scan0), 1e-4) << "seed " << seed;
+    EXPECT_GT(farthestFromCloud(mapped, scan0), 0.1) << "seed " << seed << ": the clouds are turned";
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(quadrants[k], 4) << "quadrant " << k;  // 15 each expected
+  Rng r(1);
+  EXPECT_NEAR(ours.get(1, r, false).t_gt.y(), step.y(), 1e-9);  // not in validation
 }
 
 TEST(PairDatasetTest, BadSplits) {

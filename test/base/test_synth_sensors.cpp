@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <utility>
 
 #include "pcl_pwclo/synth/sensor_catalog.h"
 #include "synth/world.h"
@@ -246,6 +247,49 @@ TEST(SynthSensors, MountPitchTiltsTheSensorAndThePosesAreTheTiltedSensors) {
   }
 }
 
+// A sensor mounted backwards (yaw 180) and one turned left and rolled: the poses are the level
+// forward mount's conjugated by Rz(yaw) Rx(roll), and the scans are the forward sensor's points
+// turned into the mount's frame (the world and the drive do not depend on the mount), which shows
+// as the road ahead of the vehicle lying along the sensor's -x (yaw 180) or -y (yaw 90).
+TEST(SynthSensors, MountYawAndRollTurnTheSensorAndThePosesAreTheTurnedSensors) {
+  const synth::WorldOptions level = parking("os1-64", 6);
+  for (const auto& [yaw, roll] : {std::pair{180.0, 0.0}, std::pair{90.0, 6.0}}) {
+    synth::WorldOptions turned = level;
+    turned.sensor.mount_yaw_deg = yaw;
+    turned.sensor.mount_roll_deg = roll;
+    const synth::World wl(level), wt(turned);
+    SE3 M = SE3::Identity();
+    M.block<3, 3>(0, 0) = (Eigen::AngleAxisd(yaw * kDeg, Vec3::UnitZ()) * Eigen::AngleAxisd(roll * kDeg, Vec3::UnitX()))
+                              .toRotationMatrix();
+    const std::vector<SE3> pl = wl.lidarPoses(), pt = wt.lidarPoses();
+    ASSERT_EQ(pl.size(), pt.size());
+    for (std::size_t i = 0; i < pl.size(); ++i) {
+      EXPECT_LT((pt[i] - pcl_pwclo::inverse(M) * pl[i] * M).cwiseAbs().maxCoeff(), 1e-9) << "yaw " << yaw;
+    }
+    // The drive between frames 0 and 5 in the turned sensor's frame: the forward sensor's motion
+    // (mostly +x) turned by the mount.
+    const Vec3 forward = (pcl_pwclo::inverse(pl[0]) * pl[5]).block<3, 1>(0, 3);
+    const Vec3 moved = (pcl_pwclo::inverse(pt[0]) * pt[5]).block<3, 1>(0, 3);
+    ASSERT_GT(forward.x(), 0.3) << "the parking drive moves forward";
+    if (yaw == 180.0) {
+      EXPECT_LT(moved.x(), -0.3) << "a backwards sensor sees the drive along its -x";
+    } else {
+      EXPECT_LT(moved.y(), -0.3) << "a sensor turned left sees the drive along its -y";
+    }
+    // The turned scans' ground points land on the ground surface through the written poses.
+    const synth::ScanOutput out = wt.scan(2);
+    const SE3 T = wt.ego().frame(2);
+    std::size_t n = 0;
+    for (Eigen::Index k = 0; k < out.scan.rows(); ++k) {
+      if (out.labels[static_cast<std::size_t>(k)] != pcl_pwclo::kLabelGround) continue;
+      const Vec3 w = T.block<3, 3>(0, 0) * Vec3(out.scan(k, 0), out.scan(k, 1), out.scan(k, 2)) + T.block<3, 1>(0, 3);
+      ASSERT_LT(std::abs(w.z() - wt.ground().height(w.x(), w.y())), 0.15) << "yaw " << yaw << " point " << k;
+      ++n;
+    }
+    EXPECT_GT(n, 20000u) << "yaw " << yaw;
+  }
+}
+
 TEST(SynthSensors, BadSensorsAndMountsGiveClearErrors) {
   EXPECT_PWCLO_ERROR(synth::sensorByName("hdl65"), "unknown sensor 'hdl65'");
   EXPECT_PWCLO_ERROR(synth::sensorByName("HDL64"), "hdl64, hdl32, vlp16, vlp32c, os1-64, os1-128");
@@ -264,6 +308,14 @@ TEST(SynthSensors, BadSensorsAndMountsGiveClearErrors) {
   EXPECT_PWCLO_ERROR(synth::SensorModel(cfg, rng), "mount pitch -45.5 deg out of range; use -45..45");
   cfg.mount_pitch_deg = std::nan("");
   EXPECT_PWCLO_ERROR(synth::SensorModel(cfg, rng), "mount pitch nan");
+  cfg = {};
+  cfg.mount_yaw_deg = 200.0;
+  EXPECT_PWCLO_ERROR(synth::SensorModel(cfg, rng), "mount yaw 200 deg out of range; use -180..180");
+  cfg.mount_yaw_deg = std::nan("");
+  EXPECT_PWCLO_ERROR(synth::SensorModel(cfg, rng), "mount yaw nan");
+  cfg = {};
+  cfg.mount_roll_deg = -50.0;
+  EXPECT_PWCLO_ERROR(synth::SensorModel(cfg, rng), "mount roll -50 deg out of range; use -45..45");
   cfg = {};
   cfg.elevations_deg = {2.0, 3.0, -1.0};
   EXPECT_PWCLO_ERROR(synth::SensorModel(cfg, rng), "beam 1 elevation 3 deg is not below beam 0's 2 deg");

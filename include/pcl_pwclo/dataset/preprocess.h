@@ -77,6 +77,13 @@ struct AugmentationOptions {
   /// (docs/network.md, "Mirrored training pairs"). One draw a pair, after the others, so the
   /// stream of a run without it is unchanged.
   bool mirror = false;
+  /// Not in the paper (pwclo_train --mount-yaw-augmentation): every training pair is seen by a
+  /// sensor turned on its mount by a yaw drawn uniformly in [-180, 180) deg: both raw clouds are
+  /// turned about z before the crop, the ground truth conjugated (T -> M T M^-1), so that the
+  /// motion in the sensor frame points any way, as for a sensor mounted backwards or sideways
+  /// (docs/network.md, "Mount yaw augmentation"). One draw a pair, before the others, made only
+  /// when it is on, so the stream of a run without it is unchanged.
+  bool mount_yaw = false;
 };
 
 /// The points mirrored across the sensor's x-z plane (y -> -y): the frame of pcl_pwclo::mirrorY, so a

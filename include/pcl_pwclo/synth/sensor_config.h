@@ -32,6 +32,13 @@ struct SensorConfig {
   /// Mount pitch about the sensor's y (left) axis, right-handed: positive tilts the forward beams
   /// down towards the road. The written poses are those of the pitched sensor.
   double mount_pitch_deg = 0.0;
+  /// Mount yaw about the sensor's z (up) axis, right-handed, applied before the pitch: 180 points
+  /// the sensor's x axis backwards, 90 to the vehicle's left (the vehicle drives along the
+  /// sensor's -y). The written poses are those of the yawed sensor.
+  double mount_yaw_deg = 0.0;
+  /// Mount roll about the sensor's x axis, right-handed, applied after the pitch: positive lowers
+  /// the sensor's left side (-45..45).
+  double mount_roll_deg = 0.0;
   double period_s = 0.1;         ///< one revolution (10 Hz)
   bool rolling_shutter = false;  ///< fire each column at its own time, then compensate ego motion
 };

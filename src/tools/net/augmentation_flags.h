@@ -1,6 +1,6 @@
 // The training-distribution flags shared by pwclo_train and pwclo_swa (whose BatchNorm statistics
 // should see the training distribution): the order of the augmentation, whether it tilts PC1,
-// whether it mirrors half the pairs, and the ground cut's plane.
+// whether it mirrors half the pairs, whether it turns every pair about z, and the ground cut's plane.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -15,6 +15,7 @@ struct AugmentationFlags {
   bool no_attitude = false;
   bool level_ground_cut = false;
   bool mirror = false;
+  bool mount_yaw = false;
 
   void add(CLI::App& app) {
     app.add_flag("--augment-before-crop", before_crop,
@@ -31,10 +32,15 @@ struct AugmentationFlags {
                  "not in the paper: mirror half of the training pairs left-right, both clouds and the ground "
                  "truth (the yaw and the lateral motion change sign), so that left and right turns are equally "
                  "common (docs/network.md, \"Mirrored training pairs\")");
+    app.add_flag("--mount-yaw-augmentation", mount_yaw,
+                 "not in the paper: turn both clouds of every training pair about z by a uniform yaw before the "
+                 "crop, the ground truth with them, as a sensor mounted backwards or sideways sees the drive "
+                 "(docs/network.md, \"Mount yaw augmentation\")");
   }
   void apply(pcl_pwclo::AugmentationOptions& a) const {
     a.before_crop = before_crop;
     a.mirror = mirror;
+    a.mount_yaw = mount_yaw;
     if (no_attitude) a.pitch_sigma = a.roll_sigma = 0.0;
   }
   void apply(pcl_pwclo::PreprocessOptions& p) const { p.level_ground_cut = level_ground_cut; }

@@ -53,8 +53,8 @@ std::string description() {
          "           pedestrians walking and crossing; most returns within a few metres\n"
          "Sensors (--sensor; figures from the makers' datasheets, docs/synthetic-data.md):\n" +
          sensorTable() +
-         "--mount-height and --mount-pitch place the sensor (default 1.73 m, 0 deg: the KITTI mount); the\n"
-         "poses are those of the tilted sensor, and its points are in its own frame.\n"
+         "--mount-height, --mount-yaw, --mount-pitch and --mount-roll place the sensor (default 1.73 m, 0 deg:\n"
+         "the KITTI mount); the poses are those of the turned sensor, and its points are in its own frame.\n"
          "With --trajectory the car follows a KITTI pose file's horizontal path and heading (converted\n"
          "to the LiDAR frame with sequence 00's Tr); height, pitch and roll follow the synthetic road so\n"
          "that the sensor stays at its mount height above it, and the preset chooses the scenery and traffic.\n\n"
@@ -74,7 +74,7 @@ struct SynthArgs {
   synth::SequenceOptions opt;
   std::size_t frames = 0;
   std::string layout = "two-block", sensor = "hdl64";
-  double mount_height = synth::SensorConfig{}.height_m, mount_pitch = 0.0;
+  double mount_height = synth::SensorConfig{}.height_m, mount_pitch = 0.0, mount_yaw = 0.0, mount_roll = 0.0;
   double jitter = 0.0, range_noise = 0.0, dropout = 0.0, max_range = 0.0, min_range = 0.0;
   int azimuth_steps = 0;
   bool no_moving = false, quiet = false, rolling_shutter = false;
@@ -125,6 +125,13 @@ void addSensorOptions(CLI::App& app, SynthArgs& a) {
   app.add_option("--mount-pitch", a.mount_pitch,
                  "the sensor's tilt about its y axis, degrees, positive forward down (-45..45)")
       ->capture_default_str();
+  app.add_option("--mount-yaw", a.mount_yaw,
+                 "the sensor's turn about its z axis, degrees (-180..180): 180 points its x axis backwards, 90 to "
+                 "the left")
+      ->capture_default_str();
+  app.add_option("--mount-roll", a.mount_roll,
+                 "the sensor's tilt about its x axis, degrees, positive left side down (-45..45)")
+      ->capture_default_str();
   a.beams_opt =
       app.add_option("--beams", a.layout, "hdl64 only: elevation layout two-block (the real HDL-64E) or uniform")
           ->check(CLI::IsMember({"two-block", "uniform"}))
@@ -161,6 +168,8 @@ synth::SensorConfig configuredSensor(const SynthArgs& a) {
   if (a.min_range_opt->count() > 0) sensor.min_range_m = a.min_range;
   sensor.height_m = a.mount_height;
   sensor.mount_pitch_deg = a.mount_pitch;
+  sensor.mount_yaw_deg = a.mount_yaw;
+  sensor.mount_roll_deg = a.mount_roll;
   sensor.rolling_shutter = a.rolling_shutter;
   return sensor;
 }

@@ -184,10 +184,10 @@ void configureTraining(TrainArgs& a) {
   o.model = a.num_points == 8192 ? pcl_pwclo::nn::ModelConfig{} : pcl_pwclo::nn::ModelConfig::reduced(a.num_points, m);
   o.model.mode = m;
   for (const std::string& ablation : a.ablations) pcl_pwclo::nn::applyAblation(o.model, ablation);
-  if (a.no_augment && a.augmentation_flags.mirror)
+  if (a.no_augment && (a.augmentation_flags.mirror || a.augmentation_flags.mount_yaw))
     throw pcl_pwclo::Error(
-        "--mirror-augmentation is part of the augmentation, which --no-augment turns off: "
-        "give one of the two");
+        std::string(a.augmentation_flags.mirror ? "--mirror-augmentation" : "--mount-yaw-augmentation") +
+        " is part of the augmentation, which --no-augment turns off: give one of the two");
   o.augment = !a.no_augment;
   a.augmentation_flags.apply(o.augmentation);
   a.augmentation_flags.apply(o.preprocess);
