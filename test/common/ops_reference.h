@@ -13,7 +13,9 @@
 namespace pcl_pwclo::test_util {
 
 namespace detail {
-inline torch::Tensor hostXyz(const torch::Tensor& t) { return t.detach().to(torch::kCPU, torch::kFloat).contiguous(); }
+inline torch::Tensor hostXyz(const torch::Tensor& t) {
+  return t.detach().to(torch::kCPU, torch::kFloat).contiguous();
+}
 inline float dist2(const float* a, const float* b) {
   const float dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
   return dx * dx + dy * dy + dz * dz;
@@ -46,7 +48,7 @@ inline torch::Tensor farthestPointSampleBruteForce(const torch::Tensor& xyz_in, 
 }
 
 inline torch::Tensor knnBruteForce(const torch::Tensor& query_in, const torch::Tensor& reference_in, int64_t k,
-                            torch::Tensor* dist2_out = nullptr) {
+                                   torch::Tensor* dist2_out = nullptr) {
   const auto query = detail::hostXyz(query_in);
   const auto ref = detail::hostXyz(reference_in);
   const int64_t B = query.size(0), M = query.size(1), N = ref.size(1);
