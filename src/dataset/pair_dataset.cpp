@@ -66,7 +66,12 @@ std::pair<std::size_t, std::size_t> PairDataset::locate(std::size_t index) const
 PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   const auto [s, j] = locate(index);
   const KittiSequence& seq = *sequences_[s];
-  const std::size_t prev = j == 0 ? 0 : j - 1;
+  // --max-frame-gap G: the target is scan j - g with g uniform in 1..G (AugmentationOptions::
+  // max_frame_gap), the motion of keyframes and low frame rates; clamped at frame 0.
+  const std::size_t gap = augment && augmentation_.max_frame_gap > 1
+                              ? 1 + std::size_t(rng.below(std::uint64_t(augmentation_.max_frame_gap)))
+                              : 1;
+  const std::size_t prev = j >= gap ? j - gap : 0;
   PairSample out;
   out.sequence = names_[s];
   out.frame = j;
@@ -105,7 +110,8 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   Scan scan2 = seq.scan(prev);
   if (turn) transformScan(scan2, mount);
   out.pc2 = preprocess(scan2, preprocess_of_[s], rng, seq.scanPath(prev)).points;
-  out.T_gt = turn ? SE3(mount * seq.relativeLidar(j) * inverse(mount)) : seq.relativeLidar(j);
+  const SE3 T_rel = gap == 1 ? seq.relativeLidar(j) : relative(seq.poseLidar(prev), seq.poseLidar(j));
+  out.T_gt = turn ? SE3(mount * T_rel * inverse(mount)) : T_rel;
   if (early) {
     out.T_gt = out.T_gt * inverse(T_aug);
   } else if (augment) {

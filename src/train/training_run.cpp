@@ -304,6 +304,7 @@ void TrainingRun::writeHeaders() {
     if (o_.augmentation.before_crop) f << "augment_before_crop=1\n";
     if (o_.augmentation.mirror) f << "mirror_augmentation=1\n";
     if (o_.augmentation.mount_yaw) f << "mount_yaw_augmentation=1\n";
+    if (o_.augmentation.max_frame_gap > 1) f << "max_frame_gap=" << o_.augmentation.max_frame_gap << "\n";
     if (o_.sync_batchnorm && o_.world_size > 1) f << "sync_batchnorm=1\n";
     if (o_.augmentation.pitch_sigma == 0.0 && o_.augmentation.roll_sigma == 0.0) f << "attitude_augmentation=0\n";
     if (o_.preprocess.level_ground_cut && !o_.model.level_ground_cut) f << "level_ground_cut=1\n";

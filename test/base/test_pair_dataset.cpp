@@ -236,6 +236,44 @@ TEST(PairDatasetTest, MountYawAugmentationTurnsBothCloudsAndTheGroundTruth) {
   EXPECT_NEAR(ours.get(1, r, false).t_gt.y(), step.y(), 1e-9);  // not in validation
 }
 
+// --max-frame-gap: a pair is scan j with scan j - g, g in 1..G, each about equally often; its ground
+// truth is the motion over the g frames and carries PC1 onto scan j - g (a static world: exactly);
+// frame 0 and validation pairs are unchanged.
+TEST(PairDatasetTest, FrameGapsPairScansFartherApart) {
+  pcl_pwclo::test_util::TempDir dir;
+  const Points world = randomWorld(13, -25, 40, -25, 25, -1.0, 4);
+  const Vec3 step(1.0, 0.0, 0.0);
+  std::vector<SE3> lidar{SE3::Identity()};
+  for (int j = 1; j < 8; ++j) lidar.push_back(lidar.back() * makeSE3(Quat(1, 0, 0, 0), step));
+  pcl_pwclo::test_util::writeWorldDataset(dir.path(), "00", world, lidar);
+  AugmentationOptions gaps;  // no tilt, turn or shift of PC1: only the gap
+  gaps.pitch_sigma = gaps.yaw_sigma = gaps.roll_sigma = 0.0;
+  gaps.tx_sigma_m = gaps.ty_sigma_m = gaps.tz_sigma_m = 0.0;
+  gaps.max_frame_gap = 4;
+  const PairDataset ours(dir.path(), {"00"}, small(), gaps);
+  const KittiSequence seq(dir.path(), "00");
+  int count[5] = {0, 0, 0, 0, 0};
+  for (int seed = 1; seed <= 80; ++seed) {
+    Rng rng(seed);
+    const PairSample q = ours.get(6, rng, true);
+    const double g = q.t_gt.x() / step.x();
+    ASSERT_NEAR(g, std::round(g), 1e-6) << "seed " << seed;
+    const int gap = int(std::round(g));
+    ASSERT_GE(gap, 1);
+    ASSERT_LE(gap, 4);
+    ++count[gap];
+    EXPECT_NEAR(q.t_gt.tail<2>().norm(), 0.0, 1e-9);
+    if (seed > 4) continue;  // the geometry below for a few pairs: O(N x scan)
+    Points mapped = q.pc1;
+    transformPoints(mapped, q.T_gt);
+    EXPECT_LT(farthestFromCloud(mapped, seq.scan(6 - gap).leftCols<3>()), 1e-4) << "seed " << seed;
+  }
+  for (int gap = 1; gap <= 4; ++gap) EXPECT_GT(count[gap], 8) << "gap " << gap;  // 20 each expected
+  Rng r0(1), r1(1);
+  EXPECT_TRUE(ours.get(0, r0, true).T_gt.isApprox(SE3::Identity(), 1e-12));  // frame 0: the identity pair
+  EXPECT_NEAR(ours.get(6, r1, false).t_gt.x(), step.x(), 1e-9);              // not in validation
+}
+
 TEST(PairDatasetTest, BadSplits) {
   pcl_pwclo::test_util::TempDir dir;
   writeTinyDataset(dir.path(), "00", 3);

@@ -273,17 +273,18 @@ TEST(Trainer, InitStartsFromAModelOfAnotherN) {
   EXPECT_PWCLO_ERROR(train(d), "final.pwclo: --init's model has another configuration than this run's");
 }
 
-// The command line: --mirror-augmentation is part of the augmentation that --no-augment turns off.
-TEST(Trainer, MirrorAugmentationNeedsTheAugmentation) {
+// The command line: --mirror-augmentation, --mount-yaw-augmentation and --max-frame-gap are parts
+// of the augmentation that --no-augment turns off.
+TEST(Trainer, AugmentationFlagsNeedTheAugmentation) {
   pcl_pwclo::test_util::TempDir dir;
-  const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_train --dataset " + dir.file("none") +
-                          " --train 00 --out " + dir.file("out") + " --no-augment --mirror-augmentation > " +
-                          dir.file("out.txt") + " 2> " + dir.file("err.txt");
-  EXPECT_NE(std::system(cmd.c_str()), 0);
-  const std::string err = pcl_pwclo::readFileBytes(dir.file("err.txt"));
-  EXPECT_NE(err.find("--mirror-augmentation is part of the augmentation, which --no-augment turns off"),
-            std::string::npos)
-      << err;
+  for (const std::string flag : {"--mirror-augmentation", "--mount-yaw-augmentation", "--max-frame-gap 3"}) {
+    const std::string cmd = std::string(PWCLO_TOOLS_DIR) + "/pwclo_train --dataset " + dir.file("none") +
+                            " --train 00 --out " + dir.file("out") + " --no-augment " + flag + " > " +
+                            dir.file("out.txt") + " 2> " + dir.file("err.txt");
+    EXPECT_NE(std::system(cmd.c_str()), 0) << flag;
+    const std::string err = pcl_pwclo::readFileBytes(dir.file("err.txt"));
+    EXPECT_NE(err.find(flag + " is part of the augmentation, which --no-augment turns off"), std::string::npos) << err;
+  }
 }
 
 TEST(Trainer, BadInput) {

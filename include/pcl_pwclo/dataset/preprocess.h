@@ -84,6 +84,11 @@ struct AugmentationOptions {
   /// (docs/network.md, "Mount yaw augmentation"). One draw a pair, before the others, made only
   /// when it is on, so the stream of a run without it is unchanged.
   bool mount_yaw = false;
+  /// Not in the paper (pwclo_train --max-frame-gap): each training pair is scan j with scan j - g,
+  /// g drawn uniformly in 1..max_frame_gap (frame 0 where j < g), so that the network sees the
+  /// motions of keyframes and low frame rates (several metres a pair) as well as the sequence's own
+  /// (docs/network.md, "Frame gaps"). 1: the paper's consecutive pairs, and no draw.
+  int max_frame_gap = 1;
 };
 
 /// The points mirrored across the sensor's x-z plane (y -> -y): the frame of pcl_pwclo::mirrorY, so a

@@ -1,6 +1,7 @@
 // The training-distribution flags shared by pwclo_train and pwclo_swa (whose BatchNorm statistics
 // should see the training distribution): the order of the augmentation, whether it tilts PC1,
-// whether it mirrors half the pairs, whether it turns every pair about z, and the ground cut's plane.
+// whether it mirrors half the pairs, whether it turns every pair about z, how far apart its scans are, and the
+// ground cut's plane.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@ struct AugmentationFlags {
   bool level_ground_cut = false;
   bool mirror = false;
   bool mount_yaw = false;
+  int max_frame_gap = 1;
 
   void add(CLI::App& app) {
     app.add_flag("--augment-before-crop", before_crop,
@@ -36,11 +38,17 @@ struct AugmentationFlags {
                  "not in the paper: turn both clouds of every training pair about z by a uniform yaw before the "
                  "crop, the ground truth with them, as a sensor mounted backwards or sideways sees the drive "
                  "(docs/network.md, \"Mount yaw augmentation\")");
+    app.add_option("--max-frame-gap", max_frame_gap,
+                   "not in the paper: pair scan j with scan j - g, g uniform in 1..N, for the larger motions of "
+                   "keyframes and low frame rates (docs/network.md, \"Frame gaps\"); 1: consecutive scans")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 50));
   }
   void apply(pcl_pwclo::AugmentationOptions& a) const {
     a.before_crop = before_crop;
     a.mirror = mirror;
     a.mount_yaw = mount_yaw;
+    a.max_frame_gap = max_frame_gap;
     if (no_attitude) a.pitch_sigma = a.roll_sigma = 0.0;
   }
   void apply(pcl_pwclo::PreprocessOptions& p) const { p.level_ground_cut = level_ground_cut; }

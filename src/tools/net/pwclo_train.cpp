@@ -184,10 +184,12 @@ void configureTraining(TrainArgs& a) {
   o.model = a.num_points == 8192 ? pcl_pwclo::nn::ModelConfig{} : pcl_pwclo::nn::ModelConfig::reduced(a.num_points, m);
   o.model.mode = m;
   for (const std::string& ablation : a.ablations) pcl_pwclo::nn::applyAblation(o.model, ablation);
-  if (a.no_augment && (a.augmentation_flags.mirror || a.augmentation_flags.mount_yaw))
-    throw pcl_pwclo::Error(
-        std::string(a.augmentation_flags.mirror ? "--mirror-augmentation" : "--mount-yaw-augmentation") +
-        " is part of the augmentation, which --no-augment turns off: give one of the two");
+  const pcl_pwclo::tools::AugmentationFlags& f = a.augmentation_flags;
+  if (a.no_augment && (f.mirror || f.mount_yaw || f.max_frame_gap > 1))
+    throw pcl_pwclo::Error(std::string(f.mirror      ? "--mirror-augmentation"
+                                       : f.mount_yaw ? "--mount-yaw-augmentation"
+                                                     : "--max-frame-gap " + std::to_string(f.max_frame_gap)) +
+                           " is part of the augmentation, which --no-augment turns off: give one of the two");
   o.augment = !a.no_augment;
   a.augmentation_flags.apply(o.augmentation);
   a.augmentation_flags.apply(o.preprocess);
