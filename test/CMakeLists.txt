@@ -15,14 +15,23 @@ target_compile_definitions(pwclo_test_common INTERFACE
   PWCLO_TOOLS_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(pwclo_test_common INTERFACE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 
+# One precompiled libtorch header for every test of nn/ and train/ (they share their flags and
+# link the same targets), reused by each instead of a ~540 MB copy of it per test. Its owner is an
+# executable like them, so that it is compiled with their flags (-fPIE included).
+if(PWCLO_USE_PCH)
+  add_executable(pwclo_test_torch_pch ${CMAKE_CURRENT_SOURCE_DIR}/common/torch_pch_unit.cpp)
+  target_link_libraries(pwclo_test_torch_pch PRIVATE pwclo_test_common pwclo_net pwclo::torch pwclo::malloc)
+  target_precompile_headers(pwclo_test_torch_pch PRIVATE ${PWCLO_TORCH_PCH_HEADER})
+endif()
+
 function(pwclo_add_tests dir)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   foreach(src ${test_sources})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE pwclo_test_common ${ARGN} pwclo::malloc)
-    if(dir STREQUAL "nn" OR dir STREQUAL "train")
-      pwclo_use_torch_pch(${name})
+    if(PWCLO_USE_PCH AND (dir STREQUAL "nn" OR dir STREQUAL "train"))
+      target_precompile_headers(${name} REUSE_FROM pwclo_test_torch_pch)
     endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
   endforeach()
