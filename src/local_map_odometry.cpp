@@ -3,10 +3,25 @@
 #include <string>
 #include <vector>
 
+#include "pcl_pwclo/geometric/deskew.h"
 #include "pcl_pwclo/impl/input_points.hpp"
 #include "pcl_pwclo/util/error.h"
 
 namespace pcl_pwclo {
+namespace {
+
+/// The cloud deskewed by geometric::deskewSweep with the motion of one revolution.
+LocalMapOdometry::Cloud::ConstPtr deskewed(const LocalMapOdometry::Cloud& cloud, const SE3& motion) {
+  pcl_pwclo::Points pts(Eigen::Index(cloud.size()), 3);
+  for (std::size_t i = 0; i < cloud.size(); ++i) pts.row(Eigen::Index(i)) = cloud[i].getVector3fMap().transpose();
+  geometric::deskewSweep(pts, motion);
+  LocalMapOdometry::Cloud::Ptr out(new LocalMapOdometry::Cloud);
+  out->resize(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) (*out)[i].getVector3fMap() = pts.row(Eigen::Index(i)).transpose();
+  return out;
+}
+
+}  // namespace
 
 LocalMapOdometry::LocalMapOdometry() {
   network_.setRefinement(Refinement::kNone);  // the map's refinement is refinement_
@@ -42,8 +57,12 @@ void LocalMapOdometry::reset() {
 
 Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
   if (!scan || scan->empty()) throw pcl_pwclo::Error("LocalMapOdometry::registerScan: the scan is empty");
-  // The points the network's registration takes (finite, beyond its minimum range).
-  refinement_.setSource(detail::toXYZ(*scan, detail::usableRows(*scan, nullptr, network_.getMinimumRange(), "scan")));
+  // The points the network's registration takes (finite, beyond its minimum range), deskewed with
+  // the last motion when asked: then the network and the map both see the deskewed scan.
+  const bool deskew = deskew_ && has_previous_;
+  auto points = detail::toXYZ(*scan, detail::usableRows(*scan, nullptr, network_.getMinimumRange(), "scan"));
+  if (deskew) points = deskewed(*points, motion_);
+  refinement_.setSource(points);
   if (!has_previous_) {  // the pose, motion and start are still reset()'s
     network_.setInputTarget(scan);
     map_.insert(refinement_.sourceGeometry(), pcl_pwclo::SE3::Identity());
@@ -51,7 +70,7 @@ Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
     return getPose();
   }
   // The network on the raw pair (docs/benchmarks.md: the shipped model is not trained on pre-warped pairs).
-  network_.setInputSource(scan);
+  network_.setInputSource(deskew ? points : scan);
   Cloud aligned;
   network_.align(aligned);
   const pcl_pwclo::SE3 net =

@@ -48,6 +48,11 @@ class LocalMapOdometry {
   /// Points with a mask weight below this stay out of the map (in [0, 1]; default 0.5).
   void setInsertWeight(float w);
   float getInsertWeight() const { return insert_weight_; }
+  /// Deskew each scan before its registration against the map (geometric::deskewSweep with the
+  /// last motion: constant velocity over the sweep), for a spinning sensor's uncompensated sweeps.
+  /// Off by default (KITTI's and most drivers' scans are compensated already).
+  void setDeskew(bool on) { deskew_ = on; }
+  bool getDeskew() const { return deskew_; }
 
   /// Registers the next scan (sensor frame); returns its pose in the first scan's frame (the
   /// identity for the first). Throws pcl_pwclo::Error as PWCLORegistration::align does.
@@ -71,6 +76,7 @@ class LocalMapOdometry {
   MaskWeightedRefinement refinement_;
   pcl_pwclo::geometric::LocalMap map_;
   float insert_weight_ = 0.5f;
+  bool deskew_ = false;
   bool has_previous_ = false, converged_ = false;
   int start_ = -1;
   pcl_pwclo::SE3 pose_ = pcl_pwclo::SE3::Identity(), motion_ = pcl_pwclo::SE3::Identity();

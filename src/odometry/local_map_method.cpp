@@ -15,12 +15,13 @@ using Clock = std::chrono::steady_clock;
 class LocalMapMethod : public OdometryMethod {
  public:
   LocalMapMethod(const RegistrationOptions& o, const RefinementOptions& refinement,
-                 const pcl_pwclo::geometric::LocalMapOptions& map, float insert_weight)
+                 const pcl_pwclo::geometric::LocalMapOptions& map, float insert_weight, bool deskew)
       : threads_(o.threads) {
     configureNetwork(odometry_.network(), o);
     odometry_.setRefinementOptions(refinement);
     odometry_.setMapOptions(map);
     odometry_.setInsertWeight(insert_weight);
+    odometry_.setDeskew(deskew);
   }
 
   std::string name() const override { return "pwclo-map"; }
@@ -31,7 +32,8 @@ class LocalMapMethod : public OdometryMethod {
     s << "PWCLO-Net (model " << odometry_.network().getModelPath() << ") against a local map: refinement "
       << refinementName(r.method) << " (mask-weighted, voxel " << r.voxel_m << " m, max correspondence "
       << r.max_correspondence_m << " m), map voxel " << m.voxel_m << " m, " << m.points_per_voxel
-      << " points a voxel, radius " << m.radius_m << " m, insertion weight " << odometry_.getInsertWeight();
+      << " points a voxel, radius " << m.radius_m << " m, insertion weight " << odometry_.getInsertWeight()
+      << (odometry_.getDeskew() ? ", deskewed" : "");
     return s.str();
   }
   int threads() const override { return threads_; }
@@ -65,8 +67,8 @@ class LocalMapMethod : public OdometryMethod {
 std::unique_ptr<OdometryMethod> makeLocalMapMethod(const RegistrationOptions& options,
                                                    const RefinementOptions& refinement,
                                                    const pcl_pwclo::geometric::LocalMapOptions& map,
-                                                   float insert_weight) {
-  return std::make_unique<LocalMapMethod>(options, refinement, map, insert_weight);
+                                                   float insert_weight, bool deskew) {
+  return std::make_unique<LocalMapMethod>(options, refinement, map, insert_weight, deskew);
 }
 
 }  // namespace pcl_pwclo

@@ -269,7 +269,7 @@ class FrameCast {
       const double shade = h.retro ? 0.6 + 0.4 * h.cos_incidence : h.cos_incidence;
       const double intensity = std::clamp(h.reflectivity * shade * std::exp(-0.004 * h.t) + 0.02 * i_noise, 0.0, 1.0);
       Vec3 p;
-      if (cfg_.rolling_shutter) {
+      if (cfg_.rolling_shutter && !cfg_.rolling_shutter_raw) {
         p = T_frame_inv_.block<3, 3>(0, 0) * (o_k + r * dir_[b]) + T_frame_inv_.block<3, 1>(0, 3);
       } else {
         p = r * sensor_.direction(b, k);

@@ -81,6 +81,9 @@ SensorModel::SensorModel(const SensorConfig& config, Rng& rng) : config_(config)
     throw Error("sensor: mount pitch " + text(config.mount_pitch_deg) + " deg out of range; use -" +
                 text(kMaxPitch_deg) + ".." + text(kMaxPitch_deg) + " deg (--mount-pitch; positive tilts forward down)");
   }
+  if (config.rolling_shutter_raw && !config.rolling_shutter) {
+    throw Error("sensor: an uncompensated rolling shutter (--rolling-shutter-raw) needs the rolling shutter on");
+  }
   if (!(std::abs(config.mount_yaw_deg) <= kMaxYaw_deg)) {
     throw Error("sensor: mount yaw " + text(config.mount_yaw_deg) + " deg out of range; use -" + text(kMaxYaw_deg) +
                 ".." + text(kMaxYaw_deg) + " deg (--mount-yaw; 180 points the sensor's x axis backwards)");

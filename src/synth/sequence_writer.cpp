@@ -62,6 +62,7 @@ std::string describeWorld(const World& world, const std::string& sequence) {
   out << "traffic_scale = " << num(o.traffic_scale) << "\n";
   if (o.vibration_deg > 0.0) out << "vibration_deg = " << num(o.vibration_deg) << "\n";  // absent: 0
   out << "rolling_shutter = " << boolText(s.rolling_shutter) << "\n";
+  if (s.rolling_shutter_raw) out << "rolling_shutter_raw = true\n";  // absent: compensated
   out << "sensor = " << s.model << "\n";
   out << "beam_layout = "
       << (!s.elevations_deg.empty()          ? "table"

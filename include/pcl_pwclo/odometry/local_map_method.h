@@ -13,10 +13,10 @@
 namespace pcl_pwclo {
 
 /// `options` as for PWCLORegistration (the network); `refinement` the registration against the
-/// map; `map` the local map's; `insert_weight` LocalMapOdometry::setInsertWeight's.
+/// map; `map` the local map's; `insert_weight` and `deskew` LocalMapOdometry::setInsertWeight's and setDeskew's.
 std::unique_ptr<OdometryMethod> makeLocalMapMethod(const RegistrationOptions& options,
                                                    const RefinementOptions& refinement,
                                                    const pcl_pwclo::geometric::LocalMapOptions& map,
-                                                   float insert_weight);
+                                                   float insert_weight, bool deskew = false);
 
 }  // namespace pcl_pwclo

@@ -41,6 +41,9 @@ struct SensorConfig {
   double mount_roll_deg = 0.0;
   double period_s = 0.1;         ///< one revolution (10 Hz)
   bool rolling_shutter = false;  ///< fire each column at its own time, then compensate ego motion
+  /// With rolling_shutter: leave each point in the sensor frame of its firing time, uncompensated,
+  /// as a real sensor gives it (deskewing is then the user's: geometric/deskew.h).
+  bool rolling_shutter_raw = false;
 };
 
 /// The nominal beam elevations of `config` in degrees, highest first (its elevations_deg, or the

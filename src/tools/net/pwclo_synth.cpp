@@ -77,7 +77,7 @@ struct SynthArgs {
   double mount_height = synth::SensorConfig{}.height_m, mount_pitch = 0.0, mount_yaw = 0.0, mount_roll = 0.0;
   double jitter = 0.0, range_noise = 0.0, dropout = 0.0, max_range = 0.0, min_range = 0.0;
   int azimuth_steps = 0;
-  bool no_moving = false, quiet = false, rolling_shutter = false;
+  bool no_moving = false, quiet = false, rolling_shutter = false, rolling_shutter_raw = false;
   CLI::Option *frames_opt = nullptr, *beams_opt = nullptr, *jitter_opt = nullptr, *steps_opt = nullptr,
               *noise_opt = nullptr, *dropout_opt = nullptr, *max_range_opt = nullptr, *min_range_opt = nullptr;
 };
@@ -105,6 +105,9 @@ void addWorldOptions(CLI::App& app, SynthArgs& a) {
   synth::WorldOptions& w = a.opt.world;
   app.add_flag("--rolling-shutter", a.rolling_shutter,
                "fire each column at its own time and compensate the ego motion (moving objects stay smeared)");
+  app.add_flag("--rolling-shutter-raw", a.rolling_shutter_raw,
+               "as --rolling-shutter, but each point left in the sensor frame of its firing time, uncompensated, "
+               "as a real sensor gives it (pwclo_odometry --map-deskew undoes it)");
   app.add_flag("--no-moving-objects", a.no_moving, "a static world: no moving cars or cyclists");
   app.add_option("--traffic-scale", w.traffic_scale,
                  "multiply the preset's moving cars, cyclists and pedestrians per km of route and its crossing cars "
@@ -170,7 +173,8 @@ synth::SensorConfig configuredSensor(const SynthArgs& a) {
   sensor.mount_pitch_deg = a.mount_pitch;
   sensor.mount_yaw_deg = a.mount_yaw;
   sensor.mount_roll_deg = a.mount_roll;
-  sensor.rolling_shutter = a.rolling_shutter;
+  sensor.rolling_shutter = a.rolling_shutter || a.rolling_shutter_raw;
+  sensor.rolling_shutter_raw = a.rolling_shutter_raw;
   return sensor;
 }
 

@@ -33,6 +33,7 @@ struct OdometryArgs {
   bool map = false;              ///< pwclo: against a local map (LocalMapOdometry) instead of scan to scan
   pcl_pwclo::geometric::LocalMapOptions map_options;
   float map_insert_weight = 0.5f;  ///< pwclo --map: LocalMapOdometry::setInsertWeight
+  bool map_deskew = false;         ///< pwclo --map: LocalMapOdometry::setDeskew
 };
 
 /// The guess policy when --guess is not given: constant velocity for PCL's methods, whose
@@ -290,6 +291,10 @@ inline void addMapOptions(CLI::App& app, OdometryArgs& a) {
                  "pwclo --map: points with a lower embedding-mask weight stay out of the map (0..1)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--map-deskew", a.map_deskew,
+               "pwclo --map: deskew each scan with the last motion before its registration against the map, for "
+               "uncompensated sweeps of a spinning sensor (LocalMapOdometry::setDeskew; e.g. pwclo_synth "
+               "--rolling-shutter-raw)");
 }
 
 /// Describes the tool in `app` and binds every option to a field of `a`.
