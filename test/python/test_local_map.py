@@ -34,6 +34,18 @@ def test_local_map_odometry_recovers_the_poses_and_matches_pwclo_odometry(sequen
     np.testing.assert_array_equal(odo.register_scan(sequence.scan(2)), np.eye(4))
 
 
+def test_local_map_odometry_deskew_is_pwclo_odometry_map_deskew(sequence, tool, tmp_path):
+    plain = pcl_pwclo.LocalMapOdometry(threads=1).run(sequence.scan(i) for i in range(SYNTH_FRAMES))
+    poses = pcl_pwclo.LocalMapOdometry(threads=1, deskew=True).run(sequence.scan(i) for i in range(SYNTH_FRAMES))
+    assert np.abs(poses - plain).max() > 1e-4  # the deskew moves the points (this sequence is not skewed)
+    out = tmp_path / "map"
+    subprocess.run([tool("pwclo_odometry"), "--method", "pwclo", "--map", "--map-deskew", "--dataset",
+                    str(sequence.root), "--sequence", "00", "--out", str(out), "--threads", "1", "--quiet"],
+                   check=True, stdout=subprocess.DEVNULL)
+    cpp = pcl_pwclo.kitti_lidar_poses(pcl_pwclo.read_poses(out / "00.txt"), sequence.tr)
+    np.testing.assert_allclose(poses, cpp, atol=1e-6)
+
+
 def test_local_map_odometry_bad_input():
     with pytest.raises(pcl_pwclo.Error, match="insertion weight must be in"):
         pcl_pwclo.LocalMapOdometry(insert_weight=2.0)
