@@ -10,14 +10,11 @@
 namespace pcl_pwclo {
 namespace {
 
-/// The cloud deskewed by geometric::deskewSweep with the motion of one revolution.
+/// The cloud deskewed (geometric::SweepDeskew) with the motion of one revolution.
 LocalMapOdometry::Cloud::ConstPtr deskewed(const LocalMapOdometry::Cloud& cloud, const SE3& motion) {
-  pcl_pwclo::Points pts(Eigen::Index(cloud.size()), 3);
-  for (std::size_t i = 0; i < cloud.size(); ++i) pts.row(Eigen::Index(i)) = cloud[i].getVector3fMap().transpose();
-  geometric::deskewSweep(pts, motion);
-  LocalMapOdometry::Cloud::Ptr out(new LocalMapOdometry::Cloud);
-  out->resize(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) (*out)[i].getVector3fMap() = pts.row(Eigen::Index(i)).transpose();
+  const geometric::SweepDeskew deskew(motion);
+  LocalMapOdometry::Cloud::Ptr out(new LocalMapOdometry::Cloud(cloud));
+  for (auto& p : *out) p.getVector3fMap() = deskew(p.getVector3fMap());
   return out;
 }
 
@@ -69,7 +66,8 @@ Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
     has_previous_ = converged_ = true;
     return getPose();
   }
-  // The network on the raw pair (docs/benchmarks.md: the shipped model is not trained on pre-warped pairs).
+  // The network on the pair as given, deskewed when asked, never pre-warped (docs/benchmarks.md:
+  // the shipped model is not trained on pre-warped pairs).
   network_.setInputSource(deskew ? points : scan);
   Cloud aligned;
   network_.align(aligned);

@@ -48,7 +48,7 @@ class LocalMapOdometry {
   /// Points with a mask weight below this stay out of the map (in [0, 1]; default 0.5).
   void setInsertWeight(float w);
   float getInsertWeight() const { return insert_weight_; }
-  /// Deskew each scan before its registration against the map (geometric::deskewSweep with the
+  /// Deskew each scan before its registration against the map (geometric::SweepDeskew with the
   /// last motion: constant velocity over the sweep), for a spinning sensor's uncompensated sweeps.
   /// Off by default (KITTI's and most drivers' scans are compensated already).
   void setDeskew(bool on) { deskew_ = on; }

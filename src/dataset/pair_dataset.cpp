@@ -110,7 +110,8 @@ PairSample PairDataset::get(std::size_t index, Rng& rng, bool augment) const {
   Scan scan2 = seq.scan(prev);
   if (turn) transformScan(scan2, mount);
   out.pc2 = preprocess(scan2, preprocess_of_[s], rng, seq.scanPath(prev)).points;
-  const SE3 T_rel = gap == 1 ? seq.relativeLidar(j) : relative(seq.poseLidar(prev), seq.poseLidar(j));
+  const SE3 T_rel =
+      prev == j ? SE3::Identity() : relative(seq.poseLidar(prev), seq.poseLidar(j));  // frame 0: the identity pair
   out.T_gt = turn ? SE3(mount * T_rel * inverse(mount)) : T_rel;
   if (early) {
     out.T_gt = out.T_gt * inverse(T_aug);

@@ -10,15 +10,13 @@ double sweepFraction(float x, float y) {
   return -std::atan2(double(y), double(x)) / kTwoPi;
 }
 
-void deskewSweep(Points& points, const SE3& motion) {
-  const Eigen::AngleAxisd turn(Mat3(motion.topLeftCorner<3, 3>()));
-  const Vec3 shift = motion.topRightCorner<3, 1>();
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const double tau = sweepFraction(points(i, 0), points(i, 1));
-    const Mat3 R = Eigen::AngleAxisd(tau * turn.angle(), turn.axis()).toRotationMatrix();
-    const Vec3 p = R * points.row(i).transpose().cast<double>() + tau * shift;
-    points.row(i) = p.cast<float>().transpose();
-  }
+SweepDeskew::SweepDeskew(const SE3& motion)
+    : turn_(Mat3(motion.topLeftCorner<3, 3>())), shift_(motion.topRightCorner<3, 1>()) {}
+
+Eigen::Vector3f SweepDeskew::operator()(const Eigen::Vector3f& p) const {
+  const double tau = sweepFraction(p.x(), p.y());
+  const Mat3 R = Eigen::AngleAxisd(tau * turn_.angle(), turn_.axis()).toRotationMatrix();
+  return (R * p.cast<double>() + tau * shift_).cast<float>();
 }
 
 }  // namespace pcl_pwclo::geometric

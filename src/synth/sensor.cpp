@@ -23,7 +23,16 @@ std::string text(double v) {
 }
 
 // The mount limits: a sensor on a robot, a car or a mast; a tilt a spinning sensor is mounted at.
-constexpr double kMinHeight_m = 0.1, kMaxHeight_m = 10.0, kMaxPitch_deg = 45.0, kMaxYaw_deg = 180.0;
+constexpr double kMinHeight_m = 0.1, kMaxHeight_m = 10.0, kMaxTilt_deg = 45.0, kMaxYaw_deg = 180.0;
+
+/// A mount angle within +-bound degrees, or an error naming it, the value, the range and the
+/// option (`hint`: the option and what a positive value does).
+void checkMountAngle(const char* which, double deg, double bound, const char* hint) {
+  if (!(std::abs(deg) <= bound)) {
+    throw Error(std::string("sensor: mount ") + which + " " + text(deg) + " deg out of range; use -" + text(bound) +
+                ".." + text(bound) + " deg (" + hint + ")");
+  }
+}
 constexpr int kMaxBeams = 256;
 
 void checkElevations(const std::vector<double>& deg) {
@@ -77,20 +86,11 @@ SensorModel::SensorModel(const SensorConfig& config, Rng& rng) : config_(config)
     throw Error("sensor: mount height " + text(config.height_m) + " m out of range; use " + text(kMinHeight_m) + ".." +
                 text(kMaxHeight_m) + " m above the road (--mount-height; KITTI's HDL-64E: 1.73)");
   }
-  if (!(std::abs(config.mount_pitch_deg) <= kMaxPitch_deg)) {
-    throw Error("sensor: mount pitch " + text(config.mount_pitch_deg) + " deg out of range; use -" +
-                text(kMaxPitch_deg) + ".." + text(kMaxPitch_deg) + " deg (--mount-pitch; positive tilts forward down)");
-  }
+  checkMountAngle("pitch", config.mount_pitch_deg, kMaxTilt_deg, "--mount-pitch; positive tilts forward down");
+  checkMountAngle("yaw", config.mount_yaw_deg, kMaxYaw_deg, "--mount-yaw; 180 points the sensor's x axis backwards");
+  checkMountAngle("roll", config.mount_roll_deg, kMaxTilt_deg, "--mount-roll; positive lowers the left side");
   if (config.rolling_shutter_raw && !config.rolling_shutter) {
     throw Error("sensor: an uncompensated rolling shutter (--rolling-shutter-raw) needs the rolling shutter on");
-  }
-  if (!(std::abs(config.mount_yaw_deg) <= kMaxYaw_deg)) {
-    throw Error("sensor: mount yaw " + text(config.mount_yaw_deg) + " deg out of range; use -" + text(kMaxYaw_deg) +
-                ".." + text(kMaxYaw_deg) + " deg (--mount-yaw; 180 points the sensor's x axis backwards)");
-  }
-  if (!(std::abs(config.mount_roll_deg) <= kMaxPitch_deg)) {
-    throw Error("sensor: mount roll " + text(config.mount_roll_deg) + " deg out of range; use -" + text(kMaxPitch_deg) +
-                ".." + text(kMaxPitch_deg) + " deg (--mount-roll; positive lowers the left side)");
   }
   const std::vector<double> nominal = nominalElevationsDeg(config);
   checkElevations(nominal);

@@ -39,7 +39,8 @@ TEST_P(DeskewWorld, UndoesTheGeneratorsRollingShutter) {
     const synth::ScanOutput comp = wc.scan(i), skewed = wr.scan(i);
     ASSERT_EQ(comp.scan.rows(), skewed.scan.rows()) << "the same rays hit the same surfaces";
     Points pts = skewed.scan.leftCols<3>(), before = pts;
-    geometric::deskewSweep(pts, inverse(poses[i - 1]) * poses[i]);
+    const geometric::SweepDeskew deskew(inverse(poses[i - 1]) * poses[i]);
+    for (Eigen::Index k = 0; k < pts.rows(); ++k) pts.row(k) = deskew(pts.row(k).transpose()).transpose();
     std::vector<double> after_err, before_err;
     for (Eigen::Index k = 0; k < pts.rows(); ++k) {
       const Eigen::Vector3f c = comp.scan.row(k).head<3>().transpose();

@@ -46,6 +46,14 @@ PreprocessOptions small() {
   return o;
 }
 
+// An augmentation that neither tilts, turns nor shifts PC1 (what a test turns on comes on top).
+AugmentationOptions stillAugmentation() {
+  AugmentationOptions a;
+  a.pitch_sigma = a.yaw_sigma = a.roll_sigma = 0.0;
+  a.tx_sigma_m = a.ty_sigma_m = a.tz_sigma_m = 0.0;
+  return a;
+}
+
 bool samePair(const PairSample& a, const PairSample& b) {
   return a.frame == b.frame && a.sequence == b.sequence && (a.pc1.array() == b.pc1.array()).all() &&
          (a.pc2.array() == b.pc2.array()).all() && a.T_gt == b.T_gt;
@@ -158,9 +166,7 @@ TEST(PairDatasetTest, MirrorAugmentationMirrorsBothCloudsAndTheGroundTruth) {
   for (int j = 1; j < 3; ++j)
     lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), yaw), Vec3(1.0, 0.4, 0.0)));
   pcl_pwclo::test_util::writeWorldDataset(dir.path(), "00", world, lidar);
-  AugmentationOptions still;  // no tilt, turn or shift: only the mirror
-  still.pitch_sigma = still.yaw_sigma = still.roll_sigma = 0.0;
-  still.tx_sigma_m = still.ty_sigma_m = still.tz_sigma_m = 0.0;
+  const AugmentationOptions still = stillAugmentation();  // only the mirror
   AugmentationOptions mirrored = still;
   mirrored.mirror = true;
   const PairDataset plain(dir.path(), {"00"}, small(), still), ours(dir.path(), {"00"}, small(), mirrored);
@@ -208,9 +214,7 @@ TEST(PairDatasetTest, MountYawAugmentationTurnsBothCloudsAndTheGroundTruth) {
   std::vector<SE3> lidar{SE3::Identity()};
   for (int j = 1; j < 3; ++j) lidar.push_back(lidar.back() * makeSE3(quatFromAxisAngle(Vec3::UnitZ(), yaw), step));
   pcl_pwclo::test_util::writeWorldDataset(dir.path(), "00", world, lidar);
-  AugmentationOptions turned;  // no tilt, turn or shift of PC1: only the mount's yaw
-  turned.pitch_sigma = turned.yaw_sigma = turned.roll_sigma = 0.0;
-  turned.tx_sigma_m = turned.ty_sigma_m = turned.tz_sigma_m = 0.0;
+  AugmentationOptions turned = stillAugmentation();  // only the mount's yaw
   turned.mount_yaw = true;
   const PairDataset ours(dir.path(), {"00"}, small(), turned);
   const Points scan0 = KittiSequence(dir.path(), "00").scan(0).leftCols<3>();
@@ -246,9 +250,7 @@ TEST(PairDatasetTest, FrameGapsPairScansFartherApart) {
   std::vector<SE3> lidar{SE3::Identity()};
   for (int j = 1; j < 8; ++j) lidar.push_back(lidar.back() * makeSE3(Quat(1, 0, 0, 0), step));
   pcl_pwclo::test_util::writeWorldDataset(dir.path(), "00", world, lidar);
-  AugmentationOptions gaps;  // no tilt, turn or shift of PC1: only the gap
-  gaps.pitch_sigma = gaps.yaw_sigma = gaps.roll_sigma = 0.0;
-  gaps.tx_sigma_m = gaps.ty_sigma_m = gaps.tz_sigma_m = 0.0;
+  AugmentationOptions gaps = stillAugmentation();  // only the gap
   gaps.max_frame_gap = 4;
   const PairDataset ours(dir.path(), {"00"}, small(), gaps);
   const KittiSequence seq(dir.path(), "00");

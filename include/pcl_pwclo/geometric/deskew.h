@@ -13,11 +13,19 @@ namespace pcl_pwclo::geometric {
 /// (left of the sensor fired before the frame time, right after).
 double sweepFraction(float x, float y);
 
-/// Moves each point of a sweep (in the sensor frame at its firing time) into the sensor frame at
-/// the frame time: p <- V^tau p, with V the motion of one revolution (`motion`: maps the scan into
-/// the previous scan's frame, PCL's direction, as constant velocity predicts the next one) and
-/// V^tau its rotation angle and translation scaled by tau (exact for a constant yaw rate along a
-/// straight line, within 1e-4 of the screw motion for a few degrees a revolution).
-void deskewSweep(Points& points, const SE3& motion);
+/// Moves a point of a sweep (in the sensor frame at its firing time) into the sensor frame at the
+/// frame time: p -> V^tau p, with tau its sweepFraction, V the motion of one revolution (`motion`:
+/// maps the scan into the previous scan's frame, PCL's direction, as constant velocity predicts
+/// the next one) and V^tau its rotation angle and translation scaled by tau (exact for a constant
+/// yaw rate along a straight line, within 1e-4 of the screw motion for a few degrees a revolution).
+class SweepDeskew {
+ public:
+  explicit SweepDeskew(const SE3& motion);
+  Eigen::Vector3f operator()(const Eigen::Vector3f& p) const;
+
+ private:
+  Eigen::AngleAxisd turn_;
+  Vec3 shift_;
+};
 
 }  // namespace pcl_pwclo::geometric

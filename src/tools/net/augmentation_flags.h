@@ -1,7 +1,7 @@
 // The training-distribution flags shared by pwclo_train and pwclo_swa (whose BatchNorm statistics
 // should see the training distribution): the order of the augmentation, whether it tilts PC1,
-// whether it mirrors half the pairs, whether it turns every pair about z, how far apart its scans are, and the
-// ground cut's plane.
+// whether it mirrors half the pairs, whether it turns every pair about z, how far apart a pair's
+// scans are, and the ground cut's plane.
 #pragma once
 
 #include <CLI/CLI.hpp>
