@@ -75,8 +75,14 @@ Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
       network_.hasConverged() ? pcl_pwclo::SE3(network_.getFinalTransformation().cast<double>()) : motion_;
   const std::vector<float> weights = refinement_.maskWeights(*network_.getEmbeddingMask());
   const pcl_pwclo::SE3 from_network = pose_ * net, from_velocity = pose_ * motion_;
-  const MaskWeightedRefinement::Result r = refinement_.refineAgainst(
-      map_.geometry(), from_network.cast<float>(), weights, {Eigen::Matrix4f(from_velocity.cast<float>())});
+  std::vector<Eigen::Matrix4f> others{from_velocity.cast<float>()};
+  if (network_.getGuessWarpedStart() && !(motion_ == pcl_pwclo::SE3::Identity()) && startsDisagree(net, motion_)) {
+    network_.align(aligned, motion_.cast<float>());  // the guess pre-warps: the network has no refinement
+    if (network_.hasConverged())
+      others.push_back((pose_ * pcl_pwclo::SE3(network_.getFinalTransformation().cast<double>())).cast<float>());
+  }
+  const MaskWeightedRefinement::Result r =
+      refinement_.refineAgainst(map_.geometry(), from_network.cast<float>(), weights, others);
   converged_ = r.valid;
   start_ = r.valid ? r.start : -1;
   const pcl_pwclo::SE3 pose = r.valid ? pcl_pwclo::SE3(r.transform.cast<double>()) : from_network;

@@ -1,5 +1,6 @@
 #include "pcl_pwclo/registration_core.h"
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <utility>
@@ -7,6 +8,7 @@
 #include "pcl_pwclo/dataset/ground_plane.h"
 
 #include "pcl_pwclo/util/error.h"
+#include "pcl_pwclo/util/geometry.h"
 #include "pcl_pwclo/util/model_path.h"
 #include "pcl_pwclo/util/shared_cache.h"
 
@@ -22,6 +24,12 @@ double groundCutForSensorHeight(double height_m) {
 }
 
 using pcl_pwclo::SE3;
+
+bool startsDisagree(const SE3& network, const SE3& guess) {
+  const SE3 d = pcl_pwclo::inverse(guess) * network;
+  return d.topRightCorner<3, 1>().norm() > kWarpedStartTranslationM ||
+         pcl_pwclo::rotationAngle(d) > kWarpedStartRotationDeg * M_PI / 180.0;
+}
 
 struct RegistrationCore::Slot {
   pcl_pwclo::Scan raw;

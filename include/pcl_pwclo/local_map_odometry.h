@@ -7,8 +7,9 @@
 //
 // Per scan: the network registers it against the previous scan (the raw pair, PWCLORegistration
 // with Refinement::kNone); its estimate composed onto the last pose is the first start, the
-// constant-velocity motion the second. This project's mask-weighted GICP (refinement.h) then
-// registers the scan's downsampled points against a local map of the last scans
+// constant-velocity motion the second; where the two disagree (startsDisagree), the network's
+// estimate on the scan warped by the constant-velocity motion the third. This project's mask-weighted GICP
+// (refinement.h) then registers the scan's downsampled points against a local map of the last scans
 // (geometric/local_map.h) from both starts, the better fit kept, and the scan's points whose
 // embedding-mask weight (paper Sec. 3.4) is at least the insertion weight go into the map, so
 // that what the network marks as moving stays out of it. No initial guess is needed.
@@ -53,6 +54,9 @@ class LocalMapOdometry {
   /// Off by default (KITTI's and most drivers' scans are compensated already).
   void setDeskew(bool on) { deskew_ = on; }
   bool getDeskew() const { return deskew_; }
+  /// The guess-warped start is network().setGuessWarpedStart (default true): where the network's
+  /// estimate and the constant-velocity motion disagree, the network also registers the scan warped
+  /// by the motion, a third start.
 
   /// Registers the next scan (sensor frame); returns its pose in the first scan's frame (the
   /// identity for the first). Throws pcl_pwclo::Error as PWCLORegistration::align does.
@@ -61,7 +65,8 @@ class LocalMapOdometry {
   /// The last scan's motion: maps it into the previous scan's frame (PCL's direction).
   Eigen::Matrix4f getLastMotion() const { return motion_.cast<float>(); }
   /// Whether the last scan's registration against the map was valid (else its pose is the
-  /// network's prediction); which start won (0 the network's, 1 constant velocity; -1 none).
+  /// network's prediction); which start won (0 the network's, 1 constant velocity, 2 the network's
+  /// from the warped scan; -1 none).
   bool hasConverged() const { return converged_; }
   int getStart() const { return start_; }
 

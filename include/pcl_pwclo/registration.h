@@ -19,8 +19,9 @@
 //
 // By default the network's estimate is refined by this project's mask-weighted GICP
 // (refinement.h; Refinement::kNone gives the paper's network alone), from two starts: the
-// network's estimate and the align() guess (the identity when none is given); the start whose
-// refined result fits better wins (getRefinementStart()). The network itself then runs on the
+// network's estimate and the align() guess (the identity when none is given), and where the two
+// disagree a third, the network on the source warped by the guess (setGuessWarpedStart); the
+// start whose refined result fits better wins (getRefinementStart()). The network itself then runs on the
 // raw pair: it is not trained on pre-warped pairs (the shipped model diverges from a
 // constant-velocity pre-warp at highway speed, docs/benchmarks.md). With setGuessPrewarp(true), or
 // with the refinement off, the guess G pre-warps the source before the network, as in PCL's
@@ -151,6 +152,15 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// start). Without a refinement the guess always pre-warps.
   void setGuessPrewarp(bool enabled) { guess_prewarp_ = enabled; }
   bool getGuessPrewarp() const { return guess_prewarp_; }
+  /// Whether, with a refinement and a guess the network's estimate disagrees with (farther apart
+  /// than kWarpedStartTranslationM / kWarpedStartRotationDeg: startsDisagree), the network also
+  /// registers the source warped by the guess, its answer a third start of the refinement (default
+  /// true). It is the safeguard for motions beyond the network's training (keyframes metres apart:
+  /// the raw pair's estimate falls short, the guess is near but outside the refinement's basin);
+  /// it costs one more network run on the pairs where it runs, none elsewhere
+  /// (docs/design.md, "The guess-warped start").
+  void setGuessWarpedStart(bool enabled) { core_->options().guess_warped_start = enabled; }
+  bool getGuessWarpedStart() const { return core_->options().guess_warped_start; }
 
   // ---- results beyond PCL's --------------------------------------------------------------------
   /// Per output level l = 0 (final) .. 3 (coarse, 64 points), the last run's estimates composed with
@@ -160,16 +170,19 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// the source cloud's frame, with one weight each in `intensity` (softmax over points, mean over
   /// channels: higher = trusted more; moving objects get low weights).
   pcl::PointCloud<pcl::PointXYZI>::Ptr getEmbeddingMask() const { return mask_; }
-  /// Network runs of the last align (setMaximumIterations; default 1).
+  /// Network runs of the last align (setMaximumIterations; default 1; twice that where the
+  /// guess-warped start ran).
   int getNumIterations() const { return nr_iterations_; }
   /// ICP / GICP iterations of the last align's refinement (0 without one, or when it gave up:
   /// then the network's estimate is the result and a PCL_WARN says so).
   int getRefinementIterations() const { return refinement_iterations_; }
-  /// Which start the last align's refinement kept: 0 the network's estimate, 1 the guess; -1 without
-  /// a refinement (or when it gave up).
+  /// Which start the last align's refinement kept: 0 the network's estimate, 1 the guess, 2 the
+  /// network's estimate from the guess-warped source (setGuessWarpedStart); -1 without a refinement
+  /// (or when it gave up).
   int getRefinementStart() const { return refinement_start_; }
   /// The truncated fitness of each start after refining (index as getRefinementStart(); m^2, lower
-  /// is better, infinity where a start did not converge to a valid result); empty without one.
+  /// is better, infinity where a start did not converge to a valid result or was the same as an
+  /// earlier one); empty without a refinement. Three entries when the guess-warped start ran.
   const std::vector<double>& getRefinementStartFitness() const { return refinement_start_fitness_; }
   /// Clouds the refinement downsampled since construction (its caches at work; for tests).
   std::size_t getRefinementPrepareCount() const { return refinement_.prepareCount(); }
@@ -199,8 +212,9 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   void useSource(const pcl::Indices* indices);
   void useTarget();
   /// The refinement of the network's estimate (final_transformation_) from it and, unless
-  /// `prewarp`, from `guess`; on success final_transformation_ is its result.
-  void refine(const Matrix4& guess, bool prewarp);
+  /// `prewarp`, from `guess` and the network's estimate from the guess-warped source (`warped`,
+  /// when it ran); on success final_transformation_ is its result.
+  void refine(const Matrix4& guess, bool prewarp, const Matrix4* warped);
 
   std::unique_ptr<RegistrationCore> core_;
   double min_range_m_ = kDefaultMinimumRangeM;

@@ -38,12 +38,27 @@ struct RegistrationOptions {
   /// (pcl_pwclo::alignToGround; docs/network.md, "Pitch, roll and height from the road"), applied to
   /// the final transform; the network's yaw and translation along the road kept.
   bool ground_alignment = false;
+  /// Not in the paper: the guess-warped start (startsDisagree; PWCLORegistration::setGuessWarpedStart,
+  /// LocalMapOdometry): where the network's estimate and the guess disagree, the network also
+  /// registers the source warped by the guess, its answer another start of the refinement.
+  bool guess_warped_start = true;
 };
 
 /// The ground-removal cut (PreprocessOptions::ground_z_m) for a sensor mounted `height_m` above
 /// the road: 0.55 - height_m, i.e. drop what lies less than 0.55 m above the road, as the default
 /// -1.18 m does for KITTI's HDL-64E at 1.73 m. Throws pcl_pwclo::Error unless 0 < height_m <= 10.
 double groundCutForSensorHeight(double height_m);
+
+/// The guess-warped start (PWCLORegistration::setGuessWarpedStart, LocalMapOdometry): the network's
+/// estimate on the raw pair and the guess disagree, so that the network also runs on the source
+/// warped by the guess (as the paper's warp-refinement warps the source by the coarser estimate,
+/// Sec. 3.5), when they are farther apart than kWarpedStartTranslationM or kWarpedStartRotationDeg.
+/// At 10 Hz the network and constant velocity agree well within these and the second run is
+/// skipped; keyframes metres apart, beyond the motions the network was trained on, are where they
+/// part (docs/design.md, "The guess-warped start").
+constexpr double kWarpedStartTranslationM = 0.5;
+constexpr double kWarpedStartRotationDeg = 5.0;
+bool startsDisagree(const pcl_pwclo::SE3& network, const pcl_pwclo::SE3& guess);
 
 class RegistrationCore {
  public:

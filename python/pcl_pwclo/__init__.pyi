@@ -53,6 +53,7 @@ class Registration:
     device: str
     max_iterations: int
     guess_prewarp: bool
+    guess_warped_start: bool
     @property
     def ground_cut(self) -> float: ...
     def __init__(

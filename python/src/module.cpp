@@ -396,6 +396,10 @@ class Registration {
   void setGuessPrewarp(bool b) {
     locked([&] { reg_.setGuessPrewarp(b); });
   }
+  bool guessWarpedStart() const { return reg_.getGuessWarpedStart(); }
+  void setGuessWarpedStart(bool b) {
+    locked([&] { reg_.setGuessWarpedStart(b); });
+  }
 
   std::string repr() const {
     std::ostringstream s;
@@ -611,6 +615,10 @@ void bindRegistrationOptions(py::class_<Registration>& cls) {
       .def_property("device", &Registration::device, &Registration::setDevice)
       .def_property("max_iterations", &Registration::maxIterations, &Registration::setMaxIterations)
       .def_property("guess_prewarp", &Registration::guessPrewarp, &Registration::setGuessPrewarp)
+      .def_property("guess_warped_start", &Registration::guessWarpedStart, &Registration::setGuessWarpedStart,
+                    "Where the network's estimate and the guess disagree (0.5 m or 5 deg), also run the network on "
+                    "the source warped by the guess, a third start of the refinement (default True; "
+                    "PWCLORegistration::setGuessWarpedStart).")
       .def_property_readonly("ground_cut", &Registration::groundCut,
                              "The ground removal's z cut (m, sensor frame); set through sensor_height.")
       .def("set_sensor_height", &Registration::setSensorHeight, py::arg("height_m"),

@@ -108,6 +108,7 @@ void configureNetwork(PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>& reg, cons
   reg.setGroundRemoval(o.preprocess.remove_ground, o.preprocess.ground_z_m);
   reg.setLevelGroundCut(o.preprocess.level_ground_cut);
   reg.setNumPoints(o.preprocess.num_points);
+  reg.setGuessWarpedStart(o.guess_warped_start);
   reg.setModelPath(reg.getModelPath());  // load now (with the device and threads above)
 }
 

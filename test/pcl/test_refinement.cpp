@@ -367,7 +367,8 @@ TEST(Refinement, TheBetterStartWins) {
   const PoseError from_guess = poseError(reg.getFinalTransformation().cast<double>(), truth);
   report("random network, good guess", from_guess);
   EXPECT_EQ(reg.getRefinementStart(), 1) << "the guess's start fits better";
-  ASSERT_EQ(reg.getRefinementStartFitness().size(), 2u);
+  // The random network disagrees with the guess, so the guess-warped start (2) runs too.
+  ASSERT_EQ(reg.getRefinementStartFitness().size(), 3u);
   EXPECT_LT(reg.getRefinementStartFitness()[1], reg.getRefinementStartFitness()[0]);
   EXPECT_LT(from_guess.t_m, consecutiveTolerance(Refinement::kGICP).t_m);
   // The network's start alone (RefinementOptions::Starts::kNetwork) stays off.
@@ -388,6 +389,54 @@ TEST(Refinement, TheBetterStartWins) {
   const PoseError from_network = poseError(shipped.getFinalTransformation().cast<double>(), truth);
   report("shipped network, guess 3 m off", from_network);
   EXPECT_LT(from_network.t_m, consecutiveTolerance(Refinement::kGICP).t_m);
+}
+
+// The guess-warped start (PWCLORegistration::setGuessWarpedStart): keyframes several metres apart,
+// beyond the motions the network was trained on (5.46 m: its raw estimate is 4.65 m short), with a
+// guess 2.6 m off (outside the refinement's 1 m coarse basin): without the third start neither
+// start reaches the truth (measured 2.55 m off; a guess 1.6 m off still converges); with it, the
+// network on the guess-warped source does (2.8 mm), in one more network run.
+TEST(Refinement, TheGuessWarpedStartRecoversKeyframesBeyondTraining) {
+  synth::WorldOptions wo;
+  wo.preset = "urban";
+  wo.frames = 8;
+  wo.seed = 23;
+  const synth::World world(wo);
+  const std::vector<SE3> poses = world.lidarPoses();
+  const SE3 truth = pcl_pwclo::relative(poses[0], poses[7]);
+  std::printf("[ measured ] keyframe motion %.2f m\n", truth.topRightCorner<3, 1>().norm());
+  const SE3 guess = truth * pcl_pwclo::makeSE3(pcl_pwclo::quatIdentity(), pcl_pwclo::Vec3(-2.5, 0.6, 0.0));
+  PoseError e[2];
+  for (int on = 0; on < 2; ++on) {
+    PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+    reg.setNumThreads(2);
+    reg.setGuessWarpedStart(on == 1);
+    reg.setInputSource(toCloudXYZ(world.scan(7).scan));
+    reg.setInputTarget(toCloudXYZ(world.scan(0).scan));
+    Cloud out;
+    reg.align(out, guess.cast<float>());
+    ASSERT_TRUE(reg.hasConverged());
+    e[on] = poseError(reg.getFinalTransformation().cast<double>(), truth);
+    report(on ? "keyframes, guess-warped start" : "keyframes, two starts", e[on]);
+    std::printf("[ measured ] start %d of %zu, network %.3f m off\n", reg.getRefinementStart(),
+                reg.getRefinementStartFitness().size(),
+                poseError(reg.getLevelTransformations()[0].cast<double>(), truth).t_m);
+    EXPECT_EQ(reg.getNumIterations(), on ? 2 : 1) << "the second network run happens only with the option";
+    EXPECT_EQ(reg.getRefinementStartFitness().size(), on ? 3u : 2u);
+    if (on) EXPECT_EQ(reg.getRefinementStart(), 2) << "the guess-warped start fits best";
+  }
+  EXPECT_GT(e[0].t_m, 0.3) << "two starts: neither reaches the truth (else this test shows nothing)";
+  EXPECT_LT(e[1].t_m, consecutiveTolerance(Refinement::kGICP).t_m);
+  // Where the network and the guess agree there is no second run (consecutive scans, a close guess).
+  PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+  reg.setNumThreads(2);
+  reg.setInputSource(urbanScan(2));
+  reg.setInputTarget(urbanScan(1));
+  Cloud out;
+  reg.align(out,
+            perturbed(pcl_pwclo::relative(urbanWorld().lidarPoses()[1], urbanWorld().lidarPoses()[2])).cast<float>());
+  EXPECT_EQ(reg.getNumIterations(), 1);
+  EXPECT_EQ(reg.getRefinementStartFitness().size(), 2u);
 }
 
 // With the refinement off the registration is the network alone, to the bit: the same numbers as

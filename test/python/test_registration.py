@@ -86,5 +86,8 @@ def test_options_round_trip():
     assert r.ground_cut == pytest.approx(0.55 - 1.73)
     r.refinement = "none"
     assert r.refinement == "none"
+    assert r.guess_warped_start is True  # PWCLORegistration's default
+    r.guess_warped_start = False
+    assert r.guess_warped_start is False
     assert "Registration(" in repr(r)
     assert r.model_path == pcl_pwclo.default_model_path()

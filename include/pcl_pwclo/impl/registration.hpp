@@ -239,7 +239,20 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
   refinement_iterations_ = 0;
   refinement_start_ = -1;
   refinement_start_fitness_.clear();
-  if (r.valid && refining) refine(guess, prewarp);
+  if (r.valid && refining) {
+    // The guess-warped start: a second network run where the raw pair's estimate and the guess part.
+    const pcl_pwclo::SE3 g(guess.template cast<double>());
+    Matrix4 warped = Matrix4::Identity();
+    bool has_warped = false;
+    if (!prewarp && core_->options().guess_warped_start && !(g == pcl_pwclo::SE3::Identity()) &&
+        pcl_pwclo::startsDisagree(r.final_transform, g)) {
+      const RegistrationCore::Result w = core_->align(g, max_iterations_);
+      nr_iterations_ += w.iterations;
+      has_warped = w.valid;
+      if (has_warped) warped = w.final_transform.template cast<Scalar>();
+    }
+    refine(guess, prewarp, has_warped ? &warped : nullptr);
+  }
   // output = final * source, every other field kept.
   if constexpr (pcl::traits::has_normal_v<PointSource>) {
     pcl::transformPointCloudWithNormals(*input_, output, final_transformation_);
@@ -250,11 +263,13 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
 
 // Learned plus geometric (refinement.h): from the network's estimate and the guess, mask-weighted.
 template <typename PointSource, typename PointTarget, typename Scalar>
-void PWCLORegistration<PointSource, PointTarget, Scalar>::refine(const Matrix4& guess, bool prewarp) {
+void PWCLORegistration<PointSource, PointTarget, Scalar>::refine(const Matrix4& guess, bool prewarp,
+                                                                 const Matrix4* warped) {
   if (!refinement_.hasSource()) refinement_.setSource(detail::toXYZ(*input_, source_rows_));
   if (!refinement_.hasTarget()) refinement_.setTarget(detail::toXYZ(*target_, target_rows_));
   std::vector<Eigen::Matrix4f> others;
   if (!prewarp) others.push_back(guess.template cast<float>());
+  if (warped) others.push_back(warped->template cast<float>());
   const MaskWeightedRefinement::Result refined =
       refinement_.refine(final_transformation_.template cast<float>(), *mask_, others);
   if (!refined.valid) {

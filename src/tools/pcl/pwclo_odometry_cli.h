@@ -264,9 +264,14 @@ inline void addRefinementOptions(CLI::App& app, OdometryArgs& a) {
            using S = pcl_pwclo::RefinementOptions::Starts;
            a.refine.starts = s == "network" ? S::kNetwork : s == "guess" ? S::kOthers : S::kAll;
          },
-         "pwclo --refine: the starts refined: all (default: the network's estimate and the guess, the better "
-         "kept) | network | guess")
+         "pwclo --refine: the starts refined: all (default: the network's estimate, the guess and, where they "
+         "disagree, the network's estimate from the guess-warped source; the best kept) | network | guess")
       ->check(CLI::IsMember({"all", "network", "guess"}));
+  app.add_flag_callback(
+      "--no-guess-warped-start", [&a] { a.net.guess_warped_start = false; },
+      "pwclo: no third start where the network's estimate and the guess disagree by more than 0.5 m or 2 deg "
+      "(the default runs the network again on the source warped by the guess: PWCLORegistration::"
+      "setGuessWarpedStart; docs/design.md, \"The guess-warped start\")");
   app.add_option("--refine-threads", a.refine.threads, "pwclo --refine: threads of the residual sums")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
