@@ -141,7 +141,15 @@ void RegistrationCore::sample(Slot& slot, const char* which) {
   }
   // The same seed for every cloud: a cloud's sample does not depend on what was registered before.
   pcl_pwclo::Rng rng(options_.seed);
-  slot.samples = pcl_pwclo::preprocess(slot.raw, p, rng, std::string("PWCLORegistration ") + which).points;
+  const std::string what = std::string("PWCLORegistration ") + which;
+  if (options_.mount_yaw_deg == 0.0) {
+    slot.samples = pcl_pwclo::preprocess(slot.raw, p, rng, what).points;
+  } else {  // the crop and the sampling in the travel frame, as in training
+    pcl_pwclo::Scan turned = slot.raw;
+    const Eigen::Matrix3f R = travelFrame().topLeftCorner<3, 3>().cast<float>();
+    turned.leftCols<3>() = (turned.leftCols<3>() * R.transpose()).eval();
+    slot.samples = pcl_pwclo::preprocess(turned, p, rng, what).points;
+  }
   slot.sampled = true;
 }
 
@@ -176,15 +184,41 @@ const pcl_pwclo::Points& RegistrationCore::targetSamples() {
   return target_->samples;
 }
 
+SE3 RegistrationCore::travelFrame() const {
+  if (options_.mount_yaw_deg == 0.0) return SE3::Identity();
+  return pcl_pwclo::makeSE3(
+      pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), options_.mount_yaw_deg * M_PI / 180.0),
+      pcl_pwclo::Vec3::Zero());
+}
+
+namespace {
+
+/// The network's outputs, computed in the travel frame M, brought back to the sensor frame:
+/// T = M^-1 T' M for every transform, M^-1 p for the mask points.
+void toSensorFrame(RegistrationCore::Result& r, const SE3& M) {
+  const SE3 Mi = pcl_pwclo::inverse(M);
+  for (SE3* T : {&r.last_increment, &r.last_prewarp, &r.estimate.transform}) *T = Mi * *T * M;
+  for (std::size_t l = 0; l < r.estimate.level_transforms.size(); ++l)
+    r.estimate.level_transforms[l] = Mi * r.estimate.level_transforms[l] * M;
+  pcl_pwclo::transformPoints(r.estimate.mask_points, Mi);
+}
+
+}  // namespace
+
 RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iterations) {
   loadModel();
   if (iterations < 1)
     throw pcl_pwclo::Error("PWCLORegistration: the number of iterations must be at least 1, got " +
                            std::to_string(iterations));
+  if (!(std::abs(options_.mount_yaw_deg) <= 360.0))
+    throw pcl_pwclo::Error("PWCLORegistration: the mount yaw must be in [-360, 360] degrees, got " +
+                           std::to_string(options_.mount_yaw_deg));
   sample(*target_, "target");
   sample(*source_, "source");
   Result r;
-  SE3 current = guess;
+  // The network works in the travel frame M (mount_yaw_deg; the identity by default).
+  const SE3 M = travelFrame();
+  SE3 current = M * guess * pcl_pwclo::inverse(M);
   for (int it = 0; it < iterations; ++it) {
     r.last_prewarp = current;
     r.estimate = estimateOnce(current, false);
@@ -193,6 +227,10 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
     r.last_increment = r.estimate.transform;
     current = r.estimate.transform * current;
     r.iterations = it + 1;
+  }
+  if (options_.mount_yaw_deg != 0.0) {
+    toSensorFrame(r, M);
+    current = pcl_pwclo::inverse(M) * current * M;
   }
   if (options_.ground_alignment) {
     for (Slot* s : {source_.get(), target_.get()})

@@ -159,6 +159,13 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   /// the raw pair's estimate falls short, the guess is near but outside the refinement's basin);
   /// it costs one more network run on the pairs where it runs, none elsewhere
   /// (docs/design.md, "The guess-warped start").
+  /// The sensor's mount yaw in degrees (RegistrationOptions::mount_yaw_deg; default 0): its x axis
+  /// turned this much about z, counter-clockwise seen from above, from the direction of travel (90:
+  /// x to the left, 180: backwards). The network, trained with x forward, sees both clouds turned
+  /// into the travel frame; the results are in the sensor frame as always. Throws pcl_pwclo::Error
+  /// outside [-360, 360]. Clears the caches.
+  void setMountYaw(double yaw_deg);
+  double getMountYaw() const { return core_->options().mount_yaw_deg; }
   void setGuessWarpedStart(bool enabled) { core_->options().guess_warped_start = enabled; }
   bool getGuessWarpedStart() const { return core_->options().guess_warped_start; }
 

@@ -42,6 +42,12 @@ struct RegistrationOptions {
   /// LocalMapOdometry): where the network's estimate and the guess disagree, the network also
   /// registers the source warped by the guess, its answer another start of the refinement.
   bool guess_warped_start = true;
+  /// Not in the paper: the sensor's mount yaw in degrees, its x axis turned this much about z
+  /// (counter-clockwise seen from above) from the direction of travel (pwclo_synth --mount-yaw's
+  /// convention: 90 = x to the left, 180 = backwards). The network sees both clouds turned by it
+  /// into the travel frame it was trained in (x forward) and its estimate is turned back:
+  /// T = Rz(-yaw) T' Rz(yaw) (docs/design.md, "Sensors mounted sideways or backwards"). In [-360, 360].
+  double mount_yaw_deg = 0.0;
 };
 
 /// The ground-removal cut (PreprocessOptions::ground_z_m) for a sensor mounted `height_m` above
@@ -100,8 +106,11 @@ class RegistrationCore {
   /// starting from `guess` (docs/design.md, "Frames and conventions": the guess pre-warps the
   /// source; final = R * G).
   Result align(const pcl_pwclo::SE3& guess, int iterations);
+  /// The turn into the travel frame (RegistrationOptions::mount_yaw_deg): Rz(yaw); identity at 0.
+  pcl_pwclo::SE3 travelFrame() const;
 
-  /// Sampled points of the source (in its own frame) and target, for tests and the mask getter.
+  /// Sampled points of the source and target (in their own frame, turned into the travel frame when
+  /// options().mount_yaw_deg is set), for tests.
   const pcl_pwclo::Points& sourceSamples();
   const pcl_pwclo::Points& targetSamples();
   /// How many times a cloud was encoded since construction (tests check the caches with it).

@@ -54,6 +54,7 @@ class Registration:
     max_iterations: int
     guess_prewarp: bool
     guess_warped_start: bool
+    mount_yaw: float
     @property
     def ground_cut(self) -> float: ...
     def __init__(

@@ -396,6 +396,10 @@ class Registration {
   void setGuessPrewarp(bool b) {
     locked([&] { reg_.setGuessPrewarp(b); });
   }
+  double mountYaw() const { return reg_.getMountYaw(); }
+  void setMountYaw(double deg) {
+    locked([&] { reg_.setMountYaw(deg); });
+  }
   bool guessWarpedStart() const { return reg_.getGuessWarpedStart(); }
   void setGuessWarpedStart(bool b) {
     locked([&] { reg_.setGuessWarpedStart(b); });
@@ -615,6 +619,9 @@ void bindRegistrationOptions(py::class_<Registration>& cls) {
       .def_property("device", &Registration::device, &Registration::setDevice)
       .def_property("max_iterations", &Registration::maxIterations, &Registration::setMaxIterations)
       .def_property("guess_prewarp", &Registration::guessPrewarp, &Registration::setGuessPrewarp)
+      .def_property("mount_yaw", &Registration::mountYaw, &Registration::setMountYaw,
+                    "The sensor's x axis turned this many degrees about z from the direction of travel (90: x to "
+                    "the left, 180: backwards; PWCLORegistration::setMountYaw).")
       .def_property("guess_warped_start", &Registration::guessWarpedStart, &Registration::setGuessWarpedStart,
                     "Where the network's estimate and the guess disagree (0.5 m or 5 deg), also run the network on "
                     "the source warped by the guess, a third start of the refinement (default True; "

@@ -31,6 +31,7 @@ class PwcloOdometry : public OdometryMethod {
     s << "PWCLO-Net, model " << o.model_path << ", device " << o.device << ", N = model's, crop |x|,|y| < "
       << o.preprocess.crop_x_m << " m, ground z < " << o.preprocess.ground_z_m << " m removed, " << iterations_
       << " run(s) per pair, seed " << o.seed;
+    if (o.mount_yaw_deg != 0.0) s << ", mount yaw " << o.mount_yaw_deg << " deg (the network in the travel frame)";
     if (reg_.getLevelGroundCut()) {
       s << ", level ground cut (parallel to the fitted road plane"
         << (o.preprocess.level_ground_cut ? ")" : "; the model was trained with it)");
@@ -109,6 +110,7 @@ void configureNetwork(PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ>& reg, cons
   reg.setLevelGroundCut(o.preprocess.level_ground_cut);
   reg.setNumPoints(o.preprocess.num_points);
   reg.setGuessWarpedStart(o.guess_warped_start);
+  reg.setMountYaw(o.mount_yaw_deg);
   reg.setModelPath(reg.getModelPath());  // load now (with the device and threads above)
 }
 

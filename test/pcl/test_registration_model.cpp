@@ -9,10 +9,12 @@
 
 #include <pcl/common/transforms.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <utility>
 
 #include "pcl_pwclo/dataset/kitti.h"
 #include "pcl_pwclo/io/scan_io.h"
@@ -63,16 +65,25 @@ class RegistrationModel : public ::testing::Test {
   }
   /// The shipped model with the registration's defaults (the refinement after the network), or the
   /// network alone.
-  static SE3 align(const Cloud::Ptr& source, const Cloud::Ptr& target, bool network_alone = false) {
+  static SE3 align(const Cloud::Ptr& source, const Cloud::Ptr& target, bool network_alone = false,
+                   double mount_yaw_deg = 0.0) {
     PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
     reg.setNumThreads(2);
     if (network_alone) reg.setRefinement(Refinement::kNone);
+    reg.setMountYaw(mount_yaw_deg);
     reg.setInputSource(source);
     reg.setInputTarget(target);
     Cloud out;
     reg.align(out);
     EXPECT_TRUE(reg.hasConverged());
     return reg.getFinalTransformation().cast<double>();
+  }
+  /// Scans j and j - 1 as a sensor turned by `turn` on its mount sees them.
+  static std::pair<Cloud::Ptr, Cloud::Ptr> turnedPair(int j, const SE3& turn) {
+    Cloud::Ptr source(new Cloud), target(new Cloud);
+    pcl::transformPointCloud(*scan(j), *source, Eigen::Matrix4f(turn.cast<float>()));
+    pcl::transformPointCloud(*scan(j - 1), *target, Eigen::Matrix4f(turn.cast<float>()));
+    return {source, target};
   }
   static pcl_pwclo::test_util::TempDir* dir_;
 };
@@ -454,9 +465,7 @@ TEST_F(RegistrationModel, ASensorMountedBackwards) {
       pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), M_PI), pcl_pwclo::Vec3::Zero());
   for (int j = 1; j < 4; ++j) {
     const SE3 truth = flip * seq.relativeLidar(std::size_t(j)) * pcl_pwclo::inverse(flip);
-    Cloud::Ptr source(new Cloud), target(new Cloud);
-    pcl::transformPointCloud(*scan(j), *source, Eigen::Matrix4f(flip.cast<float>()));
-    pcl::transformPointCloud(*scan(j - 1), *target, Eigen::Matrix4f(flip.cast<float>()));
+    const auto [source, target] = turnedPair(j, flip);
     const PoseError net = poseError(align(source, target, true), truth);
     const PoseError refined = poseError(align(source, target), truth);
     report("backwards pair " + std::to_string(j) + ", network", net);
@@ -466,6 +475,37 @@ TEST_F(RegistrationModel, ASensorMountedBackwards) {
     EXPECT_LT(refined.t_m, 0.04) << "pair " << j;
     EXPECT_LT(refined.r_deg, 0.25) << "pair " << j;
   }
+}
+
+// A sensor mounted sideways (x to the left: the scans turned by -90 deg about z): the network
+// alone, trained with x forward, misjudges the motion; told the mount (setMountYaw(90)) it sees
+// the scans in the travel frame and its estimate, in the sensor frame, is as good as on the
+// forward scans (RecoversTheMotionOfConsecutiveScans' tolerances, measured below).
+TEST_F(RegistrationModel, ASensorMountedSidewaysIsToldItsMountYaw) {
+  const pcl_pwclo::KittiSequence seq(dir_->file("synth"), "00");
+  const SE3 sideways =
+      pcl_pwclo::makeSE3(pcl_pwclo::quatFromAxisAngle(pcl_pwclo::Vec3::UnitZ(), -M_PI / 2), pcl_pwclo::Vec3::Zero());
+  double untold_worst = 0.0;
+  for (int j = 1; j < 4; ++j) {
+    const SE3 truth = sideways * seq.relativeLidar(std::size_t(j)) * pcl_pwclo::inverse(sideways);
+    const auto [source, target] = turnedPair(j, sideways);
+    const PoseError untold = poseError(align(source, target, true), truth);
+    const PoseError told = poseError(align(source, target, true, 90.0), truth);
+    const PoseError forward = poseError(align(scan(j), scan(j - 1), true), seq.relativeLidar(std::size_t(j)));
+    report("sideways pair " + std::to_string(j) + ", no mount", untold);
+    report("sideways pair " + std::to_string(j) + ", mount 90", told);
+    report("forward pair " + std::to_string(j), forward);
+    EXPECT_LT(told.t_m, kTranslationTolM) << "pair " << j;
+    EXPECT_LT(told.r_deg, kRotationTolDeg) << "pair " << j;
+    // The turn into the travel frame and back is exact up to the sampling of the turned cloud.
+    EXPECT_NEAR(told.t_m, forward.t_m, 0.01) << "pair " << j;
+    untold_worst = std::max(untold_worst, untold.t_m);
+  }
+  EXPECT_GT(untold_worst, 0.05) << "without the mount the sideways pairs are worse (else this test shows nothing)";
+  PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+  EXPECT_THROW(reg.setMountYaw(400.0), pcl_pwclo::Error);
+  EXPECT_THROW(reg.setMountYaw(std::nan("")), pcl_pwclo::Error);
+  EXPECT_EQ(reg.getMountYaw(), 0.0);
 }
 
 // Fast motion: a highway driven at 2.5 and 3.0 m a frame (90 and 108 km/h), beyond the training

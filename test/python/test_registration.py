@@ -89,5 +89,9 @@ def test_options_round_trip():
     assert r.guess_warped_start is True  # PWCLORegistration's default
     r.guess_warped_start = False
     assert r.guess_warped_start is False
+    r.mount_yaw = 90.0
+    assert r.mount_yaw == 90.0
+    with pytest.raises(pcl_pwclo.Error, match="setMountYaw.*400"):
+        r.mount_yaw = 400.0
     assert "Registration(" in repr(r)
     assert r.model_path == pcl_pwclo.default_model_path()

@@ -161,6 +161,16 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::setLevelGroundCut(bool
 }
 
 template <typename PointSource, typename PointTarget, typename Scalar>
+void PWCLORegistration<PointSource, PointTarget, Scalar>::setMountYaw(double yaw_deg) {
+  if (!(std::abs(yaw_deg) <= 360.0)) {
+    throw pcl_pwclo::Error("PWCLORegistration::setMountYaw: the yaw must be in [-360, 360] degrees, got " +
+                           std::to_string(yaw_deg));
+  }
+  core_->options().mount_yaw_deg = yaw_deg;
+  core_->invalidate();
+}
+
+template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::setSeed(std::uint64_t seed) {
   core_->options().seed = seed;
   core_->invalidate();

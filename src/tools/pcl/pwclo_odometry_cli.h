@@ -197,6 +197,13 @@ inline void addNetworkOptions(CLI::App& app, OdometryArgs& a) {
          "twice the network's time; PWCLORegistration::setMirrorAveraging(true, MirrorPart::kRotation); "
          "docs/model-card.md, \"Mirror-averaged rotation\")")
       ->excludes(mirror);
+  app.add_option("--mount-yaw", a.net.mount_yaw_deg,
+                 "pwclo: the sensor's x axis turned this many degrees about z (counter-clockwise from above) from the "
+                 "direction of travel: 90 = x to the left, 180 = backwards (pwclo_synth --mount-yaw's convention); the "
+                 "network sees the scans turned into the travel frame (PWCLORegistration::setMountYaw; docs/design.md, "
+                 "\"Sensors mounted sideways or backwards\")")
+      ->capture_default_str()
+      ->check(CLI::Range(-360.0, 360.0));
   app.add_option("--sensor-height", a.sensor_height_m,
                  "pwclo: the sensor's height above the road in metres; drops what lies less than 0.55 m above the "
                  "road (PWCLORegistration::setSensorHeight; 0: the default cut at z < -1.18 m, KITTI's 1.73 m mount)")
