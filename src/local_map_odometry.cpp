@@ -1,5 +1,6 @@
 #include "pcl_pwclo/local_map_odometry.h"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,24 @@ LocalMapOdometry::Cloud::ConstPtr deskewed(const LocalMapOdometry::Cloud& cloud,
 
 }  // namespace
 
-LocalMapOdometry::LocalMapOdometry() {
+namespace {
+
+/// The adaptive threshold's floor: the refinement's coarse pass (its precise pass when it has none).
+pcl_pwclo::geometric::AdaptiveThreshold thresholdFor(const RefinementOptions& o) {
+  pcl_pwclo::geometric::AdaptiveThresholdOptions t;
+  t.min_m = std::max(o.coarse_max_correspondence_m, o.max_correspondence_m);
+  t.max_m = std::max(t.max_m, t.min_m);
+  return pcl_pwclo::geometric::AdaptiveThreshold(t);
+}
+
+}  // namespace
+
+LocalMapOdometry::LocalMapOdometry() : threshold_(thresholdFor(RefinementOptions{})) {
   network_.setRefinement(Refinement::kNone);  // the map's refinement is refinement_
+}
+
+double LocalMapOdometry::getCoarseDistance() const {
+  return adaptive_ ? threshold_.threshold() : threshold_.options().min_m;
 }
 LocalMapOdometry::~LocalMapOdometry() = default;
 
@@ -32,6 +49,8 @@ void LocalMapOdometry::setRefinementOptions(const RefinementOptions& o) {
         "point-to-plane, not pcl-gicp");
   }
   refinement_.setOptions(o);
+  refine_options_ = o;
+  threshold_ = thresholdFor(o);
 }
 
 void LocalMapOdometry::setMapOptions(const pcl_pwclo::geometric::LocalMapOptions& o) {
@@ -46,6 +65,7 @@ void LocalMapOdometry::setInsertWeight(float w) {
 
 void LocalMapOdometry::reset() {
   map_.clear();
+  threshold_.clear();
   has_previous_ = false;
   converged_ = false;
   start_ = -1;
@@ -81,11 +101,21 @@ Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
     if (network_.hasConverged())
       others.push_back((pose_ * pcl_pwclo::SE3(network_.getFinalTransformation().cast<double>())).cast<float>());
   }
+  RefinementOptions o = refine_options_;
+  o.coarse_max_correspondence_m = getCoarseDistance();
+  refinement_.setOptions(o);  // the pairing distances only: the prepared source stays
   const MaskWeightedRefinement::Result r =
       refinement_.refineAgainst(map_.geometry(), from_network.cast<float>(), weights, others);
+  if (r.valid) {
+    const Eigen::Matrix4f start = r.start == 0 ? Eigen::Matrix4f(from_network.cast<float>()) : others[r.start - 1];
+    threshold_.update(pcl_pwclo::inverse(start.cast<double>()) * r.transform.cast<double>());
+  }
   converged_ = r.valid;
   start_ = r.valid ? r.start : -1;
-  const pcl_pwclo::SE3 pose = r.valid ? pcl_pwclo::SE3(r.transform.cast<double>()) : from_network;
+  // Re-orthonormalised: the float transforms' rounding would otherwise add up scan after scan (the
+  // network refuses a pre-warp whose rotation is off by more than 1e-6).
+  const pcl_pwclo::SE3 pose =
+      pcl_pwclo::orthonormalize(r.valid ? pcl_pwclo::SE3(r.transform.cast<double>()) : from_network);
   motion_ = pcl_pwclo::inverse(pose_) * pose;
   pose_ = pose;
   map_.insert(refinement_.sourceGeometry(), pose_, weights, insert_weight_);

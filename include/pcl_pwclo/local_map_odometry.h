@@ -22,6 +22,7 @@
 
 #include <memory>
 
+#include "pcl_pwclo/geometric/adaptive_threshold.h"
 #include "pcl_pwclo/geometric/local_map.h"
 #include "pcl_pwclo/refinement.h"
 #include "pcl_pwclo/registration.h"
@@ -42,7 +43,7 @@ class LocalMapOdometry {
   /// The registration against the map (RefinementOptions; method kNone: the network alone).
   /// Throws pcl_pwclo::Error for a bad value or Refinement::kPclGICP.
   void setRefinementOptions(const RefinementOptions& o);
-  const RefinementOptions& getRefinementOptions() const { return refinement_.options(); }
+  const RefinementOptions& getRefinementOptions() const { return refine_options_; }
   /// The map (geometric::LocalMapOptions); clears it. Throws pcl_pwclo::Error for a bad value.
   void setMapOptions(const pcl_pwclo::geometric::LocalMapOptions& o);
   const pcl_pwclo::geometric::LocalMapOptions& getMapOptions() const { return map_.options(); }
@@ -54,6 +55,16 @@ class LocalMapOdometry {
   /// Off by default (KITTI's and most drivers' scans are compensated already).
   void setDeskew(bool on) { deskew_ = on; }
   bool getDeskew() const { return deskew_; }
+  /// The adaptive threshold (geometric/adaptive_threshold.h; default off): the first pass against
+  /// the map pairs points up to 3 sigma of the recent corrections (how far each scan's registration
+  /// moved it from its winning start), at least the refinement's coarse distance and at most
+  /// AdaptiveThresholdOptions::max_m; off: the refinement's coarse distance always. Measured on
+  /// validation: the same at 10 Hz, worse on keyframes 3-4 m apart (docs/geometric-registration.md,
+  /// "The local map").
+  void setAdaptiveThreshold(bool on) { adaptive_ = on; }
+  bool getAdaptiveThreshold() const { return adaptive_; }
+  /// The first pass's pairing distance the next scan gets (m).
+  double getCoarseDistance() const;
   /// The guess-warped start is network().setGuessWarpedStart (default true): where the network's
   /// estimate and the constant-velocity motion disagree, the network also registers the scan warped
   /// by the motion, a third start.
@@ -82,6 +93,9 @@ class LocalMapOdometry {
   pcl_pwclo::geometric::LocalMap map_;
   float insert_weight_ = 0.5f;
   bool deskew_ = false;
+  bool adaptive_ = false;
+  RefinementOptions refine_options_;  // as set: the coarse distance of each scan is getCoarseDistance()
+  pcl_pwclo::geometric::AdaptiveThreshold threshold_;
   bool has_previous_ = false, converged_ = false;
   int start_ = -1;
   pcl_pwclo::SE3 pose_ = pcl_pwclo::SE3::Identity(), motion_ = pcl_pwclo::SE3::Identity();

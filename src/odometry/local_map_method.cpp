@@ -14,14 +14,14 @@ using Clock = std::chrono::steady_clock;
 
 class LocalMapMethod : public OdometryMethod {
  public:
-  LocalMapMethod(const RegistrationOptions& o, const RefinementOptions& refinement,
-                 const pcl_pwclo::geometric::LocalMapOptions& map, float insert_weight, bool deskew)
+  LocalMapMethod(const RegistrationOptions& o, const RefinementOptions& refinement, const LocalMapSettings& settings)
       : threads_(o.threads) {
     configureNetwork(odometry_.network(), o);
     odometry_.setRefinementOptions(refinement);
-    odometry_.setMapOptions(map);
-    odometry_.setInsertWeight(insert_weight);
-    odometry_.setDeskew(deskew);
+    odometry_.setMapOptions(settings.map);
+    odometry_.setInsertWeight(settings.insert_weight);
+    odometry_.setDeskew(settings.deskew);
+    odometry_.setAdaptiveThreshold(settings.adaptive_threshold);
   }
 
   std::string name() const override { return "pwclo-map"; }
@@ -33,7 +33,8 @@ class LocalMapMethod : public OdometryMethod {
       << refinementName(r.method) << " (mask-weighted, voxel " << r.voxel_m << " m, max correspondence "
       << r.max_correspondence_m << " m), map voxel " << m.voxel_m << " m, " << m.points_per_voxel
       << " points a voxel, radius " << m.radius_m << " m, insertion weight " << odometry_.getInsertWeight()
-      << (odometry_.getDeskew() ? ", deskewed" : "");
+      << (odometry_.getDeskew() ? ", deskewed" : "")
+      << (odometry_.getAdaptiveThreshold() ? ", adaptive first-pass threshold" : "");
     return s.str();
   }
   int threads() const override { return threads_; }
@@ -66,9 +67,8 @@ class LocalMapMethod : public OdometryMethod {
 
 std::unique_ptr<OdometryMethod> makeLocalMapMethod(const RegistrationOptions& options,
                                                    const RefinementOptions& refinement,
-                                                   const pcl_pwclo::geometric::LocalMapOptions& map,
-                                                   float insert_weight, bool deskew) {
-  return std::make_unique<LocalMapMethod>(options, refinement, map, insert_weight, deskew);
+                                                   const LocalMapSettings& settings) {
+  return std::make_unique<LocalMapMethod>(options, refinement, settings);
 }
 
 }  // namespace pcl_pwclo

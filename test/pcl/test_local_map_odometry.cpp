@@ -51,6 +51,7 @@ TEST(LocalMapOdometry, RecoversAKnownTrajectoryInAStaticWorld) {
   }
   std::printf("[ measured ] worst pose error over 11 frames: %.4f m\n", worst);
   EXPECT_LT(worst, 0.05);
+  EXPECT_EQ(odometry.getCoarseDistance(), 1.0) << "off by default: the coarse pass's distance";
   EXPECT_EQ(odometry.getMap()->size(), odometry.getMapSize());
   EXPECT_GT(odometry.getMapSize(), 1000u);
   odometry.reset();
@@ -103,4 +104,28 @@ TEST(LocalMapOdometry, BadOptions) {
   EXPECT_PWCLO_ERROR(odometry.setMapOptions(m), "radius must be > 0 m");
   EXPECT_PWCLO_ERROR(odometry.registerScan(LocalMapOdometry::Cloud::Ptr(new LocalMapOdometry::Cloud)),
                      "the scan is empty");
+  // The adaptive threshold's floor follows the refinement's coarse pass; off, it is that pass.
+  RefinementOptions wide;
+  wide.coarse_max_correspondence_m = 1.5;
+  odometry.setRefinementOptions(wide);
+  EXPECT_EQ(odometry.getCoarseDistance(), 1.5);
+  EXPECT_FALSE(odometry.getAdaptiveThreshold());
+}
+
+// The adaptive threshold on: at 10 Hz the corrections move a point 50 m out by decimetres (a few
+// tenths of a degree), so the first pass stays near the coarse pass's 1 m (measured 1.22 m), and
+// the poses stay as good.
+TEST(LocalMapOdometry, TheAdaptiveThresholdFollowsTheCorrections) {
+  const Drive d = drive(12, false, 81);
+  LocalMapOdometry odometry;
+  odometry.setAdaptiveThreshold(true);
+  double worst = 0.0;
+  for (std::size_t j = 0; j < d.scans.size(); ++j)
+    worst = std::max(worst, translationError(odometry.registerScan(toCloudXYZ(d.scans[j].scan)), d.poses[j]));
+  std::printf("[ measured ] worst pose error %.4f m, first pass %.2f m\n", worst, odometry.getCoarseDistance());
+  EXPECT_LT(worst, 0.05);
+  EXPECT_GT(odometry.getCoarseDistance(), 1.0);
+  EXPECT_LT(odometry.getCoarseDistance(), 1.5);
+  odometry.reset();
+  EXPECT_EQ(odometry.getCoarseDistance(), 1.0) << "reset() forgets the corrections";
 }

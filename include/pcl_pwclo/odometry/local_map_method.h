@@ -12,11 +12,18 @@
 
 namespace pcl_pwclo {
 
+/// The map mode's own settings (LocalMapOdometry's setters of the same names).
+struct LocalMapSettings {
+  pcl_pwclo::geometric::LocalMapOptions map;
+  float insert_weight = 0.5f;
+  bool deskew = false;
+  bool adaptive_threshold = false;
+};
+
 /// `options` as for PWCLORegistration (the network); `refinement` the registration against the
-/// map; `map` the local map's; `insert_weight` and `deskew` LocalMapOdometry::setInsertWeight's and setDeskew's.
+/// map; `settings` the map mode's.
 std::unique_ptr<OdometryMethod> makeLocalMapMethod(const RegistrationOptions& options,
                                                    const RefinementOptions& refinement,
-                                                   const pcl_pwclo::geometric::LocalMapOptions& map,
-                                                   float insert_weight, bool deskew = false);
+                                                   const LocalMapSettings& settings);
 
 }  // namespace pcl_pwclo

@@ -73,7 +73,7 @@ std::string settleOptions(OdometryArgs& a) {
 std::unique_ptr<pcl_pwclo::OdometryMethod> makeMethod(OdometryArgs& a, const pcl_pwclo::BaselineOptions& base) {
   if (a.net.threads == 0) a.net.threads = static_cast<int>(std::thread::hardware_concurrency());
   a.net.preprocess.num_points = 0;  // the model's N
-  if (a.map) return pcl_pwclo::makeLocalMapMethod(a.net, a.refine, a.map_options, a.map_insert_weight, a.map_deskew);
+  if (a.map) return pcl_pwclo::makeLocalMapMethod(a.net, a.refine, a.map_settings);
   if (a.method_name == "pwclo") return pcl_pwclo::makePwcloMethod(a.net, a.net_iterations, a.refine);
   return pcl_pwclo::makeBaseline(a.method_name, base);
 }

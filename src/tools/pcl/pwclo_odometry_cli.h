@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pcl_pwclo/geometric/local_map.h"
+#include "pcl_pwclo/odometry/local_map_method.h"
 #include "pcl_pwclo/odometry/pcl_baselines.h"
 #include "pcl_pwclo/refinement.h"
 #include "pcl_pwclo/registration_core.h"
@@ -29,11 +30,9 @@ struct OdometryArgs {
   int net_iterations = 1;
   std::string refine_name;  ///< pwclo: the refinement after the network (parseRefinement; empty: the default)
   pcl_pwclo::RefinementOptions refine;
-  double sensor_height_m = 0.0;  ///< pwclo: > 0 sets the ground removal for this mount height
-  bool map = false;              ///< pwclo: against a local map (LocalMapOdometry) instead of scan to scan
-  pcl_pwclo::geometric::LocalMapOptions map_options;
-  float map_insert_weight = 0.5f;  ///< pwclo --map: LocalMapOdometry::setInsertWeight
-  bool map_deskew = false;         ///< pwclo --map: LocalMapOdometry::setDeskew
+  double sensor_height_m = 0.0;              ///< pwclo: > 0 sets the ground removal for this mount height
+  bool map = false;                          ///< pwclo: against a local map (LocalMapOdometry) instead of scan to scan
+  pcl_pwclo::LocalMapSettings map_settings;  ///< pwclo --map: the map, insertion weight, deskew, threshold
 };
 
 /// The guess policy when --guess is not given: constant velocity for PCL's methods, whose
@@ -289,24 +288,29 @@ inline void addMapOptions(CLI::App& app, OdometryArgs& a) {
   app.add_flag("--map", a.map,
                "pwclo: register each scan against a local map of the last scans (the network's estimate and "
                "constant velocity as the starts, the refinement against the map; --guess is not used)");
-  app.add_option("--map-voxel", a.map_options.voxel_m, "pwclo --map: the map's voxel edge in metres")
+  app.add_option("--map-voxel", a.map_settings.map.voxel_m, "pwclo --map: the map's voxel edge in metres")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--map-points-per-voxel", a.map_options.points_per_voxel,
+  app.add_option("--map-points-per-voxel", a.map_settings.map.points_per_voxel,
                  "pwclo --map: at most this many points a voxel")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
-  app.add_option("--map-radius", a.map_options.radius_m, "pwclo --map: voxels farther from the sensor are dropped (m)")
+  app.add_option("--map-radius", a.map_settings.map.radius_m,
+                 "pwclo --map: voxels farther from the sensor are dropped (m)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--map-insert-weight", a.map_insert_weight,
+  app.add_option("--map-insert-weight", a.map_settings.insert_weight,
                  "pwclo --map: points with a lower embedding-mask weight stay out of the map (0..1)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  app.add_flag("--map-deskew", a.map_deskew,
+  app.add_flag("--map-deskew", a.map_settings.deskew,
                "pwclo --map: deskew each scan with the last motion before its registration against the map, for "
                "uncompensated sweeps of a spinning sensor (LocalMapOdometry::setDeskew; e.g. pwclo_synth "
                "--rolling-shutter-raw)");
+  app.add_flag("--map-adaptive-threshold", a.map_settings.adaptive_threshold,
+               "pwclo --map: widen the first pass against the map to 3 sigma of the recent corrections, at most 4 m "
+               "(after KISS-ICP; LocalMapOdometry::setAdaptiveThreshold; off by default: measured the same at 10 Hz "
+               "and worse on keyframes, docs/geometric-registration.md, \"The local map\")");
 }
 
 /// Describes the tool in `app` and binds every option to a field of `a`.
