@@ -10,8 +10,10 @@ translation or rotation) by more than the tolerances, and prints the largest suc
 
 For each result: the median and p90 over the pairs (i-1 -> i) of the translation error [cm] and
 rotation error [deg] of the relative pose, and the end drift: the distance between the last
-estimated and the last reference position, in % of the reference path length. The poses must be in
-one frame for both (the real sets' calib.txt holds an identity Tr). Plain Python."""
+estimated and the last reference position, in % of the reference path length; and the median time
+a pair from pwclo_odometry's summary beside the result (NN_summary.txt for NN.txt; "-" without one).
+The poses must be in one frame for both (the real sets' calib.txt holds an identity Tr). Plain
+Python."""
 import math
 import os
 import sys
@@ -60,6 +62,18 @@ def against_best(tol_cm, tol_deg, gt_path, result, a, b):
           "(largest excess %.2f cm, %.3f deg)" % (result, worse, len(r), a, b, tol_cm, tol_deg, worst_t, worst_r))
 
 
+def ms_per_pair(result):
+    """ms_per_pair_median of the pwclo_odometry summary beside `result`, or None."""
+    summary = os.path.splitext(result)[0] + "_summary.txt"
+    if not os.path.exists(summary):
+        return None
+    with open(summary) as f:
+        for line in f:
+            if line.startswith("ms_per_pair_median"):
+                return float(line.split()[1])
+    return None
+
+
 def main():
     if len(sys.argv) == 8 and sys.argv[1] == "--against-best":
         against_best(float(sys.argv[2]), float(sys.argv[3]), *sys.argv[4:8])
@@ -67,9 +81,12 @@ def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
     gt = kp.load(sys.argv[1])
-    print("%-40s %9s %9s %9s %9s %9s" % ("result", "t med cm", "t p90 cm", "r med deg", "r p90 deg", "drift %"))
+    print("%-40s %9s %9s %9s %9s %9s %9s" % ("result", "t med cm", "t p90 cm", "r med deg", "r p90 deg", "drift %",
+                                             "ms/pair"))
     for path in sys.argv[2:]:
-        print("%-40s %9.2f %9.2f %9.3f %9.3f %9.2f" % ((path,) + evaluate(gt, kp.load(path))))
+        ms = ms_per_pair(path)
+        print("%-40s %9.2f %9.2f %9.3f %9.3f %9.2f %9s" % ((path,) + evaluate(gt, kp.load(path)) +
+                                                       ("-" if ms is None else "%.1f" % ms,)))
 
 
 if __name__ == "__main__":

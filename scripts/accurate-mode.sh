@@ -28,6 +28,7 @@ rows=(
   "default|--method pwclo"
   "map|--method pwclo --map"
   "vgicp|--method pwclo --refine vgicp"
+  "network|--method pwclo --refine none"
   "network-ground|--method pwclo --refine none --ground-alignment"
   "pcl-refine-ground|--method pwclo --ground-alignment --refine pcl-gicp --refine-iterations 50 --refine-starts network --guess identity"
   "gicp|--method gicp"
