@@ -479,7 +479,7 @@ py::dict kittiMetric(const py::handle& gt_obj, const py::handle& result_obj,
 class LocalMap {
  public:
   LocalMap(const std::optional<std::string>& model_path, int threads, double minimum_range, float insert_weight,
-           double map_voxel, int map_points_per_voxel, double map_radius, bool deskew) {
+           double map_voxel, int map_points_per_voxel, double map_radius, bool deskew, bool adaptive_threshold) {
     auto& net = odometry_.network();
     if (threads > 0) net.setNumThreads(threads);
     net.setMinimumRange(minimum_range);
@@ -491,6 +491,7 @@ class LocalMap {
     o.radius_m = map_radius;
     odometry_.setMapOptions(o);
     odometry_.setDeskew(deskew);
+    odometry_.setAdaptiveThreshold(adaptive_threshold);
   }
   py::array_t<double> registerScan(const py::handle& scan) {
     Cloud::Ptr cloud = toCloud(scan, "scan");
@@ -691,13 +692,16 @@ model_path: a .pwclo model file (None: the shipped model). threads: libtorch thr
 minimum_range: nearer points (m) are not registered. map_voxel, map_points_per_voxel, map_radius:
 the map's voxel edge (m), points a voxel and radius around the sensor (m). deskew: move each
 scan's points to the frame time with the last motion first (uncompensated spinning sweeps).
+adaptive_threshold: widen the first pass against the map to 3 sigma of the recent corrections
+(LocalMapOdometry::setAdaptiveThreshold; off by default).
 )doc")
-      .def(py::init<const std::optional<std::string>&, int, double, float, double, int, double, bool>(), py::kw_only(),
-           py::arg("model_path") = py::none(), py::arg("threads") = 0,
+      .def(py::init<const std::optional<std::string>&, int, double, float, double, int, double, bool, bool>(),
+           py::kw_only(), py::arg("model_path") = py::none(), py::arg("threads") = 0,
            py::arg("minimum_range") = Reg::kDefaultMinimumRangeM, py::arg("insert_weight") = 0.5f,
            py::arg("map_voxel") = pcl_pwclo::geometric::LocalMapOptions().voxel_m,
            py::arg("map_points_per_voxel") = pcl_pwclo::geometric::LocalMapOptions().points_per_voxel,
-           py::arg("map_radius") = pcl_pwclo::geometric::LocalMapOptions().radius_m, py::arg("deskew") = false)
+           py::arg("map_radius") = pcl_pwclo::geometric::LocalMapOptions().radius_m, py::arg("deskew") = false,
+           py::arg("adaptive_threshold") = false)
       .def("register_scan", &LocalMap::registerScan, py::arg("scan"),
            "Registers the next (N, 3) / (N, 4) scan; returns its 4x4 pose in the first scan's frame.")
       .def("run", &LocalMap::run, py::arg("scans"),

@@ -34,12 +34,16 @@ def test_local_map_odometry_recovers_the_poses_and_matches_pwclo_odometry(sequen
     np.testing.assert_array_equal(odo.register_scan(sequence.scan(2)), np.eye(4))
 
 
-def test_local_map_odometry_deskew_is_pwclo_odometry_map_deskew(sequence, tool, tmp_path):
+@pytest.mark.parametrize("option, flag, moves", [("deskew", "--map-deskew", 1e-4),
+                                                  ("adaptive_threshold", "--map-adaptive-threshold", 1e-5)])
+def test_local_map_odometry_options_are_pwclo_odometry_flags(sequence, tool, tmp_path, option, flag, moves):
     plain = pcl_pwclo.LocalMapOdometry(threads=1).run(sequence.scan(i) for i in range(SYNTH_FRAMES))
-    poses = pcl_pwclo.LocalMapOdometry(threads=1, deskew=True).run(sequence.scan(i) for i in range(SYNTH_FRAMES))
-    assert np.abs(poses - plain).max() > 1e-4  # the deskew moves the points (this sequence is not skewed)
+    poses = pcl_pwclo.LocalMapOdometry(threads=1, **{option: True}).run(sequence.scan(i) for i in range(SYNTH_FRAMES))
+    # The option changes the poses (the deskew moves the points of this unskewed sequence; the
+    # threshold, widened a little at 10 Hz, the first pass: measured 8e-5), and as the tool's flag does.
+    assert np.abs(poses - plain).max() > moves
     out = tmp_path / "map"
-    subprocess.run([tool("pwclo_odometry"), "--method", "pwclo", "--map", "--map-deskew", "--dataset",
+    subprocess.run([tool("pwclo_odometry"), "--method", "pwclo", "--map", flag, "--dataset",
                     str(sequence.root), "--sequence", "00", "--out", str(out), "--threads", "1", "--quiet"],
                    check=True, stdout=subprocess.DEVNULL)
     cpp = pcl_pwclo.kitti_lidar_poses(pcl_pwclo.read_poses(out / "00.txt"), sequence.tr)
