@@ -30,7 +30,7 @@ rows=(
   "vgicp|--method pwclo --refine vgicp"
   "network|--method pwclo --refine none"
   "network-ground|--method pwclo --refine none --ground-alignment"
-  "pcl-refine-ground|--method pwclo --ground-alignment --refine pcl-gicp --refine-iterations 50 --refine-starts network --guess identity"
+  "pcl-refine-ground|--method pwclo --ground-alignment --refine pcl-gicp --refine-iterations 50 --refine-max-correspondence 0.5 --refine-starts network --guess identity"
   "gicp|--method gicp"
   "icp_plane|--method icp_plane"
   "ndt|--method ndt"

@@ -58,7 +58,7 @@ struct RefinementOptions {
   Refinement method = Refinement::kGICP;  ///< the default of PWCLORegistration and pwclo_odometry
   int max_iterations = 30;                ///< Gauss-Newton iterations at most, per pass (>= 1)
   double voxel_m = 0.25;                  ///< voxel downsampling of both clouds
-  double max_correspondence_m = 0.5;      ///< the precise pass's pairing distance (VGICP: voxels of twice it)
+  double max_correspondence_m = 0.35;     ///< the precise pass's pairing distance (VGICP: voxels of twice it)
   /// Coarse to fine (0 or <= max_correspondence_m: one pass): when larger, a first pass with pairs
   /// up to this distance (a wide basin for a start that is far off), then the precise pass from its
   /// result. The first pass's answer stands when the second is not valid.
