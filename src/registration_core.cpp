@@ -218,7 +218,11 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
   Result r;
   // The network works in the travel frame M (mount_yaw_deg; the identity by default).
   const SE3 M = travelFrame();
-  SE3 current = M * guess * pcl_pwclo::inverse(M);
+  // A guess whose rotation is off orthonormal (float poses multiplied up by the caller) is made
+  // proper first: else the result, R * G, would be refused as improper.
+  const SE3 G =
+      pcl_pwclo::orthonormalityError(guess.topLeftCorner<3, 3>()) > 1e-9 ? pcl_pwclo::orthonormalize(guess) : guess;
+  SE3 current = M * G * pcl_pwclo::inverse(M);
   for (int it = 0; it < iterations; ++it) {
     r.last_prewarp = current;
     r.estimate = estimateOnce(current, false);

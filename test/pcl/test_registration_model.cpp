@@ -172,6 +172,32 @@ TEST_F(RegistrationModel, RecoversTheMotionOfConsecutiveScans) {
   }
 }
 
+// A guess whose rotation is a little off orthonormal (here 2e-5, as float poses multiplied up
+// give) pre-warps the network as its proper rotation would: the result is not refused as
+// improper (the guess is made proper first) and is the proper guess's to the float precision.
+TEST_F(RegistrationModel, AGuessSlightlyOffOrthonormalIsMadeProper) {
+  const SE3 truth = pcl_pwclo::KittiSequence(dir_->file("synth"), "00").relativeLidar(1);
+  Eigen::Matrix4f proper = truth.cast<float>(), improper = proper;
+  improper.topLeftCorner<3, 3>() *= 1.00002f;
+  ASSERT_GT(pcl_pwclo::orthonormalityError(improper.cast<double>().topLeftCorner<3, 3>()), 1e-5);
+  SE3 result[2];
+  for (int k = 0; k < 2; ++k) {
+    PWCLORegistration<pcl::PointXYZ, pcl::PointXYZ> reg;
+    reg.setNumThreads(2);
+    reg.setRefinement(Refinement::kNone);  // the guess pre-warps the network's source
+    reg.setInputSource(scan(1));
+    reg.setInputTarget(scan(0));
+    Cloud out;
+    reg.align(out, k == 0 ? proper : improper);
+    ASSERT_TRUE(reg.hasConverged()) << (k == 0 ? "proper" : "improper") << " guess";
+    result[k] = reg.getFinalTransformation().cast<double>();
+  }
+  const PoseError d = poseError(result[1], result[0]);
+  report("improper guess against proper", d);
+  EXPECT_LT(d.t_m, 1e-3);
+  EXPECT_LT(d.r_deg, 0.01);
+}
+
 // A -> B then B -> A composes to about the identity. The motion is small (0.3 m, 1 degree) so that
 // both it and its inverse lie inside the training range (the paper's augmentation moves PC1 by
 // up to 1 m along the direction of travel, either way).
