@@ -96,7 +96,7 @@ Eigen::Matrix4f LocalMapOdometry::registerScan(const Cloud::ConstPtr& scan) {
   const std::vector<float> weights = refinement_.maskWeights(*network_.getEmbeddingMask());
   const pcl_pwclo::SE3 from_network = pose_ * net, from_velocity = pose_ * motion_;
   std::vector<Eigen::Matrix4f> others{from_velocity.cast<float>()};
-  if (network_.getGuessWarpedStart() && !(motion_ == pcl_pwclo::SE3::Identity()) && startsDisagree(net, motion_)) {
+  if (network_.getGuessWarpedStart() && warpedStartWanted(net, motion_)) {
     network_.align(aligned, motion_.cast<float>());  // the guess pre-warps: the network has no refinement
     if (network_.hasConverged())
       others.push_back((pose_ * pcl_pwclo::SE3(network_.getFinalTransformation().cast<double>())).cast<float>());

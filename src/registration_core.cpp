@@ -23,9 +23,15 @@ double groundCutForSensorHeight(double height_m) {
   return kClearanceM - height_m;
 }
 
+void checkMountYaw(double yaw_deg, const std::string& where) {
+  if (!(std::abs(yaw_deg) <= 360.0))
+    throw pcl_pwclo::Error(where + ": the mount yaw must be in [-360, 360] degrees, got " + std::to_string(yaw_deg));
+}
+
 using pcl_pwclo::SE3;
 
-bool startsDisagree(const SE3& network, const SE3& guess) {
+bool warpedStartWanted(const SE3& network, const SE3& guess) {
+  if (guess == SE3::Identity()) return false;  // no guess to warp by
   const SE3 d = pcl_pwclo::inverse(guess) * network;
   return d.topRightCorner<3, 1>().norm() > kWarpedStartTranslationM ||
          pcl_pwclo::rotationAngle(d) > kWarpedStartRotationDeg * M_PI / 180.0;
@@ -210,9 +216,7 @@ RegistrationCore::Result RegistrationCore::align(const SE3& guess, int iteration
   if (iterations < 1)
     throw pcl_pwclo::Error("PWCLORegistration: the number of iterations must be at least 1, got " +
                            std::to_string(iterations));
-  if (!(std::abs(options_.mount_yaw_deg) <= 360.0))
-    throw pcl_pwclo::Error("PWCLORegistration: the mount yaw must be in [-360, 360] degrees, got " +
-                           std::to_string(options_.mount_yaw_deg));
+  checkMountYaw(options_.mount_yaw_deg, "PWCLORegistration");
   sample(*target_, "target");
   sample(*source_, "source");
   Result r;

@@ -7,7 +7,7 @@
 //
 // Per scan: the network registers it against the previous scan (the raw pair, PWCLORegistration
 // with Refinement::kNone); its estimate composed onto the last pose is the first start, the
-// constant-velocity motion the second; where the two disagree (startsDisagree), the network's
+// constant-velocity motion the second; where the two disagree (warpedStartWanted), the network's
 // estimate on the scan warped by the constant-velocity motion the third. This project's mask-weighted GICP
 // (refinement.h) then registers the scan's downsampled points against a local map of the last scans
 // (geometric/local_map.h) from both starts, the better fit kept, and the scan's points whose

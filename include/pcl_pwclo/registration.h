@@ -153,7 +153,7 @@ class PWCLORegistration : public pcl::Registration<PointSource, PointTarget, Sca
   void setGuessPrewarp(bool enabled) { guess_prewarp_ = enabled; }
   bool getGuessPrewarp() const { return guess_prewarp_; }
   /// Whether, with a refinement and a guess the network's estimate disagrees with (farther apart
-  /// than kWarpedStartTranslationM / kWarpedStartRotationDeg: startsDisagree), the network also
+  /// than kWarpedStartTranslationM / kWarpedStartRotationDeg: warpedStartWanted), the network also
   /// registers the source warped by the guess, its answer a third start of the refinement (default
   /// true). It is the safeguard for motions beyond the network's training (keyframes metres apart:
   /// the raw pair's estimate falls short, the guess is near but outside the refinement's basin);

@@ -38,7 +38,7 @@ struct RegistrationOptions {
   /// (pcl_pwclo::alignToGround; docs/network.md, "Pitch, roll and height from the road"), applied to
   /// the final transform; the network's yaw and translation along the road kept.
   bool ground_alignment = false;
-  /// Not in the paper: the guess-warped start (startsDisagree; PWCLORegistration::setGuessWarpedStart,
+  /// Not in the paper: the guess-warped start (warpedStartWanted; PWCLORegistration::setGuessWarpedStart,
   /// LocalMapOdometry): where the network's estimate and the guess disagree, the network also
   /// registers the source warped by the guess, its answer another start of the refinement.
   bool guess_warped_start = true;
@@ -55,6 +55,10 @@ struct RegistrationOptions {
 /// -1.18 m does for KITTI's HDL-64E at 1.73 m. Throws pcl_pwclo::Error unless 0 < height_m <= 10.
 double groundCutForSensorHeight(double height_m);
 
+/// Throws pcl_pwclo::Error naming `where` and the value unless |yaw_deg| <= 360
+/// (RegistrationOptions::mount_yaw_deg).
+void checkMountYaw(double yaw_deg, const std::string& where);
+
 /// The guess-warped start (PWCLORegistration::setGuessWarpedStart, LocalMapOdometry): the network's
 /// estimate on the raw pair and the guess disagree, so that the network also runs on the source
 /// warped by the guess (as the paper's warp-refinement warps the source by the coarser estimate,
@@ -64,7 +68,8 @@ double groundCutForSensorHeight(double height_m);
 /// part (docs/design.md, "The guess-warped start").
 constexpr double kWarpedStartTranslationM = 0.5;
 constexpr double kWarpedStartRotationDeg = 5.0;
-bool startsDisagree(const pcl_pwclo::SE3& network, const pcl_pwclo::SE3& guess);
+/// True when `guess` is not the identity (no guess) and the two are farther apart than that.
+bool warpedStartWanted(const pcl_pwclo::SE3& network, const pcl_pwclo::SE3& guess);
 
 class RegistrationCore {
  public:

@@ -162,10 +162,7 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::setLevelGroundCut(bool
 
 template <typename PointSource, typename PointTarget, typename Scalar>
 void PWCLORegistration<PointSource, PointTarget, Scalar>::setMountYaw(double yaw_deg) {
-  if (!(std::abs(yaw_deg) <= 360.0)) {
-    throw pcl_pwclo::Error("PWCLORegistration::setMountYaw: the yaw must be in [-360, 360] degrees, got " +
-                           std::to_string(yaw_deg));
-  }
+  checkMountYaw(yaw_deg, "PWCLORegistration::setMountYaw");
   core_->options().mount_yaw_deg = yaw_deg;
   core_->invalidate();
 }
@@ -254,8 +251,7 @@ void PWCLORegistration<PointSource, PointTarget, Scalar>::computeTransformation(
     const pcl_pwclo::SE3 g(guess.template cast<double>());
     Matrix4 warped = Matrix4::Identity();
     bool has_warped = false;
-    if (!prewarp && core_->options().guess_warped_start && !(g == pcl_pwclo::SE3::Identity()) &&
-        pcl_pwclo::startsDisagree(r.final_transform, g)) {
+    if (!prewarp && core_->options().guess_warped_start && pcl_pwclo::warpedStartWanted(r.final_transform, g)) {
       const RegistrationCore::Result w = core_->align(g, max_iterations_);
       nr_iterations_ += w.iterations;
       has_warped = w.valid;
